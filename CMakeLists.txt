@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.16)
+project(uwme_vp VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Virtual prototype of an FPGA motion-estimation accelerator for underwater video")
+
+# C++17 everywhere: it must match the standard SystemC was built with, or the link
+# fails on sc_api_version_..._cxx201703L.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+option(UWME_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(UWME_BUILD_BENCH "Build the Google Benchmark binaries" ON)
+option(UWME_WITH_SYSTEMC "Build the SystemC views (RTL/TLM)" ON)
+option(UWME_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(UWME_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+if(UWME_WITH_SYSTEMC)
+  include(UwmeSystemC)   # defines the imported target uwme::systemc
+endif()
+
+# Libraries, in dependency order. Every folder is one part of the design:
+#   reference_model/  the bit-accurate algorithm, no SystemC (the scoreboard)
+#   host_model/       the host's algorithms: texture rejection, homography, mosaic
+#   stimuli/          synthetic underwater sequences with exact ground truth
+#   systemc_modules/  the accelerator's RTL / TLM views (SystemC)
+#   testbench/        PAL video source and scoreboards for the SystemC views
+#   app/              the uwme-sim program: configuration, input, run loop, outputs
+add_subdirectory(reference_model)
+add_subdirectory(host_model)
+add_subdirectory(stimuli)
+if(UWME_WITH_SYSTEMC)
+  add_subdirectory(systemc_modules)
+  add_subdirectory(testbench)
+endif()
+add_subdirectory(app)
+
+if(UWME_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(UWME_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

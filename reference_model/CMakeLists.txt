@@ -1,0 +1,14 @@
+# The bit-accurate reference model of the accelerator: plain C++ (no SystemC), the
+# scoreboard every other view is checked against.
+add_library(uwme_reference
+  accelerator.cpp
+  corner_detector.cpp
+  criteria.cpp
+  harris.cpp
+  isqrt.cpp
+  mncc.cpp
+  prediction.cpp
+  prefilter.cpp
+  timing.cpp)
+target_include_directories(uwme_reference PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(uwme_reference PUBLIC opencv_core opencv_imgproc)

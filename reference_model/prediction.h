@@ -1,0 +1,27 @@
+#pragma once
+// Search-window prediction (eq. 4.3): the host sends its a-priori estimate rHc(k−1)
+// with the reference image; the accelerator's address generator projects each corner
+// with it, in fixed point, to centre that corner's search window. The homography is
+// sent as nine signed Q39.24 words (h33 normalised to 1), so every model computes the
+// same integer centre.
+#include <array>
+#include <cstdint>
+
+#include <opencv2/core.hpp>
+
+namespace uwme {
+
+struct FixedHomography {
+  static constexpr int kFractionBits = 24;
+  std::array<std::int64_t, 9> q{};  // row-major h11..h33, value · 2^24, rounded
+
+  static FixedHomography identity();
+  // From a row-major double homography; it is normalised so that h33 = 1.
+  static FixedHomography from_double(const std::array<double, 9>& h);
+  bool is_identity() const;
+  // round(H·(x, y)) in integer arithmetic (round half away from zero). A point that
+  // maps to or behind infinity (w ≤ 0) is returned unchanged.
+  cv::Point project(int x, int y) const;
+};
+
+}  // namespace uwme

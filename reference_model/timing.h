@@ -1,0 +1,50 @@
+#pragma once
+// The thesis' timing equations, as the reference model's figures for a frame. The RTL
+// measures these cycles in simulation and is tested against them; the reference model
+// reports them so that its frames.csv has the same columns.
+#include <cstdint>
+
+namespace uwme::timing {
+
+// Eq. 6.13: pixel clocks from a pixel's arrival to its non-max-suppressed P,
+// 3·(2W + 3) + 5 (three 3×3 window generators of two lines and three pixels each, and
+// five pipeline registers).
+constexpr std::int64_t corner_latency_cycles(int width) { return 3 * (2 * std::int64_t{width} + 3) + 5; }
+
+// Eq. 6.14: array cycles per point of the Yang linear array, (2α+1)(p+1)(2p+1−2α) + 2α.
+constexpr std::int64_t pe_cycles_per_point(int corr_window, int search_window) {
+  const std::int64_t a = (corr_window - 1) / 2, p = (search_window - 1) / 2;
+  return (2 * a + 1) * (p + 1) * (2 * p + 1 - 2 * a) + 2 * a;
+}
+
+// Table 6.13: T_PPE ≈ the square root's bits plus the multiplier, divider and max stages.
+constexpr int kPpeExtraStages = 3;
+std::int64_t ppe_latency_cycles(int corr_window);
+
+struct FrameTimingInputs {
+  int width = 420, height = 288;
+  double pixel_clock_mhz = 8.0;
+  int corr_window = 15, search_window = 29;
+  double match_clock_mhz = 15.0;
+  double pci_clock_mhz = 33.0;
+  double pci_bytes_per_clock = 1.0;  // the thesis' 3.66 ms per image: one byte per PCI clock
+  int n_points = 100;                // SPE array size (drain cycles)
+  int matched_points = 0;            // points actually searched this frame
+  bool has_reference = true;
+  int pairs_sent = 0;
+};
+
+struct FrameTiming {
+  std::int64_t corner_cycles = 0;  // pixel clocks after the field's last pixel: latency + SPE drain
+  std::int64_t match_cycles = 0;   // fc cycles: points · T_PE + T_PPE (the PPE is pipelined)
+  double corner_us = 0, match_us = 0, pci_us = 0, frame_us = 0;
+};
+
+// Bytes on PCI per frame: the reference image and the prediction (9 words) down, the
+// pairs (4 × 16-bit coordinates + 32-bit score) and the current image up.
+std::int64_t pci_bytes(const FrameTimingInputs& in);
+FrameTiming frame_timing(const FrameTimingInputs& in);
+
+constexpr double kFramePeriodUs = 40000.0;  // 25 frames/s
+
+}  // namespace uwme::timing
