@@ -1,0 +1,356 @@
+#include "app/config.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+namespace uwme::app {
+
+namespace {
+
+constexpr double kUnbounded = 0;  // min == max == 0 with min > max convention below
+KeySpec int_key(std::string key, std::string def, std::string unit, double min, double max, std::string desc) {
+  return {std::move(key), KeyType::Int, std::move(def), std::move(unit), min, max, {}, std::move(desc)};
+}
+KeySpec real_key(std::string key, std::string def, std::string unit, double min, double max, std::string desc) {
+  return {std::move(key), KeyType::Double, std::move(def), std::move(unit), min, max, {}, std::move(desc)};
+}
+KeySpec bool_key(std::string key, std::string def, std::string desc) {
+  return {std::move(key), KeyType::Bool, std::move(def), "", 1, kUnbounded, {}, std::move(desc)};
+}
+KeySpec choice_key(std::string key, std::string def, std::vector<std::string> choices, std::string desc) {
+  return {std::move(key), KeyType::Choice, std::move(def), "", 1, kUnbounded, std::move(choices), std::move(desc)};
+}
+
+std::vector<KeySpec> make_table() {
+  return {
+      // --- simulation -------------------------------------------------------------
+      choice_key("sim.model", "rtl", {"reference", "rtl", "tlm"},
+                 "Which view of the accelerator runs: the bit-accurate reference model, the cycle-accurate "
+                 "SystemC RTL model, or the TLM-2.0 loosely-timed model. `--model` overrides it."),
+      int_key("sim.frames", "0", "frames", 0, 1e9, "Frames to process from the input; 0 = all. `--frames` overrides it."),
+      // --- video input (thesis 6.3.2, tables 6.7/6.8) --------------------------------
+      int_key("video.width", "420", "px", 16, 4096, "Active pixels per line (table 6.7: 630, 524, 420, 210)."),
+      int_key("video.height", "288", "lines", 16, 4096, "Active lines per field (table 6.7: 288 or 144)."),
+      real_key("video.pixel_clock_mhz", "8", "MHz", 0.1, 200,
+               "Sampling (pixel) clock; 8 MHz gives 512 samples per 64 µs PAL line, 420 active (table 6.7)."),
+      real_key("video.fps", "25", "frames/s", 1, 1000, "Frame rate; the frame period is the accelerator's time budget."),
+      bool_key("video.resize", "false",
+               "Resize input frames of another size to video.width × video.height instead of rejecting them."),
+      // --- corner detector (thesis 6.2.1) -------------------------------------------
+      int_key("corner.n_points", "100", "points", 1, 1024, "N: corners kept by the SPE array per frame."),
+      int_key("corner.lambda", "1000", "", 0, 5.0e6, "λt of eq. 6.3: P = (a−λ)(c−λ) − b², kept where P > 0 and a > λ."),
+      int_key("corner.p_bits", "34", "bits", 24, 48,
+              "Width of the saturating P register (table 6.2/6.12: 34; 48 is the full width of table 6.1)."),
+      choice_key("corner.spe", "full", {"full", "time_shared"},
+                 "SPE array: N sort elements, or N/2 time-shared elements doing two compares per pixel."),
+      // --- matcher (thesis 6.2.2-6.2.5) ---------------------------------------------
+      int_key("match.corr_window", "15", "px", 3, 15,
+              "n: correlation window n×n, odd (n = 2α+1; 15 is the largest whose radicand fits the 64-bit PPE)."),
+      int_key("match.search_window", "29", "px", 5, 63,
+              "Search window (2p+1)×(2p+1), odd and larger than the correlation window; [(2p+1)−2α]² candidates."),
+      real_key("match.clock_mhz", "15", "MHz", 0.1, 500, "fc: clock of the PE array and PPE (table 6.13: 15 MHz)."),
+      real_key("match.min_score", "0.5", "", -1, 1,
+               "Pairs whose best MNCC score is below this are dropped by the accelerator (compared in the PPE's "
+               "fixed point, round(min_score·2^20))."),
+      bool_key("match.prefilter", "false",
+               "Smooth both matching images with the rounded 3×3 Gaussian [1 2 1;2 4 2;1 2 1]/16 (thesis 4.2.2)."),
+      // --- PCI (thesis 6.3.4) --------------------------------------------------------
+      real_key("pci.clock_mhz", "33", "MHz", 1, 133, "PCI clock."),
+      real_key("pci.bytes_per_clock", "1", "bytes", 0.125, 8,
+               "Sustained PCI throughput per clock; the thesis' 3.66 ms per 420×288 image is one byte per clock."),
+      // --- host: texture outlier rejection (thesis 4.4, SPEC §6) ----------------------
+      bool_key("host.outlier.enabled", "true", "Reject pairs by texture similarity before estimating the homography."),
+      choice_key("host.outlier.operator", "L5S5", {"L3L3", "E3E3", "L5S5", "E5S5", "E5L5"},
+                 "Laws mask of eq. 4.24 (L3L3 and E3E3 are the 1×5 vectors as printed)."),
+      choice_key("host.outlier.statistic", "abs_mean", {"abs_mean", "std_dev", "pos_mean", "neg_mean"},
+                 "Statistic of the filtered image over the energy window."),
+      int_key("host.outlier.neighbourhood", "25", "px", 3, 101, "m: the m×m neighbourhood that is characterised (odd)."),
+      {"host.outlier.subsample", KeyType::String, "2", "px", 1, kUnbounded, {},
+       "s: sample every s pixels of the neighbourhood (an integer ≥ 1), or `nine` for the 3×3 \"nine points\" mode "
+       "of table 4.2."},
+      int_key("host.outlier.energy_window", "7", "px", 1, 51, "Window (odd) over which the statistic is taken."),
+      real_key("host.outlier.epsilon", "0.1", "", 0, 0.5,
+               "ε: assumed outlier fraction; threshold = midpoint of the mean similarity and the ε quantile."),
+      choice_key("host.outlier.combine", "none", {"none", "sum", "min"},
+                 "Combine the similarity of a second operator (table 4.3) by sum or minimum."),
+      choice_key("host.outlier.operator2", "E3E3", {"L3L3", "E3E3", "L5S5", "E5S5", "E5L5"},
+                 "Second operator's Laws mask (used when host.outlier.combine is sum or min)."),
+      choice_key("host.outlier.statistic2", "abs_mean", {"abs_mean", "std_dev", "pos_mean", "neg_mean"},
+                 "Second operator's statistic."),
+      // --- host: motion and mosaic (thesis 4.2.2) -----------------------------------
+      choice_key("host.homography", "dlt", {"dlt", "ransac", "lmeds"},
+                 "Estimator of rHc: the normalised 8-unknown DLT of eq. 4.5 on the kept pairs, or OpenCV's RANSAC / "
+                 "LMedS for comparison."),
+      real_key("host.ransac_threshold", "2", "px", 0.1, 100, "Reprojection threshold for host.homography=ransac."),
+      int_key("host.min_pairs", "4", "pairs", 4, 10000,
+              "Fewer kept pairs than this: the frame keeps the previous motion (status few_pairs)."),
+      bool_key("host.predict", "true",
+               "Centre each search window on the prediction rHc(k−1)·c (eq. 4.3) instead of on the point itself."),
+      choice_key("host.reference", "mosaic", {"mosaic", "keyframe", "previous"},
+                 "Next reference image: cut from the mosaic when the overlap falls below the threshold (the thesis' "
+                 "controller), the raw image of the frame last added (same rule), or always the previous frame."),
+      real_key("host.overlap_threshold", "0.4", "", 0, 1,
+               "A new reference is taken when the current image's overlap with the reference falls below this "
+               "fraction of the image."),
+  };
+}
+
+std::string type_name(KeyType t) {
+  switch (t) {
+    case KeyType::Int: return "integer";
+    case KeyType::Double: return "number";
+    case KeyType::Bool: return "boolean";
+    case KeyType::Choice: return "choice";
+    case KeyType::String: return "string";
+  }
+  return "?";
+}
+
+std::string join(const std::vector<std::string>& v, const char* sep) {
+  std::string out;
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? sep : "") + v[i];
+  return out;
+}
+
+std::string format_number(double v) {
+  if (std::floor(v) == v && std::abs(v) < 1e15) return fmt::format("{}", static_cast<long long>(v));
+  return fmt::format("{}", v);
+}
+
+bool bounded(const KeySpec& s) { return s.min <= s.max; }
+
+[[noreturn]] void fail(const std::string& origin, const std::string& key, const std::string& why) {
+  if (origin.empty()) throw ConfigError(fmt::format("config key '{}': {}", key, why));
+  throw ConfigError(fmt::format("{}: config key '{}': {}", origin, key, why));
+}
+
+Value parse_value(const KeySpec& spec, const std::string& text, const std::string& origin) {
+  switch (spec.type) {
+    case KeyType::Int: {
+      errno = 0;
+      char* end = nullptr;
+      const long long v = std::strtoll(text.c_str(), &end, 10);
+      if (text.empty() || *end != '\0' || errno == ERANGE)
+        fail(origin, spec.key, fmt::format("expects an integer, got '{}'", text));
+      if (bounded(spec) && (v < spec.min || v > spec.max))
+        fail(origin, spec.key,
+             fmt::format("{} is out of range [{}, {}]", v, format_number(spec.min), format_number(spec.max)));
+      return static_cast<std::int64_t>(v);
+    }
+    case KeyType::Double: {
+      errno = 0;
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      if (text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+        fail(origin, spec.key, fmt::format("expects a number, got '{}'", text));
+      if (bounded(spec) && (v < spec.min || v > spec.max))
+        fail(origin, spec.key,
+             fmt::format("{} is out of range [{}, {}]", text, format_number(spec.min), format_number(spec.max)));
+      return v;
+    }
+    case KeyType::Bool:
+      if (text == "true" || text == "on" || text == "yes" || text == "1") return true;
+      if (text == "false" || text == "off" || text == "no" || text == "0") return false;
+      fail(origin, spec.key, fmt::format("expects true or false, got '{}'", text));
+    case KeyType::Choice:
+      for (const auto& c : spec.choices)
+        if (c == text) return text;
+      fail(origin, spec.key, fmt::format("'{}' is not one of {}", text, join(spec.choices, "|")));
+    case KeyType::String:
+      return text;
+  }
+  fail(origin, spec.key, "unsupported type");
+}
+
+void flatten(const YAML::Node& node, const std::string& prefix, std::vector<std::pair<std::string, YAML::Node>>& out,
+             const std::string& origin) {
+  if (node.IsMap()) {
+    for (const auto& kv : node) {
+      const std::string k = kv.first.as<std::string>();
+      flatten(kv.second, prefix.empty() ? k : prefix + "." + k, out, origin);
+    }
+  } else if (node.IsScalar()) {
+    out.emplace_back(prefix, node);
+  } else if (node.IsNull()) {
+    fail(fmt::format("{}:{}", origin, node.Mark().line + 1), prefix, "has no value");
+  } else {
+    fail(fmt::format("{}:{}", origin, node.Mark().line + 1), prefix, "expects a single value, not a list");
+  }
+}
+
+}  // namespace
+
+const std::vector<KeySpec>& config_keys() {
+  static const std::vector<KeySpec> table = make_table();
+  return table;
+}
+
+const KeySpec* find_key(const std::string& key) {
+  for (const auto& s : config_keys())
+    if (s.key == key) return &s;
+  return nullptr;
+}
+
+Config::Config() {
+  for (const auto& s : config_keys()) {
+    values_[s.key] = parse_value(s, s.default_value, "built-in default");
+    origins_[s.key] = "default";
+  }
+}
+
+void Config::set(const std::string& key, const std::string& value, const std::string& origin) {
+  const KeySpec* spec = find_key(key);
+  if (!spec) {
+    if (origin.empty()) throw ConfigError(fmt::format("unknown config key '{}'", key));
+    throw ConfigError(fmt::format("{}: unknown config key '{}'", origin, key));
+  }
+  values_[key] = parse_value(*spec, value, origin);
+  origins_[key] = origin.empty() ? "--set" : origin;
+}
+
+void Config::set_assignment(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError(fmt::format("--set '{}': expects key=value", assignment));
+  set(assignment.substr(0, eq), assignment.substr(eq + 1), "--set");
+}
+
+void Config::load_yaml_text(const std::string& text, const std::string& origin) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(fmt::format("{}:{}: malformed YAML: {}", origin, e.mark.line + 1, e.msg));
+  }
+  if (root.IsNull()) return;  // empty file: nothing to override
+  if (!root.IsMap()) throw ConfigError(fmt::format("{}: expects a map of configuration keys", origin));
+  std::vector<std::pair<std::string, YAML::Node>> leaves;
+  flatten(root, "", leaves, origin);
+  for (const auto& [key, node] : leaves) set(key, node.Scalar(), fmt::format("{}:{}", origin, node.Mark().line + 1));
+}
+
+void Config::load_yaml_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(fmt::format("{}: cannot read the config file", path));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  load_yaml_text(ss.str(), path);
+}
+
+const Value& Config::value(const std::string& key, KeyType expected) const {
+  const KeySpec* spec = find_key(key);
+  if (!spec) throw std::logic_error("config: no key " + key);
+  const bool compatible = spec->type == expected ||
+                          (expected == KeyType::String && spec->type == KeyType::Choice);
+  if (!compatible) throw std::logic_error("config: key " + key + " read as " + type_name(expected));
+  return values_.at(key);
+}
+
+std::int64_t Config::get_int(const std::string& key) const { return std::get<std::int64_t>(value(key, KeyType::Int)); }
+double Config::get_double(const std::string& key) const { return std::get<double>(value(key, KeyType::Double)); }
+bool Config::get_bool(const std::string& key) const { return std::get<bool>(value(key, KeyType::Bool)); }
+const std::string& Config::get_string(const std::string& key) const {
+  return std::get<std::string>(value(key, KeyType::String));
+}
+const std::string& Config::origin(const std::string& key) const { return origins_.at(key); }
+
+void Config::validate() const {
+  auto where = [&](const std::string& key) {
+    const std::string& o = origin(key);
+    return o == "default" ? std::string() : o;
+  };
+  const int n = get_i("match.corr_window"), q = get_i("match.search_window");
+  if (n % 2 == 0) fail(where("match.corr_window"), "match.corr_window", fmt::format("must be odd, got {}", n));
+  if (q % 2 == 0) fail(where("match.search_window"), "match.search_window", fmt::format("must be odd, got {}", q));
+  if (q <= n)
+    fail(where("match.search_window"), "match.search_window",
+         fmt::format("must be larger than match.corr_window ({}), got {}", n, q));
+  const int w = get_i("video.width"), h = get_i("video.height");
+  if (w < q + 6 || h < q + 6)
+    fail(where("video.width"), w < q + 6 ? "video.width" : "video.height",
+         fmt::format("a {}×{} image is too small for a {}×{} search window", w, h, q, q));
+  const int m = get_i("host.outlier.neighbourhood"), e = get_i("host.outlier.energy_window");
+  if (m % 2 == 0)
+    fail(where("host.outlier.neighbourhood"), "host.outlier.neighbourhood", fmt::format("must be odd, got {}", m));
+  if (e % 2 == 0)
+    fail(where("host.outlier.energy_window"), "host.outlier.energy_window", fmt::format("must be odd, got {}", e));
+  const std::string& s = get_string("host.outlier.subsample");
+  if (s != "nine") {
+    char* end = nullptr;
+    const long v = std::strtol(s.c_str(), &end, 10);
+    if (s.empty() || *end != '\0' || v < 1 || v > m - 1)
+      fail(where("host.outlier.subsample"), "host.outlier.subsample",
+           fmt::format("expects an integer in [1, {}] or 'nine', got '{}'", m - 1, s));
+  }
+}
+
+nlohmann::json Config::to_json() const {
+  nlohmann::json root = nlohmann::json::object();
+  for (const auto& spec : config_keys()) {
+    nlohmann::json* node = &root;
+    std::string key = spec.key;
+    std::size_t dot;
+    while ((dot = key.find('.')) != std::string::npos) {
+      node = &(*node)[key.substr(0, dot)];
+      key = key.substr(dot + 1);
+    }
+    std::visit([&](const auto& v) { (*node)[key] = v; }, values_.at(spec.key));
+  }
+  return root;
+}
+
+std::string Config::to_yaml() const {
+  YAML::Emitter out;
+  std::function<void(const nlohmann::json&)> emit = [&](const nlohmann::json& j) {
+    if (j.is_object()) {
+      out << YAML::BeginMap;
+      for (auto it = j.begin(); it != j.end(); ++it) {
+        out << YAML::Key << it.key() << YAML::Value;
+        emit(it.value());
+      }
+      out << YAML::EndMap;
+    } else if (j.is_boolean()) {
+      out << (j.get<bool>() ? "true" : "false");
+    } else if (j.is_string()) {
+      out << j.get<std::string>();
+    } else {
+      out << j.dump();
+    }
+  };
+  emit(to_json());
+  return std::string(out.c_str()) + "\n";
+}
+
+std::string config_markdown() {
+  std::string md =
+      "# Configuration keys\n\n"
+      "Generated by `uwme-sim config --markdown` from the single key table in `app/config.cpp`; a test checks that "
+      "this file matches it. Set keys in a YAML file (`--config FILE.yaml`, nested maps: `match: {corr_window: 7}`) "
+      "or on the command line (`--set match.corr_window=7`); later settings win. An unknown key, a value of the "
+      "wrong type or out of range is an error naming the key (exit status 2). The resolved configuration is written "
+      "to `report.json` under `config`.\n\n"
+      "| key | type | default | unit | range | meaning |\n|---|---|---|---|---|---|\n";
+  for (const auto& s : config_keys()) {
+    std::string range;
+    if (s.type == KeyType::Choice) range = join(s.choices, " \\| ");
+    else if (s.type == KeyType::Bool) range = "true \\| false";
+    else if (bounded(s)) range = fmt::format("{} … {}", format_number(s.min), format_number(s.max));
+    md += fmt::format("| `{}` | {} | `{}` | {} | {} | {} |\n", s.key, type_name(s.type), s.default_value, s.unit,
+                      range, s.description);
+  }
+  md += "\nCross-key rules: `match.corr_window` and `match.search_window` are odd and the search window is larger "
+        "than the correlation window; the image must be at least the search window plus 6 pixels in each direction; "
+        "`host.outlier.neighbourhood` and `host.outlier.energy_window` are odd; `host.outlier.subsample` is at most "
+        "m − 1.\n";
+  return md;
+}
+
+}  // namespace uwme::app

@@ -1,0 +1,109 @@
+#include "app/input.h"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace uwme::app {
+
+namespace fs = std::filesystem;
+
+std::vector<fs::path> list_image_files(const fs::path& dir) {
+  static const std::vector<std::string> kImageExtensions = {".png", ".jpg", ".jpeg", ".tif", ".tiff", ".bmp",
+                                                            ".pgm", ".ppm", ".pbm", ".pnm", ".webp", ".exr",
+                                                            ".jp2", ".hdr", ".pfm", ".sr",  ".ras", ".pxm"};
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (!entry.is_regular_file()) continue;
+    std::string ext = entry.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (std::find(kImageExtensions.begin(), kImageExtensions.end(), ext) != kImageExtensions.end())
+      files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+FrameSource::FrameSource(const fs::path& path, cv::Size size, bool resize) : size_(size), resize_(resize) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(fmt::format("{}: no such file or folder", path.string()));
+  if (fs::is_directory(path, ec)) {
+    files_ = list_image_files(path);
+    if (files_.empty()) throw InputError(fmt::format("{}: folder holds no image files", path.string()));
+    size_hint_ = static_cast<int>(files_.size());
+    return;
+  }
+  video_path_ = path.string();
+  video_ = std::make_unique<cv::VideoCapture>(video_path_);
+  if (!video_->isOpened()) {
+    // A single image is also a (one-frame) sequence.
+    cv::Mat probe = cv::imread(video_path_, cv::IMREAD_UNCHANGED);
+    video_.reset();
+    if (probe.empty()) throw InputError(fmt::format("{}: neither an image folder nor a readable video", video_path_));
+    files_.push_back(path);
+    size_hint_ = 1;
+    return;
+  }
+  const double count = video_->get(cv::CAP_PROP_FRAME_COUNT);
+  size_hint_ = count > 0 ? static_cast<int>(count) : -1;
+}
+
+cv::Mat FrameSource::to_grey(const cv::Mat& raw, const std::string& what, FrameNotes* notes) const {
+  cv::Mat img = raw;
+  FrameNotes local;
+  if (img.depth() != CV_8U) {
+    // 16-bit (or float) images keep their most significant 8 bits of dynamic range.
+    double scale = 1.0;
+    if (img.depth() == CV_16U) scale = 1.0 / 257.0;
+    else if (img.depth() == CV_16S) scale = 1.0 / 128.0;
+    else if (img.depth() == CV_32F || img.depth() == CV_64F) scale = 255.0;
+    cv::Mat converted;
+    img.convertTo(converted, CV_8U, scale);
+    img = converted;
+    local.scaled_depth = true;
+  }
+  if (img.channels() == 3 || img.channels() == 4) {
+    cv::Mat grey;
+    cv::cvtColor(img, grey, img.channels() == 3 ? cv::COLOR_BGR2GRAY : cv::COLOR_BGRA2GRAY);
+    img = grey;
+    local.converted_colour = true;
+  } else if (img.channels() != 1) {
+    throw InputError(fmt::format("{}: unsupported image with {} channels", what, img.channels()));
+  }
+  if (img.size() != size_) {
+    if (!resize_)
+      throw InputError(fmt::format("{}: frame is {}×{}, the configuration expects {}×{} (set video.resize=true to "
+                                   "resize)",
+                                   what, img.cols, img.rows, size_.width, size_.height));
+    cv::Mat resized;
+    cv::resize(img, resized, size_, 0, 0, cv::INTER_AREA);
+    img = resized;
+    local.resized = true;
+  }
+  if (notes) *notes = local;
+  return img.isContinuous() ? img : img.clone();
+}
+
+std::optional<cv::Mat> FrameSource::next(FrameNotes* notes) {
+  if (video_) {
+    cv::Mat raw;
+    if (!video_->read(raw) || raw.empty()) return std::nullopt;
+    name_ = fmt::format("{} frame {}", video_path_, video_index_++);
+    return to_grey(raw, name_, notes);
+  }
+  if (next_file_ >= files_.size()) return std::nullopt;
+  const fs::path& file = files_[next_file_++];
+  name_ = file.filename().string();
+  cv::Mat raw;
+  try {
+    raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception&) {
+    raw.release();
+  }
+  if (raw.empty()) throw InputError(fmt::format("{}: cannot read the image (unreadable or truncated)", file.string()));
+  return to_grey(raw, file.string(), notes);
+}
+
+}  // namespace uwme::app

@@ -1,0 +1,61 @@
+#pragma once
+// Frame sources for `uwme-sim run --input PATH`: a folder of images read in name order
+// (any format OpenCV reads) or a video file. Frames are delivered one at a time as
+// 8-bit grey images of the configured size: colour is converted, 16-bit is scaled to
+// 8 bits, and a frame of another size is an error unless resizing was asked for.
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/videoio.hpp>
+
+namespace uwme::app {
+
+// Bad input: the message names the file (or frame) and why.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct FrameNotes {
+  bool converted_colour = false;
+  bool scaled_depth = false;
+  bool resized = false;
+};
+
+class FrameSource {
+ public:
+  // Throws InputError for a missing path, an empty folder or an unopenable video.
+  FrameSource(const std::filesystem::path& path, cv::Size size, bool resize);
+
+  // The next frame, or nullopt at the end. Throws InputError naming the file/frame if
+  // a frame cannot be read or has the wrong size.
+  std::optional<cv::Mat> next(FrameNotes* notes = nullptr);
+  // Name of the frame last returned (file name, or "frame K" of a video).
+  const std::string& current_name() const { return name_; }
+  // Frame count if known in advance (folders; videos report what the container says).
+  int size_hint() const { return size_hint_; }
+  bool is_video() const { return static_cast<bool>(video_); }
+
+ private:
+  cv::Mat to_grey(const cv::Mat& raw, const std::string& what, FrameNotes* notes) const;
+  std::vector<std::filesystem::path> files_;
+  std::size_t next_file_ = 0;
+  std::unique_ptr<cv::VideoCapture> video_;
+  std::string video_path_;
+  int video_index_ = 0;
+  cv::Size size_;
+  bool resize_;
+  std::string name_;
+  int size_hint_ = -1;
+};
+
+// Image files of a folder, in name order (non-recursive; files OpenCV can decode by
+// extension only, so gt.csv or sequence.yaml beside the frames are ignored).
+std::vector<std::filesystem::path> list_image_files(const std::filesystem::path& dir);
+
+}  // namespace uwme::app

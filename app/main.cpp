@@ -1,0 +1,175 @@
+// uwme-sim: the virtual prototype's one program (SPEC §9).
+//
+//   uwme-sim run --input PATH --out DIR [--config FILE.yaml] [--set key=value]...
+//                [--model reference|rtl|tlm] [--frames N] [--vcd FILE]
+//   uwme-sim stimuli --out DIR [--frames N] [--seed S] [--scene NAME]...
+//   uwme-sim config [--config FILE.yaml] [--set key=value]... [--markdown]
+//
+// Exit status: 0 success, 2 bad input or configuration (one line on stderr naming the
+// file, key or frame), 1 an internal error, 128 + signal when interrupted.
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "app/config.h"
+#include "app/input.h"
+#include "app/run.h"
+#include "stimuli/generator.h"
+
+namespace {
+
+using uwme::app::Config;
+using uwme::app::ConfigError;
+using uwme::app::InputError;
+
+int error_exit(const std::string& message, int status = 2) {
+  std::fprintf(stderr, "uwme-sim: error: %s\n", message.c_str());
+  return status;
+}
+
+Config resolve_config(const std::string& config_file, const std::vector<std::string>& sets) {
+  Config cfg;
+  if (!config_file.empty()) cfg.load_yaml_file(config_file);
+  for (const auto& s : sets) cfg.set_assignment(s);
+  return cfg;
+}
+
+int stimuli_command(const std::filesystem::path& out, int frames, std::uint64_t seed, std::vector<std::string> scenes,
+                    int width, int height, const std::vector<std::string>& sets) {
+  namespace st = uwme::stimuli;
+  if (scenes.empty()) scenes.push_back("mixed");
+  for (const auto& scene : scenes) {
+    st::SequenceParams p;
+    try {
+      p = st::scene_defaults(scene);
+    } catch (const std::invalid_argument&) {
+      std::string names;
+      for (const auto& n : st::scene_names()) names += (names.empty() ? "" : "|") + n;
+      throw ConfigError(fmt::format("--scene '{}': unknown scene (one of {})", scene, names));
+    }
+    if (frames > 0) p.frames = frames;
+    p.seed = seed;
+    if (width > 0) p.width = width;
+    if (height > 0) p.height = height;
+    for (const auto& s : sets) {
+      const auto eq = s.find('=');
+      if (eq == std::string::npos) throw ConfigError(fmt::format("--set '{}': expects key=value", s));
+      try {
+        st::set_param(p, s.substr(0, eq), s.substr(eq + 1));
+      } catch (const std::invalid_argument& e) {
+        throw ConfigError(fmt::format("--set '{}': {}", s, e.what()));
+      }
+    }
+    try {
+      st::validate(p);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(e.what());
+    }
+    const std::filesystem::path dir = scenes.size() == 1 ? out : out / scene;
+    st::write_sequence(st::generate_sequence(p), p, dir);
+    std::printf("%s: %d frames of scene '%s' (%d×%d, seed %llu) with gt.csv\n", dir.string().c_str(), p.frames,
+                scene.c_str(), p.width, p.height, static_cast<unsigned long long>(p.seed));
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"uwme-sim: virtual prototype of an FPGA motion-estimation accelerator for underwater video"};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "Help for every subcommand");
+
+  // run
+  auto* run = app.add_subcommand("run", "Run a model of the accelerator and the host on an image sequence");
+  std::string input, out, config_file, model, vcd;
+  std::vector<std::string> sets;
+  long long frames = -1;
+  bool quiet = false;
+  run->add_option("--input", input, "Folder of images (name order) or a video file")->required();
+  run->add_option("--out", out, "Output folder")->required();
+  run->add_option("--config", config_file, "YAML configuration (defaults: configs/default.yaml)");
+  run->add_option("--set", sets, "Override one key: key=value (repeatable)")->take_all();
+  run->add_option("--model", model, "reference | rtl | tlm (overrides sim.model)");
+  run->add_option("--frames", frames, "Process at most N frames (overrides sim.frames)");
+  run->add_option("--vcd", vcd, "Write a VCD waveform (RTL model)");
+  run->add_flag("--quiet", quiet, "No progress output");
+
+  // stimuli
+  auto* stim = app.add_subcommand("stimuli", "Write synthetic underwater sequences with exact ground truth");
+  std::string stim_out;
+  int stim_frames = 0, stim_width = 0, stim_height = 0;
+  std::uint64_t stim_seed = 1;
+  std::vector<std::string> scenes, stim_sets;
+  stim->add_option("--out", stim_out, "Output folder (one sub-folder per scene when several are given)")->required();
+  stim->add_option("--frames", stim_frames, "Frames per sequence (default: the scene's)");
+  stim->add_option("--seed", stim_seed, "Random seed");
+  stim->add_option("--scene", scenes, "Scene name (repeatable): " + [] {
+    std::string s;
+    for (const auto& n : uwme::stimuli::scene_names()) s += (s.empty() ? "" : ", ") + n;
+    return s;
+  }());
+  stim->add_option("--width", stim_width, "Frame width (default 420)");
+  stim->add_option("--height", stim_height, "Frame height (default 288)");
+  stim->add_option("--set", stim_sets, "Override one generator parameter: name=value (see sequence.yaml)");
+
+  // config
+  auto* conf = app.add_subcommand("config", "Print the resolved configuration, or the key reference");
+  bool markdown = false;
+  conf->add_option("--config", config_file, "YAML configuration");
+  conf->add_option("--set", sets, "Override one key: key=value (repeatable)")->take_all();
+  conf->add_flag("--markdown", markdown, "Print docs/config.md (the table of every key)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return error_exit(e.what());
+  }
+
+  try {
+    if (*run) {
+      Config cfg = resolve_config(config_file, sets);
+      if (!model.empty()) cfg.set("sim.model", model, "--model");
+      if (frames >= 0) cfg.set("sim.frames", std::to_string(frames), "--frames");
+      cfg.validate();
+      uwme::app::RunOptions options;
+      options.input = input;
+      options.out = out;
+      if (!vcd.empty()) options.vcd = vcd;
+      options.quiet = quiet;
+      uwme::app::install_stop_handlers();
+      return uwme::app::run_command(cfg, options);
+    }
+    if (*stim) return stimuli_command(stim_out, stim_frames, stim_seed, scenes, stim_width, stim_height, stim_sets);
+    if (*conf) {
+      if (markdown) {
+        std::fputs(uwme::app::config_markdown().c_str(), stdout);
+        return 0;
+      }
+      Config cfg = resolve_config(config_file, sets);
+      cfg.validate();
+      std::fputs(cfg.to_yaml().c_str(), stdout);
+      return 0;
+    }
+  } catch (const ConfigError& e) {
+    return error_exit(e.what());
+  } catch (const InputError& e) {
+    return error_exit(e.what());
+  } catch (const std::runtime_error& e) {
+    // Output files that cannot be created, unreadable stimuli parameters, ...
+    return error_exit(e.what());
+  } catch (const std::exception& e) {
+    return error_exit(fmt::format("internal error: {}", e.what()), 1);
+  }
+  return 0;
+}

@@ -1,0 +1,62 @@
+#include "app/params.h"
+
+#include <cmath>
+#include <cstdlib>
+
+#include "reference_model/bit_widths.h"
+
+namespace uwme::app {
+
+AcceleratorParams accelerator_params(const Config& cfg) {
+  AcceleratorParams p;
+  p.match.corr_window = cfg.get_i("match.corr_window");
+  p.match.search_window = cfg.get_i("match.search_window");
+  p.match.min_score_fixed =
+      static_cast<std::int32_t>(std::llround(cfg.get_double("match.min_score") * widths::kScoreOne));
+  p.prefilter = cfg.get_bool("match.prefilter");
+  p.corner.lambda = cfg.get_i("corner.lambda");
+  p.corner.n_points = cfg.get_i("corner.n_points");
+  p.corner.p_bits = cfg.get_i("corner.p_bits");
+  p.corner.spe_mode = cfg.get_string("corner.spe") == "time_shared" ? SpeMode::TimeShared : SpeMode::Full;
+  p.corner.margin = required_corner_margin(p.match);
+  return p;
+}
+
+host::HostParams host_params(const Config& cfg) {
+  host::HostParams h;
+  h.outlier_rejection = cfg.get_bool("host.outlier.enabled");
+  h.texture.op = {*host::parse_laws_mask(cfg.get_string("host.outlier.operator")),
+                  *host::parse_texture_statistic(cfg.get_string("host.outlier.statistic"))};
+  h.texture.combine = *host::parse_combine(cfg.get_string("host.outlier.combine"));
+  if (h.texture.combine != host::Combine::None)
+    h.texture.op2 = host::TextureOperator{*host::parse_laws_mask(cfg.get_string("host.outlier.operator2")),
+                                          *host::parse_texture_statistic(cfg.get_string("host.outlier.statistic2"))};
+  h.texture.neighbourhood = cfg.get_i("host.outlier.neighbourhood");
+  const std::string& s = cfg.get_string("host.outlier.subsample");
+  h.texture.subsample = s == "nine" ? 0 : std::atoi(s.c_str());
+  h.texture.energy_window = cfg.get_i("host.outlier.energy_window");
+  h.texture.epsilon = cfg.get_double("host.outlier.epsilon");
+  h.estimator = *host::parse_estimator(cfg.get_string("host.homography"));
+  h.ransac_threshold_px = cfg.get_double("host.ransac_threshold");
+  h.controller.mode = *host::parse_reference_mode(cfg.get_string("host.reference"));
+  h.controller.overlap_threshold = cfg.get_double("host.overlap_threshold");
+  h.controller.predict = cfg.get_bool("host.predict");
+  h.controller.min_pairs = cfg.get_i("host.min_pairs");
+  return h;
+}
+
+timing::FrameTimingInputs timing_inputs(const Config& cfg) {
+  timing::FrameTimingInputs t;
+  t.width = cfg.get_i("video.width");
+  t.height = cfg.get_i("video.height");
+  t.pixel_clock_mhz = cfg.get_double("video.pixel_clock_mhz");
+  t.corr_window = cfg.get_i("match.corr_window");
+  t.search_window = cfg.get_i("match.search_window");
+  t.match_clock_mhz = cfg.get_double("match.clock_mhz");
+  t.pci_clock_mhz = cfg.get_double("pci.clock_mhz");
+  t.pci_bytes_per_clock = cfg.get_double("pci.bytes_per_clock");
+  t.n_points = cfg.get_i("corner.n_points");
+  return t;
+}
+
+}  // namespace uwme::app

@@ -1,0 +1,15 @@
+#pragma once
+// Configuration → the parameter structs of the reference model and the host software.
+#include "app/config.h"
+#include "host_model/host_software.h"
+#include "reference_model/accelerator.h"
+#include "reference_model/timing.h"
+
+namespace uwme::app {
+
+AcceleratorParams accelerator_params(const Config& cfg);
+host::HostParams host_params(const Config& cfg);
+// Frame-independent part of the timing inputs (sizes, clocks, windows).
+timing::FrameTimingInputs timing_inputs(const Config& cfg);
+
+}  // namespace uwme::app

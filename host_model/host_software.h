@@ -1,0 +1,65 @@
+#pragma once
+// The host's work for one frame (thesis 4.2.2, fig. 4.5): take the accelerator's point
+// pairs and the current image, reject outliers by texture (4.4), estimate rHc from the
+// kept pairs (eq. 4.5), let the mosaic controller update mHc and the mosaic, and hand
+// back the next reference image with its a-priori motion (eq. 4.3). The same code runs
+// behind every accelerator view.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "host_model/homography.h"
+#include "host_model/mosaic_controller.h"
+#include "host_model/texture.h"
+
+namespace uwme::host {
+
+enum class Estimator { Dlt, Ransac, Lmeds };
+
+struct HostParams {
+  bool outlier_rejection = true;
+  TextureParams texture;
+  Estimator estimator = Estimator::Dlt;
+  double ransac_threshold_px = 2.0;
+  ControllerParams controller;
+};
+
+// A pair as the accelerator sends it (integer positions, PPE score).
+struct AcceleratorPair {
+  int point = 0;  // index of the corner in the SPE array's order
+  int cx = 0, cy = 0, rx = 0, ry = 0;
+  int score_fixed = 0;
+};
+
+struct HostFrameResult {
+  ReferenceImage reference;          // what this frame was matched against
+  std::vector<double> similarity;    // texture similarity per pair (NaN when rejection is off)
+  std::vector<bool> kept;            // per pair, after outlier rejection
+  double threshold = 0;              // texture threshold (NaN when off)
+  int kept_count = 0;
+  std::optional<Homography> estimate;  // rHc from the kept pairs, if any
+  FrameUpdate update;
+  double host_wall_us = 0;           // measured time of this frame's host work
+};
+
+class HostSoftware {
+ public:
+  HostSoftware(HostParams params, cv::Size frame_size);
+
+  void first_frame(const cv::Mat& frame0);
+  const ReferenceImage& reference() const { return controller_.reference(); }
+  Homography prediction() const { return controller_.prediction(); }
+  HostFrameResult process(int frame, const cv::Mat& current, const std::vector<AcceleratorPair>& pairs);
+  const MosaicController& controller() const { return controller_; }
+  const HostParams& params() const { return params_; }
+
+ private:
+  HostParams params_;
+  MosaicController controller_;
+};
+
+std::optional<Estimator> parse_estimator(const std::string& s);
+
+}  // namespace uwme::host

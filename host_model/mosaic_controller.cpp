@@ -1,0 +1,103 @@
+#include "host_model/mosaic_controller.h"
+
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+namespace uwme::host {
+
+namespace {
+
+cv::Mat grey_copy(const cv::Mat& img) {
+  if (img.channels() == 1) return img.clone();
+  cv::Mat g;
+  cv::cvtColor(img, g, img.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+  return g;
+}
+
+}  // namespace
+
+MosaicController::MosaicController(ControllerParams params, cv::Size frame_size)
+    : params_(params), frame_size_(frame_size) {
+  if (frame_size.width <= 0 || frame_size.height <= 0)
+    throw std::invalid_argument("MosaicController: frame size must be positive");
+}
+
+void MosaicController::start(const cv::Mat& frame0) {
+  if (frame0.empty()) throw std::invalid_argument("MosaicController::start: empty frame");
+  mosaic_ = Mosaic();
+  poses_.clear();
+  const Homography id = Homography::Identity();
+  mosaic_.add(frame0, id);
+  poses_[0] = id;
+  last_mHc_ = id;
+  last_frame_ = 0;
+  ref_ = ReferenceImage{grey_copy(frame0), id, 0, "frame"};
+  started_ = true;
+}
+
+Homography MosaicController::prediction() const {
+  if (!params_.predict) return Homography::Identity();
+  return normalised(ref_.mHr.inverse() * last_mHc_);
+}
+
+FrameUpdate MosaicController::update(int frame, const cv::Mat& current,
+                                     const std::optional<Homography>& rHc_estimate, int kept_pairs) {
+  if (!started_) throw std::logic_error("MosaicController::update before start");
+  if (current.empty()) throw std::invalid_argument("MosaicController::update: empty frame");
+  FrameUpdate u;
+  const bool usable = rHc_estimate.has_value() && is_valid(*rHc_estimate) &&
+                      kept_pairs >= params_.min_pairs;
+  if (usable) {
+    u.rHc = normalised(*rHc_estimate);
+    u.mHc = normalised(ref_.mHr * u.rHc);
+    u.mosaic_updated = mosaic_.add(current, u.mHc);
+    u.status = "ok";
+  } else {
+    u.mHc = last_mHc_;
+    u.rHc = normalised(ref_.mHr.inverse() * u.mHc);
+    u.mosaic_updated = false;
+    u.status = "few_pairs";
+  }
+  poses_[frame] = u.mHc;
+  last_mHc_ = u.mHc;
+  last_frame_ = frame;
+
+  u.overlap = overlap_fraction(u.rHc, current.size(), ref_.image.size());
+
+  switch (params_.mode) {
+    case ReferenceMode::Previous:
+      ref_ = ReferenceImage{grey_copy(current), u.mHc, frame, "frame"};
+      u.new_reference = true;
+      break;
+    case ReferenceMode::Keyframe:
+    case ReferenceMode::Mosaic:
+      if (u.overlap < params_.overlap_threshold) {
+        cv::Mat img = params_.mode == ReferenceMode::Keyframe
+                          ? grey_copy(current)
+                          : mosaic_.cut(u.mHc, current.size(), grey_copy(current));
+        ref_ = ReferenceImage{img, u.mHc, frame,
+                              params_.mode == ReferenceMode::Keyframe ? "frame" : "mosaic"};
+        u.new_reference = true;
+      }
+      break;
+  }
+  return u;
+}
+
+std::string to_string(ReferenceMode m) {
+  switch (m) {
+    case ReferenceMode::Mosaic: return "mosaic";
+    case ReferenceMode::Keyframe: return "keyframe";
+    case ReferenceMode::Previous: return "previous";
+  }
+  return "?";
+}
+
+std::optional<ReferenceMode> parse_reference_mode(const std::string& s) {
+  for (ReferenceMode m : {ReferenceMode::Mosaic, ReferenceMode::Keyframe, ReferenceMode::Previous})
+    if (to_string(m) == s) return m;
+  return std::nullopt;
+}
+
+}  // namespace uwme::host

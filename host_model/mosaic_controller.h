@@ -1,0 +1,91 @@
+#pragma once
+// The mosaic controller of the thesis (4.2.2, fig. 4.5; SPEC §6, §9 `host.reference`):
+// keeps the mosaic and the poses, chains the estimated motion into mosaic coordinates
+// (eq. 4.1), gives the a-priori motion for the next frame (eq. 4.3) and chooses the
+// reference image the accelerator matches the next frame against.
+#include <map>
+#include <optional>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "host_model/homography.h"
+#include "host_model/mosaic.h"
+
+namespace uwme::host {
+
+enum class ReferenceMode { Mosaic, Keyframe, Previous };
+
+struct ControllerParams {
+  ReferenceMode mode = ReferenceMode::Mosaic;
+  double overlap_threshold = 0.4;  // a new reference when overlap_fraction < this
+  bool predict = true;             // a-priori rHc for the next frame; identity if false
+  int min_pairs = 4;               // fewer kept pairs: the frame is not used
+};
+
+struct ReferenceImage {
+  cv::Mat image;
+  Homography mHr = Homography::Identity();
+  int frame = 0;
+  std::string source;  // "frame": raw image of `frame`; "mosaic": cut at frame `frame`'s pose
+};
+
+struct FrameUpdate {
+  Homography rHc = Homography::Identity();  // current → the reference it was matched against
+  Homography mHc = Homography::Identity();  // current → mosaic (frame-0) coordinates
+  double overlap = 1;           // overlap_fraction(rHc) of this frame with its reference
+  bool mosaic_updated = false;  // the frame was composited into the mosaic
+  bool new_reference = false;   // reference() changed for the next frame
+  std::string status;           // "ok" or "few_pairs"
+};
+
+class MosaicController {
+ public:
+  MosaicController(ControllerParams params, cv::Size frame_size);
+
+  // Frame 0: mHc = I, added to the mosaic, becomes the reference ("frame", 0). Resets
+  // any previous state.
+  void start(const cv::Mat& frame0);
+
+  // The reference the accelerator uses for the next frame.
+  const ReferenceImage& reference() const { return ref_; }
+
+  // A-priori rHc for the next frame (eq. 4.3): mHr⁻¹·mHc(k−1), h33 = 1, when
+  // `predict`; the identity otherwise. Right after a reference switch this is I.
+  Homography prediction() const;
+
+  // One frame. With an estimate and kept_pairs ≥ min_pairs: mHc(k) = mHr·rHc(k), the
+  // frame is added to the mosaic ("use first"), status "ok". Otherwise the previous
+  // motion is kept: mHc(k) = mHc(k−1), rHc = mHr⁻¹·mHc(k), the mosaic is not updated,
+  // status "few_pairs". Then the next reference:
+  //   Previous: always frame k's raw image (pose mHc(k));
+  //   Mosaic / Keyframe: if overlap_fraction(rHc(k)) < overlap_threshold, a new
+  //   reference at frame k's pose — Mosaic: cut from the mosaic (fill = frame k's raw
+  //   image), Keyframe: frame k's raw image; else unchanged.
+  // Throws std::logic_error before start().
+  FrameUpdate update(int frame, const cv::Mat& current, const std::optional<Homography>& rHc_estimate,
+                     int kept_pairs);
+
+  const Mosaic& mosaic() const { return mosaic_; }
+  // mHc of a processed frame; throws std::out_of_range for an unknown frame.
+  const Homography& pose(int frame) const { return poses_.at(frame); }
+  bool has_pose(int frame) const { return poses_.count(frame) != 0; }
+  int last_frame() const { return last_frame_; }
+  const ControllerParams& params() const { return params_; }
+  cv::Size frame_size() const { return frame_size_; }
+
+ private:
+  ControllerParams params_;
+  cv::Size frame_size_;
+  Mosaic mosaic_;
+  ReferenceImage ref_;
+  std::map<int, Homography> poses_;
+  Homography last_mHc_ = Homography::Identity();
+  int last_frame_ = -1;
+  bool started_ = false;
+};
+
+std::string to_string(ReferenceMode m);                            // "mosaic", "keyframe", "previous"
+std::optional<ReferenceMode> parse_reference_mode(const std::string& s);
+
+}  // namespace uwme::host

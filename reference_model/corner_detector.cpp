@@ -1,0 +1,305 @@
+#include "reference_model/corner_detector.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "reference_model/bit_widths.h"
+
+namespace uwme {
+
+namespace {
+
+void check_input(const cv::Mat& grey, const CornerParams& params) {
+  if (grey.type() != CV_8UC1) throw std::invalid_argument("corner detector: expects an 8-bit grey image");
+  if (params.n_points <= 0) throw std::invalid_argument("corner detector: n_points must be positive");
+  if (params.p_bits < 1 || params.p_bits > 63) throw std::invalid_argument("corner detector: p_bits out of range");
+}
+
+// Ranking of the SPE array: larger P first, earlier raster address on a tie.
+bool better(std::uint64_t pa, std::uint32_t aa, std::uint64_t pb, std::uint32_t ab) {
+  return pa > pb || (pa == pb && aa < ab);
+}
+
+// Table 6.1 for 8-bit pixels, proven at compile time from the extreme values:
+// |Ix|, |Iy| ≤ 3·255, so every product fits 20 bits, every 3×3 sum 24 bits, and the
+// full P 48 bits — the int32 / int64 arithmetic below cannot overflow.
+constexpr std::int64_t kMaxGradient = 3 * 255;
+constexpr std::int64_t kMaxProduct = kMaxGradient * kMaxGradient;
+constexpr std::int64_t kMaxSum = 9 * kMaxProduct;
+static_assert(widths::bits_for(kMaxProduct) <= widths::prewitt_product_bits(), "table 6.1: Prewitt products");
+static_assert(widths::bits_for(kMaxSum) <= widths::window_sum_bits(), "table 6.1: 3x3 sums");
+static_assert(widths::bits_for(kMaxSum * kMaxSum) <= widths::cornerness_full_bits(), "table 6.1: P");
+
+}  // namespace
+
+int effective_corner_margin(const CornerParams& params) { return std::max(params.margin, 3); }
+
+std::uint64_t cornerness(std::int64_t a, std::int64_t b, std::int64_t c, int lambda, int p_bits) {
+  if (a <= lambda) return 0;                                  // eq. 6.4: a > λ
+  const std::int64_t p = (a - lambda) * (c - lambda) - b * b;  // eq. 6.3 (fits 48 bits, table 6.1)
+  if (p <= 0) return 0;                                       // eq. 6.4: P > 0
+  const std::uint64_t limit = (std::uint64_t{1} << p_bits) - 1;
+  return std::min(static_cast<std::uint64_t>(p), limit);      // saturating P register
+}
+
+CornernessMaps compute_cornerness_maps(const cv::Mat& grey, const CornerParams& params) {
+  check_input(grey, params);
+  CornernessMaps m;
+  const int w = grey.cols, h = grey.rows;
+  m.width = w;
+  m.height = h;
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  m.ix.assign(n, 0);
+  m.iy.assign(n, 0);
+  m.a.assign(n, 0);
+  m.b.assign(n, 0);
+  m.c.assign(n, 0);
+  m.p.assign(n, 0);
+  m.is_max.assign(n, 0);
+  auto px = [&](int x, int y) { return static_cast<std::int32_t>(grey.at<std::uint8_t>(y, x)); };
+  auto at = [&](int x, int y) { return static_cast<std::size_t>(y) * w + x; };
+
+  // Prewitt (eq. 6.1): H takes right minus left column, V bottom minus top row.
+  for (int y = 1; y + 1 < h; ++y)
+    for (int x = 1; x + 1 < w; ++x) {
+      std::int32_t gx = 0, gy = 0;
+      for (int k = -1; k <= 1; ++k) {
+        gx += px(x + 1, y + k) - px(x - 1, y + k);
+        gy += px(x + k, y + 1) - px(x + k, y - 1);
+      }
+      m.ix[at(x, y)] = gx;
+      m.iy[at(x, y)] = gy;
+    }
+  // 3×3 sums of the products (eq. 6.2), then P (eq. 6.3/6.4).
+  for (int y = 2; y + 2 < h; ++y)
+    for (int x = 2; x + 2 < w; ++x) {
+      std::int32_t a = 0, b = 0, c = 0;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const std::int32_t gx = m.ix[at(x + dx, y + dy)], gy = m.iy[at(x + dx, y + dy)];
+          a += gx * gx;
+          b += gx * gy;
+          c += gy * gy;
+        }
+      m.a[at(x, y)] = a;
+      m.b[at(x, y)] = b;
+      m.c[at(x, y)] = c;
+      m.p[at(x, y)] = cornerness(a, b, c, params.lambda, params.p_bits);
+    }
+  // 3×3 non-maximum suppression: keep a candidate whose P is not below any neighbour.
+  for (int y = 3; y + 3 < h; ++y)
+    for (int x = 3; x + 3 < w; ++x) {
+      const std::uint64_t p = m.p[at(x, y)];
+      if (p == 0) continue;
+      bool keep = true;
+      for (int dy = -1; dy <= 1 && keep; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          if ((dx || dy) && m.p[at(x + dx, y + dy)] > p) {
+            keep = false;
+            break;
+          }
+      m.is_max[at(x, y)] = keep ? 1 : 0;
+    }
+  return m;
+}
+
+// ---------------------------------------------------------------------------------
+// Fast path. Same arithmetic, organised in whole-row passes that the compiler
+// vectorises, with scratch buffers reused from frame to frame.
+namespace {
+
+struct Workspace {
+  std::vector<std::int32_t> ix, iy, xx, xy, yy, col_xx, col_xy, col_yy;
+  std::vector<std::uint64_t> p;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> candidates;
+};
+
+}  // namespace
+
+std::vector<Corner> detect_corners(const cv::Mat& grey, const CornerParams& params) {
+  check_input(grey, params);
+  const int w = grey.cols, h = grey.rows;
+  std::vector<Corner> corners;
+  const int margin = effective_corner_margin(params);
+  if (w <= 2 * margin || h <= 2 * margin) return corners;
+
+  thread_local Workspace ws;
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  ws.ix.assign(n, 0);
+  ws.iy.assign(n, 0);
+  ws.p.assign(n, 0);
+  ws.xx.resize(n);
+  ws.xy.resize(n);
+  ws.yy.resize(n);
+  ws.col_xx.resize(w);
+  ws.col_xy.resize(w);
+  ws.col_yy.resize(w);
+
+  // Prewitt, rows 1..h-2, columns 1..w-2, and the three products.
+  for (int y = 1; y + 1 < h; ++y) {
+    const std::uint8_t* up = grey.ptr<std::uint8_t>(y - 1);
+    const std::uint8_t* mid = grey.ptr<std::uint8_t>(y);
+    const std::uint8_t* dn = grey.ptr<std::uint8_t>(y + 1);
+    std::int32_t* gx = &ws.ix[static_cast<std::size_t>(y) * w];
+    std::int32_t* gy = &ws.iy[static_cast<std::size_t>(y) * w];
+    for (int x = 1; x + 1 < w; ++x) {
+      gx[x] = (up[x + 1] + mid[x + 1] + dn[x + 1]) - (up[x - 1] + mid[x - 1] + dn[x - 1]);
+      gy[x] = (dn[x - 1] + dn[x] + dn[x + 1]) - (up[x - 1] + up[x] + up[x + 1]);
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    ws.xx[i] = ws.ix[i] * ws.ix[i];
+    ws.xy[i] = ws.ix[i] * ws.iy[i];
+    ws.yy[i] = ws.iy[i] * ws.iy[i];
+  }
+
+  // Box sums (rows 2..h-3, columns 2..w-3) and P.
+  for (int y = 2; y + 2 < h; ++y) {
+    const std::size_t r0 = static_cast<std::size_t>(y - 1) * w, r1 = r0 + w, r2 = r1 + w;
+    for (int x = 0; x < w; ++x) {
+      ws.col_xx[x] = ws.xx[r0 + x] + ws.xx[r1 + x] + ws.xx[r2 + x];
+      ws.col_xy[x] = ws.xy[r0 + x] + ws.xy[r1 + x] + ws.xy[r2 + x];
+      ws.col_yy[x] = ws.yy[r0 + x] + ws.yy[r1 + x] + ws.yy[r2 + x];
+    }
+    std::uint64_t* prow = &ws.p[static_cast<std::size_t>(y) * w];
+    for (int x = 2; x + 2 < w; ++x) {
+      const std::int64_t a = ws.col_xx[x - 1] + ws.col_xx[x] + ws.col_xx[x + 1];
+      const std::int64_t b = ws.col_xy[x - 1] + ws.col_xy[x] + ws.col_xy[x + 1];
+      const std::int64_t c = ws.col_yy[x - 1] + ws.col_yy[x] + ws.col_yy[x + 1];
+      prow[x] = cornerness(a, b, c, params.lambda, params.p_bits);
+    }
+  }
+
+  // Non-maximum suppression inside the margin, survivors in raster order.
+  ws.candidates.clear();
+  for (int y = margin; y + margin < h; ++y) {
+    const std::uint64_t* up = &ws.p[static_cast<std::size_t>(y - 1) * w];
+    const std::uint64_t* mid = up + w;
+    const std::uint64_t* dn = mid + w;
+    for (int x = margin; x + margin < w; ++x) {
+      const std::uint64_t p = mid[x];
+      if (p == 0) continue;
+      if (up[x - 1] > p || up[x] > p || up[x + 1] > p || mid[x - 1] > p || mid[x + 1] > p || dn[x - 1] > p ||
+          dn[x] > p || dn[x + 1] > p)
+        continue;
+      ws.candidates.emplace_back(p, static_cast<std::uint32_t>(y * w + x));
+    }
+  }
+
+  // The SPE array's result: the N best, best first, ties to the earlier address.
+  auto order = [](const auto& l, const auto& r) { return better(l.first, l.second, r.first, r.second); };
+  const std::size_t keep = std::min<std::size_t>(ws.candidates.size(), static_cast<std::size_t>(params.n_points));
+  std::partial_sort(ws.candidates.begin(), ws.candidates.begin() + static_cast<std::ptrdiff_t>(keep),
+                    ws.candidates.end(), order);
+  corners.reserve(keep);
+  for (std::size_t i = 0; i < keep; ++i) {
+    const auto [p, addr] = ws.candidates[i];
+    corners.push_back({static_cast<int>(addr % static_cast<std::uint32_t>(w)),
+                       static_cast<int>(addr / static_cast<std::uint32_t>(w)), p, addr});
+  }
+  return corners;
+}
+
+// ---------------------------------------------------------------------------------
+SpeArray::SpeArray(int n_points) {
+  if (n_points <= 0) throw std::invalid_argument("SpeArray: n_points must be positive");
+  p_.assign(static_cast<std::size_t>(n_points), 0);
+  address_.assign(static_cast<std::size_t>(n_points), 0);
+  full_.assign(static_cast<std::size_t>(n_points), 0);
+}
+
+void SpeArray::clear() { std::fill(full_.begin(), full_.end(), 0); }
+
+void SpeArray::push(std::uint64_t p, std::uint32_t address) {
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (!full_[i]) {
+      p_[i] = p;
+      address_[i] = address;
+      full_[i] = 1;
+      return;
+    }
+    if (p > p_[i]) {  // strictly larger takes the place; the stored value moves down
+      std::swap(p, p_[i]);
+      std::swap(address, address_[i]);
+    }
+  }
+  // Whatever leaves the last element is dropped.
+}
+
+std::vector<Corner> SpeArray::contents(int width) const {
+  std::vector<Corner> out;
+  for (std::size_t i = 0; i < p_.size() && full_[i]; ++i)
+    out.push_back({static_cast<int>(address_[i] % static_cast<std::uint32_t>(width)),
+                   static_cast<int>(address_[i] / static_cast<std::uint32_t>(width)), p_[i], address_[i]});
+  return out;
+}
+
+TimeSharedSpeArray::TimeSharedSpeArray(int n_points) : n_points_(n_points) {
+  if (n_points <= 0) throw std::invalid_argument("TimeSharedSpeArray: n_points must be positive");
+  const std::size_t elements = static_cast<std::size_t>((n_points + 1) / 2);
+  hi_p_.assign(elements, 0);
+  lo_p_.assign(elements, 0);
+  hi_addr_.assign(elements, 0);
+  lo_addr_.assign(elements, 0);
+  hi_full_.assign(elements, 0);
+  lo_full_.assign(elements, 0);
+}
+
+void TimeSharedSpeArray::clear() {
+  std::fill(hi_full_.begin(), hi_full_.end(), 0);
+  std::fill(lo_full_.begin(), lo_full_.end(), 0);
+}
+
+void TimeSharedSpeArray::push(std::uint64_t p, std::uint32_t address) {
+  // Each element holds an ordered pair (hi ≥ lo) and compares the incoming value with
+  // both in one pixel period; the value it no longer needs moves on.
+  for (std::size_t i = 0; i < hi_p_.size(); ++i) {
+    if (!hi_full_[i]) {
+      hi_p_[i] = p;
+      hi_addr_[i] = address;
+      hi_full_[i] = 1;
+      return;
+    }
+    if (p > hi_p_[i]) {
+      const bool had_lo = lo_full_[i];
+      const std::uint64_t out_p = lo_p_[i];
+      const std::uint32_t out_a = lo_addr_[i];
+      lo_p_[i] = hi_p_[i];
+      lo_addr_[i] = hi_addr_[i];
+      lo_full_[i] = 1;
+      hi_p_[i] = p;
+      hi_addr_[i] = address;
+      if (!had_lo) return;
+      p = out_p;
+      address = out_a;
+      continue;
+    }
+    if (!lo_full_[i]) {
+      lo_p_[i] = p;
+      lo_addr_[i] = address;
+      lo_full_[i] = 1;
+      return;
+    }
+    if (p > lo_p_[i]) {
+      std::swap(p, lo_p_[i]);
+      std::swap(address, lo_addr_[i]);
+    }
+  }
+}
+
+std::vector<Corner> TimeSharedSpeArray::contents(int width) const {
+  std::vector<Corner> out;
+  auto emit = [&](std::uint64_t p, std::uint32_t a) {
+    out.push_back({static_cast<int>(a % static_cast<std::uint32_t>(width)),
+                   static_cast<int>(a / static_cast<std::uint32_t>(width)), p, a});
+  };
+  for (std::size_t i = 0; i < hi_p_.size() && hi_full_[i]; ++i) {
+    emit(hi_p_[i], hi_addr_[i]);
+    if (!lo_full_[i]) break;
+    emit(lo_p_[i], lo_addr_[i]);
+  }
+  if (static_cast<int>(out.size()) > n_points_) out.resize(static_cast<std::size_t>(n_points_));
+  return out;
+}
+
+}  // namespace uwme

@@ -1,0 +1,32 @@
+#include "reference_model/timing.h"
+
+#include "reference_model/bit_widths.h"
+
+namespace uwme::timing {
+
+std::int64_t ppe_latency_cycles(int corr_window) { return widths::sqrt_bits(corr_window) + kPpeExtraStages; }
+
+std::int64_t pci_bytes(const FrameTimingInputs& in) {
+  const std::int64_t image = std::int64_t{in.width} * in.height;
+  constexpr std::int64_t kPredictionBytes = 9 * 8;  // nine Q39.24 words
+  constexpr std::int64_t kPairBytes = 4 * 2 + 4;    // cx, cy, rx, ry (16 bit) + score (32 bit)
+  constexpr std::int64_t kHeaderBytes = 4;          // pair count
+  const std::int64_t down = in.has_reference ? image + kPredictionBytes : 0;
+  const std::int64_t up = image + kHeaderBytes + kPairBytes * in.pairs_sent;
+  return down + up;
+}
+
+FrameTiming frame_timing(const FrameTimingInputs& in) {
+  FrameTiming t;
+  t.corner_cycles = corner_latency_cycles(in.width) + in.n_points;  // + SPE drain
+  t.corner_us = static_cast<double>(t.corner_cycles) / in.pixel_clock_mhz;
+  if (in.has_reference && in.matched_points > 0)
+    t.match_cycles = in.matched_points * pe_cycles_per_point(in.corr_window, in.search_window) +
+                     ppe_latency_cycles(in.corr_window);
+  t.match_us = static_cast<double>(t.match_cycles) / in.match_clock_mhz;
+  t.pci_us = static_cast<double>(pci_bytes(in)) / (in.pci_clock_mhz * in.pci_bytes_per_clock);
+  t.frame_us = t.corner_us + t.match_us + t.pci_us;
+  return t;
+}
+
+}  // namespace uwme::timing

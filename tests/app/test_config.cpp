@@ -1,0 +1,181 @@
+// The configuration table, the shipped default.yaml and docs/config.md agree, and bad
+// configuration is rejected with a message naming the key.
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "app/config.h"
+
+using uwme::app::Config;
+using uwme::app::ConfigError;
+
+namespace {
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The message of the ConfigError thrown by f, or "" if none.
+template <class F>
+std::string config_error(F&& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string error_for_set(const std::string& assignment) {
+  return config_error([&] {
+    Config c;
+    c.set_assignment(assignment);
+    c.validate();
+  });
+}
+
+}  // namespace
+
+TEST(Config, DefaultYamlSetsEveryKeyToTheTableDefault) {
+  Config from_file;
+  from_file.load_yaml_file(std::string(UWME_SOURCE_DIR) + "/configs/default.yaml");
+  const Config builtin;
+  EXPECT_EQ(from_file.to_json(), builtin.to_json());
+  // ... and it really names every key (none left to the built-in default).
+  for (const auto& spec : uwme::app::config_keys())
+    EXPECT_NE(from_file.origin(spec.key), "default") << spec.key << " missing from configs/default.yaml";
+}
+
+TEST(Config, DefaultsAreTheThesisDesignPoint) {
+  // SPEC §9 / table 6.15: 420×288, N = 100, 15×15 in 29×29, fc = 15 MHz, model rtl.
+  const Config c;
+  EXPECT_EQ(c.get_int("video.width"), 420);
+  EXPECT_EQ(c.get_int("video.height"), 288);
+  EXPECT_EQ(c.get_int("corner.n_points"), 100);
+  EXPECT_EQ(c.get_int("corner.lambda"), 1000);
+  EXPECT_EQ(c.get_int("match.corr_window"), 15);
+  EXPECT_EQ(c.get_int("match.search_window"), 29);
+  EXPECT_DOUBLE_EQ(c.get_double("match.clock_mhz"), 15.0);
+  EXPECT_EQ(c.get_string("sim.model"), "rtl");
+  EXPECT_EQ(c.get_string("host.reference"), "mosaic");
+  EXPECT_DOUBLE_EQ(c.get_double("host.overlap_threshold"), 0.4);
+  EXPECT_NO_THROW(c.validate());
+}
+
+TEST(Config, DocsConfigMdIsGeneratedFromTheTable) {
+  EXPECT_EQ(read_file(std::string(UWME_SOURCE_DIR) + "/docs/config.md"), uwme::app::config_markdown())
+      << "regenerate with: build/uwme-sim config --markdown > docs/config.md";
+}
+
+TEST(Config, SetOverridesAndParsesTypes) {
+  Config c;
+  c.set_assignment("match.corr_window=7");
+  c.set_assignment("match.search_window=13");
+  c.set_assignment("match.prefilter=true");
+  c.set_assignment("match.min_score=-1");
+  c.set_assignment("host.reference=keyframe");
+  EXPECT_EQ(c.get_int("match.corr_window"), 7);
+  EXPECT_EQ(c.get_int("match.search_window"), 13);
+  EXPECT_TRUE(c.get_bool("match.prefilter"));
+  EXPECT_DOUBLE_EQ(c.get_double("match.min_score"), -1.0);
+  EXPECT_EQ(c.get_string("host.reference"), "keyframe");
+  EXPECT_EQ(c.origin("match.corr_window"), "--set");
+  EXPECT_NO_THROW(c.validate());
+}
+
+TEST(Config, UnknownKeyIsNamed) {
+  const std::string e = error_for_set("match.corr_windw=7");
+  EXPECT_NE(e.find("unknown config key 'match.corr_windw'"), std::string::npos) << e;
+}
+
+TEST(Config, NonNumberIsNamed) {
+  const std::string e = error_for_set("corner.n_points=many");
+  EXPECT_NE(e.find("corner.n_points"), std::string::npos) << e;
+  EXPECT_NE(e.find("integer"), std::string::npos) << e;
+  EXPECT_NE(error_for_set("match.clock_mhz=15MHz").find("match.clock_mhz"), std::string::npos);
+  EXPECT_NE(error_for_set("match.corr_window=7.5").find("match.corr_window"), std::string::npos);
+}
+
+TEST(Config, EvenWindowsAreRejected) {
+  EXPECT_NE(error_for_set("match.corr_window=14").find("match.corr_window"), std::string::npos);
+  EXPECT_NE(error_for_set("match.corr_window=14").find("odd"), std::string::npos);
+  EXPECT_NE(error_for_set("match.search_window=30").find("match.search_window"), std::string::npos);
+}
+
+TEST(Config, TooSmallWindowsAreRejected) {
+  EXPECT_NE(error_for_set("match.corr_window=1").find("match.corr_window"), std::string::npos);
+  EXPECT_NE(error_for_set("match.search_window=3").find("match.search_window"), std::string::npos);
+  // Search window not larger than the correlation window.
+  const std::string e = config_error([] {
+    Config c;
+    c.set_assignment("match.corr_window=15");
+    c.set_assignment("match.search_window=15");
+    c.validate();
+  });
+  EXPECT_NE(e.find("match.search_window"), std::string::npos) << e;
+  EXPECT_NE(e.find("larger"), std::string::npos) << e;
+}
+
+TEST(Config, NonPositivePointCountIsRejected) {
+  EXPECT_NE(error_for_set("corner.n_points=0").find("corner.n_points"), std::string::npos);
+  EXPECT_NE(error_for_set("corner.n_points=-5").find("corner.n_points"), std::string::npos);
+}
+
+TEST(Config, BadChoiceListsTheChoices) {
+  const std::string e = error_for_set("host.reference=nearest");
+  EXPECT_NE(e.find("host.reference"), std::string::npos);
+  EXPECT_NE(e.find("mosaic|keyframe|previous"), std::string::npos) << e;
+}
+
+TEST(Config, YamlErrorsCarryFileAndLine) {
+  {
+    const std::string e = config_error([] {
+      Config c;
+      c.load_yaml_text("match:\n  corr_window: 7\n  serch_window: 13\n", "sweep.yaml");
+    });
+    EXPECT_NE(e.find("sweep.yaml:3"), std::string::npos) << e;
+    EXPECT_NE(e.find("match.serch_window"), std::string::npos) << e;
+  }
+  {
+    const std::string e = config_error([] {
+      Config c;
+      c.load_yaml_text("match:\n  corr_window: [7\n", "bad.yaml");
+    });
+    EXPECT_NE(e.find("bad.yaml:"), std::string::npos) << e;
+    EXPECT_NE(e.find("malformed YAML"), std::string::npos) << e;
+  }
+  {
+    const std::string e = config_error([] {
+      Config c;
+      c.load_yaml_text("video:\n  width: wide\n", "v.yaml");
+    });
+    EXPECT_NE(e.find("v.yaml:2"), std::string::npos) << e;
+  }
+}
+
+TEST(Config, ImageTooSmallForTheSearchWindow) {
+  const std::string e = config_error([] {
+    Config c;
+    c.set_assignment("video.width=30");
+    c.validate();
+  });
+  EXPECT_NE(e.find("video.width"), std::string::npos) << e;
+}
+
+TEST(Config, ResolvedConfigIsNestedJson) {
+  Config c;
+  c.set_assignment("host.outlier.epsilon=0.2");
+  const nlohmann::json j = c.to_json();
+  EXPECT_DOUBLE_EQ(j["host"]["outlier"]["epsilon"].get<double>(), 0.2);
+  EXPECT_EQ(j["match"]["corr_window"].get<int>(), 15);
+  EXPECT_EQ(j["sim"]["model"].get<std::string>(), "rtl");
+  // The YAML dump reads back to the same configuration.
+  Config back;
+  back.load_yaml_text(c.to_yaml(), "dump");
+  EXPECT_EQ(back.to_json(), j);
+}
