@@ -11,4 +11,4 @@ add_library(uwme_reference
   prefilter.cpp
   timing.cpp)
 target_include_directories(uwme_reference PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(uwme_reference PUBLIC opencv_core opencv_imgproc)
+target_link_libraries(uwme_reference PUBLIC opencv_core opencv_imgproc PRIVATE fmt::fmt)

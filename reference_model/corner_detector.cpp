@@ -104,15 +104,68 @@ CornernessMaps compute_cornerness_maps(const cv::Mat& grey, const CornerParams& 
 }
 
 // ---------------------------------------------------------------------------------
-// Fast path. Same arithmetic, organised in whole-row passes that the compiler
-// vectorises, with scratch buffers reused from frame to frame.
+// Fast path: the same arithmetic streamed row by row through small ring buffers (the
+// line FIFOs of fig. 6.3), in loops the compiler vectorises. Products and 3×3 sums are
+// integers below 2^24 (table 6.1), so float holds them exactly; P's operands are below
+// 2^47, so double computes eq. 6.3 exactly. The result is bit-identical to the maps.
 namespace {
 
+static_assert(kMaxSum < (1 << 24), "3x3 sums must be exact in float");
+static_assert(kMaxSum * kMaxSum < (std::int64_t{1} << 53), "P must be exact in double");
+
 struct Workspace {
-  std::vector<std::int32_t> ix, iy, xx, xy, yy, col_xx, col_xy, col_yy;
-  std::vector<std::uint64_t> p;
+  std::vector<float> xx[3], xy[3], yy[3];  // product rows, ring indexed by row % 3
+  std::vector<double> p[3];                // P rows, ring indexed by row % 3
+  std::vector<float> col_xx, col_xy, col_yy;
   std::vector<std::pair<std::uint64_t, std::uint32_t>> candidates;
 };
+
+// Prewitt (eq. 6.1) and the three products for one row.
+void products(const std::uint8_t* __restrict up, const std::uint8_t* __restrict mid,
+              const std::uint8_t* __restrict dn, int w, float* __restrict xx, float* __restrict xy,
+              float* __restrict yy) {
+  xx[0] = xy[0] = yy[0] = xx[w - 1] = xy[w - 1] = yy[w - 1] = 0;
+  for (int x = 1; x + 1 < w; ++x) {
+    const int gx = (up[x + 1] + mid[x + 1] + dn[x + 1]) - (up[x - 1] + mid[x - 1] + dn[x - 1]);
+    const int gy = (dn[x - 1] + dn[x] + dn[x + 1]) - (up[x - 1] + up[x] + up[x + 1]);
+    const float fx = static_cast<float>(gx), fy = static_cast<float>(gy);
+    xx[x] = fx * fx;
+    xy[x] = fx * fy;
+    yy[x] = fy * fy;
+  }
+}
+
+void column_sum(const float* __restrict r0, const float* __restrict r1, const float* __restrict r2, int w,
+                float* __restrict out) {
+  for (int x = 0; x < w; ++x) out[x] = r0[x] + r1[x] + r2[x];
+}
+
+void product_row(const cv::Mat& grey, int y, Workspace& ws) {
+  products(grey.ptr<std::uint8_t>(y - 1), grey.ptr<std::uint8_t>(y), grey.ptr<std::uint8_t>(y + 1), grey.cols,
+           ws.xx[y % 3].data(), ws.xy[y % 3].data(), ws.yy[y % 3].data());
+}
+
+void cornerness_row(int y, int w, const CornerParams& params, Workspace& ws) {
+  const int up = (y - 1) % 3, mid = y % 3, dn = (y + 1) % 3;
+  column_sum(ws.xx[up].data(), ws.xx[mid].data(), ws.xx[dn].data(), w, ws.col_xx.data());
+  column_sum(ws.xy[up].data(), ws.xy[mid].data(), ws.xy[dn].data(), w, ws.col_xy.data());
+  column_sum(ws.yy[up].data(), ws.yy[mid].data(), ws.yy[dn].data(), w, ws.col_yy.data());
+  const float* __restrict cx = ws.col_xx.data();
+  const float* __restrict cxy = ws.col_xy.data();
+  const float* __restrict cy = ws.col_yy.data();
+  double* __restrict p = ws.p[y % 3].data();
+  const double lambda = params.lambda;
+  const double limit = static_cast<double>((std::uint64_t{1} << params.p_bits) - 1);
+  p[0] = p[1] = p[w - 2] = p[w - 1] = 0;
+  for (int x = 2; x + 2 < w; ++x) {
+    const double a = static_cast<double>(cx[x - 1] + cx[x] + cx[x + 1]);
+    const double b = static_cast<double>(cxy[x - 1] + cxy[x] + cxy[x + 1]);
+    const double c = static_cast<double>(cy[x - 1] + cy[x] + cy[x + 1]);
+    const double v = (a - lambda) * (c - lambda) - b * b;  // eq. 6.3
+    const bool keep = v > 0 && a > lambda;                 // eq. 6.4
+    p[x] = keep ? (v < limit ? v : limit) : 0.0;           // saturating P register
+  }
+}
 
 }  // namespace
 
@@ -124,65 +177,37 @@ std::vector<Corner> detect_corners(const cv::Mat& grey, const CornerParams& para
   if (w <= 2 * margin || h <= 2 * margin) return corners;
 
   thread_local Workspace ws;
-  const std::size_t n = static_cast<std::size_t>(w) * h;
-  ws.ix.assign(n, 0);
-  ws.iy.assign(n, 0);
-  ws.p.assign(n, 0);
-  ws.xx.resize(n);
-  ws.xy.resize(n);
-  ws.yy.resize(n);
-  ws.col_xx.resize(w);
-  ws.col_xy.resize(w);
-  ws.col_yy.resize(w);
-
-  // Prewitt, rows 1..h-2, columns 1..w-2, and the three products.
-  for (int y = 1; y + 1 < h; ++y) {
-    const std::uint8_t* up = grey.ptr<std::uint8_t>(y - 1);
-    const std::uint8_t* mid = grey.ptr<std::uint8_t>(y);
-    const std::uint8_t* dn = grey.ptr<std::uint8_t>(y + 1);
-    std::int32_t* gx = &ws.ix[static_cast<std::size_t>(y) * w];
-    std::int32_t* gy = &ws.iy[static_cast<std::size_t>(y) * w];
-    for (int x = 1; x + 1 < w; ++x) {
-      gx[x] = (up[x + 1] + mid[x + 1] + dn[x + 1]) - (up[x - 1] + mid[x - 1] + dn[x - 1]);
-      gy[x] = (dn[x - 1] + dn[x] + dn[x + 1]) - (up[x - 1] + up[x] + up[x + 1]);
-    }
+  for (int i = 0; i < 3; ++i) {
+    ws.xx[i].resize(static_cast<std::size_t>(w));
+    ws.xy[i].resize(static_cast<std::size_t>(w));
+    ws.yy[i].resize(static_cast<std::size_t>(w));
+    ws.p[i].assign(static_cast<std::size_t>(w), 0.0);
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    ws.xx[i] = ws.ix[i] * ws.ix[i];
-    ws.xy[i] = ws.ix[i] * ws.iy[i];
-    ws.yy[i] = ws.iy[i] * ws.iy[i];
-  }
-
-  // Box sums (rows 2..h-3, columns 2..w-3) and P.
-  for (int y = 2; y + 2 < h; ++y) {
-    const std::size_t r0 = static_cast<std::size_t>(y - 1) * w, r1 = r0 + w, r2 = r1 + w;
-    for (int x = 0; x < w; ++x) {
-      ws.col_xx[x] = ws.xx[r0 + x] + ws.xx[r1 + x] + ws.xx[r2 + x];
-      ws.col_xy[x] = ws.xy[r0 + x] + ws.xy[r1 + x] + ws.xy[r2 + x];
-      ws.col_yy[x] = ws.yy[r0 + x] + ws.yy[r1 + x] + ws.yy[r2 + x];
-    }
-    std::uint64_t* prow = &ws.p[static_cast<std::size_t>(y) * w];
-    for (int x = 2; x + 2 < w; ++x) {
-      const std::int64_t a = ws.col_xx[x - 1] + ws.col_xx[x] + ws.col_xx[x + 1];
-      const std::int64_t b = ws.col_xy[x - 1] + ws.col_xy[x] + ws.col_xy[x + 1];
-      const std::int64_t c = ws.col_yy[x - 1] + ws.col_yy[x] + ws.col_yy[x + 1];
-      prow[x] = cornerness(a, b, c, params.lambda, params.p_bits);
-    }
-  }
-
-  // Non-maximum suppression inside the margin, survivors in raster order.
+  ws.col_xx.resize(static_cast<std::size_t>(w));
+  ws.col_xy.resize(static_cast<std::size_t>(w));
+  ws.col_yy.resize(static_cast<std::size_t>(w));
   ws.candidates.clear();
-  for (int y = margin; y + margin < h; ++y) {
-    const std::uint64_t* up = &ws.p[static_cast<std::size_t>(y - 1) * w];
-    const std::uint64_t* mid = up + w;
-    const std::uint64_t* dn = mid + w;
+
+  // Row y of products needs pixel rows y±1; P of row y needs products y±1; the
+  // non-maximum suppression of row y needs P rows y±1. Rows outside the valid range
+  // have P = 0 (rows 0, 1, h-2, h-1), which the margin ≥ 3 never reads as a centre.
+  product_row(grey, 1, ws);
+  product_row(grey, 2, ws);
+  for (int y = 2; y + 2 < h; ++y) {
+    product_row(grey, y + 1, ws);
+    cornerness_row(y, w, params, ws);
+    const int centre = y - 1;  // its P neighbourhood (rows y-2..y) is complete now
+    if (centre < margin || centre + margin >= h) continue;
+    const double* up = ws.p[(centre - 1) % 3].data();
+    const double* mid = ws.p[centre % 3].data();
+    const double* dn = ws.p[(centre + 1) % 3].data();
     for (int x = margin; x + margin < w; ++x) {
-      const std::uint64_t p = mid[x];
+      const double p = mid[x];
       if (p == 0) continue;
       if (up[x - 1] > p || up[x] > p || up[x + 1] > p || mid[x - 1] > p || mid[x + 1] > p || dn[x - 1] > p ||
           dn[x] > p || dn[x + 1] > p)
         continue;
-      ws.candidates.emplace_back(p, static_cast<std::uint32_t>(y * w + x));
+      ws.candidates.emplace_back(static_cast<std::uint64_t>(p), static_cast<std::uint32_t>(centre * w + x));
     }
   }
 

@@ -2,7 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <fmt/format.h>
 
@@ -83,10 +88,75 @@ std::vector<PpeResult> candidate_scores(const cv::Mat& current, const cv::Mat& r
 }
 
 namespace {
+
+#if defined(__SSE2__)
+// The window's pixel pairs (c[j], c[j+1]) broadcast for _mm_madd_epi16, once per point.
+void broadcast_pairs(const std::int16_t* cw, int n, int n_even, __m128i* coeff) {
+  const int pairs = n_even / 2;
+  for (int i = 0; i < n; ++i)
+    for (int jp = 0; jp < pairs; ++jp) {
+      const std::uint32_t lo = static_cast<std::uint16_t>(cw[i * n_even + 2 * jp]);
+      const std::uint32_t hi = static_cast<std::uint16_t>(cw[i * n_even + 2 * jp + 1]);
+      coeff[i * pairs + jp] = _mm_set1_epi32(static_cast<int>(lo | (hi << 16)));
+    }
+}
+
+// acc[u] = Σ_i Σ_j c[i][j] · region[i][j + u] for u < k_pad (a multiple of 8): sum3 of one
+// line of candidates. _mm_madd_epi16 forms c[j]·r[j+u] + c[j+1]·r[j+1+u] for four u at
+// once (products ≤ 2·255², no overflow); eight candidates at a time keep their two
+// accumulators in registers. PAIRS = n_even / 2 is a template argument so that the
+// innermost loop unrolls.
+template <int PAIRS>
+void sum3_line(const __m128i* coeff, int n, const std::int16_t* region, int stride, int k_pad, std::int32_t* acc) {
+  for (int u0 = 0; u0 < k_pad; u0 += 8) {
+    __m128i s0 = _mm_setzero_si128(), s1 = _mm_setzero_si128();
+    for (int i = 0; i < n; ++i) {
+      const std::int16_t* row = region + static_cast<std::ptrdiff_t>(i) * stride + u0;
+      const __m128i* c = coeff + i * PAIRS;
+      for (int jp = 0; jp < PAIRS; ++jp) {
+        const __m128i r0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + 2 * jp));
+        const __m128i r1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + 2 * jp + 1));
+        s0 = _mm_add_epi32(s0, _mm_madd_epi16(c[jp], _mm_unpacklo_epi16(r0, r1)));
+        s1 = _mm_add_epi32(s1, _mm_madd_epi16(c[jp], _mm_unpackhi_epi16(r0, r1)));
+      }
+    }
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(acc + u0), s0);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(acc + u0 + 4), s1);
+  }
+}
+
+using Sum3Line = void (*)(const __m128i*, int, const std::int16_t*, int, int, std::int32_t*);
+Sum3Line sum3_kernel(int n_even) {
+  switch (n_even / 2) {
+    case 2: return sum3_line<2>;
+    case 3: return sum3_line<3>;
+    case 4: return sum3_line<4>;
+    case 5: return sum3_line<5>;
+    case 6: return sum3_line<6>;
+    case 7: return sum3_line<7>;
+    default: return sum3_line<8>;
+  }
+}
+#else
+// Portable version of the same sum (no SIMD).
+void sum3_line_scalar(const std::int16_t* cw, int n, int n_even, const std::int16_t* region, int stride, int k_pad,
+                      std::int32_t* acc) {
+  for (int u = 0; u < k_pad; ++u) acc[u] = 0;
+  for (int i = 0; i < n; ++i) {
+    const std::int16_t* row = region + static_cast<std::ptrdiff_t>(i) * stride;
+    for (int j = 0; j < n; ++j) {
+      const std::int32_t c = cw[i * n_even + j];
+      for (int u = 0; u < k_pad; ++u) acc[u] += c * row[j + u];
+    }
+  }
+}
+#endif
+
 struct MatchWorkspace {
   std::vector<std::int16_t> region;  // search window, int16, padded rows
   std::vector<std::int32_t> sum3;    // per candidate, padded rows
   std::vector<std::int64_t> integral, integral_sq;
+  std::vector<double> estimate, bound;  // per candidate: real-valued score and its error bound
 };
 }  // namespace
 
@@ -99,7 +169,7 @@ MatchResult match_point(const cv::Mat& current, const cv::Mat& reference, cv::Po
   const int side = 2 * p + 1;
   const int k = candidates_per_line(params);
   const int k_pad = (k + 7) & ~7;        // candidate columns rounded up for the vector unit
-  const int stride = k_pad + n - 1;      // ≥ side; padding columns are zero
+  const int stride = k_pad + n + 1;      // > side; padding columns are zero
   MatchResult result;
   result.cx = point.x;
   result.cy = point.y;
@@ -116,29 +186,33 @@ MatchResult match_point(const cv::Mat& current, const cv::Mat& reference, cv::Po
   }
 
   // PE work: sum1/sum2 of the correlation window are the same for every candidate.
-  std::int16_t cw[15 * 15];
+  // The window is kept with an even row length (a zero column for odd n) so that the
+  // sum3 kernel can take its pixels in pairs.
+  const int n_even = n + (n & 1);
+  std::int16_t cw[16 * 15] = {};
   std::int64_t sum1 = 0, sum2 = 0;
   for (int i = 0; i < n; ++i) {
     const std::uint8_t* c = current.ptr<std::uint8_t>(point.y - a + i) + (point.x - a);
     for (int j = 0; j < n; ++j) {
-      cw[i * n + j] = c[j];
+      cw[i * n_even + j] = c[j];
       sum1 += c[j];
       sum2 += std::int64_t{c[j]} * c[j];
     }
   }
   // sum3 for a whole line of candidates at once: each current pixel multiplies a run of
   // reference pixels (the broadcast of the linear array).
-  for (int v = 0; v < k; ++v) {
-    std::int32_t* acc = &ws.sum3[static_cast<std::size_t>(v) * k_pad];
-    for (int i = 0; i < n; ++i) {
-      const std::int16_t* row = &ws.region[static_cast<std::size_t>(v + i) * stride];
-      for (int j = 0; j < n; ++j) {
-        const std::int32_t cv = cw[i * n + j];
-        const std::int16_t* r = row + j;
-        for (int u = 0; u < k_pad; ++u) acc[u] += cv * r[u];
-      }
-    }
-  }
+#if defined(__SSE2__)
+  __m128i coeff[15 * 8];
+  broadcast_pairs(cw, n, n_even, coeff);
+  const Sum3Line line = sum3_kernel(n_even);
+  for (int v = 0; v < k; ++v)
+    line(coeff, n, &ws.region[static_cast<std::size_t>(v) * stride], stride, k_pad,
+         &ws.sum3[static_cast<std::size_t>(v) * k_pad]);
+#else
+  for (int v = 0; v < k; ++v)
+    sum3_line_scalar(cw, n, n_even, &ws.region[static_cast<std::size_t>(v) * stride], stride, k_pad,
+                     &ws.sum3[static_cast<std::size_t>(v) * k_pad]);
+#endif
   // sum4/sum5 from integral images of the search window.
   const int is = side + 1;
   ws.integral.assign(static_cast<std::size_t>(is) * is, 0);
@@ -159,20 +233,50 @@ MatchResult match_point(const cv::Mat& current, const cv::Mat& reference, cv::Po
     return t[r1 + x0 + n] - t[r0 + x0 + n] - t[r1 + x0] + t[r0 + x0];
   };
 
-  // PPE and max block, candidates in scan order; a later candidate must be strictly
-  // better to replace the best.
+  // PPE and max block. The exact PPE result of a candidate lies within
+  //   |C − r| ≤ 1 + 2^20 / (√D − 1),   r = num·2^20 / √D   (truncation, floor of the root)
+  // of its real-valued score r, so a cheap floating-point pass finds the candidates that
+  // could still be the maximum, and only those go through the exact PPE arithmetic, in
+  // scan order (a later candidate must be strictly better to replace the best). The
+  // result is exactly that of evaluating every candidate (candidate_scores).
   const std::int64_t n2 = std::int64_t{n} * n;
+  const int candidates = k * k;
+  ws.bound.resize(static_cast<std::size_t>(candidates));
+  ws.estimate.resize(static_cast<std::size_t>(candidates));
+  double best_lower = -std::numeric_limits<double>::infinity();
   for (int v = 0; v < k; ++v)
     for (int u = 0; u < k; ++u) {
-      WindowSums s{sum1, sum2, ws.sum3[static_cast<std::size_t>(v) * k_pad + u], box(ws.integral_sq, u, v),
-                   box(ws.integral, u, v)};
-      // A candidate whose numerator is ≤ 0 scores ≤ 0 and cannot beat a best ≥ 0.
-      if (result.found && result.score >= 0 && n2 * s.sum3 - s.sum1 * s.sum5 <= 0) continue;
-      const PpeResult r = ppe_score(s, n);
-      if (r.zero_variance) continue;
-      if (!result.found || r.score > result.score) {
+      const int i = v * k + u;
+      const std::int64_t s3 = ws.sum3[static_cast<std::size_t>(v) * k_pad + u];
+      const std::int64_t s4 = box(ws.integral_sq, u, v), s5 = box(ws.integral, u, v);
+      const std::int64_t num = n2 * s3 - sum1 * s5;
+      const double d = static_cast<double>(n2 * sum2 - sum1 * sum1) * static_cast<double>(n2 * s4 - s5 * s5);
+      if (d <= 0) {  // zero variance: never a winner
+        ws.estimate[static_cast<std::size_t>(i)] = -std::numeric_limits<double>::infinity();
+        ws.bound[static_cast<std::size_t>(i)] = 0;
+        continue;
+      }
+      const double root = std::sqrt(d);
+      const double r = static_cast<double>(num) * static_cast<double>(widths::kScoreOne) / root;
+      const double e = root > 2 ? 1.0 + static_cast<double>(widths::kScoreOne) / (root - 1.0) + 1e-6
+                                : std::numeric_limits<double>::infinity();
+      ws.estimate[static_cast<std::size_t>(i)] = r;
+      ws.bound[static_cast<std::size_t>(i)] = e;
+      best_lower = std::max(best_lower, r - e);
+    }
+  for (int v = 0; v < k; ++v)
+    for (int u = 0; u < k; ++u) {
+      const int i = v * k + u;
+      const double r = ws.estimate[static_cast<std::size_t>(i)];
+      if (r == -std::numeric_limits<double>::infinity() || r + ws.bound[static_cast<std::size_t>(i)] < best_lower)
+        continue;
+      const WindowSums s{sum1, sum2, ws.sum3[static_cast<std::size_t>(v) * k_pad + u], box(ws.integral_sq, u, v),
+                         box(ws.integral, u, v)};
+      const PpeResult pr = ppe_score(s, n);
+      if (pr.zero_variance) continue;
+      if (!result.found || pr.score > result.score) {
         result.found = true;
-        result.score = r.score;
+        result.score = pr.score;
         result.rx = search_centre.x - p + a + u;
         result.ry = search_centre.y - p + a + v;
       }
