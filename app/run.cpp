@@ -1,6 +1,8 @@
 #include "app/run.h"
 
 #include <chrono>
+#include <unistd.h>
+
 #include <csignal>
 #include <cstdio>
 
@@ -113,6 +115,8 @@ int run_command(const Config& cfg, const RunOptions& options) {
   const double period_us = 1e6 / cfg.get_double("video.fps");
   const long long max_frames = cfg.get_int("sim.frames");
 
+  // A progress line only for a person watching (stderr is a terminal).
+  const bool progress = !options.quiet && ::isatty(STDERR_FILENO);
   Totals totals;
   const auto t0 = std::chrono::steady_clock::now();
   std::string error;
@@ -211,11 +215,11 @@ int run_command(const Config& cfg, const RunOptions& options) {
     totals.frame_us_sum += ft.frame_us;
     totals.frame_us_max = std::max(totals.frame_us_max, ft.frame_us);
     totals.status[row.status]++;
-    if (!options.quiet && totals.frames % 10 == 0)
+    if (progress)
       std::fprintf(stderr, "\ruwme-sim: frame %d%s", totals.frames,
                    source.size_hint() > 0 ? fmt::format("/{}", source.size_hint()).c_str() : "");
   }
-  if (!options.quiet && totals.frames >= 10) std::fputc('\n', stderr);
+  if (progress && totals.frames > 0) std::fputc('\n', stderr);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (totals.frames > 0) out.write_mosaic(host.controller().mosaic().image());
   out.write_report(make_report(cfg, model, totals, totals.frames > 0 ? &host : nullptr, wall_s, status > 128, error));

@@ -243,7 +243,7 @@ void SpeArray::push(std::uint64_t p, std::uint32_t address) {
       full_[i] = 1;
       return;
     }
-    if (p > p_[i]) {  // strictly larger takes the place; the stored value moves down
+    if (better(p, address, p_[i], address_[i])) {  // the better one stays; the other moves down
       std::swap(p, p_[i]);
       std::swap(address, address_[i]);
     }
@@ -285,7 +285,7 @@ void TimeSharedSpeArray::push(std::uint64_t p, std::uint32_t address) {
       hi_full_[i] = 1;
       return;
     }
-    if (p > hi_p_[i]) {
+    if (better(p, address, hi_p_[i], hi_addr_[i])) {
       const bool had_lo = lo_full_[i];
       const std::uint64_t out_p = lo_p_[i];
       const std::uint32_t out_a = lo_addr_[i];
@@ -305,7 +305,7 @@ void TimeSharedSpeArray::push(std::uint64_t p, std::uint32_t address) {
       lo_full_[i] = 1;
       return;
     }
-    if (p > lo_p_[i]) {
+    if (better(p, address, lo_p_[i], lo_addr_[i])) {
       std::swap(p, lo_p_[i]);
       std::swap(address, lo_addr_[i]);
     }

@@ -64,8 +64,11 @@ std::vector<Corner> detect_corners(const cv::Mat& grey, const CornerParams& para
 int effective_corner_margin(const CornerParams& params);
 
 // The SPE pipeline of fig. 6.4 fed in raster order with the NMS survivors. Each element
-// keeps the larger of its stored value and the incoming one (strictly larger wins, so an
-// earlier pixel keeps its place on a tie) and passes the other one down the pipeline.
+// keeps the better of its stored entry and the incoming one and passes the other down
+// the pipeline. "Better" is the larger P and, on equal P, the earlier address: a new
+// pixel always has the latest address, so for it this is "strictly larger wins", but
+// an entry pushed down by a larger P carries an earlier address than the equal entries
+// it meets further down, and must keep its place ahead of them.
 class SpeArray {
  public:
   explicit SpeArray(int n_points);

@@ -62,6 +62,40 @@ const fs::path& sequence_dir() {
   return dir;
 }
 
+// The same scene without moving objects: every pair that texture rejection keeps lies
+// on the seabed, so the plain DLT of the thesis applies.
+const fs::path& static_scene_dir() {
+  static const fs::path dir = [] {
+    const fs::path d = temp_dir("static_scene");
+    uwme::stimuli::SequenceParams p = uwme::stimuli::scene_defaults("mixed");
+    p.frames = 16;
+    p.seed = 7;
+    p.moving_objects = 0;
+    uwme::stimuli::write_sequence(uwme::stimuli::generate_sequence(p), p, d);
+    return d;
+  }();
+  return dir;
+}
+
+// Median over frames 1… of the mean grid error of mHc against gt.csv.
+double median_pose_error(const fs::path& sequence, const fs::path& out) {
+  const auto gt = uwme::stimuli::read_gt_csv(sequence / "gt.csv");
+  const auto frames = read_csv(out / "frames.csv");
+  const int m11 = column(frames[0], "m11");
+  std::vector<double> errors;
+  for (std::size_t i = 2; i < frames.size(); ++i) {  // frame 0 is the identity by definition
+    const int k = std::stoi(frames[i][0]);
+    uwme::host::Homography est, truth;
+    for (int e = 0; e < 9; ++e) {
+      est(e / 3, e % 3) = std::stod(frames[i][m11 + e]);
+      truth(e / 3, e % 3) = gt[k](e / 3, e % 3);
+    }
+    errors.push_back(uwme::host::mean_corner_error(est, truth, cv::Size(420, 288)));
+  }
+  std::sort(errors.begin(), errors.end());
+  return errors.empty() ? 1e9 : errors[errors.size() / 2];
+}
+
 std::string run_args(const fs::path& input, const fs::path& out, const std::string& extra = "") {
   return "run --model reference --quiet --input '" + input.string() + "' --out '" + out.string() + "' " + extra;
 }
@@ -170,26 +204,20 @@ TEST(Cli, ReferenceRunWritesTheContractFiles) {
 }
 
 TEST(Cli, EndToEndHomographyMatchesGroundTruth) {
+  // Texture rejection + the 8-unknown DLT (the thesis' host) on a static seabed.
   const fs::path out = temp_dir("accuracy");
-  const auto r = run_uwme_sim(run_args(sequence_dir(), out));
+  const auto r = run_uwme_sim(run_args(static_scene_dir(), out));
   ASSERT_EQ(r.status, 0) << r.err;
-  const auto gt = uwme::stimuli::read_gt_csv(sequence_dir() / "gt.csv");
-  const auto frames = read_csv(out / "frames.csv");
-  const int m11 = column(frames[0], "m11");
-  ASSERT_GT(m11, 0);
-  std::vector<double> errors;
-  for (std::size_t i = 2; i < frames.size(); ++i) {  // frame 0 is the identity by definition
-    const int k = std::stoi(frames[i][0]);
-    uwme::host::Homography est, truth;
-    for (int e = 0; e < 9; ++e) {
-      est(e / 3, e % 3) = std::stod(frames[i][m11 + e]);
-      truth(e / 3, e % 3) = gt[k](e / 3, e % 3);
-    }
-    errors.push_back(uwme::host::mean_corner_error(est, truth, cv::Size(420, 288)));
-  }
-  std::sort(errors.begin(), errors.end());
-  const double median = errors[errors.size() / 2];
-  EXPECT_LE(median, 0.5) << "median mosaic-pose error over " << errors.size() << " frames";
+  EXPECT_LE(median_pose_error(static_scene_dir(), out), 0.5);
+}
+
+TEST(Cli, EndToEndWithMovingObjectsAndRansac) {
+  // Fish are correct correspondences that do not follow the seabed, so texture cannot
+  // reject them; OpenCV's RANSAC (host.homography=ransac) can.
+  const fs::path out = temp_dir("accuracy_fish");
+  const auto r = run_uwme_sim(run_args(sequence_dir(), out, "--set host.homography=ransac"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_LE(median_pose_error(sequence_dir(), out), 0.5);
 }
 
 TEST(Cli, FramesOptionLimitsTheRun) {

@@ -1,1 +1,39 @@
-# placeholder: filled by its owner
+# Tests of the bit-accurate reference model. Expected values come from independent
+# sources only: OpenCV, the thesis' equations and tables, or brute force written in
+# the tests from the SPEC's definitions (never from output of the code under test).
+# Real images: opencv-doc's samples (UWME_OPENCV_SAMPLES_DIR).
+set(UWME_REF_TEST_LIBS uwme_reference opencv_imgcodecs opencv_imgproc opencv_core)
+
+uwme_add_gtest(test_ref_corner_detector
+  SOURCES test_corner_detector.cpp
+  LIBS ${UWME_REF_TEST_LIBS})
+
+uwme_add_gtest(test_ref_isqrt
+  SOURCES test_isqrt.cpp
+  LIBS ${UWME_REF_TEST_LIBS})
+
+# 16 shards of 2^28 radicands each, one ctest entry per shard (run them with ctest -j).
+uwme_add_gtest(test_ref_isqrt_exhaustive
+  SOURCES test_isqrt_exhaustive.cpp
+  LIBS ${UWME_REF_TEST_LIBS}
+  TIMEOUT 900)
+
+uwme_add_gtest(test_ref_mncc
+  SOURCES test_mncc.cpp
+  LIBS ${UWME_REF_TEST_LIBS})
+
+uwme_add_gtest(test_ref_prefilter_prediction
+  SOURCES test_prefilter.cpp test_prediction.cpp
+  LIBS ${UWME_REF_TEST_LIBS})
+
+uwme_add_gtest(test_ref_timing_widths
+  SOURCES test_timing.cpp test_bit_widths.cpp
+  LIBS ${UWME_REF_TEST_LIBS})
+
+uwme_add_gtest(test_ref_criteria_harris
+  SOURCES test_criteria.cpp test_harris.cpp
+  LIBS ${UWME_REF_TEST_LIBS})
+
+uwme_add_gtest(test_ref_accelerator
+  SOURCES test_accelerator.cpp
+  LIBS ${UWME_REF_TEST_LIBS})

@@ -1,1 +1,23 @@
-# placeholder: filled by its owner
+# SystemC tests. SystemC cannot elaborate twice in one process, so each simulating
+# test is an executable of its own with its own main (main -> sc_elab_and_sim ->
+# sc_main -> RUN_ALL_TESTS); gtest_main is not used here. One ctest entry per
+# executable, each with a timeout.
+
+# uwme_add_systemc_test(NAME SOURCES src... [LIBS lib...] [TIMEOUT s])
+function(uwme_add_systemc_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE uwme_systemc_common ${T_LIBS} GTest::gtest)
+  target_compile_definitions(${name} PRIVATE UWME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES
+    TIMEOUT ${T_TIMEOUT}
+    LABELS systemc
+    # Keep the kernel's copyright banner out of the test logs.
+    ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=DISABLE")
+endfunction()
+
+uwme_add_systemc_test(test_systemc_kernel SOURCES test_systemc_kernel.cpp TIMEOUT 60)

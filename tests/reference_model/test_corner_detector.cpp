@@ -1,0 +1,418 @@
+// Corner detector (thesis 6.2.1, eq. 6.1–6.4, SPEC §5) against OpenCV and brute force.
+#include "reference_model/corner_detector.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <random>
+
+#include "reference_model/bit_widths.h"
+#include "tests/reference_model/ref_test_util.h"
+
+namespace {
+
+using namespace uwme;
+using namespace uwme_test;
+
+constexpr std::uint64_t kSat34 = (std::uint64_t{1} << 34) - 1;
+
+std::vector<cv::Mat> test_images() {
+  std::vector<cv::Mat> v;
+  for (const auto& n : real_samples()) v.push_back(sample_420x288(n));
+  v.push_back(random_image(420, 288, 1234));
+  v.push_back(random_smooth_image(420, 288, 99));
+  v.push_back(random_image(61, 47, 7));  // odd, small size
+  return v;
+}
+
+// A grid of identical bright squares: many NMS survivors with exactly equal P, so the
+// N-th place falls inside a run of ties.
+cv::Mat tie_image() {
+  cv::Mat m(288, 420, CV_8UC1, cv::Scalar(40));
+  for (int gy = 0; gy < 8; ++gy)
+    for (int gx = 0; gx < 12; ++gx) {
+      const int x0 = 20 + gx * 32, y0 = 20 + gy * 32;
+      cv::rectangle(m, cv::Rect(x0, y0, 10, 10), cv::Scalar(200), cv::FILLED);
+    }
+  return m;
+}
+
+TEST(CornerDetector, PrewittMatchesFilter2D) {
+  CornerParams prm;
+  for (const cv::Mat& img : test_images()) {
+    ASSERT_FALSE(img.empty());
+    const CornernessMaps maps = compute_cornerness_maps(img, prm);
+    ASSERT_EQ(maps.width, img.cols);
+    ASSERT_EQ(maps.height, img.rows);
+    ASSERT_EQ(maps.ix.size(), static_cast<size_t>(img.cols) * img.rows);
+    ASSERT_EQ(maps.iy.size(), maps.ix.size());
+    const CvCornerness cv = cv_cornerness(img, prm.lambda, prm.p_bits);
+    int bad = 0;
+    for (int y = 1; y < img.rows - 1; ++y)
+      for (int x = 1; x < img.cols - 1; ++x) {
+        const size_t k = static_cast<size_t>(y) * img.cols + x;
+        if (maps.ix[k] != cv.ix.at<double>(y, x) || maps.iy[k] != cv.iy.at<double>(y, x)) {
+          if (++bad < 5)
+            ADD_FAILURE() << "(" << x << "," << y << ") ix " << maps.ix[k] << " vs " << cv.ix.at<double>(y, x)
+                          << ", iy " << maps.iy[k] << " vs " << cv.iy.at<double>(y, x);
+        }
+      }
+    EXPECT_EQ(bad, 0);
+  }
+}
+
+TEST(CornerDetector, MapsAreZeroOutsideTheValidRegion) {
+  // Header: values outside the valid region are 0 (1-px frame for Ix/Iy, 2-px for
+  // a, b, c and P, 3-px for the NMS flag).
+  const cv::Mat img = random_image(64, 40, 3);
+  const CornernessMaps m = compute_cornerness_maps(img, CornerParams{});
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const size_t k = static_cast<size_t>(y) * img.cols + x;
+      const int d = std::min({x, y, img.cols - 1 - x, img.rows - 1 - y});
+      if (d < 1) {
+        EXPECT_EQ(m.ix[k], 0) << x << "," << y;
+        EXPECT_EQ(m.iy[k], 0) << x << "," << y;
+      }
+      if (d < 2) {
+        EXPECT_EQ(m.a[k], 0) << x << "," << y;
+        EXPECT_EQ(m.b[k], 0) << x << "," << y;
+        EXPECT_EQ(m.c[k], 0) << x << "," << y;
+        EXPECT_EQ(m.p[k], 0u) << x << "," << y;
+      }
+      if (d < 3) { EXPECT_EQ(m.is_max[k], 0) << x << "," << y; }
+    }
+}
+
+TEST(CornerDetector, WindowSumsMatchBoxFilter) {
+  CornerParams prm;
+  for (const cv::Mat& img : test_images()) {
+    const CornernessMaps maps = compute_cornerness_maps(img, prm);
+    const CvCornerness cv = cv_cornerness(img, prm.lambda, prm.p_bits);
+    int bad = 0;
+    for (int y = 2; y < img.rows - 2; ++y)
+      for (int x = 2; x < img.cols - 2; ++x) {
+        const size_t k = static_cast<size_t>(y) * img.cols + x;
+        if (maps.a[k] != cv.a.at<double>(y, x) || maps.b[k] != cv.b.at<double>(y, x) ||
+            maps.c[k] != cv.c.at<double>(y, x)) {
+          if (++bad < 5)
+            ADD_FAILURE() << "(" << x << "," << y << ") a " << maps.a[k] << "/" << cv.a.at<double>(y, x) << " b "
+                          << maps.b[k] << "/" << cv.b.at<double>(y, x) << " c " << maps.c[k] << "/"
+                          << cv.c.at<double>(y, x);
+        }
+      }
+    EXPECT_EQ(bad, 0);
+  }
+}
+
+TEST(CornerDetector, CornernessScalarFollowsEq63And64) {
+  // Eq. 6.3: P = (a − λ)(c − λ) − b²; eq. 6.4: kept only if P > 0 and a > λ.
+  EXPECT_EQ(cornerness(2000, 0, 2000, 1000, 34), 1000000u);
+  EXPECT_EQ(cornerness(2000, 300, 3000, 1000, 34), 1000u * 2000u - 90000u);
+  EXPECT_EQ(cornerness(2000, -300, 3000, 1000, 34), 1000u * 2000u - 90000u);  // b enters squared
+  EXPECT_EQ(cornerness(2000, 1000, 2000, 1000, 34), 0u);   // P = 0: not > 0
+  EXPECT_EQ(cornerness(2000, 1001, 2000, 1000, 34), 0u);   // P < 0
+  EXPECT_EQ(cornerness(500, 0, 500, 1000, 34), 0u);        // P = 250000 > 0 but a < λ
+  EXPECT_EQ(cornerness(1000, 0, 9000, 1000, 34), 0u);      // a == λ is not > λ
+  EXPECT_EQ(cornerness(1001, 0, 9000, 1000, 34), 8000u);
+  EXPECT_EQ(cornerness(1500, 0, 1500, 0, 34), 2250000u);   // λ = 0
+  // Saturation to p_bits.
+  const std::int64_t big = (std::int64_t{1} << 24) - 1;
+  EXPECT_EQ(cornerness(big, 0, big, 1000, 34), kSat34);
+  EXPECT_EQ(cornerness(big, 0, big, 1000, 48), static_cast<std::uint64_t>((big - 1000) * (big - 1000)));
+  EXPECT_EQ(cornerness(3000, 0, 3000, 1000, 20), (1u << 20) - 1);
+  EXPECT_EQ(cornerness(2000, 0, 2000, 1000, 20), 1000000u);  // 10^6 < 2^20 - 1
+  // Random sums against the formula.
+  std::mt19937_64 rng(42);
+  std::uniform_int_distribution<std::int64_t> ac(0, (1 << 23)), bb(-(1 << 23), (1 << 23));
+  for (int i = 0; i < 100000; ++i) {
+    const std::int64_t a = ac(rng), c = ac(rng);
+    std::int64_t b = bb(rng);
+    if (b * b > a * c) b = b / 64;  // keep b² ≤ a·c often (a real Gram matrix)
+    const int lambda = static_cast<int>(rng() % 5000);
+    for (int bits : {34, 48, 30}) {
+      ASSERT_EQ(cornerness(a, b, c, lambda, bits), static_cast<std::uint64_t>(expected_p(a, b, c, lambda, bits)))
+          << a << " " << b << " " << c << " λ=" << lambda << " bits=" << bits;
+    }
+  }
+}
+
+TEST(CornerDetector, CornernessMapMatchesOpenCVForSeveralLambdas) {
+  const cv::Mat img = sample_420x288("graf1.png");
+  for (int lambda : {0, 1000, 5000, 20000}) {
+    CornerParams prm;
+    prm.lambda = lambda;
+    const CornernessMaps maps = compute_cornerness_maps(img, prm);
+    const CvCornerness cv = cv_cornerness(img, lambda, prm.p_bits);
+    int bad = 0, positive = 0;
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) {
+        const size_t k = static_cast<size_t>(y) * img.cols + x;
+        const auto want = static_cast<std::uint64_t>(cv.p.at<double>(y, x));
+        positive += want > 0;
+        if (maps.p[k] != want && ++bad < 5)
+          ADD_FAILURE() << "λ=" << lambda << " (" << x << "," << y << ") P " << maps.p[k] << " want " << want;
+      }
+    EXPECT_EQ(bad, 0) << "λ=" << lambda;
+    EXPECT_GT(positive, 100) << "λ=" << lambda;
+  }
+}
+
+TEST(CornerDetector, CornernessSaturatesToPBits) {
+  // A 0/255 checkerboard of 2-px squares drives a, c near their maxima; P of eq. 6.3
+  // then needs more than 34 bits (table 6.2's synthetic image reaches 34).
+  cv::Mat chk(40, 40, CV_8UC1);
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 40; ++x) chk.at<std::uint8_t>(y, x) = (((x / 2) + (y / 2)) % 2) ? 255 : 0;
+  for (int bits : {34, 28, 20}) {
+    CornerParams prm;
+    prm.p_bits = bits;
+    const CornernessMaps maps = compute_cornerness_maps(chk, prm);
+    const CvCornerness cv = cv_cornerness(chk, prm.lambda, bits);
+    const std::uint64_t sat = (std::uint64_t{1} << bits) - 1;
+    int saturated = 0;
+    for (size_t k = 0; k < maps.p.size(); ++k) {
+      EXPECT_LE(maps.p[k], sat);
+      saturated += maps.p[k] == sat;
+    }
+    for (int y = 0; y < chk.rows; ++y)
+      for (int x = 0; x < chk.cols; ++x)
+        ASSERT_EQ(maps.p[static_cast<size_t>(y) * chk.cols + x], static_cast<std::uint64_t>(cv.p.at<double>(y, x)))
+            << bits << " bits at " << x << "," << y;
+    EXPECT_GT(saturated, 0) << bits << " bits";
+  }
+}
+
+TEST(CornerDetector, NonMaxSuppressionMatchesDilate) {
+  CornerParams prm;
+  std::vector<cv::Mat> imgs = test_images();
+  imgs.push_back(tie_image());
+  for (const cv::Mat& img : imgs) {
+    const CornernessMaps maps = compute_cornerness_maps(img, prm);
+    // Survivor ⇔ P > 0 and P == dilate(P), with the implementation's own P map...
+    cv::Mat pm(img.rows, img.cols, CV_64F);
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) pm.at<double>(y, x) = static_cast<double>(maps.p[static_cast<size_t>(y) * img.cols + x]);
+    cv::Mat dil;
+    cv::dilate(pm, dil, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+    // ...and with the independent one.
+    const CvCornerness cv = cv_cornerness(img, prm.lambda, prm.p_bits);
+    int bad = 0, survivors = 0;
+    for (int y = 3; y < img.rows - 3; ++y)
+      for (int x = 3; x < img.cols - 3; ++x) {
+        const size_t k = static_cast<size_t>(y) * img.cols + x;
+        const double v = pm.at<double>(y, x);
+        const int want = (v > 0 && v == dil.at<double>(y, x)) ? 1 : 0;
+        survivors += want;
+        if ((maps.is_max[k] != want || maps.is_max[k] != cv.is_max.at<std::uint8_t>(y, x)) && ++bad < 5)
+          ADD_FAILURE() << "(" << x << "," << y << ") is_max " << int(maps.is_max[k]) << " want " << want;
+      }
+    EXPECT_EQ(bad, 0);
+    if (img.cols > 100) { EXPECT_GT(survivors, 20); }
+  }
+}
+
+TEST(CornerDetector, EffectiveMarginIsAtLeastThree) {
+  CornerParams p;
+  for (int m : {-5, 0, 1, 2, 3, 4, 14, 20}) {
+    p.margin = m;
+    EXPECT_EQ(effective_corner_margin(p), std::max(m, 3)) << m;
+  }
+}
+
+void expect_same_corners(const std::vector<Corner>& got, const std::vector<BfCorner>& want, int width,
+                         const std::string& what) {
+  ASSERT_EQ(got.size(), want.size()) << what;
+  for (size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].x, want[i].x) << what << " #" << i;
+    EXPECT_EQ(got[i].y, want[i].y) << what << " #" << i;
+    EXPECT_EQ(got[i].p, static_cast<std::uint64_t>(want[i].p)) << what << " #" << i;
+    EXPECT_EQ(got[i].address, static_cast<std::uint32_t>(want[i].y * width + want[i].x)) << what << " #" << i;
+  }
+}
+
+TEST(CornerDetector, DetectCornersIsTheStableSortOfSurvivors) {
+  std::vector<cv::Mat> imgs = test_images();
+  imgs.push_back(tie_image());
+  for (size_t i = 0; i < imgs.size(); ++i) {
+    const cv::Mat& img = imgs[i];
+    for (int n : {1, 10, 100, 200}) {
+      for (int margin : {14, 3, 0, 20}) {
+        if (img.cols < 100 && margin > 14) continue;
+        CornerParams prm;
+        prm.n_points = n;
+        prm.margin = margin;
+        const CvCornerness cv = cv_cornerness(img, prm.lambda, prm.p_bits);
+        const auto want = best_n_stable(survivors_raster(cv, margin), n);
+        expect_same_corners(detect_corners(img, prm), want, img.cols,
+                            "image " + std::to_string(i) + " N=" + std::to_string(n) + " margin=" + std::to_string(margin));
+      }
+    }
+  }
+}
+
+TEST(CornerDetector, DetectCornersTiesGoToTheEarlierPixel) {
+  const cv::Mat img = tie_image();
+  CornerParams prm;
+  prm.n_points = 100;
+  const CvCornerness cv = cv_cornerness(img, prm.lambda, prm.p_bits);
+  const auto surv = survivors_raster(cv, prm.margin);
+  ASSERT_GT(surv.size(), 150u);
+  // The 100-th place must fall inside a run of equal P (else this test proves nothing).
+  auto sorted = best_n_stable(surv, static_cast<int>(surv.size()));
+  ASSERT_EQ(sorted[99].p, sorted[100].p) << "tie image does not put a tie at the cut";
+  expect_same_corners(detect_corners(img, prm), best_n_stable(surv, 100), img.cols, "tie image");
+}
+
+// Feeding the survivors, in raster order, to either SPE array gives the stable sort.
+template <class Array>
+std::vector<Corner> feed(Array& arr, const std::vector<BfCorner>& s, int width) {
+  for (const auto& c : s) arr.push(static_cast<std::uint64_t>(c.p), static_cast<std::uint32_t>(c.y * width + c.x));
+  return arr.contents(width);
+}
+
+TEST(CornerDetector, SpeArraysKeepTheNBestOfRealImages) {
+  std::vector<cv::Mat> imgs = test_images();
+  imgs.push_back(tie_image());
+  for (size_t i = 0; i < imgs.size(); ++i) {
+    const cv::Mat& img = imgs[i];
+    const CvCornerness cv = cv_cornerness(img, 1000, 34);
+    const auto surv = survivors_raster(cv, 14);
+    for (int n : {2, 10, 100, 200}) {
+      const auto want = best_n_stable(surv, n);
+      SpeArray full(n);
+      EXPECT_EQ(full.size(), n);
+      expect_same_corners(feed(full, surv, img.cols), want, img.cols, "full, image " + std::to_string(i));
+      TimeSharedSpeArray ts(n);
+      EXPECT_EQ(ts.elements(), n / 2);
+      expect_same_corners(feed(ts, surv, img.cols), want, img.cols, "time-shared, image " + std::to_string(i));
+    }
+  }
+}
+
+// Compare the contents of an SPE array with the stable sort; returns true if equal.
+bool same_corners(const std::vector<Corner>& got, const std::vector<BfCorner>& want, int width) {
+  if (got.size() != want.size()) return false;
+  for (size_t i = 0; i < got.size(); ++i)
+    if (got[i].x != want[i].x || got[i].y != want[i].y || got[i].p != static_cast<std::uint64_t>(want[i].p) ||
+        got[i].address != static_cast<std::uint32_t>(want[i].y * width + want[i].x))
+      return false;
+  return true;
+}
+
+template <class Array>
+void random_streams_with_ties() {
+  std::mt19937 rng(2024);
+  const int width = 420;
+  int failed = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int n = 2 * (1 + static_cast<int>(rng() % 60));           // even N from 2 to 120
+    const int len = static_cast<int>(rng() % 400);                  // fewer or more than N
+    const int distinct = 1 + static_cast<int>(rng() % 6);           // very few values: many ties
+    std::vector<BfCorner> s;
+    for (int i = 0; i < len; ++i) {
+      const int addr = i * 7 + static_cast<int>(rng() % 7);         // increasing: raster order
+      s.push_back({addr % width, addr / width, 1 + static_cast<std::int64_t>(rng() % distinct) * 1000});
+    }
+    const auto want = best_n_stable(s, n);
+    Array arr(n);
+    if (!same_corners(feed(arr, s, width), want, width) && ++failed <= 3) {
+      ADD_FAILURE() << "trial " << trial << ": N=" << n << ", " << len << " pushes, " << distinct << " distinct P";
+      expect_same_corners(arr.contents(width), want, width, "trial " + std::to_string(trial));
+    }
+  }
+  EXPECT_EQ(failed, 0) << "of 300 trials";
+}
+
+TEST(CornerDetector, SpeArrayOnRandomStreamsWithManyTies) { random_streams_with_ties<SpeArray>(); }
+TEST(CornerDetector, TimeSharedSpeArrayOnRandomStreamsWithManyTies) { random_streams_with_ties<TimeSharedSpeArray>(); }
+
+// The smallest case of a tie displaced down the pipeline: P = 5 at addresses 0 and 1,
+// then P = 9 at address 2, N = 2. The stable sort keeps {9@2, 5@0}: the earlier of the
+// two 5s. An element that lets only a strictly larger value in also keeps the later 5
+// against the earlier one pushed down by the 9, and the earlier one is dropped.
+TEST(CornerDetector, SpeArraysKeepTheEarlierOfTiesPushedDown) {
+  const std::vector<BfCorner> stream = {{0, 0, 5}, {1, 0, 5}, {2, 0, 9}};
+  const std::vector<BfCorner> want = {{2, 0, 9}, {0, 0, 5}};
+  SpeArray full(2);
+  expect_same_corners(feed(full, stream, 420), want, 420, "SpeArray N=2");
+  TimeSharedSpeArray ts(2);
+  expect_same_corners(feed(ts, stream, 420), want, 420, "TimeSharedSpeArray N=2");
+  // N = 4, two runs of ties pushed down twice.
+  const std::vector<BfCorner> s2 = {{0, 0, 3}, {1, 0, 3}, {2, 0, 3}, {3, 0, 7}, {4, 0, 8}, {5, 0, 3}};
+  const std::vector<BfCorner> w2 = {{4, 0, 8}, {3, 0, 7}, {0, 0, 3}, {1, 0, 3}};
+  SpeArray f4(4);
+  expect_same_corners(feed(f4, s2, 420), w2, 420, "SpeArray N=4");
+  TimeSharedSpeArray t4(4);
+  expect_same_corners(feed(t4, s2, 420), w2, 420, "TimeSharedSpeArray N=4");
+}
+
+TEST(CornerDetector, SpeArraysClearOnVsync) {
+  SpeArray full(8);
+  TimeSharedSpeArray ts(8);
+  for (int i = 0; i < 20; ++i) {
+    full.push(100 + i, i);
+    ts.push(100 + i, i);
+  }
+  EXPECT_EQ(full.contents(420).size(), 8u);
+  EXPECT_EQ(ts.contents(420).size(), 8u);
+  full.clear();
+  ts.clear();
+  EXPECT_TRUE(full.contents(420).empty());
+  EXPECT_TRUE(ts.contents(420).empty());
+  // Fewer pushes than elements: only the filled ones, best first.
+  full.push(5, 10);
+  full.push(9, 11);
+  full.push(5, 12);
+  ts.push(5, 10);
+  ts.push(9, 11);
+  ts.push(5, 12);
+  const std::vector<BfCorner> want = {{11, 0, 9}, {10, 0, 5}, {12, 0, 5}};
+  expect_same_corners(full.contents(420), want, 420, "full after clear");
+  expect_same_corners(ts.contents(420), want, 420, "time-shared after clear");
+}
+
+TEST(CornerDetector, TimeSharedDetectorGivesTheSameCorners) {
+  for (const cv::Mat& img : {sample_420x288("aero1.jpg"), tie_image()}) {
+    CornerParams prm;
+    prm.n_points = 100;
+    const CvCornerness cv = cv_cornerness(img, prm.lambda, prm.p_bits);
+    const auto want = best_n_stable(survivors_raster(cv, prm.margin), prm.n_points);
+    prm.spe_mode = SpeMode::TimeShared;
+    expect_same_corners(detect_corners(img, prm), want, img.cols, "time-shared detect_corners");
+  }
+}
+
+TEST(CornerDetector, IntermediateMagnitudesFitTable61) {
+  // Table 6.1 for 8-bit pixels: Prewitt products 20 bits, sums 24 bits, P 48 bits.
+  const std::int64_t lim_prod = std::int64_t{1} << widths::prewitt_product_bits();
+  const std::int64_t lim_sum = std::int64_t{1} << widths::window_sum_bits();
+  std::int64_t max_prod = 0, max_sum = 0, max_b = 0;
+  std::vector<cv::Mat> imgs = test_images();
+  cv::Mat chk(32, 32, CV_8UC1);  // worst case: 0/255 checkerboard
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x) chk.at<std::uint8_t>(y, x) = ((x + y) % 2) ? 255 : 0;
+  imgs.push_back(chk);
+  cv::Mat step(32, 32, CV_8UC1, cv::Scalar(0));  // a diagonal step: Ix = Iy = 765 at once
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x)
+      if (x >= 16 && y >= 16) step.at<std::uint8_t>(y, x) = 255;
+  imgs.push_back(step);
+  for (const cv::Mat& img : imgs) {
+    const CornernessMaps m = compute_cornerness_maps(img, CornerParams{});
+    for (size_t k = 0; k < m.ix.size(); ++k) {
+      const std::int64_t ix = m.ix[k], iy = m.iy[k];
+      max_prod = std::max({max_prod, ix * ix, iy * iy, std::abs(ix * iy)});
+      max_sum = std::max({max_sum, std::int64_t{m.a[k]}, std::int64_t{m.c[k]}});
+      max_b = std::max(max_b, std::abs(std::int64_t{m.b[k]}));
+      EXPECT_LT(m.p[k], std::uint64_t{1} << widths::kCornernessBits);
+    }
+  }
+  EXPECT_LT(max_prod, lim_prod);
+  EXPECT_LT(max_sum, lim_sum);
+  EXPECT_LT(max_b, lim_sum);
+  EXPECT_GE(max_prod, 765 * 765 / 2) << "the worst-case images should come close to the bound";
+}
+
+}  // namespace
