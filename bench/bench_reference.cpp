@@ -73,24 +73,35 @@ int reference_matches(const Frames& f, const std::vector<cv::Point>& points) {
 }
 
 // --- the same work with OpenCV primitives -----------------------------------------------
+// Written as an OpenCV user would for speed: buffers reused across frames, the
+// filters in float (exact here: every value is an integer below 2^24), P in double.
 std::vector<cv::Point> opencv_corners(const cv::Mat& grey) {
   static const cv::Mat prewitt_h = (cv::Mat_<float>(3, 3) << -1, 0, 1, -1, 0, 1, -1, 0, 1);
   static const cv::Mat prewitt_v = (cv::Mat_<float>(3, 3) << -1, -1, -1, 0, 0, 0, 1, 1, 1);
-  cv::Mat ix, iy;
+  thread_local cv::Mat ix, iy, xx, xy, yy, a, b, c, a64, b64, c64, p, bb, keep, pk, dilated;
   cv::filter2D(grey, ix, CV_32F, prewitt_h, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
   cv::filter2D(grey, iy, CV_32F, prewitt_v, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
-  cv::Mat xx = ix.mul(ix), xy = ix.mul(iy), yy = iy.mul(iy), a, b, c;
-  cv::boxFilter(xx, a, CV_64F, cv::Size(3, 3), cv::Point(-1, -1), false);
-  cv::boxFilter(xy, b, CV_64F, cv::Size(3, 3), cv::Point(-1, -1), false);
-  cv::boxFilter(yy, c, CV_64F, cv::Size(3, 3), cv::Point(-1, -1), false);
-  cv::Mat p = (a - kLambda).mul(c - kLambda) - b.mul(b);
-  cv::Mat keep = (p > 0) & (a > kLambda);
-  cv::Mat pk = cv::Mat::zeros(p.size(), CV_64F);
+  cv::multiply(ix, ix, xx);
+  cv::multiply(ix, iy, xy);
+  cv::multiply(iy, iy, yy);
+  cv::boxFilter(xx, a, CV_32F, cv::Size(3, 3), cv::Point(-1, -1), false);
+  cv::boxFilter(xy, b, CV_32F, cv::Size(3, 3), cv::Point(-1, -1), false);
+  cv::boxFilter(yy, c, CV_32F, cv::Size(3, 3), cv::Point(-1, -1), false);
+  a.convertTo(a64, CV_64F, 1.0, -kLambda);
+  c.convertTo(c64, CV_64F, 1.0, -kLambda);
+  b.convertTo(b64, CV_64F);
+  cv::multiply(a64, c64, p);
+  cv::multiply(b64, b64, bb);
+  cv::subtract(p, bb, p);
+  cv::compare(a64, 0, keep, cv::CMP_GT);  // a > λ
+  pk.create(p.size(), CV_64F);
+  pk.setTo(0);
   p.copyTo(pk, keep);
-  cv::Mat dilated;
-  cv::dilate(pk, dilated, cv::Mat::ones(3, 3, CV_8U));
+  cv::max(pk, 0, pk);  // P > 0
+  cv::dilate(pk, dilated, cv::Mat());  // 3×3 maximum for the non-maximum suppression
   const int m = (kSearch - 1) / 2;
-  std::vector<std::pair<double, int>> cand;
+  thread_local std::vector<std::pair<double, int>> cand;
+  cand.clear();
   for (int y = m; y < grey.rows - m; ++y) {
     const double* pr = pk.ptr<double>(y);
     const double* dr = dilated.ptr<double>(y);
@@ -169,8 +180,12 @@ BENCHMARK(BM_OpenCV_Matches100)->Unit(benchmark::kMillisecond);
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
-    for (const auto& r : runs)
-      if (!r.error_occurred && r.run_type == Run::RT_Iteration) times[r.benchmark_name()] = r.GetAdjustedRealTime();
+    // Plain runs, or the median when --benchmark_repetitions is used.
+    for (const auto& r : runs) {
+      if (r.error_occurred) continue;
+      if (r.run_type == Run::RT_Iteration || (r.run_type == Run::RT_Aggregate && r.aggregate_name == "median"))
+        times[r.run_name.function_name] = r.GetAdjustedRealTime();
+    }
     ConsoleReporter::ReportRuns(runs);
   }
   std::map<std::string, double> times;

@@ -1,9 +1,11 @@
 #include "reference_model/corner_detector.h"
 
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 
 #include "reference_model/bit_widths.h"
+#include "reference_model/simd.h"
 
 namespace uwme {
 
@@ -117,10 +119,12 @@ struct Workspace {
   std::vector<float> xx[3], xy[3], yy[3];  // product rows, ring indexed by row % 3
   std::vector<double> p[3];                // P rows, ring indexed by row % 3
   std::vector<float> col_xx, col_xy, col_yy;
+  std::vector<std::uint8_t> flags;         // NMS survivors of one row
   std::vector<std::pair<std::uint64_t, std::uint32_t>> candidates;
 };
 
 // Prewitt (eq. 6.1) and the three products for one row.
+UWME_MULTIVERSION
 void products(const std::uint8_t* __restrict up, const std::uint8_t* __restrict mid,
               const std::uint8_t* __restrict dn, int w, float* __restrict xx, float* __restrict xy,
               float* __restrict yy) {
@@ -135,9 +139,38 @@ void products(const std::uint8_t* __restrict up, const std::uint8_t* __restrict 
   }
 }
 
+UWME_MULTIVERSION
 void column_sum(const float* __restrict r0, const float* __restrict r1, const float* __restrict r2, int w,
                 float* __restrict out) {
   for (int x = 0; x < w; ++x) out[x] = r0[x] + r1[x] + r2[x];
+}
+
+// a, b, c as horizontal 3-sums of the column sums (eq. 6.2), then P (eq. 6.3/6.4).
+UWME_MULTIVERSION
+void cornerness(const float* __restrict cx, const float* __restrict cxy, const float* __restrict cy, int w,
+                double lambda, double limit, double* __restrict p) {
+  p[0] = p[1] = p[w - 2] = p[w - 1] = 0;
+  for (int x = 2; x + 2 < w; ++x) {
+    const double a = static_cast<double>(cx[x - 1] + cx[x] + cx[x + 1]);
+    const double b = static_cast<double>(cxy[x - 1] + cxy[x] + cxy[x + 1]);
+    const double c = static_cast<double>(cy[x - 1] + cy[x] + cy[x + 1]);
+    const double v = (a - lambda) * (c - lambda) - b * b;  // eq. 6.3
+    const bool keep = v > 0 && a > lambda;                 // eq. 6.4
+    p[x] = keep ? (v < limit ? v : limit) : 0.0;           // saturating P register
+  }
+}
+
+// Non-maximum suppression flags for x in [x0, x1): P > 0 and not below any neighbour.
+UWME_MULTIVERSION
+void nms_flags(const double* __restrict up, const double* __restrict mid, const double* __restrict dn, int x0,
+               int x1, std::uint8_t* __restrict flags) {
+  for (int x = x0; x < x1; ++x) {
+    const double p = mid[x];
+    // Bitwise & (not &&) so that the loop has no branches and vectorises.
+    const bool keep = (p > 0) & (p >= up[x - 1]) & (p >= up[x]) & (p >= up[x + 1]) & (p >= mid[x - 1]) &
+                      (p >= mid[x + 1]) & (p >= dn[x - 1]) & (p >= dn[x]) & (p >= dn[x + 1]);
+    flags[x] = static_cast<std::uint8_t>(keep);
+  }
 }
 
 void product_row(const cv::Mat& grey, int y, Workspace& ws) {
@@ -150,21 +183,8 @@ void cornerness_row(int y, int w, const CornerParams& params, Workspace& ws) {
   column_sum(ws.xx[up].data(), ws.xx[mid].data(), ws.xx[dn].data(), w, ws.col_xx.data());
   column_sum(ws.xy[up].data(), ws.xy[mid].data(), ws.xy[dn].data(), w, ws.col_xy.data());
   column_sum(ws.yy[up].data(), ws.yy[mid].data(), ws.yy[dn].data(), w, ws.col_yy.data());
-  const float* __restrict cx = ws.col_xx.data();
-  const float* __restrict cxy = ws.col_xy.data();
-  const float* __restrict cy = ws.col_yy.data();
-  double* __restrict p = ws.p[y % 3].data();
-  const double lambda = params.lambda;
-  const double limit = static_cast<double>((std::uint64_t{1} << params.p_bits) - 1);
-  p[0] = p[1] = p[w - 2] = p[w - 1] = 0;
-  for (int x = 2; x + 2 < w; ++x) {
-    const double a = static_cast<double>(cx[x - 1] + cx[x] + cx[x + 1]);
-    const double b = static_cast<double>(cxy[x - 1] + cxy[x] + cxy[x + 1]);
-    const double c = static_cast<double>(cy[x - 1] + cy[x] + cy[x + 1]);
-    const double v = (a - lambda) * (c - lambda) - b * b;  // eq. 6.3
-    const bool keep = v > 0 && a > lambda;                 // eq. 6.4
-    p[x] = keep ? (v < limit ? v : limit) : 0.0;           // saturating P register
-  }
+  cornerness(ws.col_xx.data(), ws.col_xy.data(), ws.col_yy.data(), w, params.lambda,
+             static_cast<double>((std::uint64_t{1} << params.p_bits) - 1), ws.p[y % 3].data());
 }
 
 }  // namespace
@@ -186,6 +206,7 @@ std::vector<Corner> detect_corners(const cv::Mat& grey, const CornerParams& para
   ws.col_xx.resize(static_cast<std::size_t>(w));
   ws.col_xy.resize(static_cast<std::size_t>(w));
   ws.col_yy.resize(static_cast<std::size_t>(w));
+  ws.flags.assign(static_cast<std::size_t>(w), 0);
   ws.candidates.clear();
 
   // Row y of products needs pixel rows y±1; P of row y needs products y±1; the
@@ -198,16 +219,20 @@ std::vector<Corner> detect_corners(const cv::Mat& grey, const CornerParams& para
     cornerness_row(y, w, params, ws);
     const int centre = y - 1;  // its P neighbourhood (rows y-2..y) is complete now
     if (centre < margin || centre + margin >= h) continue;
-    const double* up = ws.p[(centre - 1) % 3].data();
+    nms_flags(ws.p[(centre - 1) % 3].data(), ws.p[centre % 3].data(), ws.p[(centre + 1) % 3].data(), margin,
+              w - margin, ws.flags.data());
     const double* mid = ws.p[centre % 3].data();
-    const double* dn = ws.p[(centre + 1) % 3].data();
-    for (int x = margin; x + margin < w; ++x) {
-      const double p = mid[x];
-      if (p == 0) continue;
-      if (up[x - 1] > p || up[x] > p || up[x + 1] > p || mid[x - 1] > p || mid[x + 1] > p || dn[x - 1] > p ||
-          dn[x] > p || dn[x + 1] > p)
+    const std::uint8_t* flags = ws.flags.data();
+    for (int x = margin; x + margin < w;) {
+      // Survivors are sparse: skip eight clear flags at a time.
+      std::uint64_t word;
+      if (x + 8 <= w - margin && (std::memcpy(&word, flags + x, 8), word == 0)) {
+        x += 8;
         continue;
-      ws.candidates.emplace_back(static_cast<std::uint64_t>(p), static_cast<std::uint32_t>(centre * w + x));
+      }
+      if (flags[x])
+        ws.candidates.emplace_back(static_cast<std::uint64_t>(mid[x]), static_cast<std::uint32_t>(centre * w + x));
+      ++x;
     }
   }
 

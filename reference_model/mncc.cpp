@@ -5,8 +5,12 @@
 #include <limits>
 #include <stdexcept>
 
+#include "reference_model/simd.h"
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#endif
+#if UWME_HAVE_AVX2_DISPATCH
+#include <immintrin.h>
 #endif
 
 #include <fmt/format.h>
@@ -137,6 +141,60 @@ Sum3Line sum3_kernel(int n_even) {
     default: return sum3_line<8>;
   }
 }
+
+#if UWME_HAVE_AVX2_DISPATCH
+// The same sum, sixteen candidates at a time with 256-bit registers. The 256-bit unpack
+// works within 128-bit lanes, so s0 holds candidates u0..3 | u0+8..11 and s1 holds
+// u0+4..7 | u0+12..15; the stores put them back in order. k_pad is a multiple of 16.
+__attribute__((target("avx2"))) void broadcast_pairs_avx2(const std::int16_t* cw, int n, int n_even,
+                                                           __m256i* coeff) {
+  const int pairs = n_even / 2;
+  for (int i = 0; i < n; ++i)
+    for (int jp = 0; jp < pairs; ++jp) {
+      const std::uint32_t lo = static_cast<std::uint16_t>(cw[i * n_even + 2 * jp]);
+      const std::uint32_t hi = static_cast<std::uint16_t>(cw[i * n_even + 2 * jp + 1]);
+      coeff[i * pairs + jp] = _mm256_set1_epi32(static_cast<int>(lo | (hi << 16)));
+    }
+}
+
+template <int PAIRS>
+__attribute__((target("avx2"))) void sum3_line_avx2(const __m256i* coeff, int n, const std::int16_t* region,
+                                                     int stride, int k_pad, std::int32_t* acc) {
+  for (int u0 = 0; u0 < k_pad; u0 += 16) {
+    __m256i s0 = _mm256_setzero_si256(), s1 = _mm256_setzero_si256();
+    for (int i = 0; i < n; ++i) {
+      const std::int16_t* row = region + static_cast<std::ptrdiff_t>(i) * stride + u0;
+      const __m256i* c = coeff + i * PAIRS;
+      for (int jp = 0; jp < PAIRS; ++jp) {
+        const __m256i r0 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + 2 * jp));
+        const __m256i r1 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + 2 * jp + 1));
+        s0 = _mm256_add_epi32(s0, _mm256_madd_epi16(c[jp], _mm256_unpacklo_epi16(r0, r1)));
+        s1 = _mm256_add_epi32(s1, _mm256_madd_epi16(c[jp], _mm256_unpackhi_epi16(r0, r1)));
+      }
+    }
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(acc + u0), _mm256_permute2x128_si256(s0, s1, 0x20));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(acc + u0 + 8), _mm256_permute2x128_si256(s0, s1, 0x31));
+  }
+}
+
+using Sum3Block = void (*)(const __m256i*, int, const std::int16_t*, int, int, std::int32_t*);
+Sum3Block sum3_kernel_avx2(int n_even) {
+  switch (n_even / 2) {
+    case 2: return sum3_line_avx2<2>;
+    case 3: return sum3_line_avx2<3>;
+    case 4: return sum3_line_avx2<4>;
+    case 5: return sum3_line_avx2<5>;
+    case 6: return sum3_line_avx2<6>;
+    case 7: return sum3_line_avx2<7>;
+    default: return sum3_line_avx2<8>;
+  }
+}
+
+bool cpu_has_avx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+#endif
 #else
 // Portable version of the same sum (no SIMD).
 void sum3_line_scalar(const std::int16_t* cw, int n, int n_even, const std::int16_t* region, int stride, int k_pad,
@@ -156,8 +214,32 @@ struct MatchWorkspace {
   std::vector<std::int16_t> region;  // search window, int16, padded rows
   std::vector<std::int32_t> sum3;    // per candidate, padded rows
   std::vector<std::int64_t> integral, integral_sq;
-  std::vector<double> estimate, bound;  // per candidate: real-valued score and its error bound
+  std::vector<double> s3, s4, s5;           // per candidate, as doubles (exact: < 2^53)
+  std::vector<double> estimate, bound, lower;  // real-valued score, its error bound, score − bound
 };
+
+// The floating-point screen of the PPE (see match_point). Every input is an integer
+// below 2^53, so num and the reference variance are exact; only the root and the
+// quotient are rounded, far inside the bound. Flat windows get −inf.
+UWME_MULTIVERSION
+void screen_candidates(const double* __restrict s3, const double* __restrict s4, const double* __restrict s5,
+                       int count, double n2, double sum1, double var_c, double* __restrict estimate,
+                       double* __restrict bound, double* __restrict lower) {
+  constexpr double kOne = static_cast<double>(widths::kScoreOne);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < count; ++i) {
+    const double num = n2 * s3[i] - sum1 * s5[i];
+    const double var_r = n2 * s4[i] - s5[i] * s5[i];
+    const double d = var_c * var_r;
+    const double root = std::sqrt(d);
+    const bool valid = d > 0;
+    const double r = valid ? num * kOne / root : -kInf;
+    const double e = root > 2 ? 1.0 + kOne / (root - 1.0) + 1e-6 : kInf;
+    estimate[i] = r;
+    bound[i] = valid ? e : 0.0;
+    lower[i] = valid ? r - e : -kInf;
+  }
+}
 }  // namespace
 
 MatchResult match_point(const cv::Mat& current, const cv::Mat& reference, cv::Point point, cv::Point search_centre,
@@ -168,7 +250,7 @@ MatchResult match_point(const cv::Mat& current, const cv::Mat& reference, cv::Po
   check_window(reference, search_centre.x, search_centre.y, p, "search");
   const int side = 2 * p + 1;
   const int k = candidates_per_line(params);
-  const int k_pad = (k + 7) & ~7;        // candidate columns rounded up for the vector unit
+  const int k_pad = (k + 15) & ~15;      // candidate columns rounded up for the vector unit
   const int stride = k_pad + n + 1;      // > side; padding columns are zero
   MatchResult result;
   result.cx = point.x;
@@ -202,12 +284,24 @@ MatchResult match_point(const cv::Mat& current, const cv::Mat& reference, cv::Po
   // sum3 for a whole line of candidates at once: each current pixel multiplies a run of
   // reference pixels (the broadcast of the linear array).
 #if defined(__SSE2__)
-  __m128i coeff[15 * 8];
-  broadcast_pairs(cw, n, n_even, coeff);
-  const Sum3Line line = sum3_kernel(n_even);
-  for (int v = 0; v < k; ++v)
-    line(coeff, n, &ws.region[static_cast<std::size_t>(v) * stride], stride, k_pad,
-         &ws.sum3[static_cast<std::size_t>(v) * k_pad]);
+#if UWME_HAVE_AVX2_DISPATCH
+  if (cpu_has_avx2()) {
+    alignas(32) __m256i coeff[15 * 8];
+    broadcast_pairs_avx2(cw, n, n_even, coeff);
+    const Sum3Block line = sum3_kernel_avx2(n_even);
+    for (int v = 0; v < k; ++v)
+      line(coeff, n, &ws.region[static_cast<std::size_t>(v) * stride], stride, k_pad,
+           &ws.sum3[static_cast<std::size_t>(v) * k_pad]);
+  } else
+#endif
+  {
+    __m128i coeff[15 * 8];
+    broadcast_pairs(cw, n, n_even, coeff);
+    const Sum3Line line = sum3_kernel(n_even);
+    for (int v = 0; v < k; ++v)
+      line(coeff, n, &ws.region[static_cast<std::size_t>(v) * stride], stride, k_pad,
+           &ws.sum3[static_cast<std::size_t>(v) * k_pad]);
+  }
 #else
   for (int v = 0; v < k; ++v)
     sum3_line_scalar(cw, n, n_even, &ws.region[static_cast<std::size_t>(v) * stride], stride, k_pad,
@@ -215,8 +309,11 @@ MatchResult match_point(const cv::Mat& current, const cv::Mat& reference, cv::Po
 #endif
   // sum4/sum5 from integral images of the search window.
   const int is = side + 1;
-  ws.integral.assign(static_cast<std::size_t>(is) * is, 0);
-  ws.integral_sq.assign(static_cast<std::size_t>(is) * is, 0);
+  ws.integral.resize(static_cast<std::size_t>(is) * is);
+  ws.integral_sq.resize(static_cast<std::size_t>(is) * is);
+  for (int x = 0; x < is; ++x) ws.integral[static_cast<std::size_t>(x)] = ws.integral_sq[static_cast<std::size_t>(x)] = 0;
+  for (int y = 1; y < is; ++y)
+    ws.integral[static_cast<std::size_t>(y) * is] = ws.integral_sq[static_cast<std::size_t>(y) * is] = 0;
   for (int y = 0; y < side; ++y) {
     std::int64_t row = 0, row_sq = 0;
     for (int x = 0; x < side; ++x) {
@@ -239,31 +336,25 @@ MatchResult match_point(const cv::Mat& current, const cv::Mat& reference, cv::Po
   // could still be the maximum, and only those go through the exact PPE arithmetic, in
   // scan order (a later candidate must be strictly better to replace the best). The
   // result is exactly that of evaluating every candidate (candidate_scores).
-  const std::int64_t n2 = std::int64_t{n} * n;
   const int candidates = k * k;
+  ws.s3.resize(static_cast<std::size_t>(candidates));
+  ws.s4.resize(static_cast<std::size_t>(candidates));
+  ws.s5.resize(static_cast<std::size_t>(candidates));
   ws.bound.resize(static_cast<std::size_t>(candidates));
   ws.estimate.resize(static_cast<std::size_t>(candidates));
-  double best_lower = -std::numeric_limits<double>::infinity();
+  ws.lower.resize(static_cast<std::size_t>(candidates));
   for (int v = 0; v < k; ++v)
     for (int u = 0; u < k; ++u) {
-      const int i = v * k + u;
-      const std::int64_t s3 = ws.sum3[static_cast<std::size_t>(v) * k_pad + u];
-      const std::int64_t s4 = box(ws.integral_sq, u, v), s5 = box(ws.integral, u, v);
-      const std::int64_t num = n2 * s3 - sum1 * s5;
-      const double d = static_cast<double>(n2 * sum2 - sum1 * sum1) * static_cast<double>(n2 * s4 - s5 * s5);
-      if (d <= 0) {  // zero variance: never a winner
-        ws.estimate[static_cast<std::size_t>(i)] = -std::numeric_limits<double>::infinity();
-        ws.bound[static_cast<std::size_t>(i)] = 0;
-        continue;
-      }
-      const double root = std::sqrt(d);
-      const double r = static_cast<double>(num) * static_cast<double>(widths::kScoreOne) / root;
-      const double e = root > 2 ? 1.0 + static_cast<double>(widths::kScoreOne) / (root - 1.0) + 1e-6
-                                : std::numeric_limits<double>::infinity();
-      ws.estimate[static_cast<std::size_t>(i)] = r;
-      ws.bound[static_cast<std::size_t>(i)] = e;
-      best_lower = std::max(best_lower, r - e);
+      const std::size_t i = static_cast<std::size_t>(v * k + u);
+      ws.s3[i] = ws.sum3[static_cast<std::size_t>(v) * k_pad + u];
+      ws.s4[i] = static_cast<double>(box(ws.integral_sq, u, v));
+      ws.s5[i] = static_cast<double>(box(ws.integral, u, v));
     }
+  screen_candidates(ws.s3.data(), ws.s4.data(), ws.s5.data(), candidates, static_cast<double>(n) * n,
+                    static_cast<double>(sum1), static_cast<double>(std::int64_t{n} * n * sum2 - sum1 * sum1),
+                    ws.estimate.data(), ws.bound.data(), ws.lower.data());
+  double best_lower = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < candidates; ++i) best_lower = std::max(best_lower, ws.lower[static_cast<std::size_t>(i)]);
   for (int v = 0; v < k; ++v)
     for (int u = 0; u < k; ++u) {
       const int i = v * k + u;
