@@ -12,3 +12,7 @@ add_library(uwme_reference
   timing.cpp)
 target_include_directories(uwme_reference PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uwme_reference PUBLIC opencv_core opencv_imgproc PRIVATE fmt::fmt)
+# The kernels never read errno or floating-point exception flags; without them the
+# compiler may vectorise the square roots and selects of the PPE screen. (No
+# reassociation: results stay exactly those of the source.)
+target_compile_options(uwme_reference PRIVATE -fno-math-errno -fno-trapping-math)

@@ -213,7 +213,7 @@ void sum3_line_scalar(const std::int16_t* cw, int n, int n_even, const std::int1
 struct MatchWorkspace {
   std::vector<std::int16_t> region;  // search window, int16, padded rows
   std::vector<std::int32_t> sum3;    // per candidate, padded rows
-  std::vector<std::int64_t> integral, integral_sq;
+  std::vector<std::int32_t> col, col_sq;  // column sums of n search-window rows
   std::vector<double> s3, s4, s5;           // per candidate, as doubles (exact: < 2^53)
   std::vector<double> estimate, bound, lower;  // real-valued score, its error bound, score − bound
 };
@@ -233,9 +233,11 @@ void screen_candidates(const double* __restrict s3, const double* __restrict s4,
     const double d = var_c * var_r;
     const double root = std::sqrt(d);
     const bool valid = d > 0;
-    const double r = valid ? num * kOne / root : -kInf;
-    const double e = root > 2 ? 1.0 + kOne / (root - 1.0) + 1e-6 : kInf;
-    estimate[i] = r;
+    const bool bounded = root > 2;
+    // Selected denominators, so that no division can trap and the loop has no branches.
+    const double r = (valid ? num : -1.0) * kOne / (valid ? root : 1.0);
+    const double e = bounded ? 1.0 + kOne / (bounded ? root - 1.0 : 1.0) + 1e-6 : kInf;
+    estimate[i] = valid ? r : -kInf;
     bound[i] = valid ? e : 0.0;
     lower[i] = valid ? r - e : -kInf;
   }
@@ -307,28 +309,46 @@ MatchResult match_point(const cv::Mat& current, const cv::Mat& reference, cv::Po
     sum3_line_scalar(cw, n, n_even, &ws.region[static_cast<std::size_t>(v) * stride], stride, k_pad,
                      &ws.sum3[static_cast<std::size_t>(v) * k_pad]);
 #endif
-  // sum4/sum5 from integral images of the search window.
-  const int is = side + 1;
-  ws.integral.resize(static_cast<std::size_t>(is) * is);
-  ws.integral_sq.resize(static_cast<std::size_t>(is) * is);
-  for (int x = 0; x < is; ++x) ws.integral[static_cast<std::size_t>(x)] = ws.integral_sq[static_cast<std::size_t>(x)] = 0;
-  for (int y = 1; y < is; ++y)
-    ws.integral[static_cast<std::size_t>(y) * is] = ws.integral_sq[static_cast<std::size_t>(y) * is] = 0;
-  for (int y = 0; y < side; ++y) {
-    std::int64_t row = 0, row_sq = 0;
+  // sum4/sum5 of every candidate by sliding sums over the search window: column sums of
+  // n rows, then running sums of n columns (integers < 2^31, exact).
+  const int candidates = k * k;
+  ws.s3.resize(static_cast<std::size_t>(candidates));
+  ws.s4.resize(static_cast<std::size_t>(candidates));
+  ws.s5.resize(static_cast<std::size_t>(candidates));
+  ws.col.assign(static_cast<std::size_t>(side), 0);
+  ws.col_sq.assign(static_cast<std::size_t>(side), 0);
+  for (int i = 0; i < n; ++i) {
+    const std::int16_t* r = &ws.region[static_cast<std::size_t>(i) * stride];
     for (int x = 0; x < side; ++x) {
-      const std::int64_t v = ws.region[static_cast<std::size_t>(y) * stride + x];
-      row += v;
-      row_sq += v * v;
-      ws.integral[static_cast<std::size_t>(y + 1) * is + x + 1] = ws.integral[static_cast<std::size_t>(y) * is + x + 1] + row;
-      ws.integral_sq[static_cast<std::size_t>(y + 1) * is + x + 1] =
-          ws.integral_sq[static_cast<std::size_t>(y) * is + x + 1] + row_sq;
+      ws.col[static_cast<std::size_t>(x)] += r[x];
+      ws.col_sq[static_cast<std::size_t>(x)] += r[x] * r[x];
     }
   }
-  auto box = [&](const std::vector<std::int64_t>& t, int x0, int y0) {
-    const std::size_t r0 = static_cast<std::size_t>(y0) * is, r1 = static_cast<std::size_t>(y0 + n) * is;
-    return t[r1 + x0 + n] - t[r0 + x0 + n] - t[r1 + x0] + t[r0 + x0];
-  };
+  for (int v = 0; v < k; ++v) {
+    if (v > 0) {
+      const std::int16_t* in = &ws.region[static_cast<std::size_t>(v + n - 1) * stride];
+      const std::int16_t* out = &ws.region[static_cast<std::size_t>(v - 1) * stride];
+      for (int x = 0; x < side; ++x) {
+        ws.col[static_cast<std::size_t>(x)] += in[x] - out[x];
+        ws.col_sq[static_cast<std::size_t>(x)] += in[x] * in[x] - out[x] * out[x];
+      }
+    }
+    std::int32_t h = 0, h_sq = 0;
+    for (int j = 0; j < n; ++j) {
+      h += ws.col[static_cast<std::size_t>(j)];
+      h_sq += ws.col_sq[static_cast<std::size_t>(j)];
+    }
+    for (int u = 0; u < k; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v * k + u);
+      ws.s3[i] = ws.sum3[static_cast<std::size_t>(v) * k_pad + u];
+      ws.s4[i] = h_sq;
+      ws.s5[i] = h;
+      if (u + 1 < k) {
+        h += ws.col[static_cast<std::size_t>(u + n)] - ws.col[static_cast<std::size_t>(u)];
+        h_sq += ws.col_sq[static_cast<std::size_t>(u + n)] - ws.col_sq[static_cast<std::size_t>(u)];
+      }
+    }
+  }
 
   // PPE and max block. The exact PPE result of a candidate lies within
   //   |C − r| ≤ 1 + 2^20 / (√D − 1),   r = num·2^20 / √D   (truncation, floor of the root)
@@ -336,20 +356,9 @@ MatchResult match_point(const cv::Mat& current, const cv::Mat& reference, cv::Po
   // could still be the maximum, and only those go through the exact PPE arithmetic, in
   // scan order (a later candidate must be strictly better to replace the best). The
   // result is exactly that of evaluating every candidate (candidate_scores).
-  const int candidates = k * k;
-  ws.s3.resize(static_cast<std::size_t>(candidates));
-  ws.s4.resize(static_cast<std::size_t>(candidates));
-  ws.s5.resize(static_cast<std::size_t>(candidates));
   ws.bound.resize(static_cast<std::size_t>(candidates));
   ws.estimate.resize(static_cast<std::size_t>(candidates));
   ws.lower.resize(static_cast<std::size_t>(candidates));
-  for (int v = 0; v < k; ++v)
-    for (int u = 0; u < k; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v * k + u);
-      ws.s3[i] = ws.sum3[static_cast<std::size_t>(v) * k_pad + u];
-      ws.s4[i] = static_cast<double>(box(ws.integral_sq, u, v));
-      ws.s5[i] = static_cast<double>(box(ws.integral, u, v));
-    }
   screen_candidates(ws.s3.data(), ws.s4.data(), ws.s5.data(), candidates, static_cast<double>(n) * n,
                     static_cast<double>(sum1), static_cast<double>(std::int64_t{n} * n * sum2 - sum1 * sum1),
                     ws.estimate.data(), ws.bound.data(), ws.lower.data());
@@ -361,8 +370,9 @@ MatchResult match_point(const cv::Mat& current, const cv::Mat& reference, cv::Po
       const double r = ws.estimate[static_cast<std::size_t>(i)];
       if (r == -std::numeric_limits<double>::infinity() || r + ws.bound[static_cast<std::size_t>(i)] < best_lower)
         continue;
-      const WindowSums s{sum1, sum2, ws.sum3[static_cast<std::size_t>(v) * k_pad + u], box(ws.integral_sq, u, v),
-                         box(ws.integral, u, v)};
+      const std::size_t ci = static_cast<std::size_t>(i);
+      const WindowSums s{sum1, sum2, static_cast<std::int64_t>(ws.s3[ci]), static_cast<std::int64_t>(ws.s4[ci]),
+                         static_cast<std::int64_t>(ws.s5[ci])};
       const PpeResult pr = ppe_score(s, n);
       if (pr.zero_variance) continue;
       if (!result.found || pr.score > result.score) {

@@ -1,1 +1,13 @@
-# placeholder: filled by its owner
+# The accelerator's SystemC views (RTL and TLM). Built only with UWME_WITH_SYSTEMC=ON;
+# cmake/UwmeSystemC.cmake has defined uwme::systemc by the time this folder is read.
+
+# uwme_systemc_common: what every SystemC module, testbench and test builds with:
+# SystemC itself (same C++ standard as the library) and includes relative to the
+# project root, e.g. #include "systemc_modules/common/sc_compat.h".
+add_library(uwme_systemc_common INTERFACE)
+target_include_directories(uwme_systemc_common INTERFACE ${PROJECT_SOURCE_DIR})
+target_link_libraries(uwme_systemc_common INTERFACE uwme::systemc)
+target_compile_features(uwme_systemc_common INTERFACE cxx_std_17)
+
+# The block libraries (corner detector, matcher, frame buffers, PCI, ...) are added
+# below by their owners, each linking uwme_systemc_common.
