@@ -34,6 +34,14 @@ static_assert(widths::bits_for(kMaxSum * kMaxSum) <= widths::cornerness_full_bit
 
 }  // namespace
 
+namespace {
+// A corner from its SPE entry: the frame-buffer address y·W + x (eq. 6.11) and its P.
+Corner corner_at(std::uint64_t p, std::uint32_t address, int width) {
+  const auto w = static_cast<std::uint32_t>(width);
+  return {static_cast<int>(address % w), static_cast<int>(address / w), p, address};
+}
+}  // namespace
+
 int effective_corner_margin(const CornerParams& params) { return std::max(params.margin, 3); }
 
 std::uint64_t cornerness(std::int64_t a, std::int64_t b, std::int64_t c, int lambda, int p_bits) {
@@ -244,8 +252,7 @@ std::vector<Corner> detect_corners(const cv::Mat& grey, const CornerParams& para
   corners.reserve(keep);
   for (std::size_t i = 0; i < keep; ++i) {
     const auto [p, addr] = ws.candidates[i];
-    corners.push_back({static_cast<int>(addr % static_cast<std::uint32_t>(w)),
-                       static_cast<int>(addr / static_cast<std::uint32_t>(w)), p, addr});
+    corners.push_back(corner_at(p, addr, w));
   }
   return corners;
 }
@@ -279,8 +286,7 @@ void SpeArray::push(std::uint64_t p, std::uint32_t address) {
 std::vector<Corner> SpeArray::contents(int width) const {
   std::vector<Corner> out;
   for (std::size_t i = 0; i < p_.size() && full_[i]; ++i)
-    out.push_back({static_cast<int>(address_[i] % static_cast<std::uint32_t>(width)),
-                   static_cast<int>(address_[i] / static_cast<std::uint32_t>(width)), p_[i], address_[i]});
+    out.push_back(corner_at(p_[i], address_[i], width));
   return out;
 }
 
@@ -339,10 +345,7 @@ void TimeSharedSpeArray::push(std::uint64_t p, std::uint32_t address) {
 
 std::vector<Corner> TimeSharedSpeArray::contents(int width) const {
   std::vector<Corner> out;
-  auto emit = [&](std::uint64_t p, std::uint32_t a) {
-    out.push_back({static_cast<int>(a % static_cast<std::uint32_t>(width)),
-                   static_cast<int>(a / static_cast<std::uint32_t>(width)), p, a});
-  };
+  auto emit = [&](std::uint64_t p, std::uint32_t a) { out.push_back(corner_at(p, a, width)); };
   for (std::size_t i = 0; i < hi_p_.size() && hi_full_[i]; ++i) {
     emit(hi_p_[i], hi_addr_[i]);
     if (!lo_full_[i]) break;
