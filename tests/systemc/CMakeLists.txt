@@ -3,6 +3,11 @@
 # sc_main -> RUN_ALL_TESTS); gtest_main is not used here. One ctest entry per
 # executable, each with a timeout.
 
+# The shared main (sc_elab_and_sim -> sc_main -> RUN_ALL_TESTS, SystemC errors as
+# test failures).
+add_library(uwme_sc_gtest_main STATIC sc_gtest_main.cpp)
+target_link_libraries(uwme_sc_gtest_main PUBLIC uwme_systemc_common GTest::gtest)
+
 # uwme_add_systemc_test(NAME SOURCES src... [LIBS lib...] [TIMEOUT s])
 function(uwme_add_systemc_test name)
   cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
@@ -10,7 +15,7 @@ function(uwme_add_systemc_test name)
     set(T_TIMEOUT 120)
   endif()
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE uwme_systemc_common ${T_LIBS} GTest::gtest)
+  target_link_libraries(${name} PRIVATE uwme_sc_gtest_main ${T_LIBS})
   target_compile_definitions(${name} PRIVATE UWME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES

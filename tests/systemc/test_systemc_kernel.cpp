@@ -3,7 +3,8 @@
 //
 // SystemC elaborates once per process, so a simulating test is an executable of
 // its own with its own main: main -> sc_core::sc_elab_and_sim -> sc_main ->
-// RUN_ALL_TESTS. SystemC errors and fatals become gtest failures.
+// RUN_ALL_TESTS (tests/systemc/sc_gtest_main.cpp). SystemC errors and fatals become
+// gtest failures.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -60,22 +61,6 @@ class EdgeWatcher : public sc_core::sc_module {
   unsigned edges_ = 0;
 };
 
-// Turns SystemC errors into test failures. The report's own actions still run,
-// except that a fatal throws (gtest reports the exception) instead of aborting
-// the process, so the failure is attributed to the test that caused it.
-void report_to_gtest(const sc_core::sc_report& report, const sc_core::sc_actions& actions) {
-  sc_core::sc_actions todo = actions;
-  if (report.get_severity() >= sc_core::SC_ERROR) {
-    const char* file = report.get_file_name();
-    std::ostringstream where;
-    if (file != nullptr && std::strlen(file) > 0) where << " (" << file << ":" << report.get_line_number() << ")";
-    ADD_FAILURE() << "SystemC " << (report.get_severity() == sc_core::SC_FATAL ? "fatal" : "error") << ": "
-                  << report.get_msg_type() << ": " << report.get_msg() << where.str();
-    if (todo & sc_core::SC_ABORT) todo = (todo & ~sc_core::SC_ABORT) | sc_core::SC_THROW;
-  }
-  sc_core::sc_report_handler::default_handler(report, todo);
-}
-
 TEST(SystemCKernel, ReportsAVersion) {
   ASSERT_NE(sc_core::sc_version(), nullptr);
   EXPECT_GT(std::strlen(sc_core::sc_version()), 0u);
@@ -110,12 +95,3 @@ TEST(SystemCKernel, CounterSeesEveryRisingEdgeOfA10nsClockIn1us) {
 
 }  // namespace
 
-int sc_main(int /*argc*/, char* /*argv*/[]) {
-  sc_core::sc_report_handler::set_handler(report_to_gtest);
-  return RUN_ALL_TESTS();
-}
-
-int main(int argc, char* argv[]) {
-  ::testing::InitGoogleTest(&argc, argv);  // consumes the --gtest_* options
-  return sc_core::sc_elab_and_sim(argc, argv);
-}
