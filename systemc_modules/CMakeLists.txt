@@ -11,3 +11,9 @@ target_compile_features(uwme_systemc_common INTERFACE cxx_std_17)
 
 # The block libraries (corner detector, matcher, frame buffers, PCI, ...) are added
 # below by their owners, each linking uwme_systemc_common.
+
+# One folder per block of thesis fig. 6.1.
+add_subdirectory(corner_detector)  # window generators, Prewitt, sums, P, NMS, SPE array
+add_subdirectory(matcher)          # PE array (Yang), PPE, max block, window buffers
+add_subdirectory(frame_buffer)     # SDRAM channel model and memory controller
+add_subdirectory(pci)              # PCI target / DMA model

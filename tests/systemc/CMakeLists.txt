@@ -26,3 +26,10 @@ function(uwme_add_systemc_test name)
 endfunction()
 
 uwme_add_systemc_test(test_systemc_kernel SOURCES test_systemc_kernel.cpp TIMEOUT 60)
+
+# One folder per block, each with its own unit-test executables.
+add_subdirectory(testbench)
+add_subdirectory(corner_detector)
+add_subdirectory(matcher)
+add_subdirectory(frame_buffer)
+add_subdirectory(pci)
