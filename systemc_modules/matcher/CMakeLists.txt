@@ -1,1 +1,10 @@
-# placeholder: filled by its owner
+# Matcher RTL view (thesis 6.2.2–6.2.5): window buffers, Yang PE array, PPE with Li's
+# pipelined square root, max block, result FIFO. docs/rtl_matcher.md describes it.
+add_library(uwme_rtl_matcher STATIC
+  li_sqrt_unit.cpp
+  matcher.cpp
+  ppe.cpp
+  yang_array.cpp)
+# uwme_reference only for shared types and constants (WindowSums, MatchParams, widths::):
+# the RTL computes every result itself, cycle by cycle.
+target_link_libraries(uwme_rtl_matcher PUBLIC uwme_systemc_common uwme_reference)

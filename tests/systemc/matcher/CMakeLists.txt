@@ -1,1 +1,13 @@
-# placeholder: filled by its owner
+# Matcher RTL unit tests (one simulating test per executable; see tests/systemc).
+uwme_add_systemc_test(test_matcher_sqrt
+  SOURCES test_matcher_sqrt.cpp
+  LIBS uwme_rtl_matcher
+  TIMEOUT 60)
+uwme_add_systemc_test(test_matcher_rtl
+  SOURCES test_matcher_rtl.cpp
+  LIBS uwme_rtl_matcher uwme_reference opencv_imgcodecs
+  TIMEOUT 120)
+uwme_add_systemc_test(test_matcher_speed
+  SOURCES test_matcher_speed.cpp
+  LIBS uwme_rtl_matcher uwme_reference opencv_imgcodecs
+  TIMEOUT 60)

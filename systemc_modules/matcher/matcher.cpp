@@ -1,0 +1,236 @@
+#include "systemc_modules/matcher/matcher.h"
+
+#include <algorithm>
+#include <cstring>
+#include <string>
+
+#include "reference_model/bit_widths.h"
+
+namespace uwme::rtl {
+
+namespace {
+constexpr const char* kMsg = "uwme/rtl/matcher";
+}
+
+Matcher::Matcher(const sc_core::sc_module_name& name, const MatcherParams& params)
+    : sc_core::sc_module(name),
+      params_(params),
+      n_(params.match.corr_window),
+      p_((params.match.search_window - 1) / 2),
+      a_((params.match.corr_window - 1) / 2),
+      k_(params.match.search_window - (params.match.corr_window - 1)),
+      side_(params.match.search_window),
+      array_(params.match.corr_window, params.match.search_window),
+      ppe_(params.match.corr_window, params.sqrt_stages) {
+  if (params_.fifo_depth < 1) SC_REPORT_FATAL(kMsg, "fifo_depth must be ≥ 1");
+  static_assert(widths::kPixelBits == 8, "8-bit pixels");
+  for (int b = 0; b < 2; ++b) {
+    corr_[b].assign(static_cast<std::size_t>(n_ * n_), 0);
+    search_[b].assign(static_cast<std::size_t>(side_ * side_), 0);
+  }
+  SC_METHOD(on_clock);
+  sensitive << clk_i.pos();
+  dont_initialize();
+}
+
+void Matcher::backdoor_load(const std::uint8_t* corr, const std::uint8_t* search) {
+  std::memcpy(corr_[load_bank_].data(), corr, corr_[load_bank_].size());
+  std::memcpy(search_[load_bank_].data(), search, search_[load_bank_].size());
+}
+
+void Matcher::reset_state() {
+  array_.reset();
+  ppe_.reset();
+  best_found_ = false;
+  best_score_ = 0;
+  fifo_.clear();
+  in_flight_ = 0;
+  ready_ = true;
+  done_pulse_ = false;
+}
+
+void Matcher::on_clock() {
+  if (!clocked_) {  // woken from sleep by an input change: resume at the next edge
+    clocked_ = true;
+    next_trigger(clk_i.posedge_event());
+    return;
+  }
+  ++active_cycles_;
+  if (rst_i.read()) {
+    reset_state();
+    write_outputs(false);
+    return;
+  }
+  // FIFO pop: the consumer took the head it saw at this edge.
+  if (!fifo_.empty() && result_ready_i.read()) fifo_.pop_front();
+
+  // Max block (from the PPE output register of the last edge). Strictly greater
+  // replaces, flagged candidates never win: ties go to the first in scan order.
+  bool done = false;
+  const PpeOutput& po = ppe_.out();
+  if (po.valid) {
+    if (po.tag.first) best_found_ = false;
+    if (!po.zero_variance && (!best_found_ || po.score > best_score_)) {
+      best_found_ = true;
+      best_score_ = po.score;
+      best_u_ = po.tag.u;
+      best_v_ = po.tag.v;
+    }
+    if (po.tag.last) {
+      MatcherResult r;
+      r.cx = po.tag.ctx.cx;
+      r.cy = po.tag.ctx.cy;
+      r.found = best_found_;
+      r.score = best_found_ ? best_score_ : 0;
+      r.rx = static_cast<std::uint16_t>(po.tag.ctx.sx - p_ + a_ + (best_found_ ? best_u_ : 0));
+      r.ry = static_cast<std::uint16_t>(po.tag.ctx.sy - p_ + a_ + (best_found_ ? best_v_ : 0));
+      r.kept = best_found_ && best_score_ >= params_.match.min_score_fixed;
+      if (static_cast<int>(fifo_.size()) >= params_.fifo_depth) SC_REPORT_ERROR(kMsg, "result FIFO overflow");
+      fifo_.push_back(r);
+      --in_flight_;
+      done = true;
+    }
+  }
+  // PPE (from the array output register of the last edge).
+  {
+    const ArrayResult& ar = array_.out();
+    PpeTag tag;
+    tag.u = ar.u;
+    tag.v = ar.v;
+    tag.first = ar.u == 0 && ar.v == 0;
+    tag.last = ar.u == k_ - 1 && ar.v == k_ - 1;
+    tag.ctx = ar.ctx;
+    ppe_.step(ar.valid, ar.sums, tag);
+  }
+  // PE array.
+  array_.step();
+
+  // Window-buffer write port (load bank).
+  if (buf_we_i.read()) {
+    const unsigned addr = buf_addr_i.read();
+    std::vector<std::uint8_t>& buf = buf_sel_i.read() ? search_[load_bank_] : corr_[load_bank_];
+    if (addr >= buf.size())
+      SC_REPORT_ERROR(kMsg, "buf_addr_i outside the window buffer");
+    else
+      buf[addr] = buf_data_i.read();
+  }
+  // Start of a point: the bank just loaded goes to the array.
+  if (start_i.read()) {
+    if (!ready_ || array_.busy()) {
+      SC_REPORT_ERROR(kMsg, "start_i while ready_o is low (point dropped)");
+    } else {
+      PointContext ctx;
+      ctx.cx = point_cx_i.read();
+      ctx.cy = point_cy_i.read();
+      ctx.sx = search_cx_i.read();
+      ctx.sy = search_cy_i.read();
+      array_.start(corr_[load_bank_].data(), search_[load_bank_].data(), ctx);
+      load_bank_ ^= 1;
+      ++in_flight_;
+    }
+  }
+  // ready_o rises two clocks before the array's last step, so that a driver that sees it
+  // and pulses start_i at once starts the next point in the clock of that last step: the
+  // array then runs points back to back, one per T_PE clocks.
+  ready_ = array_.remaining() <= 2 && static_cast<int>(fifo_.size()) + in_flight_ < params_.fifo_depth;
+  write_outputs(done);
+
+  // Nothing in flight and no input asking for a clock: sleep until an input changes.
+  if (in_flight_ == 0 && !done && !start_i.read() && !buf_we_i.read() &&
+      (fifo_.empty() || !result_ready_i.read())) {
+    clocked_ = false;
+    next_trigger(start_i.value_changed_event() | buf_we_i.value_changed_event() |
+                 result_ready_i.value_changed_event() | rst_i.value_changed_event());
+  }
+}
+
+void Matcher::write_outputs(bool done) {
+  ready_o.write(ready_);
+  busy_o.write(in_flight_ > 0);
+  done_o.write(done);
+  array_busy.write(array_.busy());
+  result_valid_o.write(!fifo_.empty());
+  if (!fifo_.empty()) {
+    const MatcherResult& h = fifo_.front();
+    result_cx_o.write(h.cx);
+    result_cy_o.write(h.cy);
+    result_rx_o.write(h.rx);
+    result_ry_o.write(h.ry);
+    result_score_o.write(h.score);
+    result_found_o.write(h.found);
+    result_kept_o.write(h.kept);
+  }
+  if (params_.probes) {
+    const ArrayResult& ar = array_.out();
+    array_valid.write(ar.valid);
+    if (ar.valid) {
+      array_u.write(ar.u);
+      array_v.write(ar.v);
+      array_sum1.write(ar.sums.sum1);
+      array_sum2.write(ar.sums.sum2);
+      array_sum3.write(ar.sums.sum3);
+      array_sum4.write(ar.sums.sum4);
+      array_sum5.write(ar.sums.sum5);
+    }
+    const PpeOutput& po = ppe_.out();
+    ppe_valid.write(po.valid);
+    if (po.valid) {
+      ppe_u.write(po.tag.u);
+      ppe_v.write(po.tag.v);
+      ppe_score.write(po.score);
+      ppe_zero.write(po.zero_variance);
+    }
+  }
+  trace_fifo_count_ = static_cast<std::int32_t>(fifo_.size());
+  trace_in_flight_ = in_flight_;
+}
+
+void Matcher::trace(sc_core::sc_trace_file* tf) const {
+  const std::string n = name();
+  auto t = [&](const auto& obj, const char* leaf) { sc_core::sc_trace(tf, obj, n + "." + leaf); };
+  t(clk_i, "clk_i");
+  t(rst_i, "rst_i");
+  t(buf_we_i, "buf_we_i");
+  t(buf_sel_i, "buf_sel_i");
+  t(buf_addr_i, "buf_addr_i");
+  t(buf_data_i, "buf_data_i");
+  t(start_i, "start_i");
+  t(point_cx_i, "point_cx_i");
+  t(point_cy_i, "point_cy_i");
+  t(search_cx_i, "search_cx_i");
+  t(search_cy_i, "search_cy_i");
+  t(ready_o, "ready_o");
+  t(busy_o, "busy_o");
+  t(done_o, "done_o");
+  t(result_valid_o, "result_valid_o");
+  t(result_ready_i, "result_ready_i");
+  t(result_cx_o, "result_cx_o");
+  t(result_cy_o, "result_cy_o");
+  t(result_rx_o, "result_rx_o");
+  t(result_ry_o, "result_ry_o");
+  t(result_score_o, "result_score_o");
+  t(result_found_o, "result_found_o");
+  t(result_kept_o, "result_kept_o");
+  t(array_busy, "array_busy");
+  t(best_score_, "max.best_score");
+  t(best_found_, "max.best_found");
+  t(trace_fifo_count_, "fifo.count");
+  t(trace_in_flight_, "in_flight");
+  if (params_.probes) {
+    t(array_valid, "array.out_valid");
+    t(array_u, "array.out_u");
+    t(array_v, "array.out_v");
+    t(array_sum1, "array.out_sum1");
+    t(array_sum2, "array.out_sum2");
+    t(array_sum3, "array.out_sum3");
+    t(array_sum4, "array.out_sum4");
+    t(array_sum5, "array.out_sum5");
+    t(ppe_valid, "ppe.out_valid");
+    t(ppe_u, "ppe.out_u");
+    t(ppe_v, "ppe.out_v");
+    t(ppe_score, "ppe.out_score");
+    t(ppe_zero, "ppe.out_zero");
+  }
+}
+
+}  // namespace uwme::rtl

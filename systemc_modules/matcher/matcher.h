@@ -1,0 +1,134 @@
+#pragma once
+// Cycle-accurate RTL view of the matcher's compute part (thesis 6.2.2–6.2.5): on-chip
+// window buffers (double-buffered), the Yang linear PE array, the pipelined PPE, the max
+// block and a result FIFO, all in ONE clocked SC_METHOD over member state. See
+// docs/rtl_matcher.md for the schedule, the cycle counts and the port protocol.
+//
+// Ports (clock fc = match.clock_mhz):
+//   rst_i            synchronous reset, active high (buffer contents are kept)
+//   buf_we_i …       window-buffer write port (one byte per clock), for the address
+//                    generator: buf_sel_i = 0 correlation window (n×n, addr = y·n + x),
+//                    1 search window ((2p+1)², addr = y·(2p+1) + x); writes go to the LOAD
+//                    bank, which the array never reads
+//   start_i          one-clock pulse with point_cx/cy_i (point in the current image) and
+//                    search_cx/cy_i (search-window centre, already clamped). Swaps the
+//                    banks: the array takes the bank just loaded. Allowed only while
+//                    ready_o is high (a write sampled at the same edge still belongs to
+//                    the starting point).
+//   ready_o          a start_i pulse driven in reaction to it is accepted: the array is
+//                    free or in its last two steps (a point started in the clock of the
+//                    previous point's last step follows it with no bubble), and the FIFO
+//                    has room for one more point
+//   busy_o           a point is in the array, PPE or max block
+//   done_o           one-clock pulse: a point's result entered the FIFO
+//   result_*_o       head of the result FIFO (valid/ready: popped at an edge where
+//                    result_valid_o and result_ready_i are both high)
+#include <cstdint>
+#include <deque>
+#include <vector>
+
+#include "reference_model/mncc.h"
+#include "systemc_modules/common/sc_compat.h"
+#include "systemc_modules/matcher/ppe.h"
+#include "systemc_modules/matcher/yang_array.h"
+
+namespace uwme::rtl {
+
+struct MatcherParams {
+  MatchParams match;      // corr_window n, search_window 2p+1, min_score_fixed
+  int fifo_depth = 4;     // result FIFO entries
+  bool probes = false;    // drive the debug probe signals (array / PPE outputs)
+  int sqrt_stages = 0;    // 0: b_SQRT(n) stages (table 6.6); 32: fixed 64-bit root unit
+};
+
+// One entry of the result FIFO.
+struct MatcherResult {
+  std::uint16_t cx = 0, cy = 0, rx = 0, ry = 0;
+  std::int32_t score = 0;
+  bool found = false, kept = false;
+};
+
+class Matcher : public sc_core::sc_module {
+ public:
+  sc_core::sc_in<bool> clk_i{"clk_i"};
+  sc_core::sc_in<bool> rst_i{"rst_i"};
+  // Window-buffer write port.
+  sc_core::sc_in<bool> buf_we_i{"buf_we_i"};
+  sc_core::sc_in<bool> buf_sel_i{"buf_sel_i"};              // 0 correlation, 1 search
+  sc_core::sc_in<std::uint16_t> buf_addr_i{"buf_addr_i"};   // < (2p+1)² ≤ 841: 10 bits
+  sc_core::sc_in<std::uint8_t> buf_data_i{"buf_data_i"};    // 8-bit pixel
+  // Point command.
+  sc_core::sc_in<bool> start_i{"start_i"};
+  sc_core::sc_in<std::uint16_t> point_cx_i{"point_cx_i"};   // image coordinates: 10 bits
+  sc_core::sc_in<std::uint16_t> point_cy_i{"point_cy_i"};
+  sc_core::sc_in<std::uint16_t> search_cx_i{"search_cx_i"};
+  sc_core::sc_in<std::uint16_t> search_cy_i{"search_cy_i"};
+  sc_core::sc_out<bool> ready_o{"ready_o"};
+  sc_core::sc_out<bool> busy_o{"busy_o"};
+  sc_core::sc_out<bool> done_o{"done_o"};
+  // Result FIFO head.
+  sc_core::sc_out<bool> result_valid_o{"result_valid_o"};
+  sc_core::sc_in<bool> result_ready_i{"result_ready_i"};
+  sc_core::sc_out<std::uint16_t> result_cx_o{"result_cx_o"};
+  sc_core::sc_out<std::uint16_t> result_cy_o{"result_cy_o"};
+  sc_core::sc_out<std::uint16_t> result_rx_o{"result_rx_o"};
+  sc_core::sc_out<std::uint16_t> result_ry_o{"result_ry_o"};
+  sc_core::sc_out<std::int32_t> result_score_o{"result_score_o"};  // C, 21 bits + sign
+  sc_core::sc_out<bool> result_found_o{"result_found_o"};
+  sc_core::sc_out<bool> result_kept_o{"result_kept_o"};            // found && C ≥ min_score_fixed
+
+  // Internal signals (debug view; not ports). array_busy is high exactly during the
+  // array's schedule: from the edge after start_i was sampled to the edge that writes
+  // the last PE result into the array output register, inclusive.
+  sc_core::sc_signal<bool> array_busy{"array_busy"};
+  // Probes, driven only with params.probes: the array output register and the PPE
+  // output register.
+  sc_core::sc_signal<bool> array_valid{"array_valid"};
+  sc_core::sc_signal<std::uint8_t> array_u{"array_u"}, array_v{"array_v"};
+  sc_core::sc_signal<std::uint32_t> array_sum1{"array_sum1"}, array_sum2{"array_sum2"}, array_sum3{"array_sum3"},
+      array_sum4{"array_sum4"}, array_sum5{"array_sum5"};
+  sc_core::sc_signal<bool> ppe_valid{"ppe_valid"};
+  sc_core::sc_signal<std::uint8_t> ppe_u{"ppe_u"}, ppe_v{"ppe_v"};
+  sc_core::sc_signal<std::int32_t> ppe_score{"ppe_score"};
+  sc_core::sc_signal<bool> ppe_zero{"ppe_zero"};
+
+  UWME_SC_HAS_PROCESS(Matcher);
+  Matcher(const sc_core::sc_module_name& name, const MatcherParams& params);
+
+  const MatcherParams& params() const { return params_; }
+  int pes() const { return array_.pes(); }
+  int ppe_latency_cycles() const { return ppe_.latency_cycles(); }
+  // Back door for test drivers: writes a whole point's windows into the load bank in
+  // zero time (same effect as n² + (2p+1)² port writes).
+  void backdoor_load(const std::uint8_t* corr, const std::uint8_t* search);
+  std::uint64_t active_cycles() const { return active_cycles_; }  // clocked steps run (speed metric)
+
+  void trace(sc_core::sc_trace_file* tf) const;
+
+ private:
+  void on_clock();
+  void reset_state();
+  void write_outputs(bool done);
+
+  MatcherParams params_;
+  int n_, p_, a_, k_, side_;
+  std::vector<std::uint8_t> corr_[2], search_[2];  // two banks of each window buffer
+  int load_bank_ = 0;
+  YangArray array_;
+  Ppe ppe_;
+  // Max block.
+  bool best_found_ = false;
+  std::int32_t best_score_ = 0;
+  std::uint8_t best_u_ = 0, best_v_ = 0;
+  // FIFO and flow control.
+  std::deque<MatcherResult> fifo_;
+  int in_flight_ = 0;  // points started, result not yet in the FIFO
+  bool ready_ = true;
+  bool clocked_ = true;  // false while asleep (waiting for an input to change)
+  bool done_pulse_ = false;
+  std::uint64_t active_cycles_ = 0;
+  // Traced copies of key state.
+  std::int32_t trace_fifo_count_ = 0, trace_in_flight_ = 0;
+};
+
+}  // namespace uwme::rtl

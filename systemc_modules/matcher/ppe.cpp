@@ -1,0 +1,112 @@
+#include "systemc_modules/matcher/ppe.h"
+
+#include <stdexcept>
+
+#include "reference_model/bit_widths.h"
+
+namespace uwme::rtl {
+
+namespace {
+// (a·2^20) / d for a < 2^(bits−20)·d: restoring division, one quotient bit per row of
+// the (combinational, single-cycle) array divider, remainder dropped.
+std::uint32_t divide_shifted(std::uint64_t a, std::uint32_t d, int bits) {
+  const std::uint64_t dividend = a << widths::kScoreFractionBits;
+  std::uint64_t rem = 0, q = 0;
+  for (int i = bits - 1; i >= 0; --i) {
+    rem = (rem << 1) | ((dividend >> i) & 1u);
+    if (rem >= d) {
+      rem -= d;
+      q |= std::uint64_t{1} << i;
+    }
+  }
+  return static_cast<std::uint32_t>(q);
+}
+}  // namespace
+
+Ppe::Ppe(int corr_window, int sqrt_stages)
+    : n_(corr_window),
+      b_(sqrt_stages > 0 ? sqrt_stages : widths::sqrt_bits(corr_window)),
+      div_bits_(b_ + widths::kScoreFractionBits),
+      n2_(static_cast<std::uint64_t>(corr_window) * static_cast<std::uint64_t>(corr_window)),
+      m1_limit_(std::uint64_t{1} << widths::m1_bits(corr_window)),
+      m2_limit_(std::uint64_t{1} << widths::m2_bits(corr_window)),
+      sq_(static_cast<std::size_t>(b_)) {
+  if (widths::m3_bits(corr_window) > 64 || b_ > 32) throw std::invalid_argument("Ppe: D must fit 64 bits (n ≤ 15)");
+  if (2 * b_ < widths::m3_bits(corr_window)) throw std::invalid_argument("Ppe: fewer SQRT stages than b_M3 / 2");
+}
+
+void Ppe::reset() {
+  s1_ = S1{};
+  s2_ = SqrtStage{};
+  for (auto& s : sq_) s = SqrtStage{};
+  out_ = PpeOutput{};
+  tokens_ = 0;
+}
+
+void Ppe::step(bool in_valid, const PeSums& sums, const PpeTag& tag) {
+  if (tokens_ == 0 && !in_valid) {  // empty pipeline: only the output register changes
+    out_.valid = false;
+    return;
+  }
+  // DIV (stage B+3), from the last SQRT register.
+  const SqrtStage& q = sq_[static_cast<std::size_t>(b_ - 1)];
+  out_.valid = q.valid;
+  if (q.valid) {
+    --tokens_;
+    out_.tag = q.tag;
+    out_.zero_variance = q.zero;
+    if (q.zero) {
+      out_.score = 0;
+    } else {
+      const bool neg = q.num < 0;
+      const std::uint64_t mag = static_cast<std::uint64_t>(neg ? -q.num : q.num);
+      if (mag > q.t.root) throw std::logic_error("Ppe: |num| > Q (Cauchy–Schwarz violated)");
+      const std::int64_t c = divide_shifted(mag, q.t.root, div_bits_);
+      out_.score = static_cast<std::int32_t>(neg ? -c : c);
+    }
+  }
+  // SQRT stages, back to front.
+  for (int s = b_ - 1; s >= 1; --s) {
+    SqrtStage& dst = sq_[static_cast<std::size_t>(s)];
+    const SqrtStage& src = sq_[static_cast<std::size_t>(s - 1)];
+    dst.valid = src.valid;
+    if (!src.valid) continue;
+    dst = src;
+    li_sqrt_stage(dst.t, b_ - 1 - s);
+  }
+  SqrtStage& first = sq_[0];
+  first.valid = s2_.valid;
+  if (s2_.valid) {
+    first = s2_;  // remainder 0, root 0 (step 1 of the algorithm)
+    li_sqrt_stage(first.t, b_ - 1);
+  }
+  // M3.
+  s2_.valid = s1_.valid;
+  if (s1_.valid) {
+    const std::uint64_t d = s1_.var_c * s1_.var_r;
+    if (b_ < 32 && (d >> (2 * b_)) != 0) throw std::logic_error("Ppe: D exceeds b_M3 bits");
+    s2_.t = LiSqrtToken{d, 0, 0};
+    s2_.zero = (d == 0);
+    s2_.num = s1_.num;
+    s2_.tag = s1_.tag;
+  }
+  // M1, M2 and the subtracters.
+  s1_.valid = in_valid;
+  if (in_valid) {
+    ++tokens_;
+    const std::int64_t s1 = sums.sum1, s2 = sums.sum2, s3 = sums.sum3, s4 = sums.sum4, s5 = sums.sum5;
+    const auto n2 = static_cast<std::int64_t>(n2_);
+    const std::int64_t var_c = n2 * s2 - s1 * s1;
+    const std::int64_t var_r = n2 * s4 - s5 * s5;
+    const std::int64_t num = n2 * s3 - s1 * s5;
+    if (var_c < 0 || var_r < 0 || static_cast<std::uint64_t>(var_c) >= m1_limit_ ||
+        static_cast<std::uint64_t>(var_r) >= m1_limit_ || static_cast<std::uint64_t>(num < 0 ? -num : num) >= m2_limit_)
+      throw std::logic_error("Ppe: M1/M2 result outside table 6.6 widths");
+    s1_.var_c = static_cast<std::uint64_t>(var_c);
+    s1_.var_r = static_cast<std::uint64_t>(var_r);
+    s1_.num = num;
+    s1_.tag = tag;
+  }
+}
+
+}  // namespace uwme::rtl

@@ -1,0 +1,77 @@
+#pragma once
+// The post-processing element (thesis 6.2.5, fig. 6.9) as plain C++ register state,
+// advanced one clock at a time by the matcher's clocked process. Fully pipelined: one
+// candidate per clock in, one score per clock out, latency B + 3 clocks (B = b_SQRT):
+//
+//   stage 1       M1, M2 (constant n² and the three products of each variance and of the
+//                 numerator) and the three subtracters:
+//                   var_c = n²·sum2 − sum1²,  var_r = n²·sum4 − sum5²  (b_M1 bits)
+//                   num   = n²·sum3 − sum1·sum5                      (b_M2 + 1, signed)
+//   stage 2       M3: D = var_c·var_r (b_M3 ≤ 64 bits); zero-variance flag z = (D == 0)
+//   stages 3…B+2  SQRT: Li's non-restoring root, ONE result bit per stage (bit B−1 first)
+//   stage B+3     DIV: C = (num·2^20) / Q truncated toward zero (sign-magnitude restoring
+//                 divider, b_DIV = B + 20 quotient bits); C = 0 when z
+//
+// The output register (score, z, candidate tag) feeds the max block.
+#include <cstdint>
+#include <vector>
+
+#include "systemc_modules/matcher/li_sqrt_stage.h"
+#include "systemc_modules/matcher/yang_array.h"
+
+namespace uwme::rtl {
+
+struct PpeTag {
+  std::uint8_t u = 0, v = 0;
+  bool first = false, last = false;  // first / last candidate of the point (scan order)
+  PointContext ctx;
+};
+
+struct PpeOutput {
+  bool valid = false;
+  std::int32_t score = 0;  // C in [−2^20, 2^20]
+  bool zero_variance = false;
+  PpeTag tag;
+};
+
+class Ppe {
+ public:
+  // sqrt_stages = 0: B = b_SQRT(n) of table 6.6 (what table 6.13's T_PPE grows with);
+  // 32: a fixed 64-bit root unit for every window.
+  explicit Ppe(int corr_window, int sqrt_stages = 0);
+
+  int sqrt_bits() const { return b_; }
+  int latency_cycles() const { return b_ + 3; }
+
+  // One rising edge: `in_valid`/`sums`/`tag` are the array's output register.
+  void step(bool in_valid, const PeSums& sums, const PpeTag& tag);
+  void reset();
+  const PpeOutput& out() const { return out_; }
+  int tokens() const { return tokens_; }  // candidates inside (not counting out())
+
+ private:
+  struct S1 {
+    bool valid = false;
+    std::uint64_t var_c = 0, var_r = 0;
+    std::int64_t num = 0;
+    PpeTag tag;
+  };
+  struct SqrtStage {
+    bool valid = false;
+    bool zero = false;
+    LiSqrtToken t;
+    std::int64_t num = 0;
+    PpeTag tag;
+  };
+
+  int n_, b_, div_bits_;
+  std::uint64_t n2_;
+  std::uint64_t m1_limit_, m2_limit_;
+  S1 s1_;
+  SqrtStage s2_;                  // after M3: D in t.radicand
+  std::vector<SqrtStage> sq_;     // sq_[s]: after the stage producing bit B−1−s
+  PpeOutput out_;
+  int tokens_ = 0;
+};
+
+}  // namespace uwme::rtl
