@@ -1,1 +1,3 @@
-# placeholder: filled by its owner
+# SDRAM frame buffer (systemc_modules/frame_buffer/sdram.h). One simulating test per executable.
+uwme_add_systemc_test(test_sdram_timing SOURCES test_sdram_timing.cpp LIBS uwme_rtl_frame_buffer TIMEOUT 60)
+uwme_add_systemc_test(test_sdram_images SOURCES test_sdram_images.cpp LIBS uwme_rtl_frame_buffer TIMEOUT 60)
