@@ -14,18 +14,13 @@
 #include "reference_model/corner_detector.h"
 #include "reference_model/mncc.h"
 #include "systemc_modules/matcher/matcher.h"
+#include "tests/systemc/matcher/matcher_wires.h"
 
 namespace {
 
-class Driver : public sc_core::sc_module {
+class Driver : public sc_core::sc_module, public uwme::test::MatcherWires {
  public:
   sc_core::sc_in<bool> clk_i{"clk_i"};
-  sc_core::sc_signal<bool> rst{"rst"}, we{"we"}, sel{"sel"}, start{"start"}, ready{"ready"}, busy{"busy"},
-      done{"done"}, res_valid{"res_valid"}, res_ready{"res_ready"}, found{"found"}, kept{"kept"};
-  sc_core::sc_signal<std::uint16_t> addr{"addr"}, cx{"cx"}, cy{"cy"}, sx{"sx"}, sy{"sy"}, rcx{"rcx"}, rcy{"rcy"},
-      rrx{"rrx"}, rry{"rry"};
-  sc_core::sc_signal<std::uint8_t> data{"data"};
-  sc_core::sc_signal<std::int32_t> score{"score"};
   uwme::rtl::Matcher dut;
   const cv::Mat* cur = nullptr;
   const cv::Mat* ref = nullptr;
@@ -35,28 +30,7 @@ class Driver : public sc_core::sc_module {
   UWME_SC_HAS_PROCESS(Driver);
   Driver(const sc_core::sc_module_name& name, const uwme::rtl::MatcherParams& p) : sc_core::sc_module(name), dut("dut", p) {
     dut.clk_i(clk_i);
-    dut.rst_i(rst);
-    dut.buf_we_i(we);
-    dut.buf_sel_i(sel);
-    dut.buf_addr_i(addr);
-    dut.buf_data_i(data);
-    dut.start_i(start);
-    dut.point_cx_i(cx);
-    dut.point_cy_i(cy);
-    dut.search_cx_i(sx);
-    dut.search_cy_i(sy);
-    dut.ready_o(ready);
-    dut.busy_o(busy);
-    dut.done_o(done);
-    dut.result_valid_o(res_valid);
-    dut.result_ready_i(res_ready);
-    dut.result_cx_o(rcx);
-    dut.result_cy_o(rcy);
-    dut.result_rx_o(rrx);
-    dut.result_ry_o(rry);
-    dut.result_score_o(score);
-    dut.result_found_o(found);
-    dut.result_kept_o(kept);
+    bind(dut);
     SC_METHOD(on_clock);
     sensitive << clk_i.pos();
     dont_initialize();

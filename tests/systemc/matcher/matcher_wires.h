@@ -1,0 +1,48 @@
+#pragma once
+// The signals around one uwme::rtl::Matcher and their binding, shared by the matcher's
+// test benches. A bench derives from sc_module first and from this second, so the
+// signals are created inside the bench's hierarchy.
+#include <cstdint>
+
+#include <systemc>
+
+#include "systemc_modules/matcher/matcher.h"
+
+namespace uwme::test {
+
+struct MatcherWires {
+  sc_core::sc_signal<bool> rst{"rst"}, we{"we"}, sel{"sel"}, start{"start"}, ready{"ready"}, busy{"busy"},
+      done{"done"}, res_valid{"res_valid"}, res_ready{"res_ready"}, found{"found"}, kept{"kept"};
+  sc_core::sc_signal<std::uint16_t> addr{"addr"}, cx{"cx"}, cy{"cy"}, sx{"sx"}, sy{"sy"}, rcx{"rcx"}, rcy{"rcy"},
+      rrx{"rrx"}, rry{"rry"};
+  sc_core::sc_signal<std::uint8_t> data{"data"};
+  sc_core::sc_signal<std::int32_t> score{"score"};
+
+  // Every port of the matcher except its clock.
+  void bind(uwme::rtl::Matcher& dut) {
+    dut.rst_i(rst);
+    dut.buf_we_i(we);
+    dut.buf_sel_i(sel);
+    dut.buf_addr_i(addr);
+    dut.buf_data_i(data);
+    dut.start_i(start);
+    dut.point_cx_i(cx);
+    dut.point_cy_i(cy);
+    dut.search_cx_i(sx);
+    dut.search_cy_i(sy);
+    dut.ready_o(ready);
+    dut.busy_o(busy);
+    dut.done_o(done);
+    dut.result_valid_o(res_valid);
+    dut.result_ready_i(res_ready);
+    dut.result_cx_o(rcx);
+    dut.result_cy_o(rcy);
+    dut.result_rx_o(rrx);
+    dut.result_ry_o(rry);
+    dut.result_score_o(score);
+    dut.result_found_o(found);
+    dut.result_kept_o(kept);
+  }
+};
+
+}  // namespace uwme::test
