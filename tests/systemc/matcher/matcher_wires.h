@@ -18,6 +18,19 @@ struct MatcherWires {
   sc_core::sc_signal<std::uint8_t> data{"data"};
   sc_core::sc_signal<std::int32_t> score{"score"};
 
+  // The head of the result FIFO as the signals show it.
+  uwme::rtl::MatcherResult result() const {
+    uwme::rtl::MatcherResult r;
+    r.cx = rcx.read();
+    r.cy = rcy.read();
+    r.rx = rrx.read();
+    r.ry = rry.read();
+    r.score = score.read();
+    r.found = found.read();
+    r.kept = kept.read();
+    return r;
+  }
+
   // Every port of the matcher except its clock.
   void bind(uwme::rtl::Matcher& dut) {
     dut.rst_i(rst);

@@ -108,15 +108,7 @@ class Bench : public sc_core::sc_module, public uwme::test::MatcherWires {
     if (dut.ppe_valid.read())
       ppe_recs.push_back({dut.ppe_u.read(), dut.ppe_v.read(), dut.ppe_score.read(), dut.ppe_zero.read(), edge - 1});
     if (res_valid.read() && res_ready.read()) {
-      uwme::rtl::MatcherResult r;
-      r.cx = rcx.read();
-      r.cy = rcy.read();
-      r.rx = rrx.read();
-      r.ry = rry.read();
-      r.score = score.read();
-      r.found = found.read();
-      r.kept = kept.read();
-      results.push_back({r, edge});
+      results.push_back({result(), edge});
     }
     if (results.size() == jobs.size() && !finished) {
       finished = true;

@@ -46,15 +46,7 @@ class Driver : public sc_core::sc_module, public uwme::test::MatcherWires {
       return;
     }
     if (res_valid.read() && res_ready.read()) {
-      uwme::rtl::MatcherResult r;
-      r.cx = rcx.read();
-      r.cy = rcy.read();
-      r.rx = rrx.read();
-      r.ry = rry.read();
-      r.score = score.read();
-      r.found = found.read();
-      r.kept = kept.read();
-      results.push_back(r);
+      results.push_back(result());
     }
     res_ready.write(true);
     start.write(false);
