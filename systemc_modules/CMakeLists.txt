@@ -17,3 +17,4 @@ add_subdirectory(corner_detector)  # window generators, Prewitt, sums, P, NMS, S
 add_subdirectory(matcher)          # PE array (Yang), PPE, max block, window buffers
 add_subdirectory(frame_buffer)     # SDRAM channel model and memory controller
 add_subdirectory(pci)              # PCI target / DMA model
+add_subdirectory(address_generator) # corner addresses -> search centres, window prefetch

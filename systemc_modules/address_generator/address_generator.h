@@ -1,0 +1,187 @@
+#pragma once
+// Address generator / window prefetch (thesis 6.2.6, eq. 6.11, fig. 6.10), RTL view.
+//
+// For each of the N corners (frame-buffer address y·W + x, best first) it computes the
+// search centre exactly as reference_model/accelerator.cpp does (FixedHomography
+// projection in Q39.24, round half away from zero, then clamp_search_centre), fetches
+// the n×n correlation window from the CURRENT frame's SDRAM and the (2p+1)² search
+// window from the REFERENCE frame's SDRAM (one word = 4 pixels, eq. 6.11 addressing,
+// words straddling the window edge are masked lane by lane, one burst per window row
+// of at most max_burst words), writes the pixels into the matcher's load bank through
+// its write port and pulses start_i. Fetch and compute overlap: the next point is
+// fetched and loaded while the matcher works on the current one (matcher double
+// buffer); the fetch engine runs ahead as far as the crossing FIFO allows.
+//
+// ---- Two clock domains, one crossing ------------------------------------------------
+//   clk_mem_i  (SDRAM clock, 133.33 MHz): corner input FIFO, projection, clamp, the two
+//              SDRAM masters (one SC_METHOD: the fetch pipeline).
+//   clk_i      (fc, the matcher clock, e.g. 15 MHz): the matcher write port and the
+//              start/ready handshake (one SC_METHOD: the load pipeline).
+//   Between them a dual-clock FIFO of `cdc_depth` entries: each entry is one SDRAM word
+//   with its lane range and window-buffer address, or a "start point" command (point,
+//   search centre). Write and read pointers cross through two-flop synchronisers (the
+//   pointers are Gray-coded in hardware; modelled as counters with the two-register
+//   delay of each synchroniser, signals `cdc_wptr`, `cdc_rptr`). The write side issues a
+//   burst only when the FIFO (as its synchronised read pointer shows it) has room for
+//   every word in flight plus the burst plus one command entry.
+//   The load side drains one pixel (byte lane) per fc clock into the matcher, so a
+//   point costs n² + (2p+1)² fc clocks of loading, far less than T_PE (eq. 6.14).
+//
+// ---- Ports ---------------------------------------------------------------------------
+//   memory domain: corner_valid_i / corner_addr_i / corner_last_i / corner_ready_o
+//     (transfer at an edge where valid and ready are both 1; ready registered);
+//     cur_* and ref_*: SDRAM masters (sdram.h protocol: transfer where req and ack are
+//     1, read data rvalid one word per clock in order). Reads only (we_o = 0).
+//   fc domain: buf_we_o, buf_sel_o, buf_addr_o, buf_data_o, start_o, point_cx/cy_o,
+//     search_cx/cy_o to the matcher; ready_i from its ready_o (ignored the clock after
+//     a start, as the matcher requires). frame_done_o: one-clock pulse with the start of
+//     the point that came with corner_last_i.
+//   Prediction: load_prediction() before the frame (the host's registers, sent over PCI
+//   with the reference image); null = no prediction, search centred on the point.
+//
+// Idle: the fetch pipeline sleeps while it has nothing to do or waits for FIFO room
+// (until corner_valid_i / the read pointer changes); the load pipeline sleeps outside
+// a frame (until the write pointer changes) and while a start command waits for the
+// matcher's ready (until ready_i or the write pointer changes), only with its pointer
+// synchroniser settled so that sleeping never shifts a clock. Counters: the accessors.
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <vector>
+
+#include "reference_model/mncc.h"
+#include "reference_model/prediction.h"
+#include "systemc_modules/common/sc_compat.h"
+
+namespace uwme::rtl {
+
+struct AddressGeneratorParams {
+  MatchParams match;                // corr_window n, search_window 2p+1
+  int width = 420, height = 288;    // image size W × H (line size W, eq. 6.11)
+  std::uint32_t cur_base = 0;       // pixel base of the current frame in its SDRAM
+  std::uint32_t ref_base = 0;       // pixel base of the reference frame in its SDRAM
+  int max_burst = 8;                // words per SDRAM request (≤ the SDRAM's max_burst)
+  int corner_fifo_depth = 256;      // input FIFO (N ≤ 256 addresses per frame)
+  int cdc_depth = 16;               // dual-clock FIFO entries
+  int project_latency = 40;         // memory clocks for address split + projection
+                                    // (3 MACs, sequential 64/32 divider, clamp)
+  bool sleep_when_idle = true;      // see "Idle" (false: both processes run on every edge)
+};
+
+class AddressGenerator : public sc_core::sc_module {
+ public:
+  // Memory-clock domain.
+  sc_core::sc_in<bool> clk_mem_i{"clk_mem_i"};
+  sc_core::sc_in<bool> corner_valid_i{"corner_valid_i"};
+  sc_core::sc_in<std::uint32_t> corner_addr_i{"corner_addr_i"};
+  sc_core::sc_in<bool> corner_last_i{"corner_last_i"};
+  sc_core::sc_out<bool> corner_ready_o{"corner_ready_o"};
+  sc_core::sc_out<bool> cur_req_o{"cur_req_o"}, cur_we_o{"cur_we_o"};
+  sc_core::sc_out<std::uint32_t> cur_addr_o{"cur_addr_o"}, cur_burst_o{"cur_burst_o"};
+  sc_core::sc_in<bool> cur_ack_i{"cur_ack_i"}, cur_rvalid_i{"cur_rvalid_i"};
+  sc_core::sc_in<std::uint32_t> cur_rdata_i{"cur_rdata_i"};
+  sc_core::sc_out<bool> ref_req_o{"ref_req_o"}, ref_we_o{"ref_we_o"};
+  sc_core::sc_out<std::uint32_t> ref_addr_o{"ref_addr_o"}, ref_burst_o{"ref_burst_o"};
+  sc_core::sc_in<bool> ref_ack_i{"ref_ack_i"}, ref_rvalid_i{"ref_rvalid_i"};
+  sc_core::sc_in<std::uint32_t> ref_rdata_i{"ref_rdata_i"};
+  // fc domain (matcher).
+  sc_core::sc_in<bool> clk_i{"clk_i"};
+  sc_core::sc_out<bool> buf_we_o{"buf_we_o"}, buf_sel_o{"buf_sel_o"};
+  sc_core::sc_out<std::uint16_t> buf_addr_o{"buf_addr_o"};
+  sc_core::sc_out<std::uint8_t> buf_data_o{"buf_data_o"};
+  sc_core::sc_out<bool> start_o{"start_o"};
+  sc_core::sc_out<std::uint16_t> point_cx_o{"point_cx_o"}, point_cy_o{"point_cy_o"};
+  sc_core::sc_out<std::uint16_t> search_cx_o{"search_cx_o"}, search_cy_o{"search_cy_o"};
+  sc_core::sc_in<bool> ready_i{"ready_i"};
+  sc_core::sc_out<bool> frame_done_o{"frame_done_o"};
+
+  // Clock-domain crossing: the FIFO pointers (binary here, Gray in hardware).
+  sc_core::sc_signal<std::uint32_t> cdc_wptr{"cdc_wptr"}, cdc_rptr{"cdc_rptr"};
+
+  UWME_SC_HAS_PROCESS(AddressGenerator);
+  AddressGenerator(const sc_core::sc_module_name& name, const AddressGeneratorParams& params);
+
+  // Prediction registers for the next frame: null = none (centre on the point).
+  void load_prediction(const FixedHomography* h);
+  const AddressGeneratorParams& params() const { return params_; }
+
+  // Counters. Memory clocks:
+  std::uint64_t fetch_cycles() const { return fetch_cycles_; }        // projecting, requesting or awaiting words
+  std::uint64_t sdram_wait_cycles() const { return sdram_wait_; }     // req high, ack low
+  std::uint64_t words_read() const { return words_read_; }
+  std::uint64_t requests() const { return requests_; }
+  std::uint64_t mem_activations() const { return mem_activations_; }  // fetch process runs
+  // fc clocks:
+  std::uint64_t load_cycles() const { return load_cycles_; }          // bytes written into the matcher
+  std::uint64_t stall_cycles() const { return stall_cycles_; }        // matcher ready, its next point not loaded
+  std::uint64_t frame_cycles() const { return frame_cycles_; }        // first entry seen → last start
+  std::uint64_t points_started() const { return points_started_; }
+  std::uint64_t fc_activations() const { return fc_activations_; }
+
+  void trace(sc_core::sc_trace_file* tf) const;
+
+ private:
+  struct Entry {
+    bool command = false;        // false: a word; true: start a point
+    bool sel = false;            // word: 0 correlation, 1 search window
+    std::uint32_t data = 0;      // word: 4 pixels, lane 0 first
+    std::uint8_t lo = 0, hi = 0; // word: lanes lo..hi belong to the window
+    std::uint16_t addr = 0;      // word: buffer address of lane lo
+    std::uint16_t cx = 0, cy = 0, sx = 0, sy = 0;  // command
+    bool last = false;           // command: last point of the frame
+  };
+  struct Burst {
+    bool ref = false;
+    std::uint32_t word = 0, len = 0;
+  };
+  struct Pending {               // one word requested, not yet returned
+    bool sel;
+    std::uint8_t lo, hi;
+    std::uint16_t addr;
+  };
+  enum class FetchState { Idle, Project, Fetch, Command };
+
+  void start_of_simulation() override;
+  void on_mem_clock();
+  void on_fc_clock();
+  void plan_point();             // split into bursts and word descriptors
+  void add_window(bool ref, std::uint32_t base, int x0, int y0, int side);
+  std::uint32_t fifo_used_mem() const { return wptr_ - rptr_sync_[1]; }
+
+  AddressGeneratorParams params_;
+  int n_, a_, p_, side_;
+  bool predict_ = false;
+  std::array<std::int64_t, 9> h_{};
+
+  // Shared FIFO storage (written by the memory side at wptr, read by the fc side).
+  std::vector<Entry> fifo_;
+
+  // ---- memory-domain state
+  std::deque<std::pair<std::uint32_t, bool>> corners_;
+  bool corner_ready_ = false;
+  FetchState state_ = FetchState::Idle;
+  int countdown_ = 0;
+  std::uint32_t point_addr_ = 0;
+  bool point_last_ = false;
+  int cx_ = 0, cy_ = 0, sx_ = 0, sy_ = 0;
+  std::deque<Burst> bursts_;
+  std::deque<Pending> pend_cur_, pend_ref_;   // descriptors of every planned word, in order
+  std::uint32_t outstanding_cur_ = 0, outstanding_ref_ = 0;  // requested, not returned
+  bool req_ = false, req_ref_ = false;        // a request is being driven (to ref?)
+  std::uint32_t wptr_ = 0, rptr_sync_[2] = {0, 0};
+  bool mem_clocked_ = true;
+  std::uint64_t fetch_cycles_ = 0, sdram_wait_ = 0, words_read_ = 0, requests_ = 0, mem_activations_ = 0;
+
+  // ---- fc-domain state
+  std::uint32_t rptr_ = 0, wptr_sync_[2] = {0, 0};
+  int lane_ = -1;                // next lane of the head word (-1: not started)
+  bool started_last_ = false;    // start_o was driven at the previous edge
+  bool in_frame_ = false;
+  bool fc_clocked_ = true;
+  bool frame_open_ = false;
+  sc_core::sc_time frame_t0_ = sc_core::SC_ZERO_TIME;
+  sc_core::sc_time fc_period_ = sc_core::SC_ZERO_TIME;  // zero: clk_i is no sc_clock, never sleep
+  std::uint64_t load_cycles_ = 0, stall_cycles_ = 0, frame_cycles_ = 0, points_started_ = 0, fc_activations_ = 0;
+};
+
+}  // namespace uwme::rtl

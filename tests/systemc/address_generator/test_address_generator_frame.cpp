@@ -1,0 +1,351 @@
+// Address generator + matcher + two SDRAMs on one frame of stimuli/default (frame_0001
+// current, frame_0000 reference, 420×288), N = 100 corners of detect_corners (margin p),
+// for 15×15/29×29 and 7×7/13×13 side by side, plus a stress bench and an always-clocked
+// twin of the 7×7 bench (sleeping must move no clock). UWME_AG_PREDICTION = 0: no prediction;
+// 1: a prediction homography (translation, rotation, slight perspective) in Q39.24.
+// Every result (cx, cy, sx, sy, rx, ry, score, found, kept) must equal
+// run_accelerator(...).matches; the cycle counts are printed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "reference_model/accelerator.h"
+#include "reference_model/timing.h"
+#include "systemc_modules/address_generator/address_generator.h"
+#include "systemc_modules/frame_buffer/sdram.h"
+#include "systemc_modules/matcher/matcher.h"
+#include "tests/systemc/matcher/matcher_wires.h"
+
+#ifndef UWME_AG_PREDICTION
+#define UWME_AG_PREDICTION 0
+#endif
+
+namespace {
+
+struct MemWires {
+  sc_core::sc_signal<bool> req, we, ack, rvalid;
+  sc_core::sc_signal<std::uint32_t> addr, wdata, burst, rdata;
+  void bind_sdram(uwme::rtl::Sdram& s) {
+    s.req_i(req);
+    s.we_i(we);
+    s.addr_i(addr);
+    s.wdata_i(wdata);
+    s.burst_i(burst);
+    s.ack_o(ack);
+    s.rdata_o(rdata);
+    s.rvalid_o(rvalid);
+  }
+};
+
+class Bench : public sc_core::sc_module, public uwme::test::MatcherWires {
+ public:
+  sc_core::sc_in<bool> clk_i{"clk_i"}, clk_mem_i{"clk_mem_i"};
+  MemWires curw, refw;
+  sc_core::sc_signal<bool> corner_valid{"corner_valid"}, corner_last{"corner_last"}, corner_ready{"corner_ready"},
+      frame_done{"frame_done"};
+  sc_core::sc_signal<std::uint32_t> corner_addr{"corner_addr"};
+  uwme::rtl::Sdram cur_mem, ref_mem;
+  uwme::rtl::AddressGenerator ag;
+  uwme::rtl::Matcher dut;
+
+  std::vector<std::uint32_t> corners;
+  std::vector<uwme::rtl::MatcherResult> results;
+  std::vector<cv::Point> centres;  // search centre of each start, in order
+  std::vector<std::uint64_t> start_edges, done_edges;
+  std::uint64_t fc_edges = 0, last_done_edge = 0, array_busy_clocks = 0, first_start_edge = 0;
+  bool started = false;
+
+  UWME_SC_HAS_PROCESS(Bench);
+  Bench(const sc_core::sc_module_name& name, const uwme::rtl::AddressGeneratorParams& ap,
+        const uwme::rtl::MatcherParams& mp)
+      : sc_core::sc_module(name), cur_mem("cur_mem"), ref_mem("ref_mem"), ag("ag", ap), dut("dut", mp) {
+    curw.bind_sdram(cur_mem);
+    refw.bind_sdram(ref_mem);
+    cur_mem.clk_i(clk_mem_i);
+    ref_mem.clk_i(clk_mem_i);
+    ag.clk_mem_i(clk_mem_i);
+    ag.clk_i(clk_i);
+    ag.corner_valid_i(corner_valid);
+    ag.corner_addr_i(corner_addr);
+    ag.corner_last_i(corner_last);
+    ag.corner_ready_o(corner_ready);
+    ag.cur_req_o(curw.req);
+    ag.cur_we_o(curw.we);
+    ag.cur_addr_o(curw.addr);
+    ag.cur_burst_o(curw.burst);
+    ag.cur_ack_i(curw.ack);
+    ag.cur_rvalid_i(curw.rvalid);
+    ag.cur_rdata_i(curw.rdata);
+    ag.ref_req_o(refw.req);
+    ag.ref_we_o(refw.we);
+    ag.ref_addr_o(refw.addr);
+    ag.ref_burst_o(refw.burst);
+    ag.ref_ack_i(refw.ack);
+    ag.ref_rvalid_i(refw.rvalid);
+    ag.ref_rdata_i(refw.rdata);
+    ag.buf_we_o(we);
+    ag.buf_sel_o(sel);
+    ag.buf_addr_o(addr);
+    ag.buf_data_o(data);
+    ag.start_o(start);
+    ag.point_cx_o(cx);
+    ag.point_cy_o(cy);
+    ag.search_cx_o(sx);
+    ag.search_cy_o(sy);
+    ag.ready_i(ready);
+    ag.frame_done_o(frame_done);
+    dut.clk_i(clk_i);
+    bind(dut);
+    SC_METHOD(feed);
+    sensitive << clk_mem_i.pos();
+    dont_initialize();
+    SC_METHOD(consume);
+    sensitive << clk_i.pos();
+    dont_initialize();
+  }
+
+  bool finished() const { return results.size() == corners.size(); }
+
+ private:
+  // Corner hand-over in the memory clock domain (one address per clock, valid/ready).
+  void feed() {
+    if (corner_valid.read() && corner_ready.read()) ++next_;
+    if (next_ < corners.size()) {
+      corner_valid.write(true);
+      corner_addr.write(corners[next_]);
+      corner_last.write(next_ + 1 == corners.size());
+    } else {
+      corner_valid.write(false);
+      corner_last.write(false);
+      next_trigger(never_);  // done: no more clocking
+    }
+  }
+  // Result consumer and monitor (fc domain).
+  void consume() {
+    const std::uint64_t e = fc_edges++;
+    rst.write(false);
+    res_ready.write(true);
+    if (res_valid.read() && res_ready.read()) results.push_back(result());
+    if (done.read()) {
+      last_done_edge = e;
+      done_edges.push_back(e);
+    }
+    if (dut.array_busy.read()) ++array_busy_clocks;
+    if (start.read()) {  // sampled by the matcher at this edge
+      centres.emplace_back(sx.read(), sy.read());
+      start_edges.push_back(e);
+      if (!started) first_start_edge = e;
+      started = true;
+    }
+  }
+  std::size_t next_ = 0;
+  sc_core::sc_event never_;
+};
+
+struct Config {
+  int n, side;
+  double fc_mhz = 15.0;
+  // Stress settings (defaults = the block's defaults).
+  int cdc_depth = 16, max_burst = 8, corner_fifo_depth = 256, project_latency = 40;
+  std::uint32_t cur_base = 0, ref_base = 0;
+  bool sleep = true;
+};
+
+TEST(AddressGeneratorFrame, MatchesRunAccelerator) {
+  const std::filesystem::path dir = std::filesystem::path(UWME_SOURCE_DIR) / "stimuli" / "default";
+  const cv::Mat ref = cv::imread((dir / "frame_0000.png").string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat cur = cv::imread((dir / "frame_0001.png").string(), cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(ref.empty());
+  ASSERT_FALSE(cur.empty());
+  ASSERT_EQ(cur.cols, 420);
+  ASSERT_EQ(cur.rows, 288);
+
+#if UWME_AG_PREDICTION
+  // Rotation by 1.5° about the image centre, translation (+3, −2) px, slight perspective.
+  const double th = 1.5 * 3.14159265358979323846 / 180.0, c = std::cos(th), s = std::sin(th);
+  const double ox = 210, oy = 144, tx = 3, ty = -2;
+  const uwme::FixedHomography pred = uwme::FixedHomography::from_double(
+      {c, -s, ox - c * ox + s * oy + tx, s, c, oy - s * ox - c * oy + ty, 2.0e-6, -1.0e-6, 1.0});
+  const uwme::FixedHomography* prediction = &pred;
+  const char* mode = "prediction";
+#else
+  const uwme::FixedHomography* prediction = nullptr;
+  const char* mode = "no prediction";
+#endif
+
+  // The two rows of table 6.13 asked for at fc = 15 MHz, and a stress bench: 7×7/13×13
+  // with fc = 120 MHz (edges coinciding with the memory clock's now and then), a slow
+  // projection (the fetch becomes the bottleneck: the matcher stalls), a small crossing
+  // FIFO with short bursts, a 3-entry corner FIFO and frames at odd pixel bases (every
+  // straddle phase of the window rows).
+  Config stress{7, 13, 120.0, 8, 3, 3, 500, 1000003u, 2000001u};
+  // Last, the 7×7/13×13 bench again with both processes clocked on every edge: sleeping
+  // must not move a single clock.
+  Config awake{7, 13};
+  awake.sleep = false;
+  const std::vector<Config> configs = {{15, 29}, {7, 13}, stress, awake};
+  std::vector<uwme::AcceleratorFrame> expected;
+  std::vector<std::unique_ptr<Bench>> benches;
+  const sc_core::sc_time fc_period(1.0 / 15.0, sc_core::SC_US);
+  const sc_core::sc_time mem_period(7.5, sc_core::SC_NS);
+  sc_core::sc_clock fc("fc", fc_period);
+  sc_core::sc_clock fc_fast("fc_fast", sc_core::sc_time(1.0 / 120.0, sc_core::SC_US));
+  sc_core::sc_clock mem("mem", mem_period);
+  for (const Config& cfg : configs) {
+    uwme::AcceleratorParams p;
+    p.match.corr_window = cfg.n;
+    p.match.search_window = cfg.side;
+    p.corner.n_points = 100;
+    p.corner.margin = (cfg.side - 1) / 2;
+    expected.push_back(uwme::run_accelerator(cur, ref, prediction, p));
+    const auto& ex = expected.back();
+    ASSERT_EQ(ex.matches.size(), ex.corners.size());
+    ASSERT_EQ(ex.corners.size(), 100u);
+    // Same corners as detect_corners with margin p.
+    const auto dc = uwme::detect_corners(cur, p.corner);
+    ASSERT_EQ(dc.size(), ex.corners.size());
+
+    uwme::rtl::AddressGeneratorParams ap;
+    ap.match = p.match;
+    ap.width = cur.cols;
+    ap.height = cur.rows;
+    ap.cur_base = cfg.cur_base;
+    ap.ref_base = cfg.ref_base;
+    ap.cdc_depth = cfg.cdc_depth;
+    ap.max_burst = cfg.max_burst;
+    ap.corner_fifo_depth = cfg.corner_fifo_depth;
+    ap.project_latency = cfg.project_latency;
+    ap.sleep_when_idle = cfg.sleep;
+    uwme::rtl::MatcherParams mp;
+    mp.match = p.match;
+    const std::string name = "bench_" + std::to_string(cfg.n) + "x" + std::to_string(cfg.side) +
+                             (cfg.fc_mhz != 15.0 ? "_stress" : "") + (cfg.sleep ? "" : "_awake");
+    benches.push_back(std::make_unique<Bench>(name.c_str(), ap, mp));
+    Bench& b = *benches.back();
+    b.clk_i(cfg.fc_mhz == 15.0 ? fc : fc_fast);
+    b.clk_mem_i(mem);
+    b.cur_mem.load_image(ap.cur_base, cur);
+    b.ref_mem.load_image(ap.ref_base, ref);
+    b.ag.load_prediction(prediction);
+    for (std::size_t i = 0; i < dc.size(); ++i) {
+      EXPECT_EQ(dc[i].address, ex.corners[i].address);
+      b.corners.push_back(ex.corners[i].address);
+    }
+  }
+
+  sc_core::sc_trace_file* tf = nullptr;
+  if (const char* vcd = std::getenv("UWME_AG_VCD")) {
+    tf = sc_core::sc_create_vcd_trace_file(vcd);
+    benches[0]->ag.trace(tf);
+    benches[0]->dut.trace(tf);
+    benches[0]->cur_mem.trace(tf);
+    benches[0]->ref_mem.trace(tf);
+  }
+
+  const sc_core::sc_time limit(200, sc_core::SC_MS);
+  auto all_done = [&] {
+    for (const auto& b : benches)
+      if (!b->finished()) return false;
+    return true;
+  };
+  while (!all_done() && sc_core::sc_time_stamp() < limit) sc_core::sc_start(sc_core::sc_time(0.5, sc_core::SC_MS));
+  if (tf != nullptr) sc_core::sc_close_vcd_trace_file(tf);
+
+  {
+    // Sleeping changes no clock: the awake twin of bench 1 has the same edges and counts.
+    const Bench& s1 = *benches[1];
+    const Bench& aw = *benches[3];
+    EXPECT_EQ(s1.start_edges, aw.start_edges);
+    EXPECT_EQ(s1.done_edges, aw.done_edges);
+    EXPECT_EQ(s1.ag.stall_cycles(), aw.ag.stall_cycles());
+    EXPECT_EQ(s1.ag.frame_cycles(), aw.ag.frame_cycles());
+    EXPECT_EQ(s1.ag.fetch_cycles(), aw.ag.fetch_cycles());
+    EXPECT_EQ(s1.ag.sdram_wait_cycles(), aw.ag.sdram_wait_cycles());
+    EXPECT_LT(s1.ag.mem_activations() * 10, aw.ag.mem_activations());
+    EXPECT_LT(s1.ag.fc_activations(), aw.ag.fc_activations());
+  }
+  for (std::size_t k = 0; k < benches.size(); ++k) {
+    Bench& b = *benches[k];
+    const auto& ex = expected[k].matches;
+    const Config cfg = configs[k];
+    SCOPED_TRACE(b.name());
+    ASSERT_EQ(b.results.size(), ex.size());
+    ASSERT_EQ(b.centres.size(), ex.size());
+    int moved = 0;
+    unsigned phases_cur = 0, phases_ref = 0;  // pixel-address phase (mod 4) of the window rows
+    for (std::size_t i = 0; i < ex.size(); ++i) {
+      const auto& r = b.results[i];
+      const auto& e = ex[i];
+      EXPECT_EQ(r.cx, e.cx) << i;
+      EXPECT_EQ(r.cy, e.cy) << i;
+      EXPECT_EQ(b.centres[i].x, e.sx) << i;
+      EXPECT_EQ(b.centres[i].y, e.sy) << i;
+      EXPECT_EQ(r.found, e.found) << i;
+      EXPECT_EQ(r.kept, e.kept) << i;
+      EXPECT_EQ(r.rx, e.rx) << i;
+      EXPECT_EQ(r.ry, e.ry) << i;
+      EXPECT_EQ(r.score, e.score) << i;
+      if (e.sx != e.cx || e.sy != e.cy) ++moved;
+      const int a = (cfg.n - 1) / 2, p = (cfg.side - 1) / 2;
+      phases_cur |= 1u << ((cfg.cur_base + static_cast<std::uint32_t>((e.cy - a) * cur.cols + e.cx - a)) & 3u);
+      phases_ref |= 1u << ((cfg.ref_base + static_cast<std::uint32_t>((e.sy - p) * ref.cols + e.sx - p)) & 3u);
+    }
+    EXPECT_EQ(phases_cur, 15u) << "every straddle phase of the correlation window";
+    EXPECT_EQ(phases_ref, 15u) << "every straddle phase of the search window";
+#if UWME_AG_PREDICTION
+    EXPECT_GT(moved, 90) << "the prediction should move (almost) every search centre";
+#else
+    EXPECT_EQ(moved, 0);
+#endif
+    const std::uint64_t t_pe = static_cast<std::uint64_t>(uwme::timing::pe_cycles_per_point(cfg.n, cfg.side));
+    const std::uint64_t total = b.last_done_edge + 1;  // fc clocks from the corner hand-over to the last result
+    const std::uint64_t load = static_cast<std::uint64_t>(cfg.n * cfg.n + cfg.side * cfg.side);
+    EXPECT_EQ(b.ag.load_cycles(), load * ex.size());
+    EXPECT_EQ(b.ag.points_started(), ex.size());
+    EXPECT_EQ(b.array_busy_clocks, ex.size() * t_pe);
+    const bool is_stress = cfg.fc_mhz != 15.0;
+    if (!is_stress) {
+      // Fetch and load hide behind the array: the matcher waits only for the first point.
+      EXPECT_EQ(b.ag.stall_cycles(), load);
+      EXPECT_EQ(total, b.first_start_edge + ex.size() * t_pe +
+                           static_cast<std::uint64_t>(uwme::timing::ppe_latency_cycles(cfg.n)) + 3);
+    } else {
+      EXPECT_GT(b.ag.stall_cycles(), ex.size() * 10) << "the slow fetch should stall the matcher";
+      EXPECT_GT(b.ref_mem.stall_cycles() + b.cur_mem.stall_cycles(), 0u);
+    }
+    std::printf(
+        "[ %-13s] %s %2dx%-2d/%2dx%-2d  %zu points  search centres moved: %d\n"
+        "    fc = %.0f MHz: total %llu clocks = %.3f ms (first start at %llu, last result at %llu)\n"
+        "    matcher: T_PE %llu, array busy %llu, array idle %llu clocks; AG stall (ready, next point not loaded) %llu\n"
+        "    AG load port: %llu fc clocks (%llu per point), AG frame span %llu fc clocks\n"
+        "    SDRAM clock 133.33 MHz: fetch busy %llu clocks (%.1f per point = %.2f fc clocks), SDRAM wait (req, no ack) %llu,\n"
+        "        %llu requests, %llu words read (%.1f per point), fetch process runs %llu, load process runs %llu\n"
+        "    SDRAM cur: hits %llu empties %llu misses %llu refreshes %llu; ref: hits %llu empties %llu misses %llu refreshes %llu\n",
+        mode, is_stress ? "STRESS" : (cfg.sleep ? "" : "AWAKE "), cfg.n, cfg.n, cfg.side, cfg.side, ex.size(), moved, cfg.fc_mhz, static_cast<unsigned long long>(total),
+        static_cast<double>(total) / (cfg.fc_mhz * 1e3), static_cast<unsigned long long>(b.first_start_edge),
+        static_cast<unsigned long long>(b.last_done_edge), static_cast<unsigned long long>(t_pe),
+        static_cast<unsigned long long>(b.array_busy_clocks),
+        static_cast<unsigned long long>(b.last_done_edge + 1 - b.array_busy_clocks),
+        static_cast<unsigned long long>(b.ag.stall_cycles()), static_cast<unsigned long long>(b.ag.load_cycles()),
+        static_cast<unsigned long long>(load), static_cast<unsigned long long>(b.ag.frame_cycles()),
+        static_cast<unsigned long long>(b.ag.fetch_cycles()),
+        static_cast<double>(b.ag.fetch_cycles()) / static_cast<double>(ex.size()),
+        static_cast<double>(b.ag.fetch_cycles()) / static_cast<double>(ex.size()) * cfg.fc_mhz / 133.333,
+        static_cast<unsigned long long>(b.ag.sdram_wait_cycles()), static_cast<unsigned long long>(b.ag.requests()),
+        static_cast<unsigned long long>(b.ag.words_read()),
+        static_cast<double>(b.ag.words_read()) / static_cast<double>(ex.size()),
+        static_cast<unsigned long long>(b.ag.mem_activations()), static_cast<unsigned long long>(b.ag.fc_activations()),
+        static_cast<unsigned long long>(b.cur_mem.row_hits()), static_cast<unsigned long long>(b.cur_mem.row_empties()),
+        static_cast<unsigned long long>(b.cur_mem.row_misses()), static_cast<unsigned long long>(b.cur_mem.refreshes()),
+        static_cast<unsigned long long>(b.ref_mem.row_hits()), static_cast<unsigned long long>(b.ref_mem.row_empties()),
+        static_cast<unsigned long long>(b.ref_mem.row_misses()), static_cast<unsigned long long>(b.ref_mem.refreshes()));
+  }
+}
+
+}  // namespace
