@@ -18,3 +18,4 @@ add_subdirectory(matcher)          # PE array (Yang), PPE, max block, window buf
 add_subdirectory(frame_buffer)     # SDRAM channel model and memory controller
 add_subdirectory(pci)              # PCI target / DMA model
 add_subdirectory(address_generator) # corner addresses -> search centres, window prefetch
+add_subdirectory(frame_grabber)    # PAL capture, dual-clock FIFO, double-buffered SDRAM writes

@@ -1,0 +1,228 @@
+// Frame grabber + double-buffered frame memories: see frame_grabber.h.
+#include "systemc_modules/frame_grabber/frame_grabber.h"
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+namespace uwme::rtl {
+
+FrameGrabber::FrameGrabber(const sc_core::sc_module_name& name, const FrameGrabberParams& params)
+    : sc_core::sc_module(name), params_(params) {
+  const int d = params_.fifo_depth;
+  if (params_.width < 1 || params_.height < 1 ||
+      static_cast<std::uint64_t>(params_.width) * static_cast<std::uint64_t>(params_.height) >= (1ull << 32))
+    throw std::invalid_argument("FrameGrabber: width/height out of range");
+  if (d < 2 || (d & (d - 1)) != 0 || d > (1 << 20))
+    throw std::invalid_argument("FrameGrabber: fifo_depth must be a power of 2 in 2..2^20");
+  if (params_.sync_stages < 1 || params_.burst_words < 1)
+    throw std::invalid_argument("FrameGrabber: sync_stages and burst_words must be >= 1");
+  field_pixels_ = static_cast<std::uint32_t>(params_.width) * static_cast<std::uint32_t>(params_.height);
+  field_words_ = (field_pixels_ + 3u) / 4u;
+  ptr_mask_ = 2u * static_cast<std::uint32_t>(d) - 1u;
+  ram_.resize(static_cast<std::size_t>(d));
+  rsync_.assign(static_cast<std::size_t>(params_.sync_stages), 0u);
+  wsync_.assign(static_cast<std::size_t>(params_.sync_stages), 0u);
+  previous_buffer_o.initialize(true);
+
+  SC_METHOD(on_pclk);
+  sensitive << pclk_i.pos();
+  dont_initialize();
+  SC_METHOD(on_mclk);
+  sensitive << mclk_i.pos();
+  dont_initialize();
+}
+
+std::uint32_t FrameGrabber::from_gray(std::uint32_t g) const {
+  std::uint32_t b = g;
+  for (unsigned s = 1; s < 32; s <<= 1) b ^= b >> s;
+  return b;
+}
+
+void FrameGrabber::trace(sc_core::sc_trace_file* tf) const {
+  if (tf == nullptr) return;
+  sc_core::sc_trace(tf, pclk_i, pclk_i.name());
+  sc_core::sc_trace(tf, pixel_i, pixel_i.name());
+  sc_core::sc_trace(tf, hsync_i, hsync_i.name());
+  sc_core::sc_trace(tf, vsync_i, vsync_i.name());
+  sc_core::sc_trace(tf, field_i, field_i.name());
+  sc_core::sc_trace(tf, active_i, active_i.name());
+  sc_core::sc_trace(tf, mclk_i, mclk_i.name());
+  for (int m = 0; m < kMemories; ++m) {
+    sc_core::sc_trace(tf, mem_req_o[m], mem_req_o[m].name());
+    sc_core::sc_trace(tf, mem_we_o[m], mem_we_o[m].name());
+    sc_core::sc_trace(tf, mem_addr_o[m], mem_addr_o[m].name());
+    sc_core::sc_trace(tf, mem_wdata_o[m], mem_wdata_o[m].name());
+    sc_core::sc_trace(tf, mem_burst_o[m], mem_burst_o[m].name());
+    sc_core::sc_trace(tf, mem_ack_i[m], mem_ack_i[m].name());
+  }
+  sc_core::sc_trace(tf, wptr_gray_, wptr_gray_.name());
+  sc_core::sc_trace(tf, rptr_gray_, rptr_gray_.name());
+  sc_core::sc_trace(tf, frame_ready_o, frame_ready_o.name());
+  sc_core::sc_trace(tf, current_buffer_o, current_buffer_o.name());
+  sc_core::sc_trace(tf, previous_buffer_o, previous_buffer_o.name());
+  sc_core::sc_trace(tf, current_valid_o, current_valid_o.name());
+  sc_core::sc_trace(tf, previous_valid_o, previous_valid_o.name());
+  sc_core::sc_trace(tf, writing_buffer_o, writing_buffer_o.name());
+  sc_core::sc_trace(tf, ready_field_o, ready_field_o.name());
+}
+
+// ---- Pixel clock domain --------------------------------------------------------------
+
+void FrameGrabber::push(const Entry& e) {
+  const std::uint32_t depth = static_cast<std::uint32_t>(params_.fifo_depth);
+  const std::uint32_t seen = fill(wptr_, from_gray(rsync_.back()));  // occupancy as this side sees it
+  if (seen >= depth) {
+    ++overflows_;
+    std::ostringstream msg;
+    msg << "FIFO overflow (depth " << depth << "): word " << words_pushed_ + overflows_ - 1 << " dropped";
+    SC_REPORT_ERROR("uwme/rtl/frame_grabber", msg.str().c_str());
+    return;
+  }
+  ram_[wptr_ & (depth - 1u)] = e;
+  wptr_ = (wptr_ + 1u) & ptr_mask_;
+  wptr_gray_.write(to_gray(wptr_));
+  ++words_pushed_;
+  max_fill_seen_ = std::max(max_fill_seen_, seen + 1u);
+  // True occupancy (the writer's own pointer; a measurement, not hardware).
+  max_fill_ = std::max(max_fill_, fill(wptr_, rptr_));
+}
+
+void FrameGrabber::on_pclk() {
+  ++pixel_activations_;
+  if (p_wake_only_) {  // woken by an input change after an edge: work from the next edge
+    p_wake_only_ = false;
+    std::fill(rsync_.begin(), rsync_.end(), rptr_gray_.read());
+    return;
+  }
+  const bool vs = vsync_i.read();
+  const bool act = active_i.read();
+  if (vs) {
+    if (in_field_ && pix_count_ != field_pixels_) ++short_fields_;
+    in_field_ = true;
+    first_pending_ = true;
+    parity_ = field_i.read();
+    pix_count_ = 0;
+    pack_ = 0;
+    lanes_ = 0;
+    ++fields_started_;
+  }
+  if (act && in_field_) {
+    if (pix_count_ >= field_pixels_) {
+      ++dropped_pixels_;
+    } else {
+      pack_ |= static_cast<std::uint32_t>(pixel_i.read()) << (8 * lanes_);
+      ++lanes_;
+      ++pix_count_;
+      if (lanes_ == 4 || pix_count_ == field_pixels_) {
+        push(Entry{pack_, first_pending_, parity_});
+        first_pending_ = false;
+        pack_ = 0;
+        lanes_ = 0;
+      }
+    }
+  }
+  // Synchroniser of the read pointer (the logic above used the outputs before the edge).
+  for (std::size_t i = rsync_.size() - 1; i > 0; --i) rsync_[i] = rsync_[i - 1];
+  rsync_[0] = rptr_gray_.read();
+
+  if (!vs && !act) {  // blanking: nothing to do until an input changes
+    p_wake_only_ = true;
+    next_trigger(active_i.value_changed_event() | vsync_i.value_changed_event());
+  }
+}
+
+// ---- Memory clock domain -------------------------------------------------------------
+
+void FrameGrabber::on_mclk() {
+  ++memory_activations_;
+  if (m_wake_only_) {  // woken by a write-pointer change: the synchroniser samples it next edge
+    m_wake_only_ = false;
+    return;
+  }
+  const std::uint32_t depth_mask = static_cast<std::uint32_t>(params_.fifo_depth) - 1u;
+  if (pulse_) {
+    frame_ready_o.write(false);
+    pulse_ = false;
+  }
+  if (busy_) {
+    if (mem_ack_i[mem_].read()) {  // transfer of word rptr_ at this edge
+      wait_run_ = 0;
+      rptr_ = (rptr_ + 1u) & ptr_mask_;
+      rptr_gray_.write(to_gray(rptr_));
+      head_opened_ = false;
+      ++write_words_[mem_];
+      ++index_;
+      --left_;
+      if (index_ == field_words_) {  // every word of the field acknowledged
+        pulse_ = true;
+        frame_ready_o.write(true);
+        current_buffer_o.write(mem_ != 0);
+        previous_buffer_o.write(mem_ == 0);
+        current_valid_o.write(true);
+        previous_valid_o.write(prev_complete_);
+        ready_field_o.write(field_parity_);
+        ++frames_ready_;
+      }
+      if (left_ == 0) busy_ = false;
+      else mem_wdata_o[mem_].write(ram_[rptr_ & depth_mask].data);
+    } else {
+      ++stall_cycles_;
+      max_ack_wait_ = std::max(max_ack_wait_, ++wait_run_);
+    }
+  }
+  if (!busy_) {
+    const std::uint32_t avail = fill(from_gray(wsync_.back()), rptr_);  // words this side sees
+    if (avail > 0) {
+      const Entry& head = ram_[rptr_ & depth_mask];
+      if (head.first && !head_opened_) {  // a new field: the other memory
+        if (any_field_ && index_ != field_words_) ++incomplete_fields_;
+        prev_complete_ = any_field_ && index_ == field_words_;
+        mem_ ^= 1;
+        any_field_ = true;
+        index_ = 0;
+        field_parity_ = head.parity;
+        head_opened_ = true;
+        writing_buffer_o.write(mem_ != 0);
+      }
+      const std::uint32_t burst = static_cast<std::uint32_t>(params_.burst_words);
+      const std::uint32_t addr = params_.base_word + index_;
+      std::uint32_t len = std::min({burst, field_words_ - index_, burst - addr % burst});
+      bool ready = len > 0 && avail >= len;
+      // A field cut short: the next field's first word ends this one's last burst.
+      for (std::uint32_t k = 1; k < std::min(len, avail); ++k) {
+        if (ram_[(rptr_ + k) & depth_mask].first) {
+          len = k;
+          ready = true;
+          break;
+        }
+      }
+      if (any_field_ && ready) {
+        busy_ = true;
+        left_ = len;
+        ++bursts_;
+        mem_we_o[mem_].write(true);
+        mem_addr_o[mem_].write(addr);
+        mem_burst_o[mem_].write(len);
+        mem_wdata_o[mem_].write(head.data);
+      }
+    }
+  }
+  for (int m = 0; m < kMemories; ++m) {
+    const bool req = busy_ && m == mem_;
+    if (req != req_[m]) mem_req_o[m].write(req_[m] = req);
+  }
+  // Synchroniser of the write pointer. Settled: every stage, including the output the
+  // logic above has just used, already holds the current pointer.
+  const std::uint32_t w = wptr_gray_.read();
+  const bool settled = std::all_of(wsync_.begin(), wsync_.end(), [w](std::uint32_t s) { return s == w; });
+  for (std::size_t i = wsync_.size() - 1; i > 0; --i) wsync_[i] = wsync_[i - 1];
+  wsync_[0] = w;
+
+  if (!busy_ && !pulse_ && settled) {  // nothing changes before the write pointer does
+    m_wake_only_ = true;
+    next_trigger(wptr_gray_.value_changed_event());
+  }
+}
+
+}  // namespace uwme::rtl

@@ -1,0 +1,7 @@
+# Frame grabber (systemc_modules/frame_grabber/frame_grabber.h). One simulating test per
+# executable: PAL source -> grabber -> two SDRAM frame memories, at two rows of table 6.7.
+set(UWME_FG_TEST_LIBS uwme_rtl_frame_grabber uwme_rtl_frame_buffer uwme_testbench opencv_imgcodecs opencv_imgproc
+    opencv_core)
+uwme_add_systemc_test(test_frame_grabber_420 SOURCES test_frame_grabber_420.cpp LIBS ${UWME_FG_TEST_LIBS} TIMEOUT 120)
+uwme_add_systemc_test(test_frame_grabber_630 SOURCES test_frame_grabber_630.cpp LIBS ${UWME_FG_TEST_LIBS} TIMEOUT 120)
+uwme_add_systemc_test(test_frame_grabber_faults SOURCES test_frame_grabber_faults.cpp LIBS ${UWME_FG_TEST_LIBS} TIMEOUT 120)
