@@ -19,9 +19,9 @@ inline void li_sqrt_stage(LiSqrtToken& t, int k) {
   const auto two_bits = static_cast<std::int64_t>((t.radicand >> (2 * k)) & 3u);
   const std::int64_t q4 = static_cast<std::int64_t>(t.root) << 2;
   if (t.remainder >= 0)
-    t.remainder = (t.remainder << 2) + two_bits - (q4 | 1);  // r·4 + DD − q01
+    t.remainder = t.remainder * 4 + two_bits - (q4 | 1);  // r·4 + DD − q01 (·4: r may be negative)
   else
-    t.remainder = (t.remainder << 2) + two_bits + (q4 | 3);  // r·4 + DD + q11
+    t.remainder = t.remainder * 4 + two_bits + (q4 | 3);  // r·4 + DD + q11
   t.root = (t.root << 1) | (t.remainder >= 0 ? 1u : 0u);
 }
 
