@@ -29,7 +29,7 @@ std::array<double, 9> row_major(const host::Homography& h) {
 
 // Running totals for report.json.
 struct Totals {
-  int frames = 0, frames_ok = 0, frames_budget_met = 0;
+  int frames = 0, frames_budget_met = 0;
   long long corners = 0, pairs = 0, kept = 0;
   double corner_us = 0, match_us = 0, pci_us = 0, frame_us_sum = 0, frame_us_max = 0, host_wall_us = 0;
   long long match_points = 0;
@@ -114,6 +114,7 @@ int run_command(const Config& cfg, const RunOptions& options) {
   timing::FrameTimingInputs ti = timing_inputs(cfg);
   const double period_us = 1e6 / cfg.get_double("video.fps");
   const long long max_frames = cfg.get_int("sim.frames");
+  const bool predict = cfg.get_bool("host.predict");  // search windows centred on rHc(k−1)·c
 
   // A progress line only for a person watching (stderr is a terminal).
   const bool progress = !options.quiet && ::isatty(STDERR_FILENO);
@@ -154,7 +155,6 @@ int run_command(const Config& cfg, const RunOptions& options) {
     } else {
       const host::ReferenceImage reference = host.reference();
       const FixedHomography prediction = FixedHomography::from_double(row_major(host.prediction()));
-      const bool predict = cfg.get_bool("host.predict");
       const AcceleratorFrame af = run_accelerator(*frame, reference.image, predict ? &prediction : nullptr, acc);
 
       std::vector<host::AcceleratorPair> sent;
@@ -204,7 +204,6 @@ int run_command(const Config& cfg, const RunOptions& options) {
     out.flush();
 
     ++totals.frames;
-    totals.frames_ok += row.status == "ok";
     totals.frames_budget_met += row.budget_met;
     totals.corners += row.corners;
     totals.pairs += row.pairs;
