@@ -103,18 +103,19 @@ void PalSource::push_frame(const cv::Mat& frame) {
 }
 
 void PalSource::start_of_simulation() {
-  const auto* clock = dynamic_cast<const sc_core::sc_clock*>(clk_i.get_interface());
-  if (clock == nullptr) return;
+  clk_demand_.attach(clk_i);
+  const sc_core::sc_time period = uwme::rtl::clock_period(clk_i);
+  if (period == sc_core::SC_ZERO_TIME) return;  // not a clock: run on every edge
   const double expected = 1.0 / params_.clock_hz;
-  const double actual = clock->period().to_seconds();
+  const double actual = period.to_seconds();
   // Tolerate the rounding of the period to the kernel's time resolution.
   const double tolerance = std::max(1e-6 * expected, sc_core::sc_get_time_resolution().to_seconds());
   if (std::abs(actual - expected) > tolerance) {
     std::ostringstream msg;
-    msg << "clk_i period " << clock->period() << " differs from params.clock_hz " << params_.clock_hz << " Hz";
+    msg << "clk_i period " << period << " differs from params.clock_hz " << params_.clock_hz << " Hz";
     SC_REPORT_WARNING("uwme/tb/pal_source", msg.str().c_str());
   }
-  if (params_.skip_idle_clocks) period_ = clock->period();
+  if (params_.skip_idle_clocks) period_ = period;
 }
 
 void PalSource::trace(sc_core::sc_trace_file* tf) const {
@@ -131,6 +132,7 @@ void PalSource::on_activation() {
   ++activations_;
   if (wake_only_) {  // a timed or push wake-up: the work is done on the next edge
     wake_only_ = false;
+    clk_demand_.set(true);
     return;          // static sensitivity: the next rising edge of clk_i
   }
   process_edge();
@@ -149,6 +151,7 @@ void PalSource::go_idle() {
   done_ = true;
   done_event_.notify(sc_core::SC_ZERO_TIME);
   wake_only_ = true;
+  clk_demand_.set(false);
   next_trigger(wake_event_);
   if (params_.stop_when_done) sc_core::sc_stop();
 }
@@ -272,6 +275,7 @@ void PalSource::process_edge() {
   if (edges > 1 && period_ != sc_core::SC_ZERO_TIME) {
     // Sleep to half a period before the edge `edges` clocks ahead, then take it.
     wake_only_ = true;
+    clk_demand_.set(false);
     next_trigger(period_ * static_cast<double>(edges - 1) + period_ / 2.0);
   }
 }

@@ -56,8 +56,10 @@
 //   frames_sent() counts images whose field has been completely sent. With
 //   stop_when_done, sc_stop() is called at the end of the stream.
 //   During blanking the source does not run on every clock either: when its outputs
-//   are constant for k > 1 edges (and clk_i is bound to an sc_clock) it sleeps until
-//   just before the next edge at which an output changes.
+//   are constant for k > 1 edges (and clk_i is bound to an sc_clock or a GatedClock) it
+//   sleeps until half a clock before the next edge at which an output changes. While
+//   asleep (and after the end of the stream) it releases its demand on a GatedClock
+//   (systemc_modules/clock/gated_clock.h), so a gated pixel clock can stop in blanking.
 //
 // ---- Fault injection (SPEC §9), applied to the image of index fault_frame only ---
 //   (indices count images from 0; R = fault_row, default H / 2; the "line of row R" is
@@ -87,6 +89,7 @@
 #include <opencv2/core.hpp>
 #include <systemc>
 
+#include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
 
 namespace uwme::tb {
@@ -188,6 +191,7 @@ class PalSource : public sc_core::sc_module {
   // Current position: the edge about to be processed.
   State state_ = State::idle;
   bool wake_only_ = false;   // the next activation is a timed/event wake, not an edge
+  uwme::rtl::ClockDemand clk_demand_;  // on while awake (GatedClock only)
   int line_ = 0;
   int col_ = 0;
   int lines_in_field_ = 313;

@@ -2,4 +2,4 @@
 # projection + clamp, SDRAM window fetch, dual-clock FIFO, matcher write port and start.
 add_library(uwme_rtl_address_generator STATIC address_generator.cpp)
 # uwme_reference only for shared types (MatchParams, FixedHomography's Q39.24 words).
-target_link_libraries(uwme_rtl_address_generator PUBLIC uwme_systemc_common uwme_reference)
+target_link_libraries(uwme_rtl_address_generator PUBLIC uwme_systemc_common uwme_rtl_clock uwme_reference)

@@ -94,12 +94,15 @@ void AddressGenerator::plan_point() {
 
 void AddressGenerator::start_of_simulation() {
   // The load pipeline sleeps only on a real clock (frame_cycles() is measured in its periods).
-  if (const auto* clock = dynamic_cast<const sc_core::sc_clock*>(clk_i.get_interface())) fc_period_ = clock->period();
+  fc_period_ = clock_period(clk_i);
+  mem_demand_.attach(clk_mem_i);
+  fc_demand_.attach(clk_i);
 }
 
 void AddressGenerator::on_mem_clock() {
   if (!mem_clocked_) {  // woken by an input change: resume at the next edge
     mem_clocked_ = true;
+    mem_demand_.set(true);
     next_trigger(clk_mem_i.posedge_event());
     return;
   }
@@ -211,6 +214,7 @@ void AddressGenerator::on_mem_clock() {
                     outstanding_cur_ + outstanding_ref_ == 0;
   if (params_.sleep_when_idle && (idle || blocked) && settled && !(corner_ready_ && corner_valid_i.read())) {
     mem_clocked_ = false;
+    mem_demand_.set(false);
     next_trigger(corner_valid_i.value_changed_event() | cdc_rptr.value_changed_event());
   }
 }
@@ -218,6 +222,7 @@ void AddressGenerator::on_mem_clock() {
 void AddressGenerator::on_fc_clock() {
   if (!fc_clocked_) {
     fc_clocked_ = true;
+    fc_demand_.set(true);
     next_trigger(clk_i.posedge_event());
     return;
   }
@@ -282,9 +287,11 @@ void AddressGenerator::on_fc_clock() {
   if (params_.sleep_when_idle && settled && !we && !start && fc_period_ != sc_core::SC_ZERO_TIME) {
     if (!in_frame_ && rptr_ == wptr_sync_[1]) {
       fc_clocked_ = false;
+      fc_demand_.set(false);
       next_trigger(cdc_wptr.value_changed_event());
     } else if (head_command && !ready_i.read()) {
       fc_clocked_ = false;
+      fc_demand_.set(false);
       next_trigger(cdc_wptr.value_changed_event() | ready_i.value_changed_event());
     }
   }

@@ -43,7 +43,11 @@
 // (until corner_valid_i / the read pointer changes); the load pipeline sleeps outside
 // a frame (until the write pointer changes) and while a start command waits for the
 // matcher's ready (until ready_i or the write pointer changes), only with its pointer
-// synchroniser settled so that sleeping never shifts a clock. Counters: the accessors.
+// synchroniser settled so that sleeping never shifts a clock. The load pipeline sleeps
+// only on a clock whose period it knows (sc_clock or GatedClock: frame_cycles() is
+// measured in its periods). Each pipeline releases its demand on its clock while asleep
+// and demands it again when woken (GatedClock only, systemc_modules/clock/gated_clock.h).
+// Counters: the accessors.
 #include <array>
 #include <cstdint>
 #include <deque>
@@ -51,6 +55,7 @@
 
 #include "reference_model/mncc.h"
 #include "reference_model/prediction.h"
+#include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
 
 namespace uwme::rtl {
@@ -170,6 +175,7 @@ class AddressGenerator : public sc_core::sc_module {
   bool req_ = false, req_ref_ = false;        // a request is being driven (to ref?)
   std::uint32_t wptr_ = 0, rptr_sync_[2] = {0, 0};
   bool mem_clocked_ = true;
+  ClockDemand mem_demand_;                    // on while the fetch pipeline is awake
   std::uint64_t fetch_cycles_ = 0, sdram_wait_ = 0, words_read_ = 0, requests_ = 0, mem_activations_ = 0;
 
   // ---- fc-domain state
@@ -178,9 +184,10 @@ class AddressGenerator : public sc_core::sc_module {
   bool started_last_ = false;    // start_o was driven at the previous edge
   bool in_frame_ = false;
   bool fc_clocked_ = true;
+  ClockDemand fc_demand_;        // on while the load pipeline is awake
   bool frame_open_ = false;
   sc_core::sc_time frame_t0_ = sc_core::SC_ZERO_TIME;
-  sc_core::sc_time fc_period_ = sc_core::SC_ZERO_TIME;  // zero: clk_i is no sc_clock, never sleep
+  sc_core::sc_time fc_period_ = sc_core::SC_ZERO_TIME;  // zero: clk_i is no clock, never sleep
   std::uint64_t load_cycles_ = 0, stall_cycles_ = 0, frame_cycles_ = 0, points_started_ = 0, fc_activations_ = 0;
 };
 

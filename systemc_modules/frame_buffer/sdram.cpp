@@ -140,8 +140,8 @@ std::uint64_t Sdram::schedule_word(std::uint32_t address, bool write, std::uint6
 }
 
 void Sdram::start_of_simulation() {
-  const auto* clock = dynamic_cast<const sc_core::sc_clock*>(clk_i.get_interface());
-  if (clock != nullptr && params_.sleep_when_idle) period_ = clock->period();
+  if (params_.sleep_when_idle) period_ = clock_period(clk_i);
+  clk_demand_.attach(clk_i);
 }
 
 std::uint64_t Sdram::cycle() const {
@@ -154,6 +154,7 @@ void Sdram::on_clock() {
   ++activations_;
   if (wake_only_) {  // woken between edges: work on the next edge (static sensitivity)
     wake_only_ = false;
+    clk_demand_.set(true);
     return;
   }
   std::uint64_t t = cycle_;
@@ -169,6 +170,7 @@ void Sdram::on_clock() {
       // Sleep until req_i changes or the edge before the refresh (to drop ack_o).
       const std::uint64_t target = refresh_due_ - 1;  // > t
       wake_only_ = true;
+      clk_demand_.set(false);
       if (target == ~std::uint64_t{0} - 1) {
         next_trigger(req_i.value_changed_event());
       } else {

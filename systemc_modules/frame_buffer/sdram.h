@@ -60,8 +60,11 @@
 // refresh collisions (requests that waited for a refresh), stall cycles (edges with
 // req_i = 1 and ack_o = 0).
 // Idle: with nothing in flight and ack_o high, the process sleeps until req_i changes
-// or the edge before the next refresh is due (when clk_i is an sc_clock and
-// sleep_when_idle is set); otherwise it runs on every edge and returns at once.
+// or the edge before the next refresh is due (when clk_i is an sc_clock or a GatedClock
+// and sleep_when_idle is set; the timed wake comes half a clock before that edge);
+// otherwise it runs on every edge and returns at once. While asleep it releases its
+// demand on a GatedClock (systemc_modules/clock/gated_clock.h), so an idle memory
+// clock stops between refreshes; it demands again when it wakes.
 #pragma once
 
 #include <cstdint>
@@ -71,6 +74,7 @@
 #include <opencv2/core.hpp>
 #include <systemc>
 
+#include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
 
 namespace uwme::rtl {
@@ -168,6 +172,7 @@ class Sdram : public sc_core::sc_module {
   sc_core::sc_time period_ = sc_core::SC_ZERO_TIME;  // zero: no sleeping
   sc_core::sc_time origin_ = sc_core::SC_ZERO_TIME;  // time of edge 0
   bool wake_only_ = false;
+  ClockDemand clk_demand_;           // on while awake (GatedClock only)
   std::uint64_t activations_ = 0;
   std::uint64_t cmd_free_ = 0;       // first edge the RD/WR command stream is free
   std::uint64_t last_act_ = 0;       // last ACTIVATE (tRRD)

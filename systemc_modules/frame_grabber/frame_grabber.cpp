@@ -33,6 +33,11 @@ FrameGrabber::FrameGrabber(const sc_core::sc_module_name& name, const FrameGrabb
   dont_initialize();
 }
 
+void FrameGrabber::start_of_simulation() {
+  pclk_demand_.attach(pclk_i);
+  mclk_demand_.attach(mclk_i);
+}
+
 std::uint32_t FrameGrabber::from_gray(std::uint32_t g) const {
   std::uint32_t b = g;
   for (unsigned s = 1; s < 32; s <<= 1) b ^= b >> s;
@@ -92,6 +97,7 @@ void FrameGrabber::on_pclk() {
   ++pixel_activations_;
   if (p_wake_only_) {  // woken by an input change after an edge: work from the next edge
     p_wake_only_ = false;
+    pclk_demand_.set(true);
     std::fill(rsync_.begin(), rsync_.end(), rptr_gray_.read());
     return;
   }
@@ -128,6 +134,7 @@ void FrameGrabber::on_pclk() {
 
   if (!vs && !act) {  // blanking: nothing to do until an input changes
     p_wake_only_ = true;
+    pclk_demand_.set(false);
     next_trigger(active_i.value_changed_event() | vsync_i.value_changed_event());
   }
 }
@@ -138,6 +145,7 @@ void FrameGrabber::on_mclk() {
   ++memory_activations_;
   if (m_wake_only_) {  // woken by a write-pointer change: the synchroniser samples it next edge
     m_wake_only_ = false;
+    mclk_demand_.set(true);
     return;
   }
   const std::uint32_t depth_mask = static_cast<std::uint32_t>(params_.fifo_depth) - 1u;
@@ -221,6 +229,7 @@ void FrameGrabber::on_mclk() {
 
   if (!busy_ && !pulse_ && settled) {  // nothing changes before the write pointer does
     m_wake_only_ = true;
+    mclk_demand_.set(false);
     next_trigger(wptr_gray_.value_changed_event());
   }
 }

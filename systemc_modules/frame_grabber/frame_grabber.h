@@ -74,6 +74,9 @@
 // have been clocked through). The writer sleeps while it has no burst in flight, no
 // pulse to end, its synchroniser is settled and it sees fewer than L words, woken by a
 // change of the write pointer (exact: the synchroniser was settled on that value).
+// Each side releases its demand on its clock while asleep and demands it again when
+// woken (when the clock is a GatedClock, systemc_modules/clock/gated_clock.h): the
+// memory clock then runs only for the bursts (and the SDRAMs' refreshes).
 #pragma once
 
 #include <cstdint>
@@ -81,6 +84,7 @@
 
 #include <systemc>
 
+#include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
 
 namespace uwme::rtl {
@@ -159,6 +163,7 @@ class FrameGrabber : public sc_core::sc_module {
     bool parity = false;
   };
 
+  void start_of_simulation() override;
   void on_pclk();
   void on_mclk();
   void push(const Entry& e);
@@ -177,6 +182,7 @@ class FrameGrabber : public sc_core::sc_module {
 
   // Pixel side state.
   bool p_wake_only_ = false;
+  ClockDemand pclk_demand_;           // on while the pixel side is awake (GatedClock only)
   bool in_field_ = false;
   bool first_pending_ = false;
   bool parity_ = false;
@@ -188,6 +194,7 @@ class FrameGrabber : public sc_core::sc_module {
 
   // Writer state.
   bool m_wake_only_ = false;
+  ClockDemand mclk_demand_;           // on while the writer is awake (GatedClock only)
   std::uint32_t rptr_ = 0;
   std::vector<std::uint32_t> wsync_;  // synchroniser of wptr_gray
   bool busy_ = false;

@@ -7,4 +7,4 @@ add_library(uwme_rtl_matcher STATIC
   yang_array.cpp)
 # uwme_reference only for shared types and constants (WindowSums, MatchParams, widths::):
 # the RTL computes every result itself, cycle by cycle.
-target_link_libraries(uwme_rtl_matcher PUBLIC uwme_systemc_common uwme_reference)
+target_link_libraries(uwme_rtl_matcher PUBLIC uwme_systemc_common uwme_rtl_clock uwme_reference)

@@ -33,6 +33,8 @@ Matcher::Matcher(const sc_core::sc_module_name& name, const MatcherParams& param
   dont_initialize();
 }
 
+void Matcher::start_of_simulation() { clk_demand_.attach(clk_i); }
+
 void Matcher::backdoor_load(const std::uint8_t* corr, const std::uint8_t* search) {
   std::memcpy(corr_[load_bank_].data(), corr, corr_[load_bank_].size());
   std::memcpy(search_[load_bank_].data(), search, search_[load_bank_].size());
@@ -52,6 +54,7 @@ void Matcher::reset_state() {
 void Matcher::on_clock() {
   if (!clocked_) {  // woken from sleep by an input change: resume at the next edge
     clocked_ = true;
+    clk_demand_.set(true);
     next_trigger(clk_i.posedge_event());
     return;
   }
@@ -139,6 +142,7 @@ void Matcher::on_clock() {
   if (in_flight_ == 0 && !done && !start_i.read() && !buf_we_i.read() &&
       (fifo_.empty() || !result_ready_i.read())) {
     clocked_ = false;
+    clk_demand_.set(false);
     next_trigger(start_i.value_changed_event() | buf_we_i.value_changed_event() |
                  result_ready_i.value_changed_event() | rst_i.value_changed_event());
   }

@@ -23,11 +23,16 @@
 //   done_o           one-clock pulse: a point's result entered the FIFO
 //   result_*_o       head of the result FIFO (valid/ready: popped at an edge where
 //                    result_valid_o and result_ready_i are both high)
+// Idle: with nothing in flight and no input asking for a clock the process sleeps until
+// start_i, buf_we_i, result_ready_i or rst_i changes, then works from the next edge; while
+// asleep it releases its demand on clk_i when that is a GatedClock
+// (systemc_modules/clock/gated_clock.h).
 #include <cstdint>
 #include <deque>
 #include <vector>
 
 #include "reference_model/mncc.h"
+#include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
 #include "systemc_modules/matcher/ppe.h"
 #include "systemc_modules/matcher/yang_array.h"
@@ -106,6 +111,7 @@ class Matcher : public sc_core::sc_module {
   void trace(sc_core::sc_trace_file* tf) const;
 
  private:
+  void start_of_simulation() override;
   void on_clock();
   void reset_state();
   void write_outputs(bool done);
@@ -125,6 +131,7 @@ class Matcher : public sc_core::sc_module {
   int in_flight_ = 0;  // points started, result not yet in the FIFO
   bool ready_ = true;
   bool clocked_ = true;  // false while asleep (waiting for an input to change)
+  ClockDemand clk_demand_;  // on while awake (GatedClock only)
   bool done_pulse_ = false;
   std::uint64_t active_cycles_ = 0;
   // Traced copies of key state.

@@ -64,6 +64,8 @@ void PciDma::trace(sc_core::sc_trace_file* tf) const {
   sc_core::sc_trace(tf, up_ready_o, up_ready_o.name());
 }
 
+void PciDma::start_of_simulation() { clk_demand_.attach(clk_i); }
+
 void PciDma::start_burst() {
   phase_ = Phase::arbitration;
   phase_clocks_ = params_.arbitration_clocks;
@@ -76,11 +78,13 @@ void PciDma::on_clock() {
   ++activations_;
   if (wake_only_) {  // start_i changed: look at it on the next edge (static sensitivity)
     wake_only_ = false;
+    clk_demand_.set(true);
     return;
   }
   const std::uint64_t e = cycle_++;  // counts the edges the process saw (busy: all of them)
   if (phase_ == Phase::idle && !done_ && !start_i.read()) {
     wake_only_ = true;  // idle: sleep until start_i changes
+    clk_demand_.set(false);
     next_trigger(start_i.value_changed_event());
     return;
   }
@@ -185,8 +189,9 @@ void PciDma::on_clock() {
     done = true;
     phase_ = Phase::idle;
     last_clocks_ = e - start_cycle_ + 1;
-    const auto* clock = dynamic_cast<const sc_core::sc_clock*>(clk_i.get_interface());
-    const sc_core::sc_time period = clock != nullptr ? clock->period() : sc_core::sc_time(1.0 / params_.clock_hz, sc_core::SC_SEC);
+    const sc_core::sc_time clock = clock_period(clk_i);
+    const sc_core::sc_time period =
+        clock != sc_core::SC_ZERO_TIME ? clock : sc_core::sc_time(1.0 / params_.clock_hz, sc_core::SC_SEC);
     last_time_ = period * static_cast<double>(last_clocks_);
   }
 

@@ -33,7 +33,10 @@
 // are 1, as sampled there), lane 0 = bits 7..0 = the lowest host byte address:
 //   down_data_o/down_valid_o -> down_ready_i ;  up_data_i/up_valid_i -> up_ready_o.
 // A down transfer is done when its last word has been taken by the device.
-// While idle the process sleeps until start_i changes.
+// While idle the process sleeps until start_i changes, releasing its demand on clk_i
+// when that is a GatedClock (systemc_modules/clock/gated_clock.h): the PCI clock then
+// runs only during transfers. last_transfer_time() = clocks x the period of clk_i
+// (sc_clock or GatedClock; 1 / clock_hz for other channels).
 #pragma once
 
 #include <cstdint>
@@ -42,6 +45,7 @@
 
 #include <systemc>
 
+#include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
 
 namespace uwme::rtl {
@@ -95,6 +99,7 @@ class PciDma : public sc_core::sc_module {
  private:
   enum class Phase { idle, arbitration, address, data, turnaround, drain };
 
+  void start_of_simulation() override;
   void on_clock();
   void start_burst();
 
@@ -114,6 +119,7 @@ class PciDma : public sc_core::sc_module {
   sc_core::sc_time start_time_;
   std::uint64_t cycle_ = 0;
   bool wake_only_ = false;
+  ClockDemand clk_demand_;          // on while awake (GatedClock only)
   std::uint64_t activations_ = 0;
 
   bool busy_ = false, done_ = false, down_valid_ = false, up_ready_ = false;

@@ -17,10 +17,7 @@
 
 #include "reference_model/accelerator.h"
 #include "reference_model/timing.h"
-#include "systemc_modules/address_generator/address_generator.h"
-#include "systemc_modules/frame_buffer/sdram.h"
-#include "systemc_modules/matcher/matcher.h"
-#include "tests/systemc/matcher/matcher_wires.h"
+#include "tests/systemc/address_generator/ag_bench.h"
 
 #ifndef UWME_AG_PREDICTION
 #define UWME_AG_PREDICTION 0
@@ -28,134 +25,8 @@
 
 namespace {
 
-struct MemWires {
-  sc_core::sc_signal<bool> req, we, ack, rvalid;
-  sc_core::sc_signal<std::uint32_t> addr, wdata, burst, rdata;
-  void bind_sdram(uwme::rtl::Sdram& s) {
-    s.req_i(req);
-    s.we_i(we);
-    s.addr_i(addr);
-    s.wdata_i(wdata);
-    s.burst_i(burst);
-    s.ack_o(ack);
-    s.rdata_o(rdata);
-    s.rvalid_o(rvalid);
-  }
-};
-
-class Bench : public sc_core::sc_module, public uwme::test::MatcherWires {
- public:
-  sc_core::sc_in<bool> clk_i{"clk_i"}, clk_mem_i{"clk_mem_i"};
-  MemWires curw, refw;
-  sc_core::sc_signal<bool> corner_valid{"corner_valid"}, corner_last{"corner_last"}, corner_ready{"corner_ready"},
-      frame_done{"frame_done"};
-  sc_core::sc_signal<std::uint32_t> corner_addr{"corner_addr"};
-  uwme::rtl::Sdram cur_mem, ref_mem;
-  uwme::rtl::AddressGenerator ag;
-  uwme::rtl::Matcher dut;
-
-  std::vector<std::uint32_t> corners;
-  std::vector<uwme::rtl::MatcherResult> results;
-  std::vector<cv::Point> centres;  // search centre of each start, in order
-  std::vector<std::uint64_t> start_edges, done_edges;
-  std::uint64_t fc_edges = 0, last_done_edge = 0, array_busy_clocks = 0, first_start_edge = 0;
-  bool started = false;
-
-  UWME_SC_HAS_PROCESS(Bench);
-  Bench(const sc_core::sc_module_name& name, const uwme::rtl::AddressGeneratorParams& ap,
-        const uwme::rtl::MatcherParams& mp)
-      : sc_core::sc_module(name), cur_mem("cur_mem"), ref_mem("ref_mem"), ag("ag", ap), dut("dut", mp) {
-    curw.bind_sdram(cur_mem);
-    refw.bind_sdram(ref_mem);
-    cur_mem.clk_i(clk_mem_i);
-    ref_mem.clk_i(clk_mem_i);
-    ag.clk_mem_i(clk_mem_i);
-    ag.clk_i(clk_i);
-    ag.corner_valid_i(corner_valid);
-    ag.corner_addr_i(corner_addr);
-    ag.corner_last_i(corner_last);
-    ag.corner_ready_o(corner_ready);
-    ag.cur_req_o(curw.req);
-    ag.cur_we_o(curw.we);
-    ag.cur_addr_o(curw.addr);
-    ag.cur_burst_o(curw.burst);
-    ag.cur_ack_i(curw.ack);
-    ag.cur_rvalid_i(curw.rvalid);
-    ag.cur_rdata_i(curw.rdata);
-    ag.ref_req_o(refw.req);
-    ag.ref_we_o(refw.we);
-    ag.ref_addr_o(refw.addr);
-    ag.ref_burst_o(refw.burst);
-    ag.ref_ack_i(refw.ack);
-    ag.ref_rvalid_i(refw.rvalid);
-    ag.ref_rdata_i(refw.rdata);
-    ag.buf_we_o(we);
-    ag.buf_sel_o(sel);
-    ag.buf_addr_o(addr);
-    ag.buf_data_o(data);
-    ag.start_o(start);
-    ag.point_cx_o(cx);
-    ag.point_cy_o(cy);
-    ag.search_cx_o(sx);
-    ag.search_cy_o(sy);
-    ag.ready_i(ready);
-    ag.frame_done_o(frame_done);
-    dut.clk_i(clk_i);
-    bind(dut);
-    SC_METHOD(feed);
-    sensitive << clk_mem_i.pos();
-    dont_initialize();
-    SC_METHOD(consume);
-    sensitive << clk_i.pos();
-    dont_initialize();
-  }
-
-  bool finished() const { return results.size() == corners.size(); }
-
- private:
-  // Corner hand-over in the memory clock domain (one address per clock, valid/ready).
-  void feed() {
-    if (corner_valid.read() && corner_ready.read()) ++next_;
-    if (next_ < corners.size()) {
-      corner_valid.write(true);
-      corner_addr.write(corners[next_]);
-      corner_last.write(next_ + 1 == corners.size());
-    } else {
-      corner_valid.write(false);
-      corner_last.write(false);
-      next_trigger(never_);  // done: no more clocking
-    }
-  }
-  // Result consumer and monitor (fc domain).
-  void consume() {
-    const std::uint64_t e = fc_edges++;
-    rst.write(false);
-    res_ready.write(true);
-    if (res_valid.read() && res_ready.read()) results.push_back(result());
-    if (done.read()) {
-      last_done_edge = e;
-      done_edges.push_back(e);
-    }
-    if (dut.array_busy.read()) ++array_busy_clocks;
-    if (start.read()) {  // sampled by the matcher at this edge
-      centres.emplace_back(sx.read(), sy.read());
-      start_edges.push_back(e);
-      if (!started) first_start_edge = e;
-      started = true;
-    }
-  }
-  std::size_t next_ = 0;
-  sc_core::sc_event never_;
-};
-
-struct Config {
-  int n, side;
-  double fc_mhz = 15.0;
-  // Stress settings (defaults = the block's defaults).
-  int cdc_depth = 16, max_burst = 8, corner_fifo_depth = 256, project_latency = 40;
-  std::uint32_t cur_base = 0, ref_base = 0;
-  bool sleep = true;
-};
+using Bench = uwme::test::AgBench;
+using Config = uwme::test::AgConfig;
 
 TEST(AddressGeneratorFrame, MatchesRunAccelerator) {
   const std::filesystem::path dir = std::filesystem::path(UWME_SOURCE_DIR) / "stimuli" / "default";
@@ -211,17 +82,7 @@ TEST(AddressGeneratorFrame, MatchesRunAccelerator) {
     const auto dc = uwme::detect_corners(cur, p.corner);
     ASSERT_EQ(dc.size(), ex.corners.size());
 
-    uwme::rtl::AddressGeneratorParams ap;
-    ap.match = p.match;
-    ap.width = cur.cols;
-    ap.height = cur.rows;
-    ap.cur_base = cfg.cur_base;
-    ap.ref_base = cfg.ref_base;
-    ap.cdc_depth = cfg.cdc_depth;
-    ap.max_burst = cfg.max_burst;
-    ap.corner_fifo_depth = cfg.corner_fifo_depth;
-    ap.project_latency = cfg.project_latency;
-    ap.sleep_when_idle = cfg.sleep;
+    const uwme::rtl::AddressGeneratorParams ap = uwme::test::ag_params(cfg, p.match, cur.cols, cur.rows);
     uwme::rtl::MatcherParams mp;
     mp.match = p.match;
     const std::string name = "bench_" + std::to_string(cfg.n) + "x" + std::to_string(cfg.side) +

@@ -2,7 +2,8 @@
 // PAL source (pixel clock) -> FrameGrabber -> two Sdram frame memories (133.33 MHz),
 // with a scoreboard that, at every frame_ready_o pulse, reads the memory named by
 // current_buffer_o through the backdoor and compares it with the image the source sent
-// for that field (and the other memory with the field before it).
+// for that field (and the other memory with the field before it). The rig owns its two
+// clocks: sc_clocks (FgRig) or, for tests/systemc/clock, GatedClocks (BasicFgRig<GatedClock>).
 #pragma once
 
 #include <algorithm>
@@ -57,9 +58,10 @@ struct ReadyEvent {
   cv::Mat previous_image;  // and of the other one
 };
 
-class FgRig : public sc_core::sc_module {
+template <class Clock>
+class BasicFgRig : public sc_core::sc_module {
  public:
-  sc_core::sc_clock pclk, mclk;
+  Clock pclk, mclk;
   sc_core::sc_signal<std::uint8_t> pixel;
   sc_core::sc_signal<bool> hsync, vsync, field, active;
   sc_core::sc_vector<sc_core::sc_signal<bool>> req{"req", 2}, we{"we", 2}, ack{"ack", 2}, rvalid{"rvalid", 2};
@@ -73,9 +75,9 @@ class FgRig : public sc_core::sc_module {
   std::vector<cv::Mat> frames;
   std::vector<ReadyEvent> ready;
 
-  UWME_SC_HAS_PROCESS(FgRig);
-  FgRig(const sc_core::sc_module_name& name, const uwme::tb::PalSourceParams& pal, const FrameGrabberParams& fg,
-        std::vector<cv::Mat> images)
+  UWME_SC_HAS_PROCESS(BasicFgRig);
+  BasicFgRig(const sc_core::sc_module_name& name, const uwme::tb::PalSourceParams& pal, const FrameGrabberParams& fg,
+             std::vector<cv::Mat> images)
       : sc_core::sc_module(name),
         pclk("pclk", sc_core::sc_time(1.0 / pal.clock_hz, sc_core::SC_SEC)),
         mclk("mclk", sc_core::sc_time(7.5, sc_core::SC_NS)),
@@ -145,11 +147,14 @@ class FgRig : public sc_core::sc_module {
   }
 };
 
+using FgRig = BasicFgRig<sc_core::sc_clock>;
+
 // The checks shared by the capture tests, after the run: every field's image in the
 // memory named at its frame_ready_o, the field before it intact in the other one,
 // memories alternating from 0, parity as sent, FIFO never over its depth, traffic
 // counted consistently by grabber and memories. Prints the measured figures.
-inline void expect_captured(const FgRig& rig, const char* label) {
+template <class Clock>
+void expect_captured(const BasicFgRig<Clock>& rig, const char* label) {
   const FrameGrabber& g = rig.grabber;
   const std::size_t n = rig.frames.size();
   EXPECT_EQ(rig.ready.size(), n) << label << ": frame_ready_o pulses";
