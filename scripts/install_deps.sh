@@ -17,6 +17,8 @@ UWME_DEBIAN_PACKAGES=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   # real test images (/usr/share/doc/opencv-doc/examples/data)
   opencv-doc
+  # waveforms: vcd2fst checks the VCD files; gtkwave views them
+  gtkwave
   # scripts/build_systemc.sh: apt-get source, unpacking Accellera's tarball
   dpkg-dev xz-utils
 )
