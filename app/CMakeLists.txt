@@ -4,13 +4,26 @@ add_library(uwme_app
   input.cpp
   outputs.cpp
   params.cpp
-  run.cpp)
+  run.cpp
+  session.cpp
+  schedule.cpp)
 target_include_directories(uwme_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uwme_app PUBLIC uwme_reference uwme_host uwme_stimuli
   opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
   yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 
+# The SystemC views of the accelerator (--model rtl), in their own library so that the
+# rest of the program and its tests do not need SystemC.
+if(UWME_WITH_SYSTEMC)
+  add_library(uwme_app_rtl STATIC run_rtl.cpp)
+  target_link_libraries(uwme_app_rtl PUBLIC uwme_app uwme_chip_testbench uwme_sc_tracing)
+endif()
+
 add_executable(uwme-sim main.cpp)
 target_link_libraries(uwme-sim PRIVATE uwme_app CLI11::CLI11)
+if(UWME_WITH_SYSTEMC)
+  target_link_libraries(uwme-sim PRIVATE uwme_app_rtl)
+  target_compile_definitions(uwme-sim PRIVATE UWME_WITH_SYSTEMC=1)
+endif()
 # The README and scripts run build/uwme-sim.
 set_target_properties(uwme-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

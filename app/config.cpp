@@ -66,6 +66,30 @@ std::vector<KeySpec> make_table() {
       real_key("pci.clock_mhz", "33", "MHz", 1, 133, "PCI clock."),
       real_key("pci.bytes_per_clock", "1", "bytes", 0.125, 8,
                "Sustained PCI throughput per clock; the thesis' 3.66 ms per 420×288 image is one byte per clock."),
+      int_key("pci.burst_bytes", "256", "bytes", 4, 4096,
+              "Longest PCI burst (a multiple of 4; what the host bridge grants): 4 clocks of arbitration, address "
+              "and turnaround per burst (RTL model)."),
+      // --- external SDRAM frame and reference memories (thesis 6.2.6; RTL model) ------
+      real_key("memory.clock_mhz", "133.333333", "MHz", 50, 200, "SDRAM clock (PC133: 7.5 ns)."),
+      int_key("memory.cas_latency", "3", "clocks", 1, 8, "CL: READ command to data."),
+      int_key("memory.t_rcd", "3", "clocks", 1, 16, "ACTIVATE to READ/WRITE."),
+      int_key("memory.t_rp", "3", "clocks", 1, 16, "PRECHARGE to ACTIVATE."),
+      int_key("memory.t_ras", "6", "clocks", 1, 32, "ACTIVATE to PRECHARGE, minimum."),
+      int_key("memory.t_rrd", "2", "clocks", 1, 16, "ACTIVATE to ACTIVATE in different banks."),
+      int_key("memory.t_wr", "2", "clocks", 1, 16, "Last write data to PRECHARGE."),
+      int_key("memory.t_rfc", "9", "clocks", 1, 64, "AUTO REFRESH to the next command."),
+      int_key("memory.t_refi", "1041", "clocks", 100, 100000, "Refresh interval (7.8125 µs at 133 MHz)."),
+      bool_key("memory.refresh", "true", "Model the SDRAM's periodic AUTO REFRESH."),
+      int_key("memory.burst", "8", "words", 1, 64, "Longest SDRAM burst (words of 4 pixels) of every memory master."),
+      // --- RTL testbench: video-timing faults and waveforms --------------------------
+      choice_key("testbench.fault", "none", {"none", "missing_hsync", "short_line", "vsync_glitch", "extra_line"},
+                 "Video-timing fault the PAL source injects into frame testbench.fault_frame (RTL model)."),
+      int_key("testbench.fault_frame", "0", "frame", 0, 1e9, "Frame whose field carries testbench.fault."),
+      int_key("trace.start_frame", "0", "frame", 0, 1e9, "With --vcd: the first frame whose signals are recorded."),
+      int_key("trace.frames", "1", "frames", 1, 1e6, "With --vcd: how many frames are recorded."),
+      {"trace.scopes", KeyType::String, "*", "", 1, kUnbounded, {},
+       "With --vcd: comma-separated globs of the hierarchical block names to trace, e.g. "
+       "`tb.accelerator.matcher*,tb.accelerator.board`; `*` = every block."},
       // --- host: texture outlier rejection (thesis 4.4, SPEC §6) ----------------------
       bool_key("host.outlier.enabled", "true", "Reject pairs by texture similarity before estimating the homography."),
       choice_key("host.outlier.operator", "L5S5", {"L3L3", "E3E3", "L5S5", "E5S5", "E5L5"},

@@ -4,23 +4,36 @@
 //                [--model reference|rtl|tlm] [--frames N] [--vcd FILE]
 //   uwme-sim stimuli --out DIR [--frames N] [--seed S] [--scene NAME]...
 //   uwme-sim config [--config FILE.yaml] [--set key=value]... [--markdown]
+//   uwme-sim schedule --input DIR/schedule.csv --out FILE.png [--from-frame K] [--frames N]
 //
 // Exit status: 0 success, 2 bad input or configuration (one line on stderr naming the
 // file, key or frame), 1 an internal error, 128 + signal when interrupted.
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include "app/config.h"
 #include "app/input.h"
 #include "app/run.h"
+#include "app/schedule.h"
 #include "stimuli/generator.h"
+
+#ifdef UWME_WITH_SYSTEMC
+#include "app/run_rtl.h"
+// libsystemc's own main() would call sc_main; uwme-sim has its own main and elaborates
+// the RTL model on demand (app/run_rtl.cpp), so this one is never called.
+extern "C" int sc_main(int, char**) { return 1; }
+#endif
 
 namespace {
 
@@ -79,9 +92,65 @@ int stimuli_command(const std::filesystem::path& out, int frames, std::uint64_t 
   return 0;
 }
 
+// Draws schedule.csv (docs/schedule.md). `input` may be the run's output folder.
+int schedule_command(std::filesystem::path input, const std::filesystem::path& out, int from_frame, int frames,
+                     double period_us) {
+  namespace fs = std::filesystem;
+  // Checked here rather than by CLI11, whose range messages print DBL_MAX in full.
+  constexpr int kNotGiven = std::numeric_limits<int>::min();
+  if (from_frame != kNotGiven && from_frame < 0)
+    throw ConfigError(fmt::format("--from-frame {}: must be 0 or more", from_frame));
+  if (frames != kNotGiven && frames < 1) throw ConfigError(fmt::format("--frames {}: must be 1 or more", frames));
+  if (!(period_us > 0)) throw ConfigError(fmt::format("--period-us {}: must be positive", period_us));
+  if (fs::is_directory(input)) input /= "schedule.csv";
+  const auto entries = uwme::app::read_schedule_csv(input);
+  if (entries.empty()) throw InputError(fmt::format("{}: no entries", input.string()));
+  int min_frame = entries.front().frame, max_frame = min_frame;
+  for (const auto& e : entries) {
+    min_frame = std::min(min_frame, e.frame);
+    max_frame = std::max(max_frame, e.frame);
+  }
+  uwme::app::ScheduleStyle style;
+  style.period_us = period_us;
+  if (from_frame != kNotGiven) style.first_frame = from_frame;
+  if (frames != kNotGiven) style.frames = frames;
+  // A selection past the file's frames is a mistake, not an empty picture.
+  const int first = style.first_frame.value_or(min_frame);
+  const int last = style.frames > 0 ? first + style.frames - 1 : max_frame;
+  if (first > max_frame || last < min_frame) {
+    std::string selection = style.first_frame ? fmt::format("--from-frame {}", first) : "";
+    if (style.frames > 0) selection += fmt::format("{}--frames {}", selection.empty() ? "" : " ", frames);
+    throw ConfigError(fmt::format("{}: {} has frames {}-{}", selection, input.string(), min_frame, max_frame));
+  }
+  cv::Mat picture;
+  try {
+    picture = uwme::app::draw_schedule(entries, style);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(e.what());
+  }
+  if (out.has_parent_path()) {
+    std::error_code ec;  // imwrite reports a folder that cannot be made
+    fs::create_directories(out.parent_path(), ec);
+  }
+  bool written = false;
+  try {
+    written = cv::imwrite(out.string(), picture);
+  } catch (const cv::Exception& e) {  // e.g. an extension OpenCV has no encoder for
+    throw std::runtime_error(fmt::format("{}: cannot write the picture ({})", out.string(), e.err));
+  }
+  if (!written) throw std::runtime_error(fmt::format("{}: cannot write the picture", out.string()));
+  std::printf("%s: %d×%d, frames %d-%d of %s\n", out.string().c_str(), picture.cols, picture.rows,
+              std::max(first, min_frame), std::min(last, max_frame), input.string().c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef UWME_WITH_SYSTEMC
+  ::setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "DISABLE", 0);  // stdout/stderr are the program's, not the kernel's
+  uwme::app::register_rtl_model();
+#endif
   CLI::App app{"uwme-sim: virtual prototype of an FPGA motion-estimation accelerator for underwater video"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Help for every subcommand");
@@ -126,6 +195,18 @@ int main(int argc, char** argv) {
   conf->add_option("--set", sets, "Override one key: key=value (repeatable)")->take_all();
   conf->add_flag("--markdown", markdown, "Print docs/config.md (the table of every key)");
 
+  // schedule
+  auto* sched = app.add_subcommand("schedule", "Draw a run's schedule.csv as a Gantt chart (thesis fig. 6.15)");
+  std::string sched_input, sched_out;
+  // INT_MIN: not given; given values are range-checked in schedule_command.
+  int sched_from = std::numeric_limits<int>::min(), sched_frames = std::numeric_limits<int>::min();
+  double sched_period_us = 40000;
+  sched->add_option("--input", sched_input, "schedule.csv, or the run's output folder holding it")->required();
+  sched->add_option("--out", sched_out, "Picture to write (PNG)")->required();
+  sched->add_option("--from-frame", sched_from, "First frame drawn (default: the first in the file)");
+  sched->add_option("--frames", sched_frames, "Number of frames drawn (default: to the last in the file)");
+  sched->add_option("--period-us", sched_period_us, "Frame period in µs (1e6 / video.fps)")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -150,6 +231,7 @@ int main(int argc, char** argv) {
       uwme::app::install_stop_handlers();
       return uwme::app::run_command(cfg, options);
     }
+    if (*sched) return schedule_command(sched_input, sched_out, sched_from, sched_frames, sched_period_us);
     if (*stim) return stimuli_command(stim_out, stim_frames, stim_seed, scenes, stim_width, stim_height, stim_sets);
     if (*conf) {
       if (markdown) {

@@ -6,6 +6,10 @@
 #include <optional>
 #include <string>
 
+#include <functional>
+
+#include <nlohmann/json.hpp>
+
 #include "app/config.h"
 
 namespace uwme::app {
@@ -21,6 +25,35 @@ struct RunOptions {
 // "interrupted": true and returns 128 + signal.
 extern std::atomic<int> g_stop_signal;
 void install_stop_handlers();
+
+class FrameSource;
+class RunSession;
+
+// A progress line on stderr for a person watching (a terminal), quiet otherwise.
+class ProgressLine {
+ public:
+  ProgressLine(bool quiet, long long total);
+  ~ProgressLine();
+  void update(int frames) const;
+
+ private:
+  bool enabled_;
+  long long total_;
+  mutable bool shown_ = false;
+};
+
+// A model of the accelerator other than the built-in reference model (the SystemC
+// views live in their own library, registered by the program that links them).
+// check: config errors (ConfigError) before any output is written; run: the frames,
+// through session.record_frame; returns the exit status like run_command, fills
+// `error`, report.json's "stages" and any extra report blocks.
+struct ModelRunner {
+  std::function<void(const Config&, const RunOptions&)> check;
+  std::function<int(const Config&, const RunOptions&, FrameSource&, RunSession&, std::string& error,
+                    nlohmann::json& stages, nlohmann::json& extra)>
+      run;
+};
+void register_model(const std::string& name, ModelRunner runner);
 
 // Runs the configured model. Returns the exit status: 0, 2 (bad input met during the
 // run: the outputs of the frames before it are complete) or 128 + signal. Throws

@@ -27,6 +27,29 @@ match:                  # MNCC on the Yang linear PE array (6.2.2–6.2.5)
 pci:
   clock_mhz: 33
   bytes_per_clock: 1
+  burst_bytes: 256
+
+memory:                 # PC133 SDR SDRAM frame/reference memories (6.2.6), in memory clocks
+  clock_mhz: 133.333333
+  cas_latency: 3
+  t_rcd: 3
+  t_rp: 3
+  t_ras: 6
+  t_rrd: 2
+  t_wr: 2
+  t_rfc: 9
+  t_refi: 1041
+  refresh: true
+  burst: 8
+
+testbench:              # RTL testbench: video-timing fault injection
+  fault: none           # none | missing_hsync | short_line | vsync_glitch | extra_line
+  fault_frame: 0
+
+trace:                  # with --vcd: which frames and blocks are recorded
+  start_frame: 0
+  frames: 1
+  scopes: "*"
 
 host:
   outlier:              # Laws texture rejection (4.4, table 4.3)

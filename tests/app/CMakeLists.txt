@@ -5,3 +5,15 @@ uwme_add_gtest(test_config SOURCES test_config.cpp LIBS uwme_app)
 uwme_add_gtest(test_cli SOURCES test_cli.cpp cli_runner.cpp LIBS uwme_app uwme_stimuli uwme_host TIMEOUT 600)
 target_compile_definitions(test_cli PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
 add_dependencies(test_cli uwme-sim)
+
+# The frame schedule: schedule.csv, the Gantt chart's pixels, `uwme-sim schedule`.
+uwme_add_gtest(test_schedule SOURCES test_schedule.cpp cli_runner.cpp LIBS uwme_app)
+target_compile_definitions(test_schedule PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
+add_dependencies(test_schedule uwme-sim)
+
+# `uwme-sim run --model rtl` (needs the SystemC views in the program).
+if(UWME_WITH_SYSTEMC)
+  uwme_add_gtest(test_cli_rtl SOURCES test_cli_rtl.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 600)
+  target_compile_definitions(test_cli_rtl PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
+  add_dependencies(test_cli_rtl uwme-sim)
+endif()

@@ -28,6 +28,7 @@ endfunction()
 uwme_add_systemc_test(test_systemc_kernel SOURCES test_systemc_kernel.cpp TIMEOUT 60)
 
 # One folder per block, each with its own unit-test executables.
+add_subdirectory(common)
 add_subdirectory(testbench)
 add_subdirectory(corner_detector)
 add_subdirectory(matcher)
@@ -35,3 +36,5 @@ add_subdirectory(frame_buffer)
 add_subdirectory(pci)
 add_subdirectory(address_generator)
 add_subdirectory(frame_grabber)
+add_subdirectory(clock)
+add_subdirectory(accelerator)

@@ -1,0 +1,152 @@
+#include "app/session.h"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+
+#include "app/params.h"
+#include "reference_model/bit_widths.h"
+
+namespace uwme::app {
+
+namespace {
+
+std::array<double, 9> row_major(const host::Homography& h) {
+  const host::Homography n = h / h(2, 2);
+  return {n(0, 0), n(0, 1), n(0, 2), n(1, 0), n(1, 1), n(1, 2), n(2, 0), n(2, 1), n(2, 2)};
+}
+
+}  // namespace
+
+RunSession::RunSession(const Config& cfg, const std::filesystem::path& out_dir, cv::Size size)
+    : cfg_(cfg),
+      out_(out_dir),
+      acc_(accelerator_params(cfg)),
+      host_(host_params(cfg), size),
+      period_us_(1e6 / cfg.get_double("video.fps")),
+      predict_(cfg.get_bool("host.predict")) {}
+
+NextReference RunSession::next_reference() const {
+  NextReference r;
+  if (!host_started_) return r;
+  r.has_reference = true;
+  r.image = host_.reference().image;
+  // Search windows centred on rHc(k−1)·c (eq. 4.3); without prediction the identity,
+  // which projects every point onto itself.
+  if (predict_) r.prediction = FixedHomography::from_double(row_major(host_.prediction()));
+  return r;
+}
+
+void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutput& acc, const FrameTimingRow& timing,
+                              const FrameNotes& notes) {
+  totals_.converted_colour += notes.converted_colour;
+  totals_.scaled_depth += notes.scaled_depth;
+  totals_.resized += notes.resized;
+
+  FrameRow row;
+  row.frame = k;
+  row.corners = acc.corners;
+  if (acc.dropped) {
+    row.status = "dropped";
+    row.pairs = 0;
+  } else if (!host_started_) {
+    // The first frame only seeds the mosaic and becomes the first reference.
+    host_.first_frame(image);
+    host_started_ = true;
+    row.status = "initial";
+  } else {
+    const host::HostFrameResult hr = host_.process(k, image, acc.pairs);
+    row.ref_frame = hr.reference.frame;
+    row.ref_source = hr.reference.source;
+    row.pairs = static_cast<int>(acc.pairs.size());
+    row.kept = hr.kept_count;
+    row.rHc = hr.update.rHc;
+    row.mHc = hr.update.mHc;
+    row.status = hr.update.status;
+    for (std::size_t i = 0; i < acc.pairs.size(); ++i) {
+      const host::AcceleratorPair& s = acc.pairs[i];
+      PairRow p;
+      p.frame = k;
+      p.ref_frame = hr.reference.frame;
+      p.ref_source = hr.reference.source;
+      p.point = s.point;
+      p.cx = s.cx;
+      p.cy = s.cy;
+      p.rx = s.rx;
+      p.ry = s.ry;
+      p.score_fixed = s.score_fixed;
+      p.score = static_cast<double>(s.score_fixed) / static_cast<double>(widths::kScoreOne);
+      p.texture_sim = hr.similarity[i];
+      p.kept = hr.kept[i];
+      out_.write_pair(p);
+    }
+    totals_.host_wall_us += hr.host_wall_us;
+    totals_.match_points += acc.corners;
+    ++totals_.matched_frames;
+  }
+  row.corner_cycles = timing.corner_cycles;
+  row.match_cycles = timing.match_cycles;
+  row.pci_us = timing.pci_us;
+  row.frame_us = timing.frame_us;
+  row.budget_met = timing.frame_us <= period_us_;
+  out_.write_frame(row);
+  out_.flush();
+
+  ++totals_.frames;
+  totals_.frames_budget_met += row.budget_met;
+  totals_.corners += row.corners;
+  totals_.pairs += row.pairs;
+  totals_.kept += row.kept;
+  totals_.corner_us += timing.corner_us;
+  totals_.match_us += timing.match_us;
+  totals_.pci_us += timing.pci_us;
+  totals_.frame_us_sum += timing.frame_us;
+  totals_.frame_us_max = std::max(totals_.frame_us_max, timing.frame_us);
+  totals_.status[row.status]++;
+}
+
+void RunSession::finish(const std::string& model, double wall_s, bool interrupted, const std::string& error,
+                        const nlohmann::json& stages, const nlohmann::json& extra) {
+  const Totals& t = totals_;
+  if (t.frames > 0 && host_started_) out_.write_mosaic(host_.controller().mosaic().image());
+  nlohmann::json r;
+  r["config"] = cfg_.to_json();
+  const int matched = std::max(1, t.matched_frames);
+  nlohmann::json st = {
+      {"corner", {{"us_per_frame", t.frames ? t.corner_us / t.frames : 0.0}}},
+      {"match",
+       {{"us", t.match_us / matched}, {"points_per_frame", static_cast<double>(t.match_points) / matched}}},
+      {"pci", {{"us", t.frames ? t.pci_us / t.frames : 0.0}}},
+      {"frame",
+       {{"us_mean", t.frames ? t.frame_us_sum / t.frames : 0.0},
+        {"us_max", t.frame_us_max},
+        {"budget_us", period_us_},
+        {"frames_within_budget", t.frames_budget_met}}},
+      {"host", {{"wall_us_per_frame", t.matched_frames ? t.host_wall_us / t.matched_frames : 0.0}}}};
+  if (stages.is_object()) st.merge_patch(stages);  // (a null patch would replace everything)
+  r["stages"] = st;
+  r["sim"] = {{"model", model},
+              {"frames", t.frames},
+              {"simulated_us", t.frames * period_us_},
+              {"wall_s", wall_s},
+              {"frames_per_wall_second", wall_s > 0 ? t.frames / wall_s : 0.0},
+              {"interrupted", interrupted}};
+  r["results"] = {{"corners", t.corners}, {"pairs", t.pairs}, {"kept", t.kept}, {"status", t.status}};
+  r["input"] = {{"colour_converted_frames", t.converted_colour},
+                {"depth_scaled_frames", t.scaled_depth},
+                {"resized_frames", t.resized}};
+  if (host_started_ && !host_.controller().mosaic().empty()) {
+    const cv::Point off = host_.controller().mosaic().offset();
+    const cv::Mat& img = host_.controller().mosaic().image();
+    r["mosaic"] = {{"offset", {off.x, off.y}},
+                   {"size", {img.cols, img.rows}},
+                   {"pixels_written", host_.controller().mosaic().pixels_written()}};
+  } else {
+    r["mosaic"] = {{"offset", {0, 0}}, {"size", {0, 0}}, {"pixels_written", 0}};
+  }
+  if (extra.is_object()) r.merge_patch(extra);
+  if (!error.empty()) r["error"] = error;
+  out_.write_report(r);
+}
+
+}  // namespace uwme::app

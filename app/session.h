@@ -1,0 +1,87 @@
+#pragma once
+// One `uwme-sim run`: the host software, the output files and the running totals,
+// shared by every model of the accelerator (reference, rtl, later tlm). A model hands
+// each frame's accelerator results to record_frame(); the session runs the host
+// (texture rejection, homography, mosaic, next reference), writes the frame's CSV rows
+// at once, and tells the model the reference for the next frame.
+#include <chrono>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "app/config.h"
+#include "app/input.h"
+#include "app/outputs.h"
+#include "host_model/host_software.h"
+#include "reference_model/accelerator.h"
+#include "reference_model/prediction.h"
+#include "reference_model/timing.h"
+
+namespace uwme::app {
+
+// The accelerator's timing of one frame, as a model measured or computed it.
+struct FrameTimingRow {
+  long long corner_cycles = 0, match_cycles = 0;
+  double corner_us = 0, match_us = 0, pci_us = 0, frame_us = 0;
+};
+
+// What the accelerator sent for one frame.
+struct AcceleratorOutput {
+  int corners = 0;
+  std::vector<host::AcceleratorPair> pairs;  // kept pairs, point order
+  bool dropped = false;                      // no results (status gives the reason)
+  std::string drop_reason;
+};
+
+// The reference for the next frame, as the host sends it.
+struct NextReference {
+  bool has_reference = false;
+  cv::Mat image;
+  FixedHomography prediction = FixedHomography::identity();
+};
+
+class RunSession {
+ public:
+  RunSession(const Config& cfg, const std::filesystem::path& out_dir, cv::Size size);
+
+  // The reference and prediction frame k (k ≥ 1) is matched against (frame 0: none).
+  NextReference next_reference() const;
+  // Frame k's results: host work, CSV rows (written and flushed now).
+  void record_frame(int k, const cv::Mat& image, const AcceleratorOutput& acc, const FrameTimingRow& timing,
+                    const FrameNotes& notes);
+  int frames() const { return totals_.frames; }
+
+  // The report (and mosaic) at the end; `sim` is merged into report.json's "sim" block,
+  // `stages` into "stages".
+  void finish(const std::string& model, double wall_s, bool interrupted, const std::string& error,
+              const nlohmann::json& stages, const nlohmann::json& extra);
+
+  const Config& config() const { return cfg_; }
+  const AcceleratorParams& accelerator() const { return acc_; }
+  double period_us() const { return period_us_; }
+
+ private:
+  struct Totals {
+    int frames = 0, frames_budget_met = 0;
+    long long corners = 0, pairs = 0, kept = 0;
+    double corner_us = 0, match_us = 0, pci_us = 0, frame_us_sum = 0, frame_us_max = 0, host_wall_us = 0;
+    long long match_points = 0;
+    int matched_frames = 0;
+    int converted_colour = 0, scaled_depth = 0, resized = 0;
+    std::map<std::string, int> status;
+  };
+
+  const Config& cfg_;
+  RunOutputs out_;
+  AcceleratorParams acc_;
+  host::HostSoftware host_;
+  double period_us_;
+  bool predict_;
+  bool host_started_ = false;
+  Totals totals_;
+};
+
+}  // namespace uwme::app

@@ -1,0 +1,9 @@
+# The accelerator board, RTL view: the chip top level (thesis fig. 6.1), board
+# controller (clock-domain crossings, frame sequencing), memory switch.
+add_library(uwme_rtl_accelerator STATIC
+  accelerator.cpp
+  board_controller.cpp
+  memory_switch.cpp)
+target_link_libraries(uwme_rtl_accelerator PUBLIC
+  uwme_rtl_corner_detector uwme_rtl_frame_grabber uwme_rtl_frame_buffer uwme_rtl_address_generator
+  uwme_rtl_matcher uwme_rtl_pci)

@@ -1,0 +1,132 @@
+// The accelerator board (thesis fig. 6.1), RTL view: every block of the chip and its
+// three external memories, wired by signals, in four clock domains (docs/architecture.md):
+//   pixel clock  pclk_i  (video.pixel_clock_mhz, 8 MHz)  field select, corner detector,
+//                                                          frame grabber capture side
+//   memory clock mclk_i  (SDRAM, 133.33 MHz)              SDRAMs, memory switch, frame
+//                                                          grabber writer, address generator
+//                                                          fetch, board sequencer
+//   compute fc   fclk_i  (match.clock_mhz, 15 MHz)        address generator load side,
+//                                                          matcher (PE array, PPE, max), pair RAM
+//   PCI clock    pci_clk_i (pci.clock_mhz, 33 MHz)        PCI DMA, board PCI side
+// Crossings: corner lists pixel -> memory (toggle + quasi-static RAM), window words
+// memory -> fc (the address generator's dual-clock FIFO), pair RAM fc -> PCI (toggle),
+// video words pixel -> memory (the grabber's Gray-code FIFO), reference and image
+// PCI <-> memory (dual-clock FIFOs in the board controller).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <systemc>
+
+#include "reference_model/accelerator.h"
+#include "systemc_modules/accelerator/board_controller.h"
+#include "systemc_modules/accelerator/memory_switch.h"
+#include "systemc_modules/address_generator/address_generator.h"
+#include "systemc_modules/common/sc_compat.h"
+#include "systemc_modules/corner_detector/corner_detector.h"
+#include "systemc_modules/frame_buffer/sdram.h"
+#include "systemc_modules/frame_grabber/frame_grabber.h"
+#include "systemc_modules/matcher/matcher.h"
+#include "systemc_modules/pci/pci_dma.h"
+
+namespace uwme::rtl {
+
+struct AcceleratorConfig {
+  int width = 420, height = 288;
+  AcceleratorParams algorithm;  // corner + match parameters, as the reference model takes them
+  SdramParams sdram;
+  PciParams pci;
+  int max_points = 256;
+};
+
+// Field select: the board processes one field per PAL frame (thesis 6.3.2, table 6.7):
+// vsync of field 2 (field_i = 1) is masked so that the corner detector and the frame
+// grabber see one field per 40 ms; active video of field 2 is masked too.
+class FieldSelect : public sc_core::sc_module {
+ public:
+  sc_core::sc_in<bool> vsync_i{"vsync_i"}, field_i{"field_i"}, active_i{"active_i"};
+  sc_core::sc_out<bool> vsync_o{"vsync_o"}, active_o{"active_o"};
+  UWME_SC_HAS_PROCESS(FieldSelect);
+  explicit FieldSelect(const sc_core::sc_module_name& name);
+
+ private:
+  void gate();
+};
+
+class Accelerator : public sc_core::sc_module {
+ public:
+  sc_core::sc_in<bool> pclk_i{"pclk_i"}, mclk_i{"mclk_i"}, fclk_i{"fclk_i"}, pci_clk_i{"pci_clk_i"};
+  sc_core::sc_in<std::uint8_t> pixel_i{"pixel_i"};
+  sc_core::sc_in<bool> hsync_i{"hsync_i"}, vsync_i{"vsync_i"}, field_i{"field_i"}, active_i{"active_i"};
+  sc_core::sc_in<bool> cmd_toggle_i{"cmd_toggle_i"}, cmd_has_ref_i{"cmd_has_ref_i"};
+  sc_core::sc_out<std::uint32_t> done_frames_o{"done_frames_o"};
+  sc_core::sc_out<bool> done_dropped_o{"done_dropped_o"};
+  sc_core::sc_out<std::uint32_t> done_pairs_o{"done_pairs_o"};
+
+  UWME_SC_HAS_PROCESS(Accelerator);
+  Accelerator(const sc_core::sc_module_name& name, const AcceleratorConfig& config);
+
+  const AcceleratorConfig& config() const { return config_; }
+
+  FieldSelect field_select{"field_select"};
+  CornerDetector corner_detector;
+  FrameGrabber frame_grabber;
+  Sdram frame_memory0, frame_memory1, reference_memory;
+  MemorySwitch memory_switch;
+  AddressGenerator address_generator;
+  Matcher matcher;
+  BoardController board;
+  PciDma pci;
+
+ private:
+  AcceleratorConfig config_;
+
+  template <class T>
+  using sig = sc_core::sc_signal<T>;
+  // Field select -> corner detector, frame grabber.
+  sig<bool> vsync_sel{"vsync_sel"}, active_sel{"active_sel"};
+  // Corner detector -> board.
+  sig<bool> corner_valid{"corner_valid"}, corner_last{"corner_last"}, field_done{"field_done"};
+  sig<std::uint32_t> corner_addr{"corner_addr"}, corner_count{"corner_count"};
+  sig<std::uint64_t> corner_p{"corner_p"};
+  // Frame grabber status.
+  sig<bool> frame_ready{"frame_ready"}, current_buffer{"current_buffer"}, previous_buffer{"previous_buffer"},
+      current_valid{"current_valid"}, previous_valid{"previous_valid"}, writing_buffer{"writing_buffer"},
+      ready_field{"ready_field"};
+  // Switch master side (index = SwitchMaster) and slave side (index = SwitchSlave).
+  sc_core::sc_vector<sig<bool>> m_req{"m_req", kMasters}, m_we{"m_we", kMasters}, m_ack{"m_ack", kMasters},
+      m_rvalid{"m_rvalid", kMasters};
+  sc_core::sc_vector<sig<std::uint32_t>> m_addr{"m_addr", kMasters}, m_wdata{"m_wdata", kMasters},
+      m_burst{"m_burst", kMasters}, m_rdata{"m_rdata", kMasters};
+  sc_core::sc_vector<sig<bool>> s_req{"s_req", kSlaves}, s_we{"s_we", kSlaves}, s_ack{"s_ack", kSlaves},
+      s_rvalid{"s_rvalid", kSlaves};
+  sc_core::sc_vector<sig<std::uint32_t>> s_addr{"s_addr", kSlaves}, s_wdata{"s_wdata", kSlaves},
+      s_burst{"s_burst", kSlaves}, s_rdata{"s_rdata", kSlaves};
+  sc_core::sc_vector<sig<std::uint32_t>> sel{"sel"};  // created with the switch's initial selection
+  // Board -> address generator corner port.
+  sig<bool> ag_corner_valid{"ag_corner_valid"}, ag_corner_last{"ag_corner_last"}, ag_corner_ready{"ag_corner_ready"};
+  sig<std::uint32_t> ag_corner_addr{"ag_corner_addr"};
+  // Address generator -> matcher.
+  sig<bool> buf_we{"buf_we"}, buf_sel{"buf_sel"}, start{"start"}, match_ready{"match_ready"}, frame_done{"frame_done"};
+  sig<std::uint16_t> buf_addr{"buf_addr"}, point_cx{"point_cx"}, point_cy{"point_cy"}, search_cx{"search_cx"},
+      search_cy{"search_cy"};
+  sig<std::uint8_t> buf_data{"buf_data"};
+  // Matcher -> board.
+  sig<bool> matcher_rst{"matcher_rst"}, matcher_busy{"matcher_busy"}, matcher_done{"matcher_done"},
+      result_valid{"result_valid"}, result_ready{"result_ready"}, result_found{"result_found"},
+      result_kept{"result_kept"};
+  sig<std::uint16_t> result_cx{"result_cx"}, result_cy{"result_cy"}, result_rx{"result_rx"}, result_ry{"result_ry"};
+  sig<std::int32_t> result_score{"result_score"};
+  // Board <-> PCI DMA.
+  sig<bool> dma_start{"dma_start"}, dma_dir{"dma_dir"}, dma_busy{"dma_busy"}, dma_done{"dma_done"};
+  sig<std::uint32_t> dma_host_addr{"dma_host_addr"}, dma_len{"dma_len"};
+  sig<std::uint32_t> down_data{"down_data"}, up_data{"up_data"};
+  sig<bool> down_valid{"down_valid"}, down_ready{"down_ready"}, up_valid{"up_valid"}, up_ready{"up_ready"};
+};
+
+// The AcceleratorConfig the board is built from, checked: throws std::invalid_argument
+// naming what the RTL cannot do (e.g. match.prefilter, W·H not a multiple of 4).
+void check_rtl_config(const AcceleratorConfig& config);
+
+}  // namespace uwme::rtl

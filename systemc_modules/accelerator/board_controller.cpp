@@ -1,0 +1,509 @@
+// Board controller: see board_controller.h for the per-frame sequence and host memory map.
+#include "systemc_modules/accelerator/board_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace uwme::rtl {
+
+BoardController::BoardController(const sc_core::sc_module_name& name, const BoardParams& params, AddressGenerator& ag)
+    : sc_core::sc_module(name), params_(params), ag_(ag), down_fifo_(params.fifo_depth), up_fifo_(params.fifo_depth) {
+  if (params_.width < 8 || params_.height < 8 || params_.max_points < 1 || params_.max_points > 1024)
+    throw std::invalid_argument("BoardController: image of at least 8x8, 1..1024 points (10-bit point index)");
+  frame_bytes_ = static_cast<std::uint32_t>(params_.width) * static_cast<std::uint32_t>(params_.height);
+  if (frame_bytes_ % 4 != 0) throw std::invalid_argument("BoardController: W*H must be a multiple of 4 (whole words)");
+  frame_words_ = frame_bytes_ / 4;
+  for (auto& bank : list_ram_) bank.assign(static_cast<std::size_t>(params_.max_points), 0u);
+  pair_ram_.resize(static_cast<std::size_t>(params_.max_points));
+
+  SC_METHOD(on_pixel);
+  sensitive << pclk_i.pos();
+  dont_initialize();
+  SC_METHOD(on_memory);
+  sensitive << mclk_i.pos();
+  dont_initialize();
+  SC_METHOD(on_fc);
+  sensitive << fclk_i.pos();
+  dont_initialize();
+  SC_METHOD(on_pci);
+  sensitive << pci_clk_i.pos();
+  dont_initialize();
+}
+
+// ---- Pixel domain: corner-list RAM ------------------------------------------------------
+
+void BoardController::on_pixel() {
+  if (pixel_wake_only_) {  // woken by an input change: sample it at the next edge
+    pixel_wake_only_ = false;
+    return;
+  }
+  const bool vs = vsync_i.read(), valid = corner_valid_i.read(), done = field_done_i.read();
+  const bool active = active_i.read();
+  const double t_pix = pclk_period_us();
+  if (vs) vsync_us_ = now_us();
+  // Woken by active video falling: the previous edge took the last pixel of the line.
+  if (active_seen_ && !active) last_pixel_us_ = now_us() - t_pix;
+  active_seen_ = active;
+  if (valid) {
+    if (list_fill_ < list_ram_[list_bank_].size())
+      list_ram_[list_bank_][list_fill_++] = corner_addr_i.read() | (corner_last_i.read() ? 0x80000000u : 0u);
+    else
+      SC_REPORT_ERROR("uwme/rtl/board", "corner list longer than the corner-list RAM (board max_points)");
+  }
+  if (done) {
+    list_reg_bank_ = list_bank_;
+    list_reg_count_ = corner_count_i.read();
+    list_reg_frame_ = fields_++;
+    FrameMonitor& mon = monitors_[list_reg_frame_];
+    mon.frame = list_reg_frame_;
+    mon.corners = list_reg_count_;
+    mon.corner_latency = latency_probe_ ? latency_probe_() : 0;
+    if (mon.corner_latency != 0) corner_latency_ = mon.corner_latency;
+    mon.corner_end_us = now_us();
+    mon.capture_start_us = vsync_us_;
+    mon.capture_end_us = last_pixel_us_;
+    // Pixel clocks from the edge that took the field's last pixel to the one that saw field_done.
+    if (t_pix > 0) mon.corner_cycles = static_cast<std::uint64_t>(std::llround((mon.corner_end_us - last_pixel_us_) / t_pix));
+    list_toggle.write(!list_toggle.read());
+    list_bank_ ^= 1;
+    list_fill_ = 0;
+  }
+  // Pulses and level changes wake the process (and the next edge samples them); only a
+  // run of corner entries, one per clock, keeps it clocked.
+  if (!valid) {
+    pixel_wake_only_ = true;
+    next_trigger(vsync_i.value_changed_event() | corner_valid_i.value_changed_event() |
+                 field_done_i.value_changed_event() | active_i.value_changed_event());
+  }
+}
+
+double BoardController::pclk_period_us() const {
+  if (const auto* c = dynamic_cast<const sc_core::sc_clock*>(pclk_i.get_interface())) return c->period().to_seconds() * 1e6;
+  return 0.0;
+}
+
+// ---- Memory domain: frame sequencing, loader, uploader ----------------------------------
+
+void BoardController::on_memory() {
+  ++mem_activations_;
+  if (m_wake_only_) {
+    m_wake_only_ = false;
+    return;
+  }
+  list_sync_.clock(list_toggle.read());
+  match_sync_.clock(match_toggle.read());
+  ref_sync_.clock(ref_toggle.read());
+  image_sync_.clock(image_toggle.read());
+  down_wptr_sync_.clock(down_wptr_gray.read());
+  up_rptr_sync_.clock(up_rptr_gray.read());
+
+  // Frame grabber: a new field into memory m finds it free, or the frame will be dropped.
+  const bool writing = writing_buffer_i.read();
+  if (writing != writing_) {
+    writing_ = writing;
+    field_ok_[writing ? 1 : 0] = !memory_busy_[writing ? 1 : 0];
+  }
+  if (frame_ready_i.read()) {
+    const int m = current_buffer_i.read() ? 1 : 0;
+    grabbed_.push_back({m, field_ok_[m]});
+  }
+
+  // A corner list is complete (pixel domain): pair it with the field the grabber stored.
+  if (list_sync_.value() != list_seen_) {
+    list_seen_ = list_sync_.value();
+    ListInfo info;
+    info.frame = list_reg_frame_;
+    info.bank = list_reg_bank_;
+    info.count = list_reg_count_;
+    if (!grabbed_.empty()) {
+      info.memory = grabbed_.front().memory;
+      info.grabbed = grabbed_.front().ok;
+      info.drop_reason = info.grabbed ? "" : "frame memory still in use (accelerator behind)";
+      grabbed_.pop_front();
+    } else {
+      info.grabbed = false;
+      info.drop_reason = "field not completely stored (video timing)";
+    }
+    lists_.push_back(info);
+  }
+
+  // The host's command: the reference (if any) is complete once its last word is written.
+  if (ref_sync_.value() != ref_seen_) {
+    ref_seen_ = ref_sync_.value();
+    ref_pending_ = true;
+    ref_pending_has_ref_ = pending_has_ref_;
+  }
+  memory_loader();
+  if (ref_pending_ && (!ref_pending_has_ref_ || ref_words_ == frame_words_)) {
+    ready_has_ref_.push_back(ref_pending_has_ref_);
+    ref_pending_ = false;
+    ref_words_ = 0;
+  }
+
+  switch (phase_) {
+    case MemPhase::Idle:
+      if (!lists_.empty() && !ready_has_ref_.empty()) {
+        cur_ = lists_.front();
+        lists_.pop_front();
+        const bool has_ref = ready_has_ref_.front();
+        ready_has_ref_.pop_front();
+        FrameMonitor& mon = monitors_[cur_.frame];
+        mon.has_reference = has_ref;
+        mon.dropped = !cur_.grabbed;
+        mon.drop_reason = cur_.drop_reason;
+        if (cur_.grabbed) memory_busy_[cur_.memory] = true;
+        if (cur_.grabbed && has_ref && cur_.count > 0) {
+          FixedHomography h;
+          for (int i = 0; i < 9; ++i)
+            h.q[static_cast<std::size_t>(i)] = static_cast<std::int64_t>(
+                static_cast<std::uint64_t>(prediction_words_[2 * i]) |
+                (static_cast<std::uint64_t>(prediction_words_[2 * i + 1]) << 32));
+          ag_.load_prediction(&h);
+          sel_o[cur_.memory].write(kAgCurrent);
+          sel_o[kReferenceMemory].write(kAgReference);
+          mon.release_us = now_us();
+          stream_index_ = 0;
+          phase_ = MemPhase::Stream;
+        } else {
+          finish_frame(0);
+        }
+      }
+      break;
+    case MemPhase::Stream:
+      if (corner_valid_ && ag_corner_ready_i.read()) ++stream_index_;  // a transfer at this edge
+      if (stream_index_ < cur_.count) {
+        const std::uint32_t e = list_ram_[cur_.bank][stream_index_];
+        corner_valid_ = true;
+        ag_corner_addr_o.write(e & 0x7FFFFFFFu);
+        ag_corner_last_o.write(stream_index_ + 1 == cur_.count);
+      } else {
+        corner_valid_ = false;
+        phase_ = MemPhase::Match;
+      }
+      ag_corner_valid_o.write(corner_valid_);
+      break;
+    case MemPhase::Match:
+      if (match_sync_.value() != match_seen_) {
+        match_seen_ = match_sync_.value();
+        FrameMonitor& mon = monitors_[cur_.frame];
+        mon.first_start_us = fc_first_start_us_;
+        mon.last_result_us = fc_last_result_us_;
+        mon.results = cur_.count;
+        const double t_fc = fclk_period_us();
+        if (t_fc > 0) {
+          mon.fetch_cycles = static_cast<std::uint64_t>(std::llround((mon.first_start_us - mon.release_us) / t_fc));
+          mon.match_cycles = static_cast<std::uint64_t>(std::llround((mon.last_result_us - mon.first_start_us) / t_fc));
+          mon.array_cycles = static_cast<std::uint64_t>(std::llround((fc_last_start_us_ - mon.first_start_us) / t_fc));
+        }
+        sel_o[kReferenceMemory].write(kLoader);
+        finish_frame(fc_pairs_reg_);
+      }
+      break;
+  }
+
+  // Image upload finished: the memory goes back to the frame grabber.
+  if (image_sync_.value() != image_seen_) {
+    image_seen_ = image_sync_.value();
+    up_active_ = true;
+    up_memory_ = res_memory_;
+    up_next_ = up_received_ = up_in_flight_ = 0;
+    sel_o[up_memory_].write(kUploader);
+  }
+  memory_uploader();
+
+  // Sleep when nothing is in flight and every crossing has settled.
+  const bool settled = list_sync_.settled(list_toggle.read()) && match_sync_.settled(match_toggle.read()) &&
+                       ref_sync_.settled(ref_toggle.read()) && image_sync_.settled(image_toggle.read()) &&
+                       down_wptr_sync_.settled(down_wptr_gray.read()) && up_rptr_sync_.settled(up_rptr_gray.read());
+  const bool loader_idle = !ld_busy_ && down_fifo_.available(from_gray(down_wptr_sync_.value())) == 0;
+  const bool uploader_idle = !up_active_ || (!up_req_ && up_in_flight_ == 0 && !upload_can_issue());
+  const bool sequencer_idle = phase_ == MemPhase::Match || (phase_ == MemPhase::Idle && (lists_.empty() || ready_has_ref_.empty()));
+  if (settled && loader_idle && uploader_idle && sequencer_idle && !ref_pending_ && !frame_ready_i.read()) {
+    m_wake_only_ = true;
+    next_trigger(list_toggle.value_changed_event() | match_toggle.value_changed_event() |
+                 ref_toggle.value_changed_event() | image_toggle.value_changed_event() |
+                 down_wptr_gray.value_changed_event() | up_rptr_gray.value_changed_event() |
+                 frame_ready_i.value_changed_event() | writing_buffer_i.value_changed_event());
+  }
+}
+
+double BoardController::fclk_period_us() const {
+  if (const auto* c = dynamic_cast<const sc_core::sc_clock*>(fclk_i.get_interface())) return c->period().to_seconds() * 1e6;
+  return 0.0;
+}
+
+void BoardController::finish_frame(std::uint32_t pairs) {
+  res_frame_ = cur_.frame;
+  res_memory_ = cur_.memory;
+  res_dropped_ = !cur_.grabbed;
+  res_pairs_ = pairs;
+  if (!cur_.grabbed) {
+    // Nothing to upload; the memory was never taken from the grabber.
+  }
+  monitors_[cur_.frame].pairs = pairs;
+  results_toggle.write(!results_toggle.read());
+  phase_ = MemPhase::Idle;
+}
+
+void BoardController::memory_loader() {
+  // PCI down FIFO -> reference SDRAM, write bursts of at most burst_words, aligned.
+  const std::uint32_t burst = static_cast<std::uint32_t>(params_.burst_words);
+  if (ld_busy_ && ld_ack_i.read()) {  // one word transferred at this edge
+    down_fifo_.pop();
+    ++ref_words_;
+    if (--ld_left_ == 0) ld_busy_ = false;
+    else ld_wdata_o.write(down_fifo_.front());
+  }
+  if (!ld_busy_) {
+    const std::uint32_t avail = down_fifo_.available(from_gray(down_wptr_sync_.value()));
+    const std::uint32_t len = std::min({burst, frame_words_ - std::min(ref_words_, frame_words_), burst - ref_words_ % burst});
+    if (len > 0 && avail >= len) {
+      ld_busy_ = true;
+      ld_left_ = len;
+      ld_addr_o.write(ref_words_);
+      ld_burst_o.write(len);
+      ld_wdata_o.write(down_fifo_.front());
+    }
+  }
+  ld_req_o.write(ld_busy_);
+  ld_we_o.write(true);
+  down_rptr_gray.write(to_gray(down_fifo_.rptr()));
+}
+
+bool BoardController::upload_can_issue() const {
+  if (!up_active_ || up_next_ >= frame_words_) return false;
+  const std::uint32_t burst = static_cast<std::uint32_t>(params_.burst_words);
+  const std::uint32_t len = std::min({burst, frame_words_ - up_next_, burst - up_next_ % burst});
+  return up_fifo_.room(from_gray(up_rptr_sync_.value())) >= len + up_in_flight_;
+}
+
+void BoardController::memory_uploader() {
+  // Frame SDRAM -> PCI up FIFO: read bursts, as far as the FIFO has room for them.
+  if (!up_active_) return;
+  if (up_rvalid_i.read()) {
+    up_fifo_.push(up_rdata_i.read());
+    ++up_received_;
+    --up_in_flight_;
+  }
+  if (up_req_ && up_ack_i.read()) {  // the request was taken at this edge
+    up_req_ = false;
+    const std::uint32_t len = up_burst_o.read();
+    up_next_ += len;
+    up_in_flight_ += len;
+  }
+  if (!up_req_ && upload_can_issue()) {
+    const std::uint32_t burst = static_cast<std::uint32_t>(params_.burst_words);
+    up_addr_o.write(up_next_);
+    up_burst_o.write(std::min({burst, frame_words_ - up_next_, burst - up_next_ % burst}));
+    up_req_ = true;
+  }
+  up_req_o.write(up_req_);
+  up_we_o.write(false);
+  up_wptr_gray.write(to_gray(up_fifo_.wptr()));
+  if (up_received_ == frame_words_ && up_in_flight_ == 0) {
+    up_active_ = false;
+    memory_busy_[up_memory_] = false;
+    sel_o[up_memory_].write(up_memory_ == 0 ? kGrabber0 : kGrabber1);
+  }
+}
+
+// ---- fc domain: pair RAM ----------------------------------------------------------------
+
+void BoardController::on_fc() {
+  if (fc_wake_only_) {
+    fc_wake_only_ = false;
+    return;
+  }
+  const bool start = ag_start_i.read(), last = ag_frame_done_i.read(), valid = result_valid_i.read();
+  if (start) {
+    if (fc_starts_ == 0) fc_first_start_us_ = now_us();
+    fc_last_start_us_ = now_us();
+    ++fc_starts_;
+  }
+  if (last) fc_last_seen_ = true;
+  if (valid) {  // result_ready_o is always 1: a result moves at every edge it is valid
+    const std::uint32_t point = fc_results_++;
+    if (result_kept_i.read()) {
+      if (fc_pairs_ < pair_ram_.size()) {
+        PairRecord& r = pair_ram_[fc_pairs_++];
+        r.w[0] = static_cast<std::uint32_t>(result_cx_i.read()) | (static_cast<std::uint32_t>(result_cy_i.read()) << 16);
+        r.w[1] = static_cast<std::uint32_t>(result_rx_i.read()) | (static_cast<std::uint32_t>(result_ry_i.read()) << 16);
+        r.w[2] = (static_cast<std::uint32_t>(result_score_i.read()) & 0x3FFFFFu) | (point << 22);
+      }
+    }
+    fc_last_result_us_ = now_us();
+  }
+  if (fc_last_seen_ && fc_results_ == fc_starts_) {
+    fc_pairs_reg_ = fc_pairs_;
+    match_toggle.write(!match_toggle.read());
+    fc_starts_ = fc_results_ = fc_pairs_ = 0;
+    fc_last_seen_ = false;
+  }
+  result_ready_o.write(true);
+  if (!start && !last && !valid) {
+    fc_wake_only_ = true;
+    next_trigger(ag_start_i.value_changed_event() | ag_frame_done_i.value_changed_event() |
+                 result_valid_i.value_changed_event());
+  }
+}
+
+// ---- PCI domain: DMA sequencing, host registers -----------------------------------------
+
+void BoardController::start_dma(bool up, std::uint32_t host_addr, std::uint32_t bytes) {
+  dma_dir_o.write(up);
+  dma_host_addr_o.write(host_addr);
+  dma_len_o.write(bytes);
+  dma_start_o.write(true);
+  dma_start_ = true;
+  dma_running_ = true;
+  dma_t0_ = now_us();
+  job_index_ = 0;
+}
+
+void BoardController::on_pci() {
+  ++pci_activations_;
+  if (p_wake_only_) {
+    p_wake_only_ = false;
+    return;
+  }
+  results_sync_.clock(results_toggle.read());
+  down_rptr_sync_.clock(down_rptr_gray.read());
+  up_wptr_sync_.clock(up_wptr_gray.read());
+  if (dma_start_) {  // start_o is a one-clock pulse
+    dma_start_o.write(false);
+    dma_start_ = false;
+  }
+
+  // Host registers: a command for the next frame.
+  const bool cmd = cmd_toggle_i.read();
+  if (cmd != cmd_seen_) {
+    cmd_seen_ = cmd;
+    if (cmd_has_ref_i.read()) {
+      jobs_.push_back(PciJob::DownPrediction);
+      jobs_.push_back(PciJob::DownImage);
+    } else {
+      pending_has_ref_ = false;
+      ++pci_ref_frame_;
+      ref_toggle.write(!ref_toggle.read());
+    }
+  }
+  // Results of a frame are ready on the memory side.
+  if (results_sync_.value() != results_seen_) {
+    results_seen_ = results_sync_.value();
+    pci_frame_ = res_frame_;
+    pci_dropped_ = res_dropped_;
+    pci_pairs_ = res_pairs_;
+    if (pci_dropped_) {
+      done_dropped_o.write(true);
+      done_pairs_o.write(0);
+      done_frames_o.write(++done_frames_);
+    } else {
+      jobs_.push_back(PciJob::UpPairs);
+      jobs_.push_back(PciJob::UpImage);
+    }
+  }
+
+  // Device-side streams of the running job (a word moves where valid and ready were 1).
+  if (job_ == PciJob::DownPrediction && down_ready_ && down_valid_i.read()) {
+    if (job_index_ < prediction_words_.size()) prediction_words_[job_index_] = down_data_i.read();
+    ++job_index_;
+  }
+  if (job_ == PciJob::DownImage && down_ready_ && down_valid_i.read()) down_fifo_.push(down_data_i.read());
+  if (job_ == PciJob::UpPairs && up_valid_ && up_ready_i.read()) ++job_index_;
+  if (job_ == PciJob::UpImage && up_valid_ && up_ready_i.read()) up_fifo_.pop();
+
+  // A job ends with the DMA's done pulse.
+  if (dma_running_ && !dma_start_ && dma_done_i.read()) {
+    dma_running_ = false;
+    const double t1 = now_us();
+    switch (job_) {
+      case PciJob::DownPrediction:
+        break;
+      case PciJob::DownImage: {
+        FrameMonitor& mon = monitors_[pci_ref_frame_];
+        mon.pci_us += t1 - dma_t0_;
+        mon.ref_down_end_us = t1;
+        pending_has_ref_ = true;
+        ++pci_ref_frame_;
+        ref_toggle.write(!ref_toggle.read());
+        break;
+      }
+      case PciJob::UpPairs: {
+        FrameMonitor& mon = monitors_[pci_frame_];
+        mon.pci_us += t1 - dma_t0_;
+        mon.pairs_up_start_us = dma_t0_;
+        mon.pairs_up_end_us = t1;
+        break;
+      }
+      case PciJob::UpImage: {
+        FrameMonitor& mon = monitors_[pci_frame_];
+        mon.pci_us += t1 - dma_t0_;
+        mon.image_up_start_us = dma_t0_;
+        mon.image_up_end_us = t1;
+        done_dropped_o.write(false);
+        done_pairs_o.write(pci_pairs_);
+        done_frames_o.write(++done_frames_);
+        break;
+      }
+      case PciJob::None:
+        break;
+    }
+    job_ = PciJob::None;
+  }
+  if (job_ == PciJob::None && !dma_running_ && !jobs_.empty() && !dma_busy_i.read()) {
+    job_ = jobs_.front();
+    jobs_.pop_front();
+    switch (job_) {
+      case PciJob::DownPrediction:
+        start_dma(false, kPredictionAddr, kPredictionBytes);
+        monitors_[pci_ref_frame_].ref_down_start_us = now_us();
+        break;
+      case PciJob::DownImage: {
+        const double t0 = monitors_[pci_ref_frame_].ref_down_start_us;
+        start_dma(false, reference_addr(), frame_bytes_);
+        // The prediction's own transfer counts in the frame's PCI time, from its start.
+        if (t0 >= 0) dma_t0_ = t0;
+        break;
+      }
+      case PciJob::UpPairs:
+        start_dma(true, pairs_addr(), 4 + 12 * pci_pairs_);
+        break;
+      case PciJob::UpImage:
+        start_dma(true, image_addr(), frame_bytes_);
+        image_toggle.write(!image_toggle.read());
+        break;
+      case PciJob::None:
+        break;
+    }
+  }
+
+  // Stream outputs for the next edge.
+  down_ready_ = (job_ == PciJob::DownPrediction) ||
+                (job_ == PciJob::DownImage && down_fifo_.room(from_gray(down_rptr_sync_.value())) > 0);
+  down_ready_o.write(down_ready_);
+  down_wptr_gray.write(to_gray(down_fifo_.wptr()));
+  if (job_ == PciJob::UpPairs) {
+    const std::uint32_t words = 1 + 3 * pci_pairs_;
+    up_valid_ = job_index_ < words;
+    if (up_valid_)
+      up_data_o.write(job_index_ == 0 ? pci_pairs_ : pair_ram_[(job_index_ - 1) / 3].w[(job_index_ - 1) % 3]);
+  } else if (job_ == PciJob::UpImage) {
+    up_valid_ = up_fifo_.available(from_gray(up_wptr_sync_.value())) > 0;
+    if (up_valid_) up_data_o.write(up_fifo_.front());
+  } else {
+    up_valid_ = false;
+  }
+  up_valid_o.write(up_valid_);
+  up_rptr_gray.write(to_gray(up_fifo_.rptr()));
+
+  const bool settled = results_sync_.settled(results_toggle.read()) && down_rptr_sync_.settled(down_rptr_gray.read()) &&
+                       up_wptr_sync_.settled(up_wptr_gray.read());
+  if (settled && job_ == PciJob::None && jobs_.empty() && !dma_running_ && !dma_start_) {
+    p_wake_only_ = true;
+    next_trigger(cmd_toggle_i.value_changed_event() | results_toggle.value_changed_event());
+  }
+}
+
+}  // namespace uwme::rtl

@@ -1,0 +1,294 @@
+// Board controller: the control unit of thesis fig. 6.1 that sequences one frame after
+// another through the blocks, and the glue between the four clock domains (fig. 6.15,
+// the frame schedule; docs/architecture.md "Data flow per frame").
+//
+// ---- Per frame k (image field k of the PAL stream) ----------------------------------
+//  pixel domain  the corner detector reads its N corners out at the end of the field;
+//                they are written into a corner-list RAM (two banks, k mod 2) and the
+//                list toggle flips (bank, count and the measured corner cycles are
+//                quasi-static registers).
+//  memory domain (the frame grabber has written the field into frame memory m and
+//                pulsed frame_ready) once the host's reference for frame k is in the
+//                reference SDRAM (or the host said "no reference", frame 0): memory m
+//                is switched to the address generator, the prediction registers are
+//                loaded into it and the corner list is streamed into its corner port.
+//  fc domain     the matcher's results are collected; kept pairs go into the pair RAM
+//                as 3-word PCI records; after the last point's result the match toggle
+//                flips.
+//  memory domain the results toggle flips to the PCI side.
+//  PCI domain    DMA up: the pair records (one header word = count, then per pair
+//                cx|cy<<16, rx|ry<<16, score[21:0]|point<<22), then the current image,
+//                read from memory m by the uploader through a dual-clock FIFO; memory m
+//                goes back to the frame grabber; done_frames_o counts the frame
+//                (the host's interrupt).
+//  host          reads pairs and image, decides the next reference and writes the
+//                command registers (cmd_toggle_i, cmd_has_ref_i): DMA down of the
+//                prediction (9 Q39.24 words) into the prediction registers, then of the
+//                reference image through a dual-clock FIFO into the reference SDRAM.
+// A frame whose frame memory was still in use when its field began (the accelerator is
+// behind), or whose field the grabber did not complete (video-timing fault), is
+// dropped: status registers say why, no matching, no image.
+//
+// ---- Host memory (the PciDma's host buffer) -----------------------------------------
+//   kPredictionAddr: 9 × int64 (little endian), the prediction rHc(k−1) in Q39.24
+//   reference_addr(): W·H bytes, the reference image
+//   pairs_addr():     header + records
+//   image_addr():     W·H bytes, the current image
+//
+// Everything not hardware (per-frame timing monitors, schedule) is in FrameMonitor.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <systemc>
+
+#include "reference_model/prediction.h"
+#include "systemc_modules/accelerator/cdc.h"
+#include "systemc_modules/address_generator/address_generator.h"
+#include "systemc_modules/common/sc_compat.h"
+
+namespace uwme::rtl {
+
+struct BoardParams {
+  int width = 420, height = 288;
+  int max_points = 256;       // corner-list RAM entries per bank (N ≤ this)
+  int burst_words = 8;        // SDRAM bursts of the loader and uploader
+  int fifo_depth = 16;        // dual-clock FIFOs PCI <-> memory
+};
+
+// Switch master and slave numbering (MemorySwitch in accelerator.cpp).
+enum SwitchMaster : std::uint32_t {
+  kGrabber0 = 0, kGrabber1 = 1, kAgCurrent = 2, kAgReference = 3, kUploader = 4, kLoader = 5, kMasters = 6
+};
+enum SwitchSlave : std::uint32_t { kFrameMemory0 = 0, kFrameMemory1 = 1, kReferenceMemory = 2, kSlaves = 3 };
+
+// Performance monitors of one frame (simulation instrumentation, not hardware).
+struct FrameMonitor {
+  int frame = -1;
+  bool dropped = false;
+  std::string drop_reason;
+  bool has_reference = false;
+  std::uint32_t corners = 0, results = 0, pairs = 0;
+  std::uint64_t corner_cycles = 0;   // pixel clocks, last pixel -> list read out
+  std::uint64_t corner_latency = 0;  // pixel clocks, eq. 6.13 as the detector measured it
+  std::uint64_t fetch_cycles = 0;    // fc clocks, list release -> first point started
+  std::uint64_t match_cycles = 0;    // fc clocks, first point started -> last result
+  std::uint64_t array_cycles = 0;    // fc clocks between the first and the last start (T_PE each)
+  std::uint64_t stall_cycles = 0;    // fc clocks the matcher waited for a window (from the AG)
+  double capture_start_us = 0, capture_end_us = 0, corner_end_us = 0;
+  double release_us = 0, first_start_us = 0, last_result_us = 0;
+  double ref_down_start_us = -1, ref_down_end_us = -1;
+  double pairs_up_start_us = 0, pairs_up_end_us = 0, image_up_start_us = 0, image_up_end_us = 0;
+  double pci_us = 0;
+};
+
+class BoardController : public sc_core::sc_module {
+ public:
+  static constexpr std::uint32_t kPredictionAddr = 0;
+  static constexpr std::uint32_t kPredictionBytes = 9 * 8;
+  static constexpr std::uint32_t kNoMaster = 0xFFFFFFFFu;
+
+  // Pixel domain.
+  sc_core::sc_in<bool> pclk_i{"pclk_i"};
+  sc_core::sc_in<bool> vsync_i{"vsync_i"};    // selected field's vsync (schedule monitor)
+  sc_core::sc_in<bool> active_i{"active_i"};  // selected field's active video (corner-cycle monitor)
+  sc_core::sc_in<bool> corner_valid_i{"corner_valid_i"};
+  sc_core::sc_in<std::uint32_t> corner_addr_i{"corner_addr_i"};
+  sc_core::sc_in<bool> corner_last_i{"corner_last_i"};
+  sc_core::sc_in<bool> field_done_i{"field_done_i"};
+  sc_core::sc_in<std::uint32_t> corner_count_i{"corner_count_i"};
+
+  // Memory domain.
+  sc_core::sc_in<bool> mclk_i{"mclk_i"};
+  sc_core::sc_in<bool> frame_ready_i{"frame_ready_i"};
+  sc_core::sc_in<bool> current_buffer_i{"current_buffer_i"};
+  sc_core::sc_in<bool> writing_buffer_i{"writing_buffer_i"};
+  sc_core::sc_vector<sc_core::sc_out<std::uint32_t>> sel_o{"sel_o", kSlaves};
+  sc_core::sc_out<bool> ag_corner_valid_o{"ag_corner_valid_o"};
+  sc_core::sc_out<std::uint32_t> ag_corner_addr_o{"ag_corner_addr_o"};
+  sc_core::sc_out<bool> ag_corner_last_o{"ag_corner_last_o"};
+  sc_core::sc_in<bool> ag_corner_ready_i{"ag_corner_ready_i"};
+  // Uploader (reads a frame memory) and loader (writes the reference memory): SDRAM masters.
+  sc_core::sc_out<bool> up_req_o{"up_req_o"}, up_we_o{"up_we_o"};
+  sc_core::sc_out<std::uint32_t> up_addr_o{"up_addr_o"}, up_wdata_o{"up_wdata_o"}, up_burst_o{"up_burst_o"};
+  sc_core::sc_in<bool> up_ack_i{"up_ack_i"}, up_rvalid_i{"up_rvalid_i"};
+  sc_core::sc_in<std::uint32_t> up_rdata_i{"up_rdata_i"};
+  sc_core::sc_out<bool> ld_req_o{"ld_req_o"}, ld_we_o{"ld_we_o"};
+  sc_core::sc_out<std::uint32_t> ld_addr_o{"ld_addr_o"}, ld_wdata_o{"ld_wdata_o"}, ld_burst_o{"ld_burst_o"};
+  sc_core::sc_in<bool> ld_ack_i{"ld_ack_i"}, ld_rvalid_i{"ld_rvalid_i"};
+  sc_core::sc_in<std::uint32_t> ld_rdata_i{"ld_rdata_i"};
+
+  // fc domain.
+  sc_core::sc_in<bool> fclk_i{"fclk_i"};
+  sc_core::sc_in<bool> ag_start_i{"ag_start_i"};            // observed: a point starts
+  sc_core::sc_in<bool> ag_frame_done_i{"ag_frame_done_i"};  // observed: with the last start
+  sc_core::sc_in<bool> result_valid_i{"result_valid_i"};
+  sc_core::sc_out<bool> result_ready_o{"result_ready_o"};
+  sc_core::sc_in<std::uint16_t> result_cx_i{"result_cx_i"}, result_cy_i{"result_cy_i"};
+  sc_core::sc_in<std::uint16_t> result_rx_i{"result_rx_i"}, result_ry_i{"result_ry_i"};
+  sc_core::sc_in<std::int32_t> result_score_i{"result_score_i"};
+  sc_core::sc_in<bool> result_kept_i{"result_kept_i"};
+
+  // PCI domain.
+  sc_core::sc_in<bool> pci_clk_i{"pci_clk_i"};
+  sc_core::sc_out<bool> dma_start_o{"dma_start_o"}, dma_dir_o{"dma_dir_o"};
+  sc_core::sc_out<std::uint32_t> dma_host_addr_o{"dma_host_addr_o"}, dma_len_o{"dma_len_o"};
+  sc_core::sc_in<bool> dma_busy_i{"dma_busy_i"}, dma_done_i{"dma_done_i"};
+  sc_core::sc_in<std::uint32_t> down_data_i{"down_data_i"};
+  sc_core::sc_in<bool> down_valid_i{"down_valid_i"};
+  sc_core::sc_out<bool> down_ready_o{"down_ready_o"};
+  sc_core::sc_out<std::uint32_t> up_data_o{"up_data_o"};
+  sc_core::sc_out<bool> up_valid_o{"up_valid_o"};
+  sc_core::sc_in<bool> up_ready_i{"up_ready_i"};
+  // Host registers (PCI target writes) and the interrupt.
+  sc_core::sc_in<bool> cmd_toggle_i{"cmd_toggle_i"};
+  sc_core::sc_in<bool> cmd_has_ref_i{"cmd_has_ref_i"};
+  sc_core::sc_out<std::uint32_t> done_frames_o{"done_frames_o"};
+  sc_core::sc_out<bool> done_dropped_o{"done_dropped_o"};   // status of the last done frame
+  sc_core::sc_out<std::uint32_t> done_pairs_o{"done_pairs_o"};
+
+  // Crossing registers (exported by their domain; read by another through Synchronisers).
+  sc_core::sc_signal<bool> list_toggle{"list_toggle"};        // pixel -> memory
+  sc_core::sc_signal<bool> match_toggle{"match_toggle"};      // fc -> memory
+  sc_core::sc_signal<bool> ref_toggle{"ref_toggle"};          // PCI -> memory: reference k complete on PCI
+  sc_core::sc_signal<bool> results_toggle{"results_toggle"};  // memory -> PCI
+  sc_core::sc_signal<bool> image_toggle{"image_toggle"};      // PCI -> memory: upload the image
+  sc_core::sc_signal<std::uint32_t> down_wptr_gray{"down_wptr_gray"}, down_rptr_gray{"down_rptr_gray"};
+  sc_core::sc_signal<std::uint32_t> up_wptr_gray{"up_wptr_gray"}, up_rptr_gray{"up_rptr_gray"};
+
+  UWME_SC_HAS_PROCESS(BoardController);
+  BoardController(const sc_core::sc_module_name& name, const BoardParams& params, AddressGenerator& ag);
+
+  std::uint32_t reference_addr() const { return 128; }
+  std::uint32_t pairs_addr() const { return align(reference_addr() + frame_bytes_); }
+  std::uint32_t image_addr() const { return align(pairs_addr() + 4 + 12 * static_cast<std::uint32_t>(params_.max_points)); }
+  std::uint32_t host_bytes() const { return align(image_addr() + frame_bytes_); }
+
+  // Monitors of finished frames (in order), and a callback when a frame is done.
+  const std::map<int, FrameMonitor>& monitors() const { return monitors_; }
+  FrameMonitor& monitor(int frame) { return monitors_[frame]; }
+  std::uint64_t corner_latency_cycles() const { return corner_latency_; }
+  void set_latency_probe(std::function<std::uint64_t()> latency) { latency_probe_ = std::move(latency); }
+  std::uint64_t mem_activations() const { return mem_activations_; }
+  std::uint64_t pci_activations() const { return pci_activations_; }
+
+ private:
+  static std::uint32_t align(std::uint32_t a) { return (a + 63u) & ~63u; }
+  static double now_us() { return sc_core::sc_time_stamp().to_seconds() * 1e6; }
+
+  struct PairRecord { std::uint32_t w[3]; };
+  struct ListInfo {
+    int frame = 0;
+    int bank = 0;
+    std::uint32_t count = 0;
+    bool grabbed = false;       // the grabber completed a field into a free memory
+    int memory = 0;
+    std::string drop_reason;
+  };
+  struct Grabbed {
+    int memory;
+    bool ok;
+  };
+  enum class MemPhase { Idle, Stream, Match };
+  enum class PciJob { None, DownPrediction, DownImage, UpPairs, UpImage };
+
+  void on_pixel();
+  void on_memory();
+  void on_fc();
+  void on_pci();
+  void memory_loader();
+  void memory_uploader();
+  bool upload_can_issue() const;
+  void finish_frame(std::uint32_t pairs);
+  double pclk_period_us() const;
+  double fclk_period_us() const;
+  void start_dma(bool up, std::uint32_t host_addr, std::uint32_t bytes);
+
+  BoardParams params_;
+  AddressGenerator& ag_;
+  std::uint32_t frame_bytes_ = 0, frame_words_ = 0;
+
+  // Pixel domain.
+  std::vector<std::uint32_t> list_ram_[2];
+  int list_bank_ = 0;
+  std::uint32_t list_fill_ = 0;
+  int fields_ = 0;                       // image fields seen (frame index of the next one)
+  bool pixel_wake_only_ = false;
+  // Quasi-static list registers (written before list_toggle flips).
+  int list_reg_bank_ = 0, list_reg_frame_ = 0;
+  std::uint32_t list_reg_count_ = 0;
+
+  // Memory domain.
+  Synchroniser<bool> list_sync_, match_sync_, ref_sync_, image_sync_;
+  Synchroniser<std::uint32_t> down_wptr_sync_, up_rptr_sync_;
+  bool list_seen_ = false, match_seen_ = false, ref_seen_ = false, image_seen_ = false;
+  std::deque<ListInfo> lists_;
+  std::deque<Grabbed> grabbed_;           // fields the grabber completed, oldest first
+  bool memory_busy_[2] = {false, false};  // matched or uploaded: not the grabber's
+  bool field_ok_[2] = {true, true};       // the field being written into memory m found it free
+  bool writing_ = false;
+  std::uint32_t ref_words_ = 0;           // reference words written to SDRAM for the pending command
+  bool ref_pending_ = false;              // ref_toggle seen, waiting for the last words
+  bool ref_pending_has_ref_ = false;
+  std::deque<bool> ready_has_ref_;
+  MemPhase phase_ = MemPhase::Idle;
+  ListInfo cur_;
+  std::uint32_t stream_index_ = 0;
+  bool corner_valid_ = false;
+  bool m_wake_only_ = false;
+  // Loader (PCI down FIFO -> reference SDRAM).
+  bool ld_busy_ = false;
+  std::uint32_t ld_left_ = 0;
+  // Uploader (frame SDRAM -> PCI up FIFO).
+  bool up_active_ = false;
+  int up_memory_ = 0;
+  std::uint32_t up_next_ = 0, up_received_ = 0, up_in_flight_ = 0;
+  bool up_req_ = false;
+  // Quasi-static results registers (written before results_toggle flips).
+  int res_frame_ = 0, res_memory_ = 0;
+  bool res_dropped_ = false;
+  std::uint32_t res_pairs_ = 0;
+
+  // fc domain.
+  std::vector<PairRecord> pair_ram_;
+  std::uint32_t fc_starts_ = 0, fc_results_ = 0, fc_pairs_ = 0;
+  bool fc_last_seen_ = false, fc_open_ = false;
+  bool fc_wake_only_ = false;
+  double fc_first_start_us_ = 0, fc_last_start_us_ = 0, fc_last_result_us_ = 0;
+  std::uint32_t fc_pairs_reg_ = 0;       // quasi-static, with match_toggle
+
+  // PCI domain.
+  CdcFifo down_fifo_, up_fifo_;
+  Synchroniser<bool> cmd_sync_, results_sync_;
+  Synchroniser<std::uint32_t> down_rptr_sync_, up_wptr_sync_;
+  bool cmd_seen_ = false, results_seen_ = false;
+  std::deque<PciJob> jobs_;
+  PciJob job_ = PciJob::None;
+  bool dma_running_ = false, dma_start_ = false;
+  double dma_t0_ = 0;
+  std::uint32_t job_words_ = 0, job_index_ = 0;
+  std::array<std::uint32_t, 18> prediction_words_{};
+  bool pending_has_ref_ = false;
+  int pci_frame_ = 0;                    // frame whose results are going up
+  bool pci_dropped_ = false;
+  std::uint32_t pci_pairs_ = 0;
+  std::uint32_t done_frames_ = 0;
+  bool down_ready_ = false, up_valid_ = false;
+  bool p_wake_only_ = false;
+  int pci_ref_frame_ = 0;                // frame the next host command is for
+
+  std::map<int, FrameMonitor> monitors_;
+  std::uint64_t corner_latency_ = 0;
+  std::function<std::uint64_t()> latency_probe_;
+  double vsync_us_ = 0, last_pixel_us_ = 0;
+  bool active_seen_ = false;
+  std::uint64_t mem_activations_ = 0, pci_activations_ = 0;
+};
+
+}  // namespace uwme::rtl

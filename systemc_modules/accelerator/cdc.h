@@ -1,0 +1,67 @@
+// Clock-domain crossing primitives of the board (explicit crossings, SPEC §5 / issue 3):
+//   Synchroniser  — the two flip-flops a signal from another clock domain passes through
+//                   before it is used (modelled as two registers clocked by the receiver);
+//   CdcFifo       — a dual-clock FIFO of 32-bit words: dual-port RAM plus binary pointers
+//                   that cross as Gray code through Synchronisers (the sender exports
+//                   its pointer in Gray code from a register, an sc_signal the owning
+//                   module declares). "Full" and "empty" are judged from the stale,
+//                   synchronised copy of the other side's pointer, hence pessimistic.
+// Quasi-static data (corner lists, pair buffer, prediction registers) crosses as a
+// toggle through a Synchroniser: the data is written before the toggle flips, and the
+// receiver reads it only after it has seen the flip two of its clocks later.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
+
+namespace uwme::rtl {
+
+template <class T>
+struct Synchroniser {
+  T stage[2]{};
+  // One receiver clock edge: the first flip-flop samples the source, the second the first.
+  void clock(const T& source) {
+    stage[1] = stage[0];
+    stage[0] = source;
+  }
+  const T& value() const { return stage[1]; }
+  bool settled(const T& source) const { return stage[0] == source && stage[1] == source; }
+};
+
+inline std::uint32_t to_gray(std::uint32_t b) { return b ^ (b >> 1); }
+inline std::uint32_t from_gray(std::uint32_t g) {
+  for (std::uint32_t s = 1; s < 32; s <<= 1) g ^= g >> s;
+  return g;
+}
+
+class CdcFifo {
+ public:
+  explicit CdcFifo(int depth) : ram_(static_cast<std::size_t>(depth)), mask_(2u * static_cast<std::uint32_t>(depth) - 1u) {
+    if (depth < 2 || (depth & (depth - 1)) != 0) throw std::invalid_argument("CdcFifo: depth must be a power of 2 >= 2");
+  }
+  std::uint32_t depth() const { return static_cast<std::uint32_t>(ram_.size()); }
+
+  // Write side. `rptr_seen` is the synchronised read pointer (binary).
+  std::uint32_t room(std::uint32_t rptr_seen) const { return depth() - ((wptr_ - rptr_seen) & mask_); }
+  void push(std::uint32_t word) {
+    ram_[wptr_ % depth()] = word;
+    wptr_ = (wptr_ + 1u) & mask_;
+  }
+  std::uint32_t wptr() const { return wptr_; }
+
+  // Read side. `wptr_seen` is the synchronised write pointer (binary).
+  std::uint32_t available(std::uint32_t wptr_seen) const { return (wptr_seen - rptr_) & mask_; }
+  std::uint32_t front() const { return ram_[rptr_ % depth()]; }
+  void pop() { rptr_ = (rptr_ + 1u) & mask_; }
+  std::uint32_t rptr() const { return rptr_; }
+
+  void reset() { wptr_ = rptr_ = 0; }
+
+ private:
+  std::vector<std::uint32_t> ram_;
+  std::uint32_t mask_;
+  std::uint32_t wptr_ = 0, rptr_ = 0;
+};
+
+}  // namespace uwme::rtl

@@ -1,0 +1,53 @@
+// Memory switch: connects the masters of the board (frame grabber ports, address
+// generator, image uploader, reference loader) to the SDRAM channels (thesis fig. 6.1:
+// the multiplexers in front of the external memories). Each SDRAM (slave) is given to
+// one master at a time by the board controller (sel_i[s] = master index); the
+// controller changes a selection only while the masters concerned are idle (no burst
+// in flight), so the switch needs no arbitration and adds no clock of latency: it is
+// combinational, one SC_METHOD over all ports (a delta cycle, not a clock).
+//
+// A master no slave selects sees ack = 0 (it waits), except a "sink" master (the frame
+// grabber's ports: video cannot wait), which sees ack = 1 and whose writes are dropped
+// (counted): the board controller marks that frame as dropped.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <systemc>
+
+#include "systemc_modules/common/sc_compat.h"
+
+namespace uwme::rtl {
+
+class MemorySwitch : public sc_core::sc_module {
+ public:
+  // Master side (the switch is the memory for them).
+  sc_core::sc_vector<sc_core::sc_in<bool>> m_req_i, m_we_i;
+  sc_core::sc_vector<sc_core::sc_in<std::uint32_t>> m_addr_i, m_wdata_i, m_burst_i;
+  sc_core::sc_vector<sc_core::sc_out<bool>> m_ack_o, m_rvalid_o;
+  sc_core::sc_vector<sc_core::sc_out<std::uint32_t>> m_rdata_o;
+  // Slave side (the switch is the master for the SDRAM controllers).
+  sc_core::sc_vector<sc_core::sc_out<bool>> s_req_o, s_we_o;
+  sc_core::sc_vector<sc_core::sc_out<std::uint32_t>> s_addr_o, s_wdata_o, s_burst_o;
+  sc_core::sc_vector<sc_core::sc_in<bool>> s_ack_i, s_rvalid_i;
+  sc_core::sc_vector<sc_core::sc_in<std::uint32_t>> s_rdata_i;
+  sc_core::sc_vector<sc_core::sc_in<std::uint32_t>> sel_i;  // per slave: the master it serves
+
+  UWME_SC_HAS_PROCESS(MemorySwitch);
+  // sink[m]: master m sees ack = 1 when no slave selects it (its writes are dropped).
+  MemorySwitch(const sc_core::sc_module_name& name, int masters, int slaves, std::vector<bool> sink);
+
+  int masters() const { return masters_; }
+  int slaves() const { return slaves_; }
+  std::uint64_t dropped_transfers() const { return dropped_; }  // sink transfers (counted at request changes)
+
+ private:
+  void route();
+
+  int masters_, slaves_;
+  std::vector<bool> sink_;
+  std::uint64_t dropped_ = 0;
+};
+
+}  // namespace uwme::rtl

@@ -1,0 +1,130 @@
+// `uwme-sim run --model rtl` as its users run it: the whole board simulated, the same
+// pairs as the reference model, the cycle anchors in report.json measured, the
+// schedule, and waveforms that GTKWave's tools read.
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/app/cli_runner.h"
+
+namespace fs = std::filesystem;
+using uwme::test::run_uwme_sim;
+
+namespace {
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("uwme_cli_rtl_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::string> lines(const fs::path& p) {
+  std::vector<std::string> out;
+  std::ifstream in(p);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+// frames.csv without the accelerator's timing columns (corner_cycles .. budget_met),
+// which the RTL measures and the reference model computes from the thesis' equations.
+std::vector<std::string> host_columns(const fs::path& p) {
+  std::vector<std::string> out;
+  for (const std::string& l : lines(p)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(l);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (cells.size() < 30) return {};
+    std::string keep;
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      if (i < 24 || i == 29) keep += cells[i] + ",";
+    out.push_back(keep);
+  }
+  return out;
+}
+
+const fs::path kDefault = fs::path(UWME_SOURCE_DIR) / "stimuli/default";
+
+TEST(CliRtl, PairsEqualTheReferenceModelAndAnchorsAreMeasured) {
+  const fs::path rtl = temp_dir("rtl"), ref = temp_dir("ref");
+  const std::string common = " --quiet --frames 3 --input '" + kDefault.string() + "'";
+  const auto r = run_uwme_sim("run --model rtl --out '" + rtl.string() + "'" + common);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;  // no kernel banner or info lines
+  const auto q = run_uwme_sim("run --model reference --out '" + ref.string() + "'" + common);
+  ASSERT_EQ(q.status, 0) << q.err;
+
+  EXPECT_EQ(read_file(rtl / "pairs.csv"), read_file(ref / "pairs.csv"));
+  EXPECT_EQ(lines(rtl / "pairs.csv").size(), lines(ref / "pairs.csv").size());
+  EXPECT_GT(lines(rtl / "pairs.csv").size(), 100u);
+  EXPECT_EQ(host_columns(rtl / "frames.csv"), host_columns(ref / "frames.csv"));
+  ASSERT_EQ(host_columns(rtl / "frames.csv").size(), 4u);
+
+  const auto report = nlohmann::json::parse(read_file(rtl / "report.json"));
+  EXPECT_EQ(report["sim"]["model"], "rtl");
+  EXPECT_EQ(report["sim"]["frames"], 3);
+  EXPECT_EQ(report["stages"]["timing_source"], "simulation (RTL model)");
+  EXPECT_EQ(report["stages"]["corner"]["latency_cycles"], 2534);      // eq. 6.13, W = 420
+  EXPECT_EQ(report["stages"]["match"]["cycles_per_point"], 3389.0);   // eq. 6.14, 15x15 in 29x29
+  EXPECT_GT(report["sim"]["frames_per_wall_second"].get<double>(), 0.0);
+  for (const char* mem : {"frame_memory0", "frame_memory1", "reference_memory"})
+    EXPECT_GT(report["memory"][mem]["words_read"].get<long long>(), 0) << mem;
+  EXPECT_TRUE(fs::exists(rtl / "schedule.csv"));
+  EXPECT_TRUE(fs::exists(rtl / "schedule.png"));
+}
+
+TEST(CliRtl, VcdWindowAndScopesWithGtkwaveSaveFile) {
+  const fs::path out = temp_dir("vcd");
+  const auto r = run_uwme_sim("run --model rtl --quiet --frames 2 --input '" + kDefault.string() + "' --out '" +
+                              out.string() + "' --vcd '" + (out / "waves.vcd").string() +
+                              "' --set trace.start_frame=1 --set 'trace.scopes=tb.accelerator.matcher*'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_TRUE(fs::exists(out / "waves.vcd"));
+  ASSERT_TRUE(fs::exists(out / "waves.gtkw"));
+  const std::string gtkw = read_file(out / "waves.gtkw");
+  EXPECT_NE(gtkw.find("[dumpfile] \"waves.vcd\""), std::string::npos) << gtkw.substr(0, 200);
+  EXPECT_NE(gtkw.find("tb.accelerator.matcher"), std::string::npos);
+  EXPECT_EQ(gtkw.find("tb.accelerator.corner_detector"), std::string::npos);  // outside trace.scopes
+  // The window starts at frame 1 (40 ms = 4e10 ps).
+  const std::string vcd_head = read_file(out / "waves.vcd").substr(0, 1 << 16);
+  EXPECT_NE(vcd_head.find("#40000000000"), std::string::npos);
+  EXPECT_NE(vcd_head.find("$scope module matcher $end"), std::string::npos);
+  const std::string cmd = "vcd2fst '" + (out / "waves.vcd").string() + "' '" + (out / "waves.fst").string() +
+                          "' > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << "vcd2fst (Debian package gtkwave; scripts/install_deps.sh) failed";
+  EXPECT_GT(fs::file_size(out / "waves.fst"), 0u);
+}
+
+TEST(CliRtl, WhatTheRtlCannotDoIsAConfigError) {
+  const fs::path out = temp_dir("errors");
+  struct Case {
+    std::string set, key;
+  } cases[] = {{"match.prefilter=true", "match.prefilter"},
+               {"pci.bytes_per_clock=3", "pci.bytes_per_clock"},
+               {"video.fps=30", "video.fps"}};
+  for (const auto& c : cases) {
+    const auto r = run_uwme_sim("run --model rtl --quiet --frames 1 --input '" + kDefault.string() + "' --out '" +
+                                out.string() + "' --set " + c.set);
+    EXPECT_EQ(r.status, 2) << c.set;
+    EXPECT_NE(r.err.find(c.key), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  const auto v = run_uwme_sim("run --model rtl --quiet --frames 1 --input '" + kDefault.string() + "' --out '" +
+                              out.string() + "' --vcd '" + (out / "w.vcd").string() + "' --set trace.scopes=nothing");
+  EXPECT_EQ(v.status, 2);
+  EXPECT_NE(v.err.find("trace.scopes"), std::string::npos) << v.err;
+}
+
+}  // namespace

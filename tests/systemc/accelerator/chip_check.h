@@ -1,0 +1,99 @@
+// Shared by the whole-chip tests: a host that sends the previous image as reference
+// with a fixed prediction, and the comparison of every frame with the reference model.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "reference_model/accelerator.h"
+#include "reference_model/timing.h"
+#include "testbench/chip_testbench.h"
+
+namespace chip_check {
+
+// The bundled default sequence (420x288), first `frames` images, optionally resized.
+inline std::vector<cv::Mat> default_sequence(int frames, cv::Size size = {420, 288}) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(UWME_SOURCE_DIR) / "stimuli/default"))
+    if (e.path().extension() == ".png") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  std::vector<cv::Mat> out;
+  for (int i = 0; i < frames && i < static_cast<int>(files.size()); ++i) {
+    cv::Mat m = cv::imread(files[static_cast<std::size_t>(i)].string(), cv::IMREAD_GRAYSCALE);
+    if (m.size() != size) cv::resize(m, m, size, 0, 0, cv::INTER_AREA);
+    out.push_back(m);
+  }
+  return out;
+}
+
+// One chip fed with `frames`; the host answers every frame with that frame's image as
+// the next reference and `prediction`.
+struct ChipRun {
+  std::vector<cv::Mat> frames;
+  uwme::FixedHomography prediction;
+  std::vector<uwme::tb::ChipFrame> got;
+  int next = 0;
+  std::unique_ptr<uwme::tb::ChipTestbench> bench;
+
+  ChipRun(const std::string& name, const uwme::tb::ChipTestbenchConfig& cfg, std::vector<cv::Mat> f,
+          uwme::FixedHomography pred)
+      : frames(std::move(f)), prediction(pred) {
+    bench = std::make_unique<uwme::tb::ChipTestbench>(
+        name.c_str(), cfg,
+        [this](cv::Mat& out) {
+          if (next >= static_cast<int>(frames.size())) return false;
+          out = frames[static_cast<std::size_t>(next++)];
+          return true;
+        },
+        [this](const uwme::tb::ChipFrame& fr) {
+          got.push_back(fr);
+          uwme::tb::HostReply r;
+          r.has_reference = true;
+          r.reference = fr.image.clone();
+          r.prediction = prediction;
+          return r;
+        });
+  }
+};
+
+// Every frame that was not dropped: image back over PCI, corners, every kept pair and
+// score equal to run_accelerator on the same images (frame k against the last frame
+// before it that was not dropped).
+inline void expect_equal_to_reference(const ChipRun& run, const uwme::AcceleratorParams& algorithm) {
+  int last_ok = -1;
+  for (const uwme::tb::ChipFrame& f : run.got) {
+    SCOPED_TRACE("frame " + std::to_string(f.frame));
+    if (f.dropped) continue;
+    const cv::Mat& cur = run.frames[static_cast<std::size_t>(f.frame)];
+    EXPECT_EQ(cv::norm(f.image, cur, cv::NORM_INF), 0.0) << "image over PCI differs";
+    const cv::Mat ref = last_ok < 0 ? cv::Mat() : run.frames[static_cast<std::size_t>(last_ok)];
+    const uwme::AcceleratorFrame ex = uwme::run_accelerator(cur, ref, last_ok < 0 ? nullptr : &run.prediction, algorithm);
+    EXPECT_EQ(f.monitor.corners, ex.corners.size());
+    std::vector<uwme::tb::ReceivedPair> expected;
+    for (std::size_t i = 0; i < ex.matches.size(); ++i) {
+      const uwme::MatchResult& m = ex.matches[i];
+      if (m.kept) expected.push_back({static_cast<int>(i), m.cx, m.cy, m.rx, m.ry, m.score});
+    }
+    EXPECT_EQ(f.pairs.size(), expected.size());
+    for (std::size_t i = 0; i < std::min(expected.size(), f.pairs.size()); ++i) {
+      const auto& a = f.pairs[i];
+      const auto& b = expected[i];
+      EXPECT_TRUE(a.point == b.point && a.cx == b.cx && a.cy == b.cy && a.rx == b.rx && a.ry == b.ry &&
+                  a.score == b.score)
+          << "pair " << i << ": got point " << a.point << " (" << a.cx << "," << a.cy << ")->(" << a.rx << "," << a.ry
+          << ") " << a.score << ", expected point " << b.point << " (" << b.cx << "," << b.cy << ")->(" << b.rx << ","
+          << b.ry << ") " << b.score;
+    }
+    last_ok = f.frame;
+  }
+}
+
+}  // namespace chip_check
