@@ -10,6 +10,11 @@ namespace {
 
 sc_core::sc_time period_of(double hz) { return sc_core::sc_time(1.0 / hz, sc_core::SC_SEC); }
 
+std::unique_ptr<sc_core::sc_signal<bool>> make_clock(const char* name, double hz, bool gated) {
+  if (gated) return std::make_unique<rtl::GatedClock>(name, period_of(hz));
+  return std::make_unique<sc_core::sc_clock>(name, period_of(hz));
+}
+
 PalSourceParams video_params(const ChipTestbenchConfig& c) {
   PalSourceParams p = c.video;
   p.width = c.accelerator.width;
@@ -25,16 +30,16 @@ PalSourceParams video_params(const ChipTestbenchConfig& c) {
 ChipTestbench::ChipTestbench(const sc_core::sc_module_name& name, const ChipTestbenchConfig& config,
                              NextFrame next_frame, FrameDone frame_done)
     : sc_core::sc_module(name),
-      pixel_clock("pixel_clock", period_of(config.clocks.pixel_hz)),
-      memory_clock("memory_clock", period_of(config.clocks.memory_hz)),
-      compute_clock("compute_clock", period_of(config.clocks.compute_hz)),
-      pci_clock("pci_clock", period_of(config.clocks.pci_hz)),
+      pixel_clock(make_clock("pixel_clock", config.clocks.pixel_hz, config.gated_clocks)),
+      memory_clock(make_clock("memory_clock", config.clocks.memory_hz, config.gated_clocks)),
+      compute_clock(make_clock("compute_clock", config.clocks.compute_hz, config.gated_clocks)),
+      pci_clock(make_clock("pci_clock", config.clocks.pci_hz, config.gated_clocks)),
       video("video", video_params(config)),
       accelerator("accelerator", config.accelerator),
       config_(config),
       next_frame_(std::move(next_frame)),
       frame_done_(std::move(frame_done)) {
-  video.clk_i(pixel_clock);
+  video.clk_i(*pixel_clock);
   video.pixel_o(pixel);
   video.hsync_o(hsync);
   video.vsync_o(vsync);
@@ -49,10 +54,10 @@ ChipTestbench::ChipTestbench(const sc_core::sc_module_name& name, const ChipTest
     return true;
   });
 
-  accelerator.pclk_i(pixel_clock);
-  accelerator.mclk_i(memory_clock);
-  accelerator.fclk_i(compute_clock);
-  accelerator.pci_clk_i(pci_clock);
+  accelerator.pclk_i(*pixel_clock);
+  accelerator.mclk_i(*memory_clock);
+  accelerator.fclk_i(*compute_clock);
+  accelerator.pci_clk_i(*pci_clock);
   accelerator.pixel_i(pixel);
   accelerator.hsync_i(hsync);
   accelerator.vsync_i(vsync);

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@
 
 #include "reference_model/prediction.h"
 #include "systemc_modules/accelerator/accelerator.h"
+#include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
 #include "testbench/pal_source.h"
 
@@ -34,6 +36,7 @@ struct ChipTestbenchConfig {
   rtl::AcceleratorConfig accelerator;
   ChipClocks clocks;
   PalSourceParams video;           // width/height/clock are set from accelerator/clocks
+  bool gated_clocks = true;        // GatedClock domains (docs/clocks.md); false: free-running sc_clocks
   double watchdog_frames = 8.0;    // frame periods without any frame finishing = a hang
   bool stop_when_done = true;      // sc_stop() at the end (false: several benches in one simulation)
 };
@@ -68,7 +71,8 @@ class ChipTestbench : public sc_core::sc_module {
   ChipTestbench(const sc_core::sc_module_name& name, const ChipTestbenchConfig& config, NextFrame next_frame,
                 FrameDone frame_done);
 
-  sc_core::sc_clock pixel_clock, memory_clock, compute_clock, pci_clock;
+  // The four clock domains: GatedClock or sc_clock (both are sc_signal<bool> channels).
+  std::unique_ptr<sc_core::sc_signal<bool>> pixel_clock, memory_clock, compute_clock, pci_clock;
   PalSource video;
   rtl::Accelerator accelerator;
 

@@ -32,10 +32,19 @@ BoardController::BoardController(const sc_core::sc_module_name& name, const Boar
   dont_initialize();
 }
 
+void BoardController::start_of_simulation() {
+  // Awake at the start: each process runs its first edge and then sleeps until needed.
+  pixel_demand_.attach(pclk_i);
+  memory_demand_.attach(mclk_i);
+  fc_demand_.attach(fclk_i);
+  pci_demand_.attach(pci_clk_i);
+}
+
 // ---- Pixel domain: corner-list RAM ------------------------------------------------------
 
 void BoardController::on_pixel() {
-  if (pixel_wake_only_) {  // woken by an input change: sample it at the next edge
+  if (pixel_wake_only_) {  // woken by an input change: clocked again from the next edge
+    pixel_demand_.set(true);
     pixel_wake_only_ = false;
     return;
   }
@@ -74,21 +83,20 @@ void BoardController::on_pixel() {
   // run of corner entries, one per clock, keeps it clocked.
   if (!valid) {
     pixel_wake_only_ = true;
+    pixel_demand_.set(false);
     next_trigger(vsync_i.value_changed_event() | corner_valid_i.value_changed_event() |
                  field_done_i.value_changed_event() | active_i.value_changed_event());
   }
 }
 
-double BoardController::pclk_period_us() const {
-  if (const auto* c = dynamic_cast<const sc_core::sc_clock*>(pclk_i.get_interface())) return c->period().to_seconds() * 1e6;
-  return 0.0;
-}
+double BoardController::pclk_period_us() const { return clock_period(pclk_i).to_seconds() * 1e6; }
 
 // ---- Memory domain: frame sequencing, loader, uploader ----------------------------------
 
 void BoardController::on_memory() {
   ++mem_activations_;
-  if (m_wake_only_) {
+  if (m_wake_only_) {  // woken by an input change: clocked again from the next edge
+    memory_demand_.set(true);
     m_wake_only_ = false;
     return;
   }
@@ -222,6 +230,7 @@ void BoardController::on_memory() {
   const bool sequencer_idle = phase_ == MemPhase::Match || (phase_ == MemPhase::Idle && (lists_.empty() || ready_has_ref_.empty()));
   if (settled && loader_idle && uploader_idle && sequencer_idle && !ref_pending_ && !frame_ready_i.read()) {
     m_wake_only_ = true;
+    memory_demand_.set(false);
     next_trigger(list_toggle.value_changed_event() | match_toggle.value_changed_event() |
                  ref_toggle.value_changed_event() | image_toggle.value_changed_event() |
                  down_wptr_gray.value_changed_event() | up_rptr_gray.value_changed_event() |
@@ -229,10 +238,7 @@ void BoardController::on_memory() {
   }
 }
 
-double BoardController::fclk_period_us() const {
-  if (const auto* c = dynamic_cast<const sc_core::sc_clock*>(fclk_i.get_interface())) return c->period().to_seconds() * 1e6;
-  return 0.0;
-}
+double BoardController::fclk_period_us() const { return clock_period(fclk_i).to_seconds() * 1e6; }
 
 void BoardController::finish_frame(std::uint32_t pairs) {
   res_frame_ = cur_.frame;
@@ -312,7 +318,8 @@ void BoardController::memory_uploader() {
 // ---- fc domain: pair RAM ----------------------------------------------------------------
 
 void BoardController::on_fc() {
-  if (fc_wake_only_) {
+  if (fc_wake_only_) {  // woken by an input change: clocked again from the next edge
+    fc_demand_.set(true);
     fc_wake_only_ = false;
     return;
   }
@@ -344,6 +351,7 @@ void BoardController::on_fc() {
   result_ready_o.write(true);
   if (!start && !last && !valid) {
     fc_wake_only_ = true;
+    fc_demand_.set(false);
     next_trigger(ag_start_i.value_changed_event() | ag_frame_done_i.value_changed_event() |
                  result_valid_i.value_changed_event());
   }
@@ -364,7 +372,8 @@ void BoardController::start_dma(bool up, std::uint32_t host_addr, std::uint32_t 
 
 void BoardController::on_pci() {
   ++pci_activations_;
-  if (p_wake_only_) {
+  if (p_wake_only_) {  // woken by an input change: clocked again from the next edge
+    pci_demand_.set(true);
     p_wake_only_ = false;
     return;
   }
@@ -502,6 +511,7 @@ void BoardController::on_pci() {
                        up_wptr_sync_.settled(up_wptr_gray.read());
   if (settled && job_ == PciJob::None && jobs_.empty() && !dma_running_ && !dma_start_) {
     p_wake_only_ = true;
+    pci_demand_.set(false);
     next_trigger(cmd_toggle_i.value_changed_event() | results_toggle.value_changed_event());
   }
 }

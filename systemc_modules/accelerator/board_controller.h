@@ -51,6 +51,7 @@
 #include "reference_model/prediction.h"
 #include "systemc_modules/accelerator/cdc.h"
 #include "systemc_modules/address_generator/address_generator.h"
+#include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
 
 namespace uwme::rtl {
@@ -181,6 +182,7 @@ class BoardController : public sc_core::sc_module {
  private:
   static std::uint32_t align(std::uint32_t a) { return (a + 63u) & ~63u; }
   static double now_us() { return sc_core::sc_time_stamp().to_seconds() * 1e6; }
+  void start_of_simulation() override;
 
   struct PairRecord { std::uint32_t w[3]; };
   struct ListInfo {
@@ -282,6 +284,9 @@ class BoardController : public sc_core::sc_module {
   bool down_ready_ = false, up_valid_ = false;
   bool p_wake_only_ = false;
   int pci_ref_frame_ = 0;                // frame the next host command is for
+
+  // Each process demands its (gated) clock while awake (docs/clocks.md).
+  ClockDemand pixel_demand_, memory_demand_, fc_demand_, pci_demand_;
 
   std::map<int, FrameMonitor> monitors_;
   std::uint64_t corner_latency_ = 0;

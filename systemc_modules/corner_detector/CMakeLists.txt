@@ -1,4 +1,4 @@
 # Corner detector, RTL view (thesis 6.2.1): window generators, Prewitt, products, sums,
 # P, non-maximum suppression and the SPE array, one clocked process.
 add_library(uwme_rtl_corner_detector STATIC corner_detector.cpp)
-target_link_libraries(uwme_rtl_corner_detector PUBLIC uwme_systemc_common uwme_reference)
+target_link_libraries(uwme_rtl_corner_detector PUBLIC uwme_systemc_common uwme_reference uwme_rtl_clock)

@@ -32,6 +32,7 @@
 
 #include "reference_model/bit_widths.h"
 #include "reference_model/corner_detector.h"
+#include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
 
 namespace uwme::rtl {
@@ -92,6 +93,11 @@ class CornerDetector : public sc_core::sc_module {
   std::uint64_t pipeline_enables() const { return enable_count_; }
 
  private:
+  // The detector needs every pixel clock (active video and the blanking that separates
+  // lines feed its pipeline): it keeps a gated pixel clock running (docs/clocks.md).
+  void start_of_simulation() override { clk_demand_.attach(clk_i); }
+  ClockDemand clk_demand_;
+
   // Sideband carried with every element (debug/control, not datapath): the element's
   // position in the stream, its field and the arrival enable of its support's first pixel.
   struct Tag {
