@@ -226,7 +226,7 @@ void register_rtl_model() {
 
     // Stages measured in the simulation.
     const auto& monitors = bench.accelerator.board.monitors();
-    double per_point_sum = 0, fetch_sum = 0, ppe_sum = 0;
+    double per_point_sum = 0, fetch_sum = 0, ppe_sum = 0, stall_sum = 0;
     int per_point_n = 0, fetch_n = 0;
     for (const auto& [k, m] : monitors) {
       if (m.corners > 1 && m.array_cycles > 0) {
@@ -237,6 +237,7 @@ void register_rtl_model() {
       }
       if (m.first_start_us > 0) {
         fetch_sum += static_cast<double>(m.fetch_cycles);
+        stall_sum += static_cast<double>(m.stall_cycles);
         ++fetch_n;
       }
     }
@@ -249,6 +250,7 @@ void register_rtl_model() {
                {{"cycles_per_point", per_point},
                 {"ppe_cycles", per_point_n ? ppe_sum / per_point_n : 0.0},
                 {"fetch_cycles_per_frame", fetch_n ? fetch_sum / fetch_n : 0.0},
+                {"stall_cycles_per_frame", fetch_n ? stall_sum / fetch_n : 0.0},
                 {"us_per_point", per_point / fc_mhz}}}};
     nlohmann::json memories = nlohmann::json::object();
     const rtl::Sdram* mems[] = {&bench.accelerator.frame_memory0, &bench.accelerator.frame_memory1,
@@ -293,7 +295,15 @@ void register_rtl_model() {
       if (!cv::imwrite((options.out / "schedule.png").string(), draw_schedule(schedule, style)))
         throw std::runtime_error((options.out / "schedule.png").string() + ": cannot write");
     }
-    extra["sim"] = {{"simulated_us", sc_core::sc_time_stamp().to_seconds() * 1e6}};
+    // Simulation effort: clock edges per domain (a gated domain stops while its blocks sleep).
+    nlohmann::json clocks = nlohmann::json::object();
+    const std::pair<const char*, const sc_core::sc_signal<bool>*> domains[] = {
+        {"pixel", bench.pixel_clock.get()}, {"memory", bench.memory_clock.get()},
+        {"compute", bench.compute_clock.get()}, {"pci", bench.pci_clock.get()}};
+    for (const auto& [name, clk] : domains)
+      if (const auto* g = dynamic_cast<const rtl::GatedClock*>(clk))
+        clocks[name] = {{"posedges", g->posedges()}, {"free_running_posedges", g->free_running_posedges()}};
+    extra["sim"] = {{"simulated_us", sc_core::sc_time_stamp().to_seconds() * 1e6}, {"clock_edges", clocks}};
     return r.status;
   };
   register_model("rtl", m);

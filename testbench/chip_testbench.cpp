@@ -48,6 +48,7 @@ ChipTestbench::ChipTestbench(const sc_core::sc_module_name& name, const ChipTest
   video.set_frame_callback([this](cv::Mat& frame) {
     if (end_requested_ || stream_ended_ || !next_frame_(frame)) {
       stream_ended_ = true;
+      stream_end_event_.notify(sc_core::SC_ZERO_TIME);  // the host may be waiting for nothing more
       return false;
     }
     ++frames_in_;
@@ -135,21 +136,24 @@ void ChipTestbench::host_thread() {
   const sc_core::sc_time watchdog = frame_period * config_.watchdog_frames;
   for (;;) {
     if (stream_ended_ && frames_out_ >= frames_in_) break;
-    wait(watchdog, done_frames.value_changed_event());
+    const sc_core::sc_time waited_from = sc_core::sc_time_stamp();
+    wait(watchdog, done_frames.value_changed_event() | stream_end_event_);
     if (done_frames.read() == static_cast<std::uint32_t>(frames_out_)) {
       if (stream_ended_ && frames_out_ >= frames_in_) break;
-      if (!stream_ended_ || frames_out_ < frames_in_) {
+      if (sc_core::sc_time_stamp() - waited_from >= watchdog) {
         error_ = fmt::format("simulation stalled: no frame finished in {:.0f} ms of simulated time (frame {} is in the "
                              "board, {} entered)",
                              watchdog.to_seconds() * 1e3, frames_out_, frames_in_);
         break;
       }
+      continue;  // the stream ended; frames are still in the board
     }
     while (static_cast<std::uint32_t>(frames_out_) < done_frames.read()) {
       const ChipFrame f = read_frame(frames_out_);
       ++frames_out_;
       const HostReply reply = frame_done_(f);
-      send_command(reply);
+      // No reference for a frame that will not come.
+      if (!(stream_ended_ && frames_out_ >= frames_in_)) send_command(reply);
     }
   }
   done_ = true;

@@ -96,7 +96,7 @@ class ChipTestbench : public sc_core::sc_module {
   bool stream_ended_ = false, end_requested_ = false;
   std::string error_;
   bool done_ = false;
-  sc_core::sc_event done_event_;
+  sc_core::sc_event done_event_, stream_end_event_;
 
   sc_core::sc_signal<std::uint8_t> pixel{"pixel"};
   sc_core::sc_signal<bool> hsync{"hsync"}, vsync{"vsync"}, field{"field"}, active{"active"};

@@ -205,6 +205,9 @@ void BoardController::on_memory() {
           mon.match_cycles = static_cast<std::uint64_t>(std::llround((mon.last_result_us - mon.first_start_us) / t_fc));
           mon.array_cycles = static_cast<std::uint64_t>(std::llround((fc_last_start_us_ - mon.first_start_us) / t_fc));
         }
+        // The address generator's counters are cumulative: this frame's share.
+        mon.stall_cycles = ag_.stall_cycles() - ag_stall_seen_;
+        ag_stall_seen_ = ag_.stall_cycles();
         sel_o[kReferenceMemory].write(kLoader);
         finish_frame(fc_pairs_reg_);
       }

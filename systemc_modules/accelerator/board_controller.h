@@ -242,6 +242,7 @@ class BoardController : public sc_core::sc_module {
   MemPhase phase_ = MemPhase::Idle;
   ListInfo cur_;
   std::uint32_t stream_index_ = 0;
+  std::uint64_t ag_stall_seen_ = 0;
   bool corner_valid_ = false;
   bool m_wake_only_ = false;
   // Loader (PCI down FIFO -> reference SDRAM).

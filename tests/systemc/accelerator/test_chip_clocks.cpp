@@ -1,0 +1,58 @@
+// The chip on gated clocks (docs/clocks.md) and on free-running sc_clocks, side by side
+// in one simulation on the same frames: identical pairs, images and every measured
+// cycle count and time of every frame. Gating saves wall time only.
+#define SC_INCLUDE_DYNAMIC_PROCESSES
+#include "chip_check.h"
+
+namespace {
+
+TEST(ChipClocks, GatedAndFreeRunningClocksGiveIdenticalFrames) {
+  const auto frames = chip_check::default_sequence(3);
+  const auto prediction = uwme::FixedHomography::from_double({1, 0.002, -1.0, -0.001, 1, 2.5, 0, 0, 1});
+  std::unique_ptr<chip_check::ChipRun> runs[2];
+  uwme::AcceleratorParams algorithm;
+  for (int gated = 0; gated < 2; ++gated) {
+    uwme::tb::ChipTestbenchConfig cfg;
+    cfg.gated_clocks = gated == 1;
+    cfg.stop_when_done = false;
+    cfg.accelerator.algorithm.corner.n_points = 60;
+    cfg.accelerator.algorithm.corner.margin = uwme::required_corner_margin(cfg.accelerator.algorithm.match);
+    algorithm = cfg.accelerator.algorithm;
+    runs[gated] = std::make_unique<chip_check::ChipRun>(gated ? "gated" : "free", cfg, frames, prediction);
+  }
+  sc_core::sc_spawn([&] {
+    for (auto& r : runs)
+      if (!r->bench->done()) sc_core::wait(r->bench->done_event());
+    sc_core::sc_stop();
+  });
+  sc_core::sc_start();
+  for (auto& r : runs) {
+    ASSERT_TRUE(r->bench->error().empty()) << r->bench->error();
+    ASSERT_EQ(r->got.size(), frames.size());
+    chip_check::expect_equal_to_reference(*r, algorithm);
+  }
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    SCOPED_TRACE("frame " + std::to_string(k));
+    const auto& a = runs[0]->got[k].monitor;
+    const auto& b = runs[1]->got[k].monitor;
+    EXPECT_EQ(a.corner_cycles, b.corner_cycles);
+    EXPECT_EQ(a.corner_latency, b.corner_latency);
+    EXPECT_EQ(a.fetch_cycles, b.fetch_cycles);
+    EXPECT_EQ(a.match_cycles, b.match_cycles);
+    EXPECT_EQ(a.array_cycles, b.array_cycles);
+    EXPECT_EQ(a.stall_cycles, b.stall_cycles);
+    EXPECT_EQ(a.pci_us, b.pci_us);
+    EXPECT_EQ(a.corner_end_us, b.corner_end_us);
+    EXPECT_EQ(a.last_result_us, b.last_result_us);
+    EXPECT_EQ(a.image_up_end_us, b.image_up_end_us);
+    EXPECT_EQ(a.ref_down_end_us, b.ref_down_end_us);
+  }
+  const auto* mem = dynamic_cast<const uwme::rtl::GatedClock*>(runs[1]->bench->memory_clock.get());
+  ASSERT_NE(mem, nullptr);
+  std::printf("gated memory clock: %llu of %llu posedges (%.1f %%)\n", static_cast<unsigned long long>(mem->posedges()),
+              static_cast<unsigned long long>(mem->free_running_posedges()),
+              100.0 * static_cast<double>(mem->posedges()) / static_cast<double>(mem->free_running_posedges()));
+  EXPECT_LT(mem->posedges(), mem->free_running_posedges() / 2);
+}
+
+}  // namespace
