@@ -55,13 +55,23 @@ void BoardController::on_pixel() {
   // Woken by active video falling: the previous edge took the last pixel of the line.
   if (active_seen_ && !active) last_pixel_us_ = now_us() - t_pix;
   active_seen_ = active;
-  if (valid) {
+  released_sync_.clock(list_released_gray.read());
+  // A bank is free when the memory side has released the list it held: a list that
+  // would overwrite one still waiting to be matched is lost (the frame is dropped).
+  const std::uint32_t in_use = lists_written_ - from_gray(released_sync_.value());
+  if ((valid || done) && !list_open_) {
+    list_open_ = true;
+    list_lost_ = in_use >= 2;
+  }
+  if (valid && !list_lost_) {
     if (list_fill_ < list_ram_[list_bank_].size())
       list_ram_[list_bank_][list_fill_++] = corner_addr_i.read() | (corner_last_i.read() ? 0x80000000u : 0u);
     else
       SC_REPORT_ERROR("uwme/rtl/board", "corner list longer than the corner-list RAM (board max_points)");
   }
   if (done) {
+    list_reg_lost_ = list_lost_;
+    list_open_ = false;
     list_reg_bank_ = list_bank_;
     list_reg_count_ = corner_count_i.read();
     list_reg_frame_ = fields_++;
@@ -76,16 +86,20 @@ void BoardController::on_pixel() {
     // Pixel clocks from the edge that took the field's last pixel to the one that saw field_done.
     if (t_pix > 0) mon.corner_cycles = static_cast<std::uint64_t>(std::llround((mon.corner_end_us - last_pixel_us_) / t_pix));
     list_toggle.write(!list_toggle.read());
-    list_bank_ ^= 1;
+    if (!list_reg_lost_) {
+      ++lists_written_;
+      list_bank_ ^= 1;
+    }
     list_fill_ = 0;
   }
   // Pulses and level changes wake the process (and the next edge samples them); only a
   // run of corner entries, one per clock, keeps it clocked.
-  if (!valid) {
+  if (!valid && released_sync_.settled(list_released_gray.read())) {
     pixel_wake_only_ = true;
     pixel_demand_.set(false);
     next_trigger(vsync_i.value_changed_event() | corner_valid_i.value_changed_event() |
-                 field_done_i.value_changed_event() | active_i.value_changed_event());
+                 field_done_i.value_changed_event() | active_i.value_changed_event() |
+                 list_released_gray.value_changed_event());
   }
 }
 
@@ -116,6 +130,12 @@ void BoardController::on_memory() {
   if (frame_ready_i.read()) {
     const int m = current_buffer_i.read() ? 1 : 0;
     grabbed_.push_back({m, field_ok_[m]});
+    // A complete frame is reserved until its image has gone up: the grabber's next field
+    // into this memory finds it busy and is dropped instead of overwriting it.
+    if (field_ok_[m]) {
+      memory_busy_[m] = true;
+      sel_o[m].write(kNoMaster);  // the grabber's writes into it now go to the switch's sink
+    }
   }
 
   // A corner list is complete (pixel domain): pair it with the field the grabber stored.
@@ -125,6 +145,7 @@ void BoardController::on_memory() {
     info.frame = list_reg_frame_;
     info.bank = list_reg_bank_;
     info.count = list_reg_count_;
+    info.list_lost = list_reg_lost_;
     if (!grabbed_.empty()) {
       info.memory = grabbed_.front().memory;
       info.grabbed = grabbed_.front().ok;
@@ -133,6 +154,10 @@ void BoardController::on_memory() {
     } else {
       info.grabbed = false;
       info.drop_reason = "field not completely stored (video timing)";
+    }
+    if (info.list_lost && info.grabbed) {  // (a frame memory still in use is the first reason)
+      info.grabbed = false;
+      info.drop_reason = "corner-list RAM full (accelerator behind)";
     }
     lists_.push_back(info);
   }
@@ -161,7 +186,6 @@ void BoardController::on_memory() {
         mon.has_reference = has_ref;
         mon.dropped = !cur_.grabbed;
         mon.drop_reason = cur_.drop_reason;
-        if (cur_.grabbed) memory_busy_[cur_.memory] = true;
         if (cur_.grabbed && has_ref && cur_.count > 0) {
           FixedHomography h;
           for (int i = 0; i < 9; ++i)
@@ -175,6 +199,7 @@ void BoardController::on_memory() {
           stream_index_ = 0;
           phase_ = MemPhase::Stream;
         } else {
+          if (!cur_.list_lost) release_list();
           finish_frame(0);
         }
       }
@@ -188,6 +213,7 @@ void BoardController::on_memory() {
         ag_corner_last_o.write(stream_index_ + 1 == cur_.count);
       } else {
         corner_valid_ = false;
+        release_list();
         phase_ = MemPhase::Match;
       }
       ag_corner_valid_o.write(corner_valid_);
@@ -242,6 +268,11 @@ void BoardController::on_memory() {
 }
 
 double BoardController::fclk_period_us() const { return clock_period(fclk_i).to_seconds() * 1e6; }
+
+void BoardController::release_list() {
+  ++lists_released_;
+  list_released_gray.write(to_gray(lists_released_));
+}
 
 void BoardController::finish_frame(std::uint32_t pairs) {
   res_frame_ = cur_.frame;

@@ -156,6 +156,7 @@ class BoardController : public sc_core::sc_module {
 
   // Crossing registers (exported by their domain; read by another through Synchronisers).
   sc_core::sc_signal<bool> list_toggle{"list_toggle"};        // pixel -> memory
+  sc_core::sc_signal<std::uint32_t> list_released_gray{"list_released_gray"};  // memory -> pixel: banks freed (Gray)
   sc_core::sc_signal<bool> match_toggle{"match_toggle"};      // fc -> memory
   sc_core::sc_signal<bool> ref_toggle{"ref_toggle"};          // PCI -> memory: reference k complete on PCI
   sc_core::sc_signal<bool> results_toggle{"results_toggle"};  // memory -> PCI
@@ -192,6 +193,7 @@ class BoardController : public sc_core::sc_module {
     bool grabbed = false;       // the grabber completed a field into a free memory
     int memory = 0;
     std::string drop_reason;
+    bool list_lost = false;     // no free corner-list bank when the list was read out
   };
   struct Grabbed {
     int memory;
@@ -208,6 +210,7 @@ class BoardController : public sc_core::sc_module {
   void memory_uploader();
   bool upload_can_issue() const;
   void finish_frame(std::uint32_t pairs);
+  void release_list();
   double pclk_period_us() const;
   double fclk_period_us() const;
   void start_dma(bool up, std::uint32_t host_addr, std::uint32_t bytes);
@@ -225,6 +228,10 @@ class BoardController : public sc_core::sc_module {
   // Quasi-static list registers (written before list_toggle flips).
   int list_reg_bank_ = 0, list_reg_frame_ = 0;
   std::uint32_t list_reg_count_ = 0;
+  bool list_reg_lost_ = false;
+  std::uint32_t lists_written_ = 0;      // lists stored in a bank (pixel side)
+  Synchroniser<std::uint32_t> released_sync_;
+  bool list_open_ = false, list_lost_ = false;
 
   // Memory domain.
   Synchroniser<bool> list_sync_, match_sync_, ref_sync_, image_sync_;
@@ -242,6 +249,7 @@ class BoardController : public sc_core::sc_module {
   MemPhase phase_ = MemPhase::Idle;
   ListInfo cur_;
   std::uint32_t stream_index_ = 0;
+  std::uint32_t lists_released_ = 0;     // banks given back to the pixel side
   std::uint64_t ag_stall_seen_ = 0;
   bool corner_valid_ = false;
   bool m_wake_only_ = false;

@@ -41,6 +41,7 @@ struct ChipRun {
   uwme::FixedHomography prediction;
   std::vector<uwme::tb::ChipFrame> got;
   int next = 0;
+  cv::Mat last_image;
   std::unique_ptr<uwme::tb::ChipTestbench> bench;
 
   ChipRun(const std::string& name, const uwme::tb::ChipTestbenchConfig& cfg, std::vector<cv::Mat> f,
@@ -55,9 +56,10 @@ struct ChipRun {
         },
         [this](const uwme::tb::ChipFrame& fr) {
           got.push_back(fr);
+          if (!fr.dropped) last_image = fr.image.clone();  // a dropped frame keeps the reference
           uwme::tb::HostReply r;
-          r.has_reference = true;
-          r.reference = fr.image.clone();
+          r.has_reference = !last_image.empty();
+          r.reference = last_image;
           r.prediction = prediction;
           return r;
         });
