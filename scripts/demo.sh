@@ -3,7 +3,7 @@
 # build/), then runs the simulator on the shipped default sequence.
 #
 # Usage: scripts/demo.sh
-# Outputs: out/demo/{frames.csv,pairs.csv,report.json,mosaic.png}
+# Outputs: out/demo/{frames.csv,pairs.csv,report.json,mosaic.png,schedule.csv,schedule.png,waves.vcd,waves.gtkw}
 set -euo pipefail
 
 UWME_SCRIPT_NAME="demo.sh"
@@ -29,16 +29,20 @@ out="out/demo"
 [[ -e "$input" ]] || uwme_die "the default sequence $input is missing"
 
 mkdir -p "$out"
-uwme_info "running: $sim run --model reference --input $input --out $out"
+# The default model (configs/default.yaml: rtl): the whole board simulated, with the
+# first frame after the initial one recorded as a VCD for GTKWave.
+uwme_info "running: $sim run --input $input --out $out --vcd $out/waves.vcd --set trace.start_frame=1"
 rc=0
-"$sim" run --model reference --input "$input" --out "$out" || rc=$?
+"$sim" run --input "$input" --out "$out" --vcd "$out/waves.vcd" --set trace.start_frame=1 \
+  --set 'trace.scopes=tb.accelerator.corner_detector,tb.accelerator.address_generator,tb.accelerator.matcher,tb.accelerator.board' \
+  || rc=$?
 if ((rc != 0)); then
   uwme_info "error: uwme-sim failed with exit status $rc (whatever it wrote is in $out)"
   exit "$rc"
 fi
 
 uwme_info "done; outputs in $UWME_ROOT/$out:"
-for f in frames.csv pairs.csv report.json mosaic.png; do
+for f in frames.csv pairs.csv report.json mosaic.png schedule.png waves.vcd waves.gtkw; do
   if [[ -f "$out/$f" ]]; then
     printf '  %s\n' "$out/$f"
   else
