@@ -109,6 +109,12 @@ void CornerDetector::start_field() {
 }
 
 void CornerDetector::on_clock() {
+  ++activations_;
+  if (wake_only_) {  // an input changed at edge t (registered source): edge t + 1 samples it
+    wake_only_ = false;
+    clk_demand_.set(true);
+    return;  // static sensitivity: the next rising edge
+  }
   const bool vsync = vsync_i.read();
   const bool hsync = hsync_i.read();
   const bool active = active_i.read();
@@ -208,6 +214,27 @@ void CornerDetector::on_clock() {
   if (!emitting && (out_valid_ || out_last_ || out_done_ || !outputs_initialised_))
     set_outputs(false, 0, 0, false, false, emitted_);
   state_code_ = static_cast<std::uint8_t>(state_);
+  if (params_.sleep_when_idle) sleep_if_idle(vsync, hsync, active);
+}
+
+void CornerDetector::sleep_if_idle(bool vsync, bool hsync, bool active) {
+  // The next edge is a no-op if the inputs keep the values just sampled: nothing to
+  // clear at the outputs, no vsync (it would (re)start a field) and no clock enable.
+  // Drain and Readout step on every clock.
+  if (out_valid_ || out_last_ || out_done_ || vsync) return;
+  if (state_ != State::WaitField && !(state_ == State::Active && !active)) return;
+  // Mid-line an hsync raises the line-length warning (once per field).
+  const bool hsync_matters = state_ == State::Active && in_x_ != 0 && !line_warned_;
+  if (hsync_matters && hsync) return;
+  wake_only_ = true;
+  clk_demand_.set(false);
+  // (Event lists as expressions: next_trigger keeps a pointer to the list.)
+  if (state_ == State::WaitField)  // active_i is ignored until a field starts
+    next_trigger(vsync_i.value_changed_event());
+  else if (!hsync_matters)
+    next_trigger(vsync_i.value_changed_event() | active_i.value_changed_event());
+  else
+    next_trigger(vsync_i.value_changed_event() | active_i.value_changed_event() | hsync_i.value_changed_event());
 }
 
 void CornerDetector::step_pipeline(const Pix& in) {

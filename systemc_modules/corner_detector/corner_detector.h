@@ -25,6 +25,16 @@
 // last entry, field_done_o with corner_count_o). Then the array is cleared. vsync_i
 // starts a field; a vsync before the read-out of the previous field is complete is an
 // error (SC_REPORT_ERROR): that field's list is dropped and the new field starts.
+//
+// Sleeping (params.sleep_when_idle): the pipeline steps only on clock enables (active_i)
+// and in the drain / read-out, so on an edge that samples no active pixel, no vsync, and
+// (mid-line only) no hsync, with the outputs already low, the next edge does nothing
+// unless one of those inputs changes. The process then stops listening to the clock
+// (releasing its demand on a GatedClock, docs/clocks.md) and waits for vsync_i, for
+// active_i in a field, for hsync_i in the middle of a line (its warning). The sources
+// are registered: a change at edge t wakes the process in a later delta of t, and it
+// resumes with edge t + 1, the edge that samples the change, as if clocked throughout.
+// In WaitField (vertical blanking, fields without an image) it waits for vsync_i alone.
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -41,6 +51,9 @@ struct CornerDetectorParams {
   int width = 420;   // W, active pixels per line (8 ≤ W ≤ 65535)
   int height = 288;  // H, active lines per field (8 ≤ H ≤ 65535, W·H < 2^32)
   CornerParams corner;  // λ, N, margin, p_bits (≤ 63), SPE mode
+  // Sleep while no clock can change anything (see "Sleeping" in the header comment):
+  // false = clocked on every pixel clock (the reference the twin tests compare with).
+  bool sleep_when_idle = true;
 };
 
 // Debug taps (not hardware): called from inside the clocked process when the named
@@ -91,12 +104,15 @@ class CornerDetector : public sc_core::sc_module {
   std::uint32_t readout_cycles() const { return readout_cycles_; }
   std::uint64_t fields_done() const { return fields_done_; }
   std::uint64_t pipeline_enables() const { return enable_count_; }
+  // Process activations (simulation cost): clocked edges plus wake-ups.
+  std::uint64_t activations() const { return activations_; }
 
  private:
-  // The detector needs every pixel clock (active video and the blanking that separates
-  // lines feed its pipeline): it keeps a gated pixel clock running (docs/clocks.md).
+  // Demands the pixel clock while awake (on at the start), releases it while asleep.
   void start_of_simulation() override { clk_demand_.attach(clk_i); }
   ClockDemand clk_demand_;
+  bool wake_only_ = false;  // the next activation is a wake-up by an input, not an edge
+  std::uint64_t activations_ = 0;
 
   // Sideband carried with every element (debug/control, not datapath): the element's
   // position in the stream, its field and the arrival enable of its support's first pixel.
@@ -147,6 +163,7 @@ class CornerDetector : public sc_core::sc_module {
   enum class State : std::uint8_t { WaitField, Active, Drain, Readout };
 
   void on_clock();
+  void sleep_if_idle(bool vsync, bool hsync, bool active);
   void start_field();
   void step_pipeline(const Pix& in);
   void spe_step(SpeEntry in);  // one clock of the SPE array, `in` enters element 0

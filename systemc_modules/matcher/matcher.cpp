@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 #include <string>
 
 #include "reference_model/bit_widths.h"
@@ -33,7 +34,11 @@ Matcher::Matcher(const sc_core::sc_module_name& name, const MatcherParams& param
   dont_initialize();
 }
 
-void Matcher::start_of_simulation() { clk_demand_.attach(clk_i); }
+void Matcher::start_of_simulation() {
+  clk_demand_.attach(clk_i);
+  period_ = clock_period(clk_i);
+  bulk_ = params_.bulk_steps && !params_.probes && period_ != sc_core::SC_ZERO_TIME;
+}
 
 void Matcher::backdoor_load(const std::uint8_t* corr, const std::uint8_t* search) {
   std::memcpy(corr_[load_bank_].data(), corr, corr_[load_bank_].size());
@@ -51,22 +56,25 @@ void Matcher::reset_state() {
   done_pulse_ = false;
 }
 
-void Matcher::on_clock() {
-  if (!clocked_) {  // woken from sleep by an input change: resume at the next edge
-    clocked_ = true;
-    clk_demand_.set(true);
-    next_trigger(clk_i.posedge_event());
-    return;
-  }
-  ++active_cycles_;
-  if (rst_i.read()) {
-    reset_state();
-    write_outputs(false);
-    return;
-  }
-  // FIFO pop: the consumer took the head it saw at this edge.
-  if (!fifo_.empty() && result_ready_i.read()) fifo_.pop_front();
+std::uint64_t Matcher::pending_steps() const {
+  if (clocked_ || bulk_left_ == 0) return 0;
+  return static_cast<std::uint64_t>(std::min(elapsed_edges(), bulk_left_));
+}
 
+std::int64_t Matcher::elapsed_edges() const {
+  // Posedges lie on last_edge_ + k·period (sc_clock and GatedClock alike); an edge at the
+  // current time has passed (wakes come in a later delta than the edge, or off the grid).
+  return static_cast<std::int64_t>((sc_core::sc_time_stamp() - last_edge_).value() / period_.value());
+}
+
+bool Matcher::compute_ready() const {
+  // ready_o rises two clocks before the array's last step, so that a driver that sees it
+  // and pulses start_i at once starts the next point in the clock of that last step: the
+  // array then runs points back to back, one per T_PE clocks.
+  return array_.remaining() <= 2 && static_cast<int>(fifo_.size()) + in_flight_ < params_.fifo_depth;
+}
+
+bool Matcher::advance() {
   // Max block (from the PPE output register of the last edge). Strictly greater
   // replaces, flagged candidates never win: ties go to the first in scan order.
   bool done = false;
@@ -107,6 +115,69 @@ void Matcher::on_clock() {
   }
   // PE array.
   array_.step();
+  return done;
+}
+
+std::int64_t Matcher::steps_to_output_change() const {
+  // Edges after this one until the first at which a port or array_busy changes if the
+  // inputs stay quiet: a result entering the FIFO (done_o, result_*, busy_o) one step
+  // after its point's last candidate reaches the PPE output register; array_busy
+  // falling with the array's last step; ready_o rising two steps before it (if the FIFO
+  // has room: only a pop or a start changes the room).
+  const std::int64_t r = array_.remaining();
+  const std::int64_t ppe_in_to_out = ppe_.latency_cycles();  // array output register -> PPE output
+  std::int64_t s = std::numeric_limits<std::int64_t>::max();
+  const ArrayResult& ar = array_.out();
+  if (const int d = ppe_.steps_to_last_out(); d >= 0)
+    s = d + 1;
+  else if (ar.valid && ar.u == k_ - 1 && ar.v == k_ - 1)
+    s = ppe_in_to_out + 1;
+  else if (r > 0)
+    s = r + ppe_in_to_out + 1;
+  if (r > 0) s = std::min(s, r);
+  if (r > 2 && static_cast<int>(fifo_.size()) + in_flight_ < params_.fifo_depth) s = std::min(s, r - 2);
+  return s;
+}
+
+void Matcher::catch_up() {
+  if (bulk_left_ == 0) return;  // idle sleep: nothing moves on the skipped edges
+  const std::int64_t edges = elapsed_edges();
+  if (edges > bulk_left_) SC_REPORT_ERROR(kMsg, "internal: woken after the edge a bulk sleep was planned to end at");
+  const bool ready = ready_, busy = array_.busy();
+  for (std::int64_t e = 0; e < std::min(edges, bulk_left_); ++e) {
+    ++active_cycles_;
+    ++busy_cycles_;  // in_flight_ > 0 throughout a bulk sleep
+    const bool done = advance();
+    ready_ = compute_ready();
+    // The plan guarantees these; checked because a wrong plan would move an output.
+    if (done || ready_ != ready || array_.busy() != busy)
+      SC_REPORT_ERROR(kMsg, "internal: a bulk step changed an output");
+  }
+  last_edge_ += period_ * static_cast<double>(edges);
+  bulk_left_ = 0;
+}
+
+void Matcher::on_clock() {
+  ++activations_;
+  if (!clocked_) {  // woken from sleep: step the edges slept through, resume at the next edge
+    catch_up();
+    clocked_ = true;
+    clk_demand_.set(true);
+    next_trigger(clk_i.posedge_event());
+    return;
+  }
+  last_edge_ = sc_core::sc_time_stamp();
+  ++active_cycles_;
+  if (in_flight_ > 0) ++busy_cycles_;
+  if (rst_i.read()) {
+    reset_state();
+    write_outputs(false);
+    return;
+  }
+  // FIFO pop: the consumer took the head it saw at this edge.
+  if (!fifo_.empty() && result_ready_i.read()) fifo_.pop_front();
+
+  const bool done = advance();
 
   // Window-buffer write port (load bank).
   if (buf_we_i.read()) {
@@ -132,19 +203,37 @@ void Matcher::on_clock() {
       ++in_flight_;
     }
   }
-  // ready_o rises two clocks before the array's last step, so that a driver that sees it
-  // and pulses start_i at once starts the next point in the clock of that last step: the
-  // array then runs points back to back, one per T_PE clocks.
-  ready_ = array_.remaining() <= 2 && static_cast<int>(fifo_.size()) + in_flight_ < params_.fifo_depth;
+  ready_ = compute_ready();
   write_outputs(done);
 
-  // Nothing in flight and no input asking for a clock: sleep until an input changes.
-  if (in_flight_ == 0 && !done && !start_i.read() && !buf_we_i.read() &&
-      (fifo_.empty() || !result_ready_i.read())) {
-    clocked_ = false;
-    clk_demand_.set(false);
+  // Sleep while no input asks for this clock: until an input changes, or with a point in
+  // flight (bulk steps) at the latest until half a clock before the next output change.
+  if (done || start_i.read() || buf_we_i.read() || (!fifo_.empty() && result_ready_i.read())) return;
+  std::int64_t steps = 0;  // 0: no timed wake
+  if (in_flight_ > 0) {
+    if (!bulk_) return;
+    steps = steps_to_output_change();
+    if (steps < 3) return;  // a sleep of one edge or less saves nothing
+  }
+  clocked_ = false;
+  clk_demand_.set(false);
+  bulk_left_ = steps > 0 ? steps - 1 : 0;
+  // (Event lists as expressions: next_trigger keeps a pointer to the list.) With bulk
+  // steps result_ready_i is listened to only when it can pop (the FIFO fills only at an
+  // edge the process is clocked on): a consumer toggling it would wake the process.
+  if (bulk_ && fifo_.empty()) {
+    if (steps == 0)
+      next_trigger(start_i.value_changed_event() | buf_we_i.value_changed_event() | rst_i.value_changed_event());
+    else
+      next_trigger(period_ * static_cast<double>(steps - 1) + period_ / 2.0,
+                   start_i.value_changed_event() | buf_we_i.value_changed_event() | rst_i.value_changed_event());
+  } else if (steps == 0) {
     next_trigger(start_i.value_changed_event() | buf_we_i.value_changed_event() |
                  result_ready_i.value_changed_event() | rst_i.value_changed_event());
+  } else {
+    next_trigger(period_ * static_cast<double>(steps - 1) + period_ / 2.0,
+                 start_i.value_changed_event() | buf_we_i.value_changed_event() |
+                     result_ready_i.value_changed_event() | rst_i.value_changed_event());
   }
 }
 

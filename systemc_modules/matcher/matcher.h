@@ -27,6 +27,14 @@
 // start_i, buf_we_i, result_ready_i or rst_i changes, then works from the next edge; while
 // asleep it releases its demand on clk_i when that is a GatedClock
 // (systemc_modules/clock/gated_clock.h).
+// Bulk steps (params.bulk_steps): while a point is in flight and those inputs are quiet
+// (no write, no start, no reset, no pop), nothing at the ports changes until a cycle known
+// in advance: ready_o rising, array_busy falling, a result entering the FIFO. The process
+// then sleeps until half a clock before that edge (or until one of the inputs changes),
+// releasing the clock, and on waking steps the skipped edges' array / PPE / max block in
+// one go (edges counted from time: clock_period(clk_i)), then resumes on the next edge.
+// Ports change at exactly the edges they change at when clocked throughout. With bulk
+// steps result_ready_i wakes the process only while the FIFO holds a result.
 #include <cstdint>
 #include <deque>
 #include <vector>
@@ -44,6 +52,10 @@ struct MatcherParams {
   int fifo_depth = 4;     // result FIFO entries
   bool probes = false;    // drive the debug probe signals (array / PPE outputs)
   int sqrt_stages = 0;    // 0: b_SQRT(n) stages (table 6.6); 32: fixed 64-bit root unit
+  // Advance in bulk between output changes (see above). Not with probes (their signals
+  // change with every candidate). false: clocked on every edge while a point is in
+  // flight (the reference of the twin test).
+  bool bulk_steps = true;
 };
 
 // One entry of the result FIFO.
@@ -106,7 +118,14 @@ class Matcher : public sc_core::sc_module {
   // Back door for test drivers: writes a whole point's windows into the load bank in
   // zero time (same effect as n² + (2p+1)² port writes).
   void backdoor_load(const std::uint8_t* corr, const std::uint8_t* search);
-  std::uint64_t active_cycles() const { return active_cycles_; }  // clocked steps run (speed metric)
+  // Edges the matcher processed: clocked, or stepped in bulk (while asleep in bulk: up to
+  // now). Edges slept through with nothing in flight are not counted (speed metric).
+  std::uint64_t active_cycles() const { return active_cycles_ + pending_steps(); }
+  // Edges at which a point was in flight (array, PPE or max block busy): the same with
+  // and without bulk steps.
+  std::uint64_t busy_cycles() const { return busy_cycles_ + pending_steps(); }
+  // Process activations (simulation cost): clocked edges plus wake-ups.
+  std::uint64_t activations() const { return activations_; }
 
   void trace(sc_core::sc_trace_file* tf) const;
 
@@ -115,6 +134,12 @@ class Matcher : public sc_core::sc_module {
   void on_clock();
   void reset_state();
   void write_outputs(bool done);
+  bool advance();  // max block, PPE, array: one edge with no input; true = a result entered the FIFO
+  bool compute_ready() const;
+  std::int64_t steps_to_output_change() const;
+  std::int64_t elapsed_edges() const;  // edges after last_edge_ up to now
+  std::uint64_t pending_steps() const;  // asleep in bulk: edges passed, not yet stepped
+  void catch_up();
 
   MatcherParams params_;
   int n_, p_, a_, k_, side_;
@@ -133,7 +158,12 @@ class Matcher : public sc_core::sc_module {
   bool clocked_ = true;  // false while asleep (waiting for an input to change)
   ClockDemand clk_demand_;  // on while awake (GatedClock only)
   bool done_pulse_ = false;
-  std::uint64_t active_cycles_ = 0;
+  std::uint64_t active_cycles_ = 0, busy_cycles_ = 0, activations_ = 0;
+  // Bulk steps.
+  bool bulk_ = false;             // enabled (params, no probes, clk_i bound to a clock)
+  sc_core::sc_time period_;       // of clk_i
+  sc_core::sc_time last_edge_;    // time of the last edge stepped (clocked or in bulk)
+  std::int64_t bulk_left_ = 0;    // asleep in bulk: edges that may be stepped before waking (0: idle sleep)
   // Traced copies of key state.
   std::int32_t trace_fifo_count_ = 0, trace_in_flight_ = 0;
 };

@@ -43,6 +43,18 @@ void Ppe::reset() {
   tokens_ = 0;
 }
 
+int Ppe::steps_to_last_out() const {
+  if (out_.valid && out_.tag.last) return 0;
+  if (tokens_ == 0) return -1;
+  for (int s = b_ - 1; s >= 0; --s) {  // oldest first
+    const SqrtStage& q = sq_[static_cast<std::size_t>(s)];
+    if (q.valid && q.tag.last) return b_ - s;
+  }
+  if (s2_.valid && s2_.tag.last) return b_ + 1;
+  if (s1_.valid && s1_.tag.last) return b_ + 2;
+  return -1;
+}
+
 void Ppe::step(bool in_valid, const PeSums& sums, const PpeTag& tag) {
   if (tokens_ == 0 && !in_valid) {  // empty pipeline: only the output register changes
     out_.valid = false;

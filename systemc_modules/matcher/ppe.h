@@ -48,6 +48,11 @@ class Ppe {
   void reset();
   const PpeOutput& out() const { return out_; }
   int tokens() const { return tokens_; }  // candidates inside (not counting out())
+  // Steps until out() holds the first candidate tagged `last` that is inside now (0: it
+  // is in out() already), −1 if there is none. With no input it is 1 from the last SQRT
+  // stage, B + 2 from stage 1; an input entering with the next step needs B + 3 =
+  // latency_cycles().
+  int steps_to_last_out() const;
 
  private:
   struct S1 {

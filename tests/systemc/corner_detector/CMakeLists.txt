@@ -19,3 +19,11 @@ uwme_add_systemc_test(test_rtl_corner_detector_protocol
   SOURCES test_rtl_corner_detector_protocol.cpp
   LIBS ${UWME_CD_TEST_LIBS}
   TIMEOUT 60)
+
+# Sleeping (sleep_when_idle = true) against the detector clocked on every pixel clock,
+# side by side: the same outputs at the same edges, the same counters and reports; on
+# the harness' source and on the chip's PAL source with gated pixel clocks.
+uwme_add_systemc_test(test_rtl_corner_detector_sleep
+  SOURCES test_rtl_corner_detector_sleep.cpp
+  LIBS ${UWME_CD_TEST_LIBS} uwme_testbench
+  TIMEOUT 120)

@@ -11,3 +11,9 @@ uwme_add_systemc_test(test_matcher_speed
   SOURCES test_matcher_speed.cpp
   LIBS uwme_rtl_matcher uwme_reference opencv_imgcodecs
   TIMEOUT 60)
+# Bulk steps (bulk_steps = true) against the matcher clocked on every edge, side by side:
+# the same outputs at the same edges, on sc_clocks and on GatedClocks.
+uwme_add_systemc_test(test_matcher_bulk
+  SOURCES test_matcher_bulk.cpp
+  LIBS uwme_rtl_matcher uwme_reference opencv_imgcodecs
+  TIMEOUT 120)

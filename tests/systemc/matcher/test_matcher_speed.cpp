@@ -1,7 +1,8 @@
 // Simulation speed of one 15×15 / 29×29 matcher without probes (the configuration of
 // the default run), fed through the back door (zero-time window loads) by a minimal
-// driver; its results are checked against match_point. Then the idle matcher is
-// clocked on: it must not run its process at all (it sleeps until an input changes).
+// driver; its results are checked against match_point, and the matcher must run only a
+// few activations per point (bulk steps). Then the idle matcher is clocked on: it must
+// not run its process at all (it sleeps until an input changes).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -111,8 +112,16 @@ TEST(MatcherRtlSpeed, OneMatcher15x29AndIdle) {
     EXPECT_EQ(r.score, e.score) << i;
   }
   std::printf("[ speed    ] one 15x15/29x29 matcher: %zu points, %.0f cycles in %.3f s: %.0f cycles/s "
-              "(%.1f points per wall second)\n",
+              "(%.1f points per wall second; the clock and the driver run on every edge)\n",
               drv.points.size(), cycles, wall, cycles / wall, static_cast<double>(drv.points.size()) / wall);
+  // Bulk steps: with the back door nothing reaches the inputs while a point computes, so
+  // the matcher runs a handful of activations per point (start, PPE tail / done, FIFO
+  // pop, ready_o), not one per clock.
+  std::printf("[ bulk     ] %llu matcher activations for %llu matcher steps (%.1f per point)\n",
+              static_cast<unsigned long long>(drv.dut.activations()),
+              static_cast<unsigned long long>(drv.dut.active_cycles()),
+              static_cast<double>(drv.dut.activations()) / static_cast<double>(drv.points.size()));
+  EXPECT_LT(drv.dut.activations(), drv.points.size() * 20);
 
   // Idle: 10^6 more cycles, no input change: the matcher's process must stay asleep.
   const std::uint64_t before = drv.dut.active_cycles();
