@@ -254,7 +254,7 @@ void BoardController::on_memory() {
   const bool settled = list_sync_.settled(list_toggle.read()) && match_sync_.settled(match_toggle.read()) &&
                        ref_sync_.settled(ref_toggle.read()) && image_sync_.settled(image_toggle.read()) &&
                        down_wptr_sync_.settled(down_wptr_gray.read()) && up_rptr_sync_.settled(up_rptr_gray.read());
-  const bool loader_idle = !ld_busy_ && down_fifo_.available(from_gray(down_wptr_sync_.value())) == 0;
+  const bool loader_idle = !ld_busy_ && !loader_can_issue();
   const bool uploader_idle = !up_active_ || (!up_req_ && up_in_flight_ == 0 && !upload_can_issue());
   const bool sequencer_idle = phase_ == MemPhase::Match || (phase_ == MemPhase::Idle && (lists_.empty() || ready_has_ref_.empty()));
   if (settled && loader_idle && uploader_idle && sequencer_idle && !ref_pending_ && !frame_ready_i.read()) {
@@ -262,7 +262,7 @@ void BoardController::on_memory() {
     memory_demand_.set(false);
     next_trigger(list_toggle.value_changed_event() | match_toggle.value_changed_event() |
                  ref_toggle.value_changed_event() | image_toggle.value_changed_event() |
-                 down_wptr_gray.value_changed_event() | up_rptr_gray.value_changed_event() |
+                 down_bursts_gray.value_changed_event() | up_bursts_gray.value_changed_event() |
                  frame_ready_i.value_changed_event() | writing_buffer_i.value_changed_event());
   }
 }
@@ -297,9 +297,8 @@ void BoardController::memory_loader() {
     else ld_wdata_o.write(down_fifo_.front());
   }
   if (!ld_busy_) {
-    const std::uint32_t avail = down_fifo_.available(from_gray(down_wptr_sync_.value()));
-    const std::uint32_t len = std::min({burst, frame_words_ - std::min(ref_words_, frame_words_), burst - ref_words_ % burst});
-    if (len > 0 && avail >= len) {
+    const std::uint32_t len = loader_burst();
+    if (loader_can_issue()) {
       ld_busy_ = true;
       ld_left_ = len;
       ld_addr_o.write(ref_words_);
@@ -310,6 +309,16 @@ void BoardController::memory_loader() {
   ld_req_o.write(ld_busy_);
   ld_we_o.write(true);
   down_rptr_gray.write(to_gray(down_fifo_.rptr()));
+}
+
+std::uint32_t BoardController::loader_burst() const {
+  const std::uint32_t burst = static_cast<std::uint32_t>(params_.burst_words);
+  return std::min({burst, frame_words_ - std::min(ref_words_, frame_words_), burst - ref_words_ % burst});
+}
+
+bool BoardController::loader_can_issue() const {
+  const std::uint32_t len = loader_burst();
+  return len > 0 && down_fifo_.available(from_gray(down_wptr_sync_.value())) >= len;
 }
 
 bool BoardController::upload_can_issue() const {
@@ -453,9 +462,15 @@ void BoardController::on_pci() {
     if (job_index_ < prediction_words_.size()) prediction_words_[job_index_] = down_data_i.read();
     ++job_index_;
   }
-  if (job_ == PciJob::DownImage && down_ready_ && down_valid_i.read()) down_fifo_.push(down_data_i.read());
+  if (job_ == PciJob::DownImage && down_ready_ && down_valid_i.read()) {
+    down_fifo_.push(down_data_i.read());
+    ++down_pushed_;
+  }
   if (job_ == PciJob::UpPairs && up_valid_ && up_ready_i.read()) ++job_index_;
-  if (job_ == PciJob::UpImage && up_valid_ && up_ready_i.read()) up_fifo_.pop();
+  if (job_ == PciJob::UpImage && up_valid_ && up_ready_i.read()) {
+    up_fifo_.pop();
+    ++up_popped_;
+  }
 
   // A job ends with the DMA's done pulse.
   if (dma_running_ && !dma_start_ && dma_done_i.read()) {
@@ -527,6 +542,7 @@ void BoardController::on_pci() {
                 (job_ == PciJob::DownImage && down_fifo_.room(from_gray(down_rptr_sync_.value())) > 0);
   down_ready_o.write(down_ready_);
   down_wptr_gray.write(to_gray(down_fifo_.wptr()));
+  down_bursts_gray.write(to_gray(down_pushed_ / static_cast<std::uint32_t>(params_.burst_words)));
   if (job_ == PciJob::UpPairs) {
     const std::uint32_t words = 1 + 3 * pci_pairs_;
     up_valid_ = job_index_ < words;
@@ -540,6 +556,7 @@ void BoardController::on_pci() {
   }
   up_valid_o.write(up_valid_);
   up_rptr_gray.write(to_gray(up_fifo_.rptr()));
+  up_bursts_gray.write(to_gray(up_popped_ / static_cast<std::uint32_t>(params_.burst_words)));
 
   const bool settled = results_sync_.settled(results_toggle.read()) && down_rptr_sync_.settled(down_rptr_gray.read()) &&
                        up_wptr_sync_.settled(up_wptr_gray.read());

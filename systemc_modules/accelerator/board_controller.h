@@ -163,6 +163,10 @@ class BoardController : public sc_core::sc_module {
   sc_core::sc_signal<bool> image_toggle{"image_toggle"};      // PCI -> memory: upload the image
   sc_core::sc_signal<std::uint32_t> down_wptr_gray{"down_wptr_gray"}, down_rptr_gray{"down_rptr_gray"};
   sc_core::sc_signal<std::uint32_t> up_wptr_gray{"up_wptr_gray"}, up_rptr_gray{"up_rptr_gray"};
+  // Burst-granular progress of the PCI side of each FIFO (Gray-coded counts of words
+  // pushed down / popped up, divided by burst_words): what wakes the sleeping memory
+  // side, once per burst's worth of data or room instead of once per word.
+  sc_core::sc_signal<std::uint32_t> down_bursts_gray{"down_bursts_gray"}, up_bursts_gray{"up_bursts_gray"};
 
   UWME_SC_HAS_PROCESS(BoardController);
   BoardController(const sc_core::sc_module_name& name, const BoardParams& params, AddressGenerator& ag);
@@ -209,6 +213,8 @@ class BoardController : public sc_core::sc_module {
   void memory_loader();
   void memory_uploader();
   bool upload_can_issue() const;
+  bool loader_can_issue() const;
+  std::uint32_t loader_burst() const;
   void finish_frame(std::uint32_t pairs);
   void release_list();
   double pclk_period_us() const;
@@ -290,6 +296,7 @@ class BoardController : public sc_core::sc_module {
   bool pci_dropped_ = false;
   std::uint32_t pci_pairs_ = 0;
   std::uint32_t done_frames_ = 0;
+  std::uint32_t down_pushed_ = 0, up_popped_ = 0;
   bool down_ready_ = false, up_valid_ = false;
   bool p_wake_only_ = false;
   int pci_ref_frame_ = 0;                // frame the next host command is for

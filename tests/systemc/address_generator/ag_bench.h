@@ -101,6 +101,9 @@ class AgBench : public sc_core::sc_module, public MatcherWires {
     SC_METHOD(consume);
     sensitive << clk_i.pos();
     dont_initialize();
+    SC_METHOD(on_array_busy);
+    sensitive << dut.array_busy;
+    dont_initialize();
   }
 
   bool finished() const { return results.size() == corners.size(); }
@@ -139,7 +142,6 @@ class AgBench : public sc_core::sc_module, public MatcherWires {
       last_done_edge = e;
       done_edges.push_back(e);
     }
-    if (dut.array_busy.read()) ++array_busy_clocks;
     if (start.read()) {  // sampled by the matcher at this edge
       centres.emplace_back(sx.read(), sy.read());
       start_edges.push_back(e);
@@ -147,6 +149,17 @@ class AgBench : public sc_core::sc_module, public MatcherWires {
       started = true;
     }
   }
+  // array_busy by time: the matcher sleeps while it computes (bulk steps), so the fc
+  // clock may stop with array_busy high. Written at edge r (rise) and f (fall), it reads
+  // high at the edges r + 1 … f: f − r clocks.
+  void on_array_busy() {
+    const std::uint64_t e = static_cast<std::uint64_t>(std::llround(sc_core::sc_time_stamp() / fc_period_));
+    if (dut.array_busy.read())
+      busy_rise_ = e;
+    else
+      array_busy_clocks += e - busy_rise_;
+  }
+  std::uint64_t busy_rise_ = 0;
   std::size_t next_ = 0;
   sc_core::sc_event never_;
   sc_core::sc_time fc_period_;
