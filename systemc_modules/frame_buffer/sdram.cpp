@@ -16,7 +16,7 @@ Sdram::Sdram(const sc_core::sc_module_name& name, const SdramParams& params)
   if (params_.cas_latency < 1 || params_.t_rcd < 1 || params_.t_rp < 1 || params_.t_ras < 1 || params_.t_rrd < 1 ||
       params_.t_wr < 1 || params_.t_rfc < 1 || params_.t_refi <= params_.t_rfc + params_.t_rp || params_.max_burst < 1)
     throw std::invalid_argument("Sdram: timing parameters must be >= 1 clock and tREFI > tRFC + tRP");
-  mem_.assign(std::size_t{1} << bits, 0u);
+  mem_.assign(std::size_t{1} << bits);
   banks_.resize(std::size_t{1} << params_.banks_bits);
   refresh_due_ = params_.refresh_enabled ? static_cast<std::uint64_t>(params_.t_refi) : ~std::uint64_t{0};
   SC_METHOD(on_clock);
@@ -150,11 +150,42 @@ std::uint64_t Sdram::cycle() const {
   return std::max<std::uint64_t>(cycle_, static_cast<std::uint64_t>(std::ceil(edges - 1e-9)));
 }
 
+std::uint64_t Sdram::last_edge_now() const {
+  // Index of the last edge at or before now: an edge at now itself has happened (a
+  // req_i change is seen at the earliest in the delta after the edge's processes).
+  return static_cast<std::uint64_t>((sc_core::sc_time_stamp() - origin_).value() / period_.value());
+}
+
+void Sdram::wake_lazily() {
+  lazy_asleep_ = false;
+  const std::uint64_t k = last_edge_now();
+  // Edges cycle_ .. k had req_i = 0 and nothing in flight: the clocked model only ran
+  // the refresh engine there, each refresh started exactly at its due edge.
+  while (refresh_due_ <= k) start_refresh(refresh_due_);
+  cycle_ = std::max(cycle_, k + 1);
+  // ack_o as the clocked model registered it at edge k, for edge k + 1 (low during a
+  // refresh in progress and from the edge before a due refresh on).
+  const bool ack = cmd_free_ <= cycle_ && cycle_ < refresh_due_;
+  if (ack != ack_) ack_o.write(ack_ = ack);
+  clk_demand_.set(true);
+}
+
+std::uint64_t Sdram::pending_refreshes() const {
+  if (!lazy_asleep_) return 0;
+  const std::uint64_t k = last_edge_now();
+  if (refresh_due_ > k) return 0;
+  return (k - refresh_due_) / static_cast<std::uint64_t>(params_.t_refi) + 1;
+}
+
 void Sdram::on_clock() {
   ++activations_;
   if (wake_only_) {  // woken between edges: work on the next edge (static sensitivity)
     wake_only_ = false;
     clk_demand_.set(true);
+    return;
+  }
+  if (lazy_asleep_) {  // req_i changed: catch up the refresh engine, then the next edge
+    wake_lazily();
     return;
   }
   std::uint64_t t = cycle_;
@@ -164,8 +195,10 @@ void Sdram::on_clock() {
   }
   cycle_ = t + 1;
   const bool req = req_i.read();
-  // Nothing to do: no request, no data in flight, ready, no refresh about to start.
-  if (!req && returns_.empty() && !rvalid_ && ack_ && t + 1 < refresh_due_) {
+  const bool lazy = params_.lazy_refresh && period_ != sc_core::SC_ZERO_TIME;
+  // Clocked refresh, nothing to do: no request, no data in flight, ready, no refresh
+  // about to start.
+  if (!lazy && !req && returns_.empty() && !rvalid_ && ack_ && t + 1 < refresh_due_) {
     if (period_ != sc_core::SC_ZERO_TIME) {
       // Sleep until req_i changes or the edge before the refresh (to drop ack_o).
       const std::uint64_t target = refresh_due_ - 1;  // > t
@@ -181,6 +214,16 @@ void Sdram::on_clock() {
   }
 
   if (t >= refresh_due_) start_refresh(t);
+
+  if (lazy && !req && returns_.empty() && !rvalid_) {
+    // Lazy refresh: nothing a master can see happens before req_i rises (ack_o only
+    // matters with req_i = 1), so sleep on req_i alone, even through refreshes; the
+    // wake catches up edges t + 1 .. now. ack_o keeps its value meanwhile.
+    lazy_asleep_ = true;
+    clk_demand_.set(false);
+    next_trigger(req_i.value_changed_event());
+    return;
+  }
 
   if (req && ack_o.read()) {  // a transfer at this edge
     if (write_left_ > 0) {

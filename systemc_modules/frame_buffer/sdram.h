@@ -59,16 +59,38 @@
 // row open: precharge + activate), row empties (bank closed: activate), refreshes,
 // refresh collisions (requests that waited for a refresh), stall cycles (edges with
 // req_i = 1 and ack_o = 0).
-// Idle: with nothing in flight and ack_o high, the process sleeps until req_i changes
-// or the edge before the next refresh is due (when clk_i is an sc_clock or a GatedClock
-// and sleep_when_idle is set; the timed wake comes half a clock before that edge);
-// otherwise it runs on every edge and returns at once. While asleep it releases its
-// demand on a GatedClock (systemc_modules/clock/gated_clock.h), so an idle memory
-// clock stops between refreshes; it demands again when it wakes.
+// Idle: with nothing in flight (no request, no read data to return), the process sleeps
+// (when clk_i is an sc_clock or a GatedClock and sleep_when_idle is set) and releases
+// its demand on a GatedClock (systemc_modules/clock/gated_clock.h), so an idle memory
+// clock stops; it demands again when it wakes. How it treats the refreshes:
+//   Lazy refresh (lazy_refresh, the default): it sleeps until req_i changes, through any
+//   number of refreshes, and on that wake (at time t, before the next edge) first
+//   catches up what the refresh engine did since it fell asleep: the refreshes that
+//   became due (counted, each started at its due edge, the first one precharging the
+//   banks left open) and ack_o as the clocked model has it for the next edge: low if a
+//   refresh is in progress or due at that edge, so a request arriving then sees the
+//   same ack_o edges, waits the same tRP + tRFC / tRFC and counts the same stall cycles
+//   and refresh collision. Not visible any more: while req_i is low, ack_o keeps the
+//   value it had when the controller fell asleep instead of pulsing low for each
+//   refresh. A master looks at ack_o only with req_i high (a transfer needs both), so
+//   no master can tell; only a waveform or a monitor of ack_o alone can. rdata_o and
+//   rvalid_o are unchanged (nothing is in flight while it sleeps). refreshes() and
+//   next_refresh_cycle() include the refreshes due at edges up to now.
+//   Clocked refresh (lazy_refresh = false, the previous behaviour): it sleeps until
+//   req_i changes or half a clock before the edge before the next refresh is due, then
+//   runs through the refresh on the clock (ack_o low from the due edge on, as seen by an
+//   observer at any time). Use it when something watches ack_o without a request.
+// A req_i change written by a timed process in the first delta of an edge time is seen
+// one edge later than by a clocked controller, in both modes (blocks place their timed
+// wakes off the clock grid, docs/clocks.md).
 #pragma once
 
 #include <cstdint>
+#include <cstdlib>
 #include <deque>
+#include <memory>
+#include <new>
+#include <stdexcept>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -95,12 +117,41 @@ struct SdramParams {
   bool refresh_enabled = true;
   int max_burst = 8;                // words per request
   bool sleep_when_idle = true;      // see "Idle" above
+  bool lazy_refresh = true;         // see "Lazy refresh" above; false: the clocked refresh
 };
 
 // Pixel address of (x, y) in a frame of line size `line_size` at pixel base `base` (eq. 6.11).
 inline std::uint32_t pixel_address(std::uint32_t base, int x, int y, int line_size) {
   return base + static_cast<std::uint32_t>(y) * static_cast<std::uint32_t>(line_size) + static_cast<std::uint32_t>(x);
 }
+
+// The memory array of an SDRAM: allocated with calloc, so that pages never touched cost
+// nothing (the OS maps them zero-filled on first use). A board has three 16 MB SDRAMs of
+// which a frame uses 120 KB; zero-filling them with std::vector took a noticeable part of
+// a short run's wall time.
+class SdramWords {
+ public:
+  void assign(std::size_t words) {
+    words_.reset(static_cast<std::uint32_t*>(std::calloc(words, sizeof(std::uint32_t))));
+    if (words != 0 && !words_) throw std::bad_alloc();
+    size_ = words;
+  }
+  std::size_t size() const { return size_; }
+  std::uint32_t& operator[](std::size_t i) { return words_.get()[i]; }
+  std::uint32_t operator[](std::size_t i) const { return words_.get()[i]; }
+  std::uint32_t& at(std::size_t i) {
+    if (i >= size_) throw std::out_of_range("Sdram: word address beyond the memory");
+    return words_.get()[i];
+  }
+  std::uint32_t at(std::size_t i) const { return const_cast<SdramWords*>(this)->at(i); }
+
+ private:
+  struct Free {
+    void operator()(std::uint32_t* p) const { std::free(p); }
+  };
+  std::unique_ptr<std::uint32_t, Free> words_;
+  std::size_t size_ = 0;
+};
 
 class Sdram : public sc_core::sc_module {
  public:
@@ -133,14 +184,18 @@ class Sdram : public sc_core::sc_module {
   const SdramParams& params() const { return params_; }
   std::uint64_t cycle() const;  // rising edges of clk_i so far
   std::uint64_t activations() const { return activations_; }  // process runs
-  std::uint64_t next_refresh_cycle() const { return refresh_due_; }
+  // Refresh counters include the refreshes a lazily sleeping controller has still to
+  // catch up (those due at edges up to now).
+  std::uint64_t next_refresh_cycle() const {
+    return refresh_due_ + pending_refreshes() * static_cast<std::uint64_t>(params_.t_refi);
+  }
   std::uint64_t requests() const { return requests_; }
   std::uint64_t read_words() const { return read_words_; }
   std::uint64_t write_words() const { return write_words_; }
   std::uint64_t row_hits() const { return row_hits_; }
   std::uint64_t row_misses() const { return row_misses_; }
   std::uint64_t row_empties() const { return row_empties_; }
-  std::uint64_t refreshes() const { return refreshes_; }
+  std::uint64_t refreshes() const { return refreshes_ + pending_refreshes(); }
   std::uint64_t refresh_collisions() const { return refresh_collisions_; }
   std::uint64_t stall_cycles() const { return stall_cycles_; }
 
@@ -162,9 +217,12 @@ class Sdram : public sc_core::sc_module {
   void start_of_simulation() override;
   std::uint64_t schedule_word(std::uint32_t word_address, bool write, std::uint64_t earliest, bool first);
   void start_refresh(std::uint64_t at);
+  std::uint64_t last_edge_now() const;
+  void wake_lazily();
+  std::uint64_t pending_refreshes() const;
 
   SdramParams params_;
-  std::vector<std::uint32_t> mem_;
+  SdramWords mem_;
   std::vector<Bank> banks_;
   std::deque<ReadReturn> returns_;
 
@@ -172,6 +230,7 @@ class Sdram : public sc_core::sc_module {
   sc_core::sc_time period_ = sc_core::SC_ZERO_TIME;  // zero: no sleeping
   sc_core::sc_time origin_ = sc_core::SC_ZERO_TIME;  // time of edge 0
   bool wake_only_ = false;
+  bool lazy_asleep_ = false;         // asleep on req_i only; edges from cycle_ on to catch up
   ClockDemand clk_demand_;           // on while awake (GatedClock only)
   std::uint64_t activations_ = 0;
   std::uint64_t cmd_free_ = 0;       // first edge the RD/WR command stream is free

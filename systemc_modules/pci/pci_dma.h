@@ -33,10 +33,36 @@
 // are 1, as sampled there), lane 0 = bits 7..0 = the lowest host byte address:
 //   down_data_o/down_valid_o -> down_ready_i ;  up_data_i/up_valid_i -> up_ready_o.
 // A down transfer is done when its last word has been taken by the device.
+//
+// ---- Sleeping ----------------------------------------------------------------------
 // While idle the process sleeps until start_i changes, releasing its demand on clk_i
-// when that is a GatedClock (systemc_modules/clock/gated_clock.h): the PCI clock then
-// runs only during transfers. last_transfer_time() = clocks x the period of clk_i
-// (sc_clock or GatedClock; 1 / clock_hz for other channels).
+// when that is a GatedClock (systemc_modules/clock/gated_clock.h).
+// Within a transfer (sleep_in_transfer, the default, when clk_i is an sc_clock or a
+// GatedClock) it also sleeps through the clocks in which nothing at its ports can
+// change: the arbitration, address and turnaround clocks, the clocks inside a data
+// phase and wait states. From each edge it looks ahead, with its inputs as they are, to
+// the next edge at which a device-side word moves, a data phase completes or the
+// transfer ends, and when that is 3 or more edges ahead (a sleep through one edge
+// would cost the activation it saves) sleeps until half a clock before it, or until the
+// input that can make a word move changes (down_ready_i while down_valid_o is 1,
+// up_valid_i while up_ready_o is 1; a wait state sleeps on that alone). At one byte per
+// clock with a device that keeps up, a word then costs 3 activations instead of 4 (its
+// completion edge, the device's take at the next edge, the timed wake). On waking at time t it catches up the edges slept through up to the last
+// edge at or before t (they had the inputs of the sleep: a change at t is sampled from
+// the next edge on), counting their wait states, and plans again. So every output
+// changes at the same edge, in the same delta, as with sleep_in_transfer = false (the
+// process then runs on every clock of a transfer, the previous model), and the
+// counters (wait_clocks(), bursts(), last_transfer_clocks()) are the same; edge
+// numbers come from time (edge k at the first edge seen + k periods).
+// While asleep in a transfer it keeps demanding a GatedClock unless
+// release_clock_in_transfer is set: a device side that numbers edges by time without
+// demanding the clock itself (a passive monitor) relies on the clock running through a
+// transfer. With release_clock_in_transfer the PCI clock runs only at the edges the DMA
+// or the device side demand, so the device side must demand the clock for every edge
+// at which it changes an output or moves a word (wake on the DMA's outputs, timed wakes
+// for its own changes, as the DMA does).
+// last_transfer_time() = clocks x the period of clk_i (sc_clock or GatedClock;
+// 1 / clock_hz for other channels).
 #pragma once
 
 #include <cstdint>
@@ -59,6 +85,8 @@ struct PciParams {
   int turnaround_clocks = 1;
   int fifo_words = 16;          // device-side FIFO
   std::size_t host_bytes = std::size_t{1} << 20;  // host buffer
+  bool sleep_in_transfer = true;          // see "Sleeping" above; false: every clock of a transfer
+  bool release_clock_in_transfer = false; // release a GatedClock while asleep in a transfer
 };
 
 // Clocks of a transfer of `bytes` when the device side keeps up (the formula above).
@@ -98,27 +126,44 @@ class PciDma : public sc_core::sc_module {
 
  private:
   enum class Phase { idle, arbitration, address, data, turnaround, drain };
+  struct Bus {                      // the PCI side of a transfer
+    Phase phase = Phase::idle;
+    std::uint64_t left = 0;         // bytes not yet moved on PCI
+    std::uint64_t burst_left = 0;   // bytes left in the burst
+    int phase_clocks = 0;           // clocks left in arbitration/address/turnaround
+    int word_clocks = 0;            // clocks left in the current data phase
+  };
+  static constexpr std::uint64_t kNever = ~std::uint64_t{0};
 
   void start_of_simulation() override;
   void on_clock();
-  void start_burst();
+  void clock_edge(std::uint64_t e);
+  void start_burst(Bus& b, std::uint64_t& bursts) const;
+  std::uint64_t bus_clock(Bus& b, bool can_complete, std::uint64_t& waits, std::uint64_t& bursts) const;
+  bool can_complete() const;
+  bool done_now() const;
+  std::uint64_t edge_index();
+  std::uint64_t last_edge_now() const;
+  std::uint64_t edges_to_event() const;
+  void sleep(std::uint64_t last, std::uint64_t d);
+  void wake();
 
   PciParams params_;
   std::vector<std::uint8_t> host_;
   std::deque<std::uint32_t> fifo_;
 
-  Phase phase_ = Phase::idle;
+  Bus bus_;
   bool up_ = false;
   std::uint32_t addr_ = 0;          // next host byte
-  std::uint64_t left_ = 0;          // bytes not yet moved on PCI
-  std::uint64_t burst_left_ = 0;    // bytes left in the burst
-  int phase_clocks_ = 0;            // clocks left in arbitration/address/turnaround
-  int word_clocks_ = 0;             // clocks left in the current data phase
   std::uint64_t up_words_left_ = 0; // device words still to accept (up)
   std::uint64_t start_cycle_ = 0;
-  sc_core::sc_time start_time_;
-  std::uint64_t cycle_ = 0;
+  std::uint64_t cycle_ = 0;         // edges seen (edge numbers when clk_i has no known period)
+  sc_core::sc_time period_ = sc_core::SC_ZERO_TIME;  // zero: no sleeping within a transfer
+  sc_core::sc_time origin_;         // time of edge 0 (the first edge seen)
+  bool origin_set_ = false;
   bool wake_only_ = false;
+  bool asleep_ = false;             // asleep within a transfer, edges from next_edge_ on to catch up
+  std::uint64_t next_edge_ = 0;
   ClockDemand clk_demand_;          // on while awake (GatedClock only)
   std::uint64_t activations_ = 0;
 
