@@ -49,6 +49,9 @@ BoardParams board_params(const AcceleratorConfig& c) {
 PciParams pci_params(const AcceleratorConfig& c, std::uint32_t host_bytes) {
   PciParams p = c.pci;
   p.host_bytes = host_bytes;
+  // The board's PCI side sleeps between the words of a transfer too, so the PCI clock
+  // can stop in the wait states (docs/clocks.md).
+  p.release_clock_in_transfer = true;
   return p;
 }
 

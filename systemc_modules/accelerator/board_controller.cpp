@@ -564,6 +564,21 @@ void BoardController::on_pci() {
     p_wake_only_ = true;
     pci_demand_.set(false);
     next_trigger(cmd_toggle_i.value_changed_event() | results_toggle.value_changed_event());
+    return;
+  }
+  // During a DMA job, between words: at one byte per PCI clock a data phase has three
+  // wait states in which nothing moves. With the stream outputs held, no word can move
+  // before the DMA changes down_valid / up_ready (or the memory side the FIFO pointers),
+  // so sleep until one of them changes; the next edge samples it as a clocked process would.
+  const bool down_waiting = (job_ == PciJob::DownPrediction || job_ == PciJob::DownImage) && !down_valid_i.read();
+  const bool up_waiting = (job_ == PciJob::UpPairs || job_ == PciJob::UpImage) && !up_ready_i.read();
+  if (settled && dma_running_ && !dma_start_ && !dma_done_i.read() && (down_waiting || up_waiting)) {
+    p_wake_only_ = true;
+    pci_demand_.set(false);
+    next_trigger(down_valid_i.value_changed_event() | up_ready_i.value_changed_event() |
+                 dma_done_i.value_changed_event() | down_rptr_gray.value_changed_event() |
+                 up_wptr_gray.value_changed_event() | cmd_toggle_i.value_changed_event() |
+                 results_toggle.value_changed_event());
   }
 }
 

@@ -22,30 +22,49 @@ MemorySwitch::MemorySwitch(const sc_core::sc_module_name& name, int masters, int
 }
 
 void MemorySwitch::route() {
-  std::vector<int> served_by(static_cast<std::size_t>(masters_), -1);
+  // Only the paths whose inputs changed in this delta are rewritten (the switch is
+  // sensitive to ~40 signals and most activations are one master's request or one
+  // SDRAM's read data); a selection change rewrites everything.
+  bool sel_changed = false;
+  for (int s = 0; s < slaves_; ++s) sel_changed = sel_changed || sel_i[s].event();
+  std::vector<int>& served_by = served_by_;
+  if (sel_changed || served_by.empty()) {
+    served_by.assign(static_cast<std::size_t>(masters_), -1);
+    for (int s = 0; s < slaves_; ++s) {
+      const std::uint32_t m = sel_i[s].read();
+      if (m >= static_cast<std::uint32_t>(masters_)) continue;
+      if (served_by[m] >= 0) SC_REPORT_ERROR("uwme/rtl/memory_switch", "two memories selected for one master");
+      served_by[m] = s;
+    }
+  }
   for (int s = 0; s < slaves_; ++s) {
     const std::uint32_t m = sel_i[s].read();
     if (m >= static_cast<std::uint32_t>(masters_)) {
-      s_req_o[s].write(false);
+      if (sel_changed) s_req_o[s].write(false);
       continue;
     }
-    if (served_by[m] >= 0) SC_REPORT_ERROR("uwme/rtl/memory_switch", "two memories selected for one master");
-    served_by[m] = s;
-    s_req_o[s].write(m_req_i[m].read());
-    s_we_o[s].write(m_we_i[m].read());
-    s_addr_o[s].write(m_addr_i[m].read());
-    s_wdata_o[s].write(m_wdata_i[m].read());
-    s_burst_o[s].write(m_burst_i[m].read());
+    if (sel_changed || m_req_i[m].event() || m_we_i[m].event() || m_addr_i[m].event() || m_wdata_i[m].event() ||
+        m_burst_i[m].event()) {
+      s_req_o[s].write(m_req_i[m].read());
+      s_we_o[s].write(m_we_i[m].read());
+      s_addr_o[s].write(m_addr_i[m].read());
+      s_wdata_o[s].write(m_wdata_i[m].read());
+      s_burst_o[s].write(m_burst_i[m].read());
+    }
   }
   for (int m = 0; m < masters_; ++m) {
     const int s = served_by[static_cast<std::size_t>(m)];
     if (s >= 0) {
-      m_ack_o[m].write(s_ack_i[s].read());
-      m_rvalid_o[m].write(s_rvalid_i[s].read());
-      m_rdata_o[m].write(s_rdata_i[s].read());
+      if (sel_changed || s_ack_i[s].event() || s_rvalid_i[s].event() || s_rdata_i[s].event()) {
+        m_ack_o[m].write(s_ack_i[s].read());
+        m_rvalid_o[m].write(s_rvalid_i[s].read());
+        m_rdata_o[m].write(s_rdata_i[s].read());
+      }
     } else {
-      m_ack_o[m].write(sink_[static_cast<std::size_t>(m)]);
-      m_rvalid_o[m].write(false);
+      if (sel_changed) {
+        m_ack_o[m].write(sink_[static_cast<std::size_t>(m)]);
+        m_rvalid_o[m].write(false);
+      }
       if (sink_[static_cast<std::size_t>(m)] && m_req_i[m].read() && m_req_i[m].event()) ++dropped_;
     }
   }

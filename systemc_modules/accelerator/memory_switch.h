@@ -48,6 +48,7 @@ class MemorySwitch : public sc_core::sc_module {
   int masters_, slaves_;
   std::vector<bool> sink_;
   std::uint64_t dropped_ = 0;
+  std::vector<int> served_by_;  // per master: the slave selecting it, -1 none (follows sel_i)
 };
 
 }  // namespace uwme::rtl

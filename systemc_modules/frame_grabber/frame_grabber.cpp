@@ -121,8 +121,15 @@ void FrameGrabber::on_pclk() {
       ++lanes_;
       ++pix_count_;
       if (lanes_ == 4 || pix_count_ == field_pixels_) {
-        push(Entry{pack_, first_pending_, parity_});
+        const bool first = first_pending_;
+        push(Entry{pack_, first, parity_});
         first_pending_ = false;
+        // Wake the sleeping writer only when it may have something to do: a new field,
+        // a whole aligned burst of this field, or the field's last word.
+        const std::uint32_t index = (pix_count_ + 3u) / 4u - 1u;  // word index in the field
+        const std::uint32_t burst = static_cast<std::uint32_t>(params_.burst_words);
+        if (first || (params_.base_word + index + 1u) % burst == 0 || pix_count_ == field_pixels_)
+          writer_wake_gray_.write(to_gray(++writer_wakes_));
         pack_ = 0;
         lanes_ = 0;
       }
@@ -230,7 +237,7 @@ void FrameGrabber::on_mclk() {
   if (!busy_ && !pulse_ && settled) {  // nothing changes before the write pointer does
     m_wake_only_ = true;
     mclk_demand_.set(false);
-    next_trigger(wptr_gray_.value_changed_event());
+    next_trigger(writer_wake_gray_.value_changed_event());
   }
 }
 

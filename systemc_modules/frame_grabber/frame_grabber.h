@@ -72,8 +72,11 @@
 // from the next edge; the synchroniser of the read pointer resumes from the current
 // pointer (exact: the first push comes >= 3 edges after the wake, by which the stages
 // have been clocked through). The writer sleeps while it has no burst in flight, no
-// pulse to end, its synchroniser is settled and it sees fewer than L words, woken by a
-// change of the write pointer (exact: the synchroniser was settled on that value).
+// pulse to end and its synchroniser is settled (so it sees fewer than L words), woken by
+// the pixel side only when it pushes a field's first word, the word that completes an
+// aligned burst, or the field's last word (writer_wake_gray, a Gray-coded count): the
+// pushes in between cannot start a burst, and the wake-up's synchroniser catch-up takes
+// the same edges as when it woke for every word (so the write timing is unchanged).
 // Each side releases its demand on its clock while asleep and demands it again when
 // woken (when the clock is a GatedClock, systemc_modules/clock/gated_clock.h): the
 // memory clock then runs only for the bursts (and the SDRAMs' refreshes).
@@ -178,6 +181,11 @@ class FrameGrabber : public sc_core::sc_module {
 
   // Crossing registers (Gray pointers), the only signals inside the block.
   sc_core::sc_signal<std::uint32_t> wptr_gray_{"wptr_gray"};
+  // Burst-granular wake-up of the writer (a Gray-coded count, pixel -> memory): the
+  // writer sleeps until a field starts, a whole aligned burst is in the FIFO or the
+  // field's last word is; waking per word cost ~5 memory clocks per word.
+  sc_core::sc_signal<std::uint32_t> writer_wake_gray_{"writer_wake_gray"};
+  std::uint32_t writer_wakes_ = 0;
   sc_core::sc_signal<std::uint32_t> rptr_gray_{"rptr_gray"};
 
   // Pixel side state.
