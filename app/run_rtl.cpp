@@ -303,7 +303,24 @@ void register_rtl_model() {
     for (const auto& [name, clk] : domains)
       if (const auto* g = dynamic_cast<const rtl::GatedClock*>(clk))
         clocks[name] = {{"posedges", g->posedges()}, {"free_running_posedges", g->free_running_posedges()}};
-    extra["sim"] = {{"simulated_us", sc_core::sc_time_stamp().to_seconds() * 1e6}, {"clock_edges", clocks}};
+    // ... and process activations per block (where the kernel's time goes).
+    const rtl::Accelerator& acc = bench.accelerator;
+    const nlohmann::json activations = {
+        {"pal_source", bench.video.activations()},
+        {"corner_detector", acc.corner_detector.activations()},
+        {"frame_grabber_pixel", acc.frame_grabber.pixel_activations()},
+        {"frame_grabber_memory", acc.frame_grabber.memory_activations()},
+        {"sdram", acc.frame_memory0.activations() + acc.frame_memory1.activations() +
+                      acc.reference_memory.activations()},
+        {"address_generator_memory", acc.address_generator.mem_activations()},
+        {"address_generator_fc", acc.address_generator.fc_activations()},
+        {"matcher", acc.matcher.activations()},
+        {"board_memory", acc.board.mem_activations()},
+        {"board_pci", acc.board.pci_activations()},
+        {"pci_dma", acc.pci.activations()}};
+    extra["sim"] = {{"simulated_us", sc_core::sc_time_stamp().to_seconds() * 1e6},
+                    {"clock_edges", clocks},
+                    {"activations", activations}};
     return r.status;
   };
   register_model("rtl", m);
