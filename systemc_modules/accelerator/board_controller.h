@@ -25,9 +25,17 @@
 //                command registers (cmd_toggle_i, cmd_has_ref_i): DMA down of the
 //                prediction (9 Q39.24 words) into the prediction registers, then of the
 //                reference image through a dual-clock FIFO into the reference SDRAM.
-// A frame whose frame memory was still in use when its field began (the accelerator is
-// behind), or whose field the grabber did not complete (video-timing fault), is
-// dropped: status registers say why, no matching, no image.
+// Reservations: a completed frame holds its frame memory (the switch sinks the grabber's
+// writes into it) until its image is up, and its corner-list bank until the list has been
+// streamed (the memory side counts released banks back to the pixel side, Gray-coded).
+// A frame whose frame memory or corner-list bank was still in use when its field came
+// (the accelerator is behind), or whose field the grabber did not complete, is dropped:
+// status registers say why, no matching, no image.
+//
+// Sleeping: each of the four processes sleeps while nothing can happen in its domain
+// and releases its gated clock; the memory side is woken by the PCI side once per
+// burst's worth of FIFO data or room (down_bursts_gray / up_bursts_gray), the PCI side
+// by the DMA's stream handshakes between the words of a job (docs/clocks.md).
 //
 // ---- Host memory (the PciDma's host buffer) -----------------------------------------
 //   kPredictionAddr: 9 × int64 (little endian), the prediction rHc(k−1) in Q39.24
