@@ -143,7 +143,7 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, const AcceleratorC
 
   // The three SDRAMs behind the switch.
   Sdram* memories[kSlaves] = {&frame_memory0, &frame_memory1, &reference_memory};
-  for (int s = 0; s < kSlaves; ++s) {
+  for (int s = 0; s < static_cast<int>(kSlaves); ++s) {
     Sdram& mem = *memories[s];
     mem.clk_i(mclk_i);
     mem.req_i(s_req[s]);

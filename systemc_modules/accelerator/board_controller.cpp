@@ -289,7 +289,6 @@ void BoardController::finish_frame(std::uint32_t pairs) {
 
 void BoardController::memory_loader() {
   // PCI down FIFO -> reference SDRAM, write bursts of at most burst_words, aligned.
-  const std::uint32_t burst = static_cast<std::uint32_t>(params_.burst_words);
   if (ld_busy_ && ld_ack_i.read()) {  // one word transferred at this edge
     down_fifo_.pop();
     ++ref_words_;

@@ -49,7 +49,9 @@ TEST(ChipFormats, Table67RowsEqualTheReference) {
     for (const auto& f : runs[i]->got) {
       EXPECT_EQ(f.monitor.corner_latency, static_cast<std::uint64_t>(uwme::timing::corner_latency_cycles(formats[i].width)));
       EXPECT_FALSE(f.dropped);
-      if (f.frame > 0) EXPECT_GT(f.pairs.size(), 0u);
+      if (f.frame > 0) {
+        EXPECT_GT(f.pairs.size(), 0u);
+      }
     }
   }
 }
