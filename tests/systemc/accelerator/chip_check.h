@@ -2,6 +2,8 @@
 // with a fixed prediction, and the comparison of every frame with the reference model.
 #pragma once
 
+// sc_spawn: simulate_until_all_done's process that stops the simulation.
+#define SC_INCLUDE_DYNAMIC_PROCESSES
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -65,6 +67,18 @@ struct ChipRun {
         });
   }
 };
+
+// Several benches in one simulation (each built with stop_when_done = false): runs until
+// every one has had all its frames back. `runs`: a range of pointers to ChipRun.
+template <class Runs>
+void simulate_until_all_done(Runs& runs) {
+  sc_core::sc_spawn([&runs] {
+    for (auto& r : runs)
+      if (!r->bench->done()) sc_core::wait(r->bench->done_event());
+    sc_core::sc_stop();
+  });
+  sc_core::sc_start();
+}
 
 // Every frame that was not dropped: image back over PCI, corners, every kept pair and
 // score equal to run_accelerator on the same images (frame k against the last frame

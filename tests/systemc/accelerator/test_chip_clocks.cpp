@@ -1,7 +1,6 @@
 // The chip on gated clocks (docs/clocks.md) and on free-running sc_clocks, side by side
 // in one simulation on the same frames: identical pairs, images and every measured
 // cycle count and time of every frame. Gating saves wall time only.
-#define SC_INCLUDE_DYNAMIC_PROCESSES
 #include "chip_check.h"
 
 namespace {
@@ -20,12 +19,7 @@ TEST(ChipClocks, GatedAndFreeRunningClocksGiveIdenticalFrames) {
     algorithm = cfg.accelerator.algorithm;
     runs[gated] = std::make_unique<chip_check::ChipRun>(gated ? "gated" : "free", cfg, frames, prediction);
   }
-  sc_core::sc_spawn([&] {
-    for (auto& r : runs)
-      if (!r->bench->done()) sc_core::wait(r->bench->done_event());
-    sc_core::sc_stop();
-  });
-  sc_core::sc_start();
+  chip_check::simulate_until_all_done(runs);
   for (auto& r : runs) {
     ASSERT_TRUE(r->bench->error().empty()) << r->bench->error();
     ASSERT_EQ(r->got.size(), frames.size());

@@ -1,7 +1,6 @@
 // Other rows of table 6.7 on the whole chip: 210x144 at 4 MHz with the time-shared SPE
 // array (N/2 elements) and 630x288 at 12 MHz, in one simulation; every pair equals the
 // reference model and the measured latency is eq. 6.13 for each line width.
-#define SC_INCLUDE_DYNAMIC_PROCESSES
 #include "chip_check.h"
 
 namespace {
@@ -35,12 +34,7 @@ TEST(ChipFormats, Table67RowsEqualTheReference) {
         "tb_" + std::to_string(f.width), cfg, chip_check::default_sequence(3, {f.width, f.height}),
         uwme::FixedHomography::from_double({1, 0, 0.5, 0, 1, -1.5, 0, 0, 1})));
   }
-  sc_core::sc_spawn([&] {
-    for (auto& r : runs)
-      if (!r->bench->done()) sc_core::wait(r->bench->done_event());
-    sc_core::sc_stop();
-  });
-  sc_core::sc_start();
+  chip_check::simulate_until_all_done(runs);
   for (std::size_t i = 0; i < runs.size(); ++i) {
     SCOPED_TRACE(std::to_string(formats[i].width) + "x" + std::to_string(formats[i].height));
     ASSERT_TRUE(runs[i]->bench->error().empty()) << runs[i]->bench->error();

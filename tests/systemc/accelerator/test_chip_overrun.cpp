@@ -5,7 +5,6 @@
 // times: a frame is dropped exactly when the earlier frame in its memory (frames
 // alternate between the two memories) had not finished its image upload when the
 // field began.
-#define SC_INCLUDE_DYNAMIC_PROCESSES
 #include "chip_check.h"
 
 namespace {

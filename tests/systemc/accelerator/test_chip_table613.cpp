@@ -1,8 +1,6 @@
 // The five window configurations of table 6.13 on five chips in one simulation: the
 // cycles per point measured between the matcher's starts equal eq. 6.14 (349, 737,
 // 1341, 2209, 3389) and every pair equals the reference model.
-// sc_spawn (the process that stops the simulation when every bench is done).
-#define SC_INCLUDE_DYNAMIC_PROCESSES
 #include "chip_check.h"
 
 namespace {
@@ -29,13 +27,7 @@ TEST(ChipTable613, CyclesPerPointAndPairsForEveryRow) {
     runs.push_back(std::make_unique<chip_check::ChipRun>("tb_" + std::to_string(r.n), cfg, frames,
                                                          uwme::FixedHomography::identity()));
   }
-  // Stop when every bench is done.
-  sc_core::sc_spawn([&] {
-    for (auto& r : runs)
-      if (!r->bench->done()) sc_core::wait(r->bench->done_event());
-    sc_core::sc_stop();
-  });
-  sc_core::sc_start();
+  chip_check::simulate_until_all_done(runs);
   for (std::size_t i = 0; i < runs.size(); ++i) {
     SCOPED_TRACE("table 6.13 row " + std::to_string(rows[i].n) + "x" + std::to_string(rows[i].n));
     const auto& run = *runs[i];
