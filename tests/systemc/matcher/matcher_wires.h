@@ -3,6 +3,10 @@
 // test benches. A bench derives from sc_module first and from this second, so the
 // signals are created inside the bench's hierarchy.
 #include <cstdint>
+#include <memory>
+#include <random>
+
+#include <opencv2/core.hpp>
 
 #include <systemc>
 
@@ -57,5 +61,15 @@ struct MatcherWires {
     dut.result_kept_o(kept);
   }
 };
+
+// A size × size window of uniform random pixels in [lo, hi] (the benches' synthetic
+// correlation and search windows).
+inline std::shared_ptr<cv::Mat> random_image(std::mt19937& rng, int size, int lo, int hi) {
+  auto m = std::make_shared<cv::Mat>(size, size, CV_8UC1);
+  std::uniform_int_distribution<int> d(lo, hi);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) m->at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(d(rng));
+  return m;
+}
 
 }  // namespace uwme::test

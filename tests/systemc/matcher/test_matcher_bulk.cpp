@@ -289,13 +289,7 @@ struct Twin {
   std::unique_ptr<Copy> bulk, clocked;
 };
 
-std::shared_ptr<cv::Mat> random_image(std::mt19937& rng, int size, int lo, int hi) {
-  auto m = std::make_shared<cv::Mat>(size, size, CV_8UC1);
-  std::uniform_int_distribution<int> d(lo, hi);
-  for (int y = 0; y < size; ++y)
-    for (int x = 0; x < size; ++x) m->at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(d(rng));
-  return m;
-}
+using uwme::test::random_image;
 
 std::vector<Job> make_jobs(const Scenario& s, const std::shared_ptr<cv::Mat>& cur, const std::shared_ptr<cv::Mat>& ref,
                            const std::vector<uwme::Corner>& corners) {

@@ -174,13 +174,7 @@ std::int64_t eq_6_14(int n, int side) {  // the thesis' formula, written out her
   return (2 * a + 1) * (p + 1) * (2 * p + 1 - 2 * a) + 2 * a;
 }
 
-std::shared_ptr<cv::Mat> random_image(std::mt19937& rng, int size, int lo, int hi) {
-  auto m = std::make_shared<cv::Mat>(size, size, CV_8UC1);
-  std::uniform_int_distribution<int> d(lo, hi);
-  for (int y = 0; y < size; ++y)
-    for (int x = 0; x < size; ++x) m->at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(d(rng));
-  return m;
-}
+using uwme::test::random_image;
 
 std::vector<Job> make_jobs(const Pair& pr, const std::shared_ptr<cv::Mat>& cur, const std::shared_ptr<cv::Mat>& ref,
                            const std::vector<uwme::Corner>& corners) {
