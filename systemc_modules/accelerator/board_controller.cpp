@@ -33,6 +33,9 @@ BoardController::BoardController(const sc_core::sc_module_name& name, const Boar
 }
 
 void BoardController::start_of_simulation() {
+  // The monitors convert measured times to clock cycles (looked up once, not per edge).
+  pclk_period_us_ = clock_period(pclk_i).to_seconds() * 1e6;
+  fclk_period_us_ = clock_period(fclk_i).to_seconds() * 1e6;
   // Awake at the start: each process runs its first edge and then sleeps until needed.
   pixel_demand_.attach(pclk_i);
   memory_demand_.attach(mclk_i);
@@ -50,7 +53,7 @@ void BoardController::on_pixel() {
   }
   const bool vs = vsync_i.read(), valid = corner_valid_i.read(), done = field_done_i.read();
   const bool active = active_i.read();
-  const double t_pix = pclk_period_us();
+  const double t_pix = pclk_period_us_;
   if (vs) vsync_us_ = now_us();
   // Woken by active video falling: the previous edge took the last pixel of the line.
   if (active_seen_ && !active) last_pixel_us_ = now_us() - t_pix;
@@ -102,8 +105,6 @@ void BoardController::on_pixel() {
                  list_released_gray.value_changed_event());
   }
 }
-
-double BoardController::pclk_period_us() const { return clock_period(pclk_i).to_seconds() * 1e6; }
 
 // ---- Memory domain: frame sequencing, loader, uploader ----------------------------------
 
@@ -225,7 +226,7 @@ void BoardController::on_memory() {
         mon.first_start_us = fc_first_start_us_;
         mon.last_result_us = fc_last_result_us_;
         mon.results = cur_.count;
-        const double t_fc = fclk_period_us();
+        const double t_fc = fclk_period_us_;
         if (t_fc > 0) {
           mon.fetch_cycles = static_cast<std::uint64_t>(std::llround((mon.first_start_us - mon.release_us) / t_fc));
           mon.match_cycles = static_cast<std::uint64_t>(std::llround((mon.last_result_us - mon.first_start_us) / t_fc));
@@ -266,8 +267,6 @@ void BoardController::on_memory() {
                  frame_ready_i.value_changed_event() | writing_buffer_i.value_changed_event());
   }
 }
-
-double BoardController::fclk_period_us() const { return clock_period(fclk_i).to_seconds() * 1e6; }
 
 void BoardController::release_list() {
   ++lists_released_;

@@ -225,8 +225,6 @@ class BoardController : public sc_core::sc_module {
   std::uint32_t loader_burst() const;
   void finish_frame(std::uint32_t pairs);
   void release_list();
-  double pclk_period_us() const;
-  double fclk_period_us() const;
   void start_dma(bool up, std::uint32_t host_addr, std::uint32_t bytes);
 
   BoardParams params_;
@@ -316,6 +314,7 @@ class BoardController : public sc_core::sc_module {
   std::uint64_t corner_latency_ = 0;
   std::function<std::uint64_t()> latency_probe_;
   double vsync_us_ = 0, last_pixel_us_ = 0;
+  double pclk_period_us_ = 0, fclk_period_us_ = 0;  // from the bound clocks, at start of simulation
   bool active_seen_ = false;
   std::uint64_t mem_activations_ = 0, pci_activations_ = 0;
 };
