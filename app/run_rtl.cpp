@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <deque>
-#include <memory>
 #include <optional>
 #include <sstream>
 
@@ -75,17 +74,6 @@ void check_rtl(const Config& cfg, const RunOptions&) {
   }
 }
 
-struct RtlRun {
-  const Config& cfg;
-  const RunOptions& options;
-  FrameSource& source;
-  RunSession& session;
-  std::string& error;
-  long long max_frames = 0;
-  std::deque<FrameNotes> notes;  // per frame that entered the board
-  std::unique_ptr<ProgressLine> progress;
-  int status = 0;
-};
 
 }  // namespace
 
@@ -96,20 +84,21 @@ void register_rtl_model() {
              std::string& error, nlohmann::json& stages, nlohmann::json& extra) {
     if (sc_core::sc_get_status() != sc_core::SC_ELABORATION || sc_core::sc_get_curr_simcontext()->elaboration_done())
       throw std::logic_error("the RTL model elaborates once per process");
-    RtlRun r{cfg, options, source, session, error, 0, {}, nullptr, 0};
-    r.max_frames = cfg.get_int("sim.frames");
-    r.progress = std::make_unique<ProgressLine>(options.quiet, source.size_hint());
+    const long long max_frames = cfg.get_int("sim.frames");
+    const ProgressLine progress(options.quiet, source.size_hint());
+    std::deque<FrameNotes> pending_notes;  // per frame that entered the board, oldest first
+    int status = 0;
     int entered = 0;
     const tb::ChipTestbenchConfig chip = chip_config(cfg);
     const double fc_mhz = chip.clocks.compute_hz / 1e6, pix_mhz = chip.clocks.pixel_hz / 1e6;
 
     auto next_frame = [&](cv::Mat& frame) {
-      if (r.status != 0) return false;
+      if (status != 0) return false;
       if (const int sig = g_stop_signal.load()) {
-        r.status = 128 + sig;
+        status = 128 + sig;
         return false;
       }
-      if (r.max_frames > 0 && entered >= r.max_frames) return false;
+      if (max_frames > 0 && entered >= max_frames) return false;
       FrameNotes notes;
       try {
         std::optional<cv::Mat> f = source.next(&notes);
@@ -117,10 +106,10 @@ void register_rtl_model() {
         frame = *f;
       } catch (const InputError& e) {
         error = e.what();
-        r.status = 2;
+        status = 2;
         return false;
       }
-      r.notes.push_back(notes);
+      pending_notes.push_back(notes);
       ++entered;
       return true;
     };
@@ -129,7 +118,6 @@ void register_rtl_model() {
       AcceleratorOutput acc;
       acc.corners = static_cast<int>(m.corners);
       acc.dropped = f.dropped;
-      acc.drop_reason = m.drop_reason;
       for (const tb::ReceivedPair& p : f.pairs) acc.pairs.push_back({p.point, p.cx, p.cy, p.rx, p.ry, p.score});
       FrameTimingRow t;
       t.corner_cycles = static_cast<long long>(m.corner_cycles);
@@ -139,10 +127,10 @@ void register_rtl_model() {
       t.match_us = static_cast<double>(m.fetch_cycles + m.match_cycles) / fc_mhz;
       t.pci_us = m.pci_us;
       t.frame_us = t.corner_us + t.match_us + t.pci_us;
-      const FrameNotes notes = r.notes.empty() ? FrameNotes{} : r.notes.front();
-      if (!r.notes.empty()) r.notes.pop_front();
+      const FrameNotes notes = pending_notes.empty() ? FrameNotes{} : pending_notes.front();
+      if (!pending_notes.empty()) pending_notes.pop_front();
       session.record_frame(f.frame, f.image, acc, t, notes);
-      r.progress->update(session.frames());
+      progress.update(session.frames());
       const NextReference next = session.next_reference();
       tb::HostReply reply;
       reply.has_reference = next.has_reference;
@@ -199,14 +187,14 @@ void register_rtl_model() {
     } catch (const sc_core::sc_report& e) {
       error = fmt::format("RTL simulation at {}: {}: {}", sc_core::sc_time_stamp().to_string(), e.get_msg_type(),
                           e.get_msg());
-      r.status = 2;
+      status = 2;
     } catch (const std::exception& e) {
       error = fmt::format("RTL simulation at {}: {}", sc_core::sc_time_stamp().to_string(), e.what());
-      r.status = 2;
+      status = 2;
     }
-    if (!bench.error().empty() && r.status == 0) {
+    if (!bench.error().empty() && status == 0) {
       error = bench.error();
-      r.status = 2;
+      status = 2;
     }
 
     if (vcd != nullptr) {
@@ -321,7 +309,7 @@ void register_rtl_model() {
     extra["sim"] = {{"simulated_us", sc_core::sc_time_stamp().to_seconds() * 1e6},
                     {"clock_edges", clocks},
                     {"activations", activations}};
-    return r.status;
+    return status;
   };
   register_model("rtl", m);
 }

@@ -32,8 +32,7 @@ struct FrameTimingRow {
 struct AcceleratorOutput {
   int corners = 0;
   std::vector<host::AcceleratorPair> pairs;  // kept pairs, point order
-  bool dropped = false;                      // no results (status gives the reason)
-  std::string drop_reason;
+  bool dropped = false;                      // no results: status dropped
 };
 
 // The reference for the next frame, as the host sends it.
