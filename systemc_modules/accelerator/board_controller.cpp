@@ -225,7 +225,6 @@ void BoardController::on_memory() {
         FrameMonitor& mon = monitors_[cur_.frame];
         mon.first_start_us = fc_first_start_us_;
         mon.last_result_us = fc_last_result_us_;
-        mon.results = cur_.count;
         const double t_fc = fclk_period_us_;
         if (t_fc > 0) {
           mon.fetch_cycles = static_cast<std::uint64_t>(std::llround((mon.first_start_us - mon.release_us) / t_fc));
@@ -278,9 +277,6 @@ void BoardController::finish_frame(std::uint32_t pairs) {
   res_memory_ = cur_.memory;
   res_dropped_ = !cur_.grabbed;
   res_pairs_ = pairs;
-  if (!cur_.grabbed) {
-    // Nothing to upload; the memory was never taken from the grabber.
-  }
   monitors_[cur_.frame].pairs = pairs;
   results_toggle.write(!results_toggle.read());
   phase_ = MemPhase::Idle;

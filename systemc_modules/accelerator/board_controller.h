@@ -83,7 +83,7 @@ struct FrameMonitor {
   bool dropped = false;
   std::string drop_reason;
   bool has_reference = false;
-  std::uint32_t corners = 0, results = 0, pairs = 0;
+  std::uint32_t corners = 0, pairs = 0;
   std::uint64_t corner_cycles = 0;   // pixel clocks, last pixel -> list read out
   std::uint64_t corner_latency = 0;  // pixel clocks, eq. 6.13 as the detector measured it
   std::uint64_t fetch_cycles = 0;    // fc clocks, list release -> first point started
