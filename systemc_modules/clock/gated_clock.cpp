@@ -51,9 +51,17 @@ void GatedClock::on_posedge_time() {
   }
   running_ = true;
   ++posedges_;
+  last_posedge_ = sc_core::sc_time_stamp();
+  // Level not modelled: the previous cycle's negedge happens here, unseen (no update, no
+  // event), so that the rise below is a change.
+  if (!level_modelled_) m_cur_val = false;
   m_new_val = true;  // as sc_clock: the value changes in this delta's update phase
   request_update();
-  negedge_time_.notify(high_);
+  if (level_modelled_) {
+    negedge_time_.notify(high_);
+  } else {
+    posedge_time_.notify(period_);  // the next grid point; on_posedge_time decides
+  }
 }
 
 void GatedClock::on_negedge_time() {
@@ -96,6 +104,50 @@ void GatedClock::restart() {
   const sc_dt::uint64 p = period_.value();
   const sc_dt::uint64 k = now < origin_ ? 0 : (now - origin_).value() / p + 1;
   posedge_time_.notify(origin_ + sc_core::sc_time::from_value(k * p) - now);
+}
+
+void GatedClock::model_level() const {
+  if (level_modelled_) return;
+  level_modelled_ = true;
+  auto& self = const_cast<GatedClock&>(*this);  // the observers are const interface calls
+  const sc_core::sc_time now = sc_core::sc_time_stamp();
+  const sc_core::sc_time negedge = last_posedge_ + high_;
+  if (running_ && posedges_ > 0 && now <= negedge && sc_core::sc_get_status() == sc_core::SC_RUNNING) {
+    // In the high phase of a cycle (or at the posedge, before its update): that cycle's
+    // negedge is still to come; it schedules the next posedge, which was scheduled
+    // directly.
+    self.posedge_time_.cancel();
+    self.negedge_time_.notify(negedge - now);  // zero: one delta late, at the negedge time itself
+    return;
+  }
+  // Past the negedge time (or stopped, or not simulating yet): the level is low now.
+  self.m_cur_val = false;
+  self.m_new_val = false;
+}
+
+const bool& GatedClock::read() const {
+  model_level();
+  return sc_core::sc_signal<bool>::read();
+}
+
+bool GatedClock::negedge() const {
+  model_level();
+  return sc_core::sc_signal<bool>::negedge();
+}
+
+const sc_core::sc_event& GatedClock::negedge_event() const {
+  model_level();
+  return sc_core::sc_signal<bool>::negedge_event();
+}
+
+const sc_core::sc_event& GatedClock::value_changed_event() const {
+  model_level();
+  return sc_core::sc_signal<bool>::value_changed_event();
+}
+
+const sc_core::sc_event& GatedClock::default_event() const {
+  model_level();
+  return sc_core::sc_signal<bool>::default_event();
 }
 
 std::uint64_t GatedClock::free_running_posedges() const {

@@ -33,6 +33,15 @@
 //     simulation, between two sc_start() calls, when the first one ended exactly on a
 //     posedge grid time of a stopped clock with nothing else happening then, gets that
 //     edge where an sc_clock gives the next.)
+// Level only when observed: nothing in the chip reads a clock's level or waits for its
+// negedge, so by default the negedge is not scheduled at all (the value is silently
+// returned low at the next posedge time, just before it rises again): one timed event,
+// one process run and one signal update less per cycle (docs/clocks.md). The first call
+// of anything that looks at the level -- read() (so sc_trace), negedge(),
+// negedge_event(), value_changed_event(), default_event() (plain `sensitive << clk`)
+// -- switches the clock to modelling both edges for good, from that moment on: the
+// negedge of a cycle in its high phase is still given, at its grid time. posedge() and
+// posedge_event() are exact either way.
 // Counters: posedges() produced so far; free_running_posedges() the posedge grid times
 // <= now (what an sc_clock has produced by now, when now is not itself an edge time);
 // restarts().
@@ -65,7 +74,16 @@ class GatedClock : public sc_core::sc_signal<bool> {
   std::uint64_t free_running_posedges() const;
   std::uint64_t restarts() const { return restarts_; }  // starts after a gap of >= 1 cycle
 
+  // Whether the negedges (the level) are modelled; see the header comment.
+  bool level_modelled() const { return level_modelled_; }
+
   const char* kind() const override { return "uwme_gated_clock"; }
+  // Anything that observes the level switches the clock to modelling it.
+  const bool& read() const override;
+  bool negedge() const override;
+  const sc_core::sc_event& negedge_event() const override;
+  const sc_core::sc_event& value_changed_event() const override;
+  const sc_core::sc_event& default_event() const override;
   // Like an sc_clock, a GatedClock is driven by itself only.
   void write(const bool& value) override;
   void register_port(sc_core::sc_port_base& port, const char* if_typename) override;
@@ -77,6 +95,7 @@ class GatedClock : public sc_core::sc_signal<bool> {
   void on_posedge_time();
   void on_negedge_time();
   void restart();
+  void model_level() const;  // const: called from the observers above
   bool on_grid(const sc_core::sc_time& t) const;
 
   sc_core::sc_time period_, origin_, high_, low_;
@@ -84,7 +103,9 @@ class GatedClock : public sc_core::sc_signal<bool> {
   int demand_ = 0;
   bool running_ = true;  // the first posedge (at origin) is scheduled at construction
   sc_core::sc_time stop_time_;  // when the clock last decided not to toggle
+  sc_core::sc_time last_posedge_;
   std::uint64_t posedges_ = 0, restarts_ = 0;
+  mutable bool level_modelled_ = false;
 };
 
 // The period of the clock bound to clk: sc_clock or GatedClock; zero for other channels.

@@ -2,6 +2,7 @@
 # per executable: the clock alone beside an sc_clock, then block benches instantiated
 # twice in one elaboration, on sc_clocks and on GatedClocks, with identical results.
 uwme_add_systemc_test(test_gated_clock SOURCES test_gated_clock.cpp LIBS uwme_rtl_clock TIMEOUT 60)
+uwme_add_systemc_test(test_gated_clock_level SOURCES test_gated_clock_level.cpp LIBS uwme_rtl_clock TIMEOUT 60)
 uwme_add_systemc_test(test_clock_frame_grabber SOURCES test_clock_frame_grabber.cpp
   LIBS uwme_rtl_frame_grabber uwme_rtl_frame_buffer uwme_testbench opencv_imgcodecs opencv_imgproc opencv_core
   TIMEOUT 120)
