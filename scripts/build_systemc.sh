@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds Accellera SystemC from source with its own CMake (C++17, Release, shared)
+# Builds Accellera SystemC from source with its own CMake (C++17, Release, static)
 # and installs it into the project's cache, outside every build tree:
 #
 #   <cache>/systemc-<version>-cxx17      <cache> = $UWME_CACHE_DIR, or
@@ -14,8 +14,11 @@
 #                            private apt configuration derived from the machine's apt
 #                            sources, and checked against the SHA256 in the .dsc.
 #
+# Static: the kernel's calls into itself and the models' calls into the kernel are then
+# direct calls, not PLT calls open to interposition; measured 8 % less CPU time for the
+# default RTL run than the shared library (docs/performance.md).
 # A finished install carries a stamp (.uwme-stamp); a repeated run with the same
-# source and compiler only finds it and returns. The install prefix is printed as
+# source, compiler and kind of library only finds it and returns. The install prefix is printed as
 # the last line of stdout; progress goes to stderr, build output to <cache>/logs/.
 #
 # Usage: build_systemc.sh [--print-prefix]
@@ -31,6 +34,7 @@ UWME_SCRIPT_NAME="build_systemc.sh"
 source "$(dirname "${BASH_SOURCE[0]}")/lib/common.sh"
 
 readonly CXX_STD=17
+readonly LIBRARY_KIND=static
 readonly DEBIAN_SOURCE_PACKAGE="${UWME_SYSTEMC_DEBIAN_PACKAGE:-systemc}"
 
 die() { uwme_die "$@"; }
@@ -54,6 +58,7 @@ find_stamped_prefix() {
     [[ -f "$d/.uwme-stamp" ]] || continue
     grep -qxF "source=$identity" "$d/.uwme-stamp" || continue
     grep -qxF "compiler=$compiler_id" "$d/.uwme-stamp" || continue
+    grep -qxF "libraries=$LIBRARY_KIND" "$d/.uwme-stamp" || continue
     [[ -f "$d/lib/cmake/SystemCLanguage/SystemCLanguageConfig.cmake" ]] || continue
     printf '%s\n' "$d"
     return 0
@@ -328,7 +333,7 @@ fi
 
 prefix="$cache/systemc-$version-cxx$CXX_STD"
 log="$cache/logs/systemc-$version-cxx$CXX_STD.log"
-info "building SystemC $version (C++$CXX_STD, Release) from $origin"
+info "building SystemC $version (C++$CXX_STD, Release, $LIBRARY_KIND) from $origin"
 info "log: $log"
 start=$SECONDS
 rm -rf "$prefix"
@@ -339,7 +344,7 @@ rm -rf "$prefix"
     -DCMAKE_BUILD_TYPE=Release \
     -DCMAKE_CXX_STANDARD="$CXX_STD" \
     -DCMAKE_CXX_STANDARD_REQUIRED=ON \
-    -DBUILD_SHARED_LIBS=ON \
+    -DBUILD_SHARED_LIBS=OFF \
     -DBUILD_SOURCE_DOCUMENTATION=OFF \
     -DCMAKE_INSTALL_PREFIX="$prefix" \
     -DCMAKE_INSTALL_LIBDIR=lib \
@@ -356,6 +361,7 @@ config="$prefix/lib/cmake/SystemCLanguage/SystemCLanguageConfig.cmake"
   printf 'version=%s\n' "$version"
   printf 'cxx_standard=%s\n' "$CXX_STD"
   printf 'compiler=%s\n' "$compiler_id"
+  printf 'libraries=%s\n' "$LIBRARY_KIND"
   printf 'built=%s\n' "$(date -u +%Y-%m-%dT%H:%M:%SZ)"
 } >"$prefix/.uwme-stamp"
 rm -rf "$work"
