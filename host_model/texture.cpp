@@ -13,7 +13,8 @@ namespace {
 
 constexpr int kBorder = cv::BORDER_REFLECT_101;
 
-cv::Mat to_grey64(const cv::Mat& img) {
+// Single channel, depth kept: filter2D reads 8U/16U directly.
+cv::Mat to_grey(const cv::Mat& img) {
   if (img.empty()) throw std::invalid_argument("texture: empty image");
   cv::Mat grey;
   if (img.channels() == 3) {
@@ -25,9 +26,7 @@ cv::Mat to_grey64(const cv::Mat& img) {
   } else {
     throw std::invalid_argument("texture: unsupported channel count");
   }
-  cv::Mat out;
-  grey.convertTo(out, CV_64F);
-  return out;
+  return grey;
 }
 
 void check_params(const TextureParams& p) {
@@ -76,18 +75,19 @@ cv::Mat laws_kernel(LawsMask mask) {
 cv::Mat texture_energy(const cv::Mat& grey, const TextureOperator& op, int energy_window) {
   if (energy_window < 1 || energy_window % 2 == 0)
     throw std::invalid_argument("texture_energy: energy_window must be odd and >= 1");
-  const cv::Mat img = to_grey64(grey);
-  cv::Mat kernel;
-  laws_kernel(op.mask).convertTo(kernel, CV_64F);
-
+  const cv::Mat img = to_grey(grey);
+  // The Laws response in float: for 8- and 16-bit pixels every product and partial sum
+  // is an integer below 2^24 (|response| <= 65535 * 64), so it is exact, as in double;
+  // the box sums below accumulate in double either way (OpenCV's sum type for float
+  // input), so the energies are the same as with double images, at half the memory.
   cv::Mat f;
-  cv::filter2D(img, f, CV_64F, kernel, cv::Point(-1, -1), 0, kBorder);
+  cv::filter2D(img, f, CV_32F, laws_kernel(op.mask), cv::Point(-1, -1), 0, kBorder);
 
   const cv::Size win(energy_window, energy_window);
   cv::Mat e;
   switch (op.statistic) {
     case TextureStatistic::AbsMean: {
-      cv::boxFilter(cv::abs(f), e, CV_64F, win, cv::Point(-1, -1), true, kBorder);
+      cv::boxFilter(cv::abs(f), e, CV_32F, win, cv::Point(-1, -1), true, kBorder);
       break;
     }
     case TextureStatistic::StdDev: {
@@ -101,15 +101,16 @@ cv::Mat texture_energy(const cv::Mat& grey, const TextureOperator& op, int energ
     }
     case TextureStatistic::PosMean: {
       cv::Mat pos = cv::max(f, 0.0);
-      cv::boxFilter(pos, e, CV_64F, win, cv::Point(-1, -1), true, kBorder);
+      cv::boxFilter(pos, e, CV_32F, win, cv::Point(-1, -1), true, kBorder);
       break;
     }
     case TextureStatistic::NegMean: {
       cv::Mat neg = cv::max(-f, 0.0);
-      cv::boxFilter(neg, e, CV_64F, win, cv::Point(-1, -1), true, kBorder);
+      cv::boxFilter(neg, e, CV_32F, win, cv::Point(-1, -1), true, kBorder);
       break;
     }
   }
+  if (e.type() == CV_32F) return e;
   cv::Mat out;
   e.convertTo(out, CV_32F);
   return out;
