@@ -41,6 +41,27 @@ void BoardController::start_of_simulation() {
   memory_demand_.attach(mclk_i);
   fc_demand_.attach(fclk_i);
   pci_demand_.attach(pci_clk_i);
+  // The wake-up lists, built once (see wake_* in the header).
+  for (const sc_core::sc_event* e : {&vsync_i.value_changed_event(), &corner_valid_i.value_changed_event(),
+                                     &field_done_i.value_changed_event(), &active_i.value_changed_event(),
+                                     &list_released_gray.value_changed_event()})
+    wake_pixel_ |= *e;
+  for (const sc_core::sc_event* e :
+       {&list_toggle.value_changed_event(), &match_toggle.value_changed_event(), &ref_toggle.value_changed_event(),
+        &image_toggle.value_changed_event(), &down_bursts_gray.value_changed_event(),
+        &up_bursts_gray.value_changed_event(), &frame_ready_i.value_changed_event(),
+        &writing_buffer_i.value_changed_event()})
+    wake_memory_ |= *e;
+  for (const sc_core::sc_event* e : {&ag_start_i.value_changed_event(), &ag_frame_done_i.value_changed_event(),
+                                     &result_valid_i.value_changed_event()})
+    wake_fc_ |= *e;
+  wake_pci_idle_ |= cmd_toggle_i.value_changed_event();
+  wake_pci_idle_ |= results_toggle.value_changed_event();
+  for (const sc_core::sc_event* e :
+       {&down_valid_i.value_changed_event(), &up_ready_i.value_changed_event(), &dma_done_i.value_changed_event(),
+        &down_rptr_gray.value_changed_event(), &up_wptr_gray.value_changed_event(),
+        &cmd_toggle_i.value_changed_event(), &results_toggle.value_changed_event()})
+    wake_pci_word_ |= *e;
 }
 
 // ---- Pixel domain: corner-list RAM ------------------------------------------------------
@@ -100,9 +121,7 @@ void BoardController::on_pixel() {
   if (!valid && released_sync_.settled(list_released_gray.read())) {
     pixel_wake_only_ = true;
     pixel_demand_.set(false);
-    next_trigger(vsync_i.value_changed_event() | corner_valid_i.value_changed_event() |
-                 field_done_i.value_changed_event() | active_i.value_changed_event() |
-                 list_released_gray.value_changed_event());
+    next_trigger(wake_pixel_);
   }
 }
 
@@ -260,10 +279,7 @@ void BoardController::on_memory() {
   if (settled && loader_idle && uploader_idle && sequencer_idle && !ref_pending_ && !frame_ready_i.read()) {
     m_wake_only_ = true;
     memory_demand_.set(false);
-    next_trigger(list_toggle.value_changed_event() | match_toggle.value_changed_event() |
-                 ref_toggle.value_changed_event() | image_toggle.value_changed_event() |
-                 down_bursts_gray.value_changed_event() | up_bursts_gray.value_changed_event() |
-                 frame_ready_i.value_changed_event() | writing_buffer_i.value_changed_event());
+    next_trigger(wake_memory_);
   }
 }
 
@@ -389,8 +405,7 @@ void BoardController::on_fc() {
   if (!start && !last && !valid) {
     fc_wake_only_ = true;
     fc_demand_.set(false);
-    next_trigger(ag_start_i.value_changed_event() | ag_frame_done_i.value_changed_event() |
-                 result_valid_i.value_changed_event());
+    next_trigger(wake_fc_);
   }
 }
 
@@ -557,7 +572,7 @@ void BoardController::on_pci() {
   if (settled && job_ == PciJob::None && jobs_.empty() && !dma_running_ && !dma_start_) {
     p_wake_only_ = true;
     pci_demand_.set(false);
-    next_trigger(cmd_toggle_i.value_changed_event() | results_toggle.value_changed_event());
+    next_trigger(wake_pci_idle_);
     return;
   }
   // During a DMA job, between words: at one byte per PCI clock a data phase has three
@@ -569,10 +584,7 @@ void BoardController::on_pci() {
   if (settled && dma_running_ && !dma_start_ && !dma_done_i.read() && (down_waiting || up_waiting)) {
     p_wake_only_ = true;
     pci_demand_.set(false);
-    next_trigger(down_valid_i.value_changed_event() | up_ready_i.value_changed_event() |
-                 dma_done_i.value_changed_event() | down_rptr_gray.value_changed_event() |
-                 up_wptr_gray.value_changed_event() | cmd_toggle_i.value_changed_event() |
-                 results_toggle.value_changed_event());
+    next_trigger(wake_pci_word_);
   }
 }
 

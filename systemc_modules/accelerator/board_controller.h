@@ -197,6 +197,12 @@ class BoardController : public sc_core::sc_module {
   static double now_us() { return sc_core::sc_time_stamp().to_seconds() * 1e6; }
   void start_of_simulation() override;
 
+  // What each sleeping process waits for, as event lists built once at the start of
+  // simulation: next_trigger(a | b | ...) would allocate a list at every sleep and free
+  // it at the wake (docs/performance.md). next_trigger keeps a pointer to a list, so
+  // they live as long as the module.
+  sc_core::sc_event_or_list wake_pixel_, wake_memory_, wake_fc_, wake_pci_idle_, wake_pci_word_;
+
   struct PairRecord { std::uint32_t w[3]; };
   struct ListInfo {
     int frame = 0;

@@ -97,6 +97,10 @@ void AddressGenerator::start_of_simulation() {
   fc_period_ = clock_period(clk_i);
   mem_demand_.attach(clk_mem_i);
   fc_demand_.attach(clk_i);
+  wake_fetch_ |= corner_valid_i.value_changed_event();
+  wake_fetch_ |= cdc_rptr.value_changed_event();
+  wake_load_ |= cdc_wptr.value_changed_event();
+  wake_load_ |= ready_i.value_changed_event();
 }
 
 void AddressGenerator::on_mem_clock() {
@@ -215,7 +219,7 @@ void AddressGenerator::on_mem_clock() {
   if (params_.sleep_when_idle && (idle || blocked) && settled && !(corner_ready_ && corner_valid_i.read())) {
     mem_clocked_ = false;
     mem_demand_.set(false);
-    next_trigger(corner_valid_i.value_changed_event() | cdc_rptr.value_changed_event());
+    next_trigger(wake_fetch_);
   }
 }
 
@@ -292,7 +296,7 @@ void AddressGenerator::on_fc_clock() {
     } else if (head_command && !ready_i.read()) {
       fc_clocked_ = false;
       fc_demand_.set(false);
-      next_trigger(cdc_wptr.value_changed_event() | ready_i.value_changed_event());
+      next_trigger(wake_load_);
     }
   }
 }

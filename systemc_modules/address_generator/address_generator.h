@@ -185,6 +185,8 @@ class AddressGenerator : public sc_core::sc_module {
   bool in_frame_ = false;
   bool fc_clocked_ = true;
   ClockDemand fc_demand_;        // on while the load pipeline is awake
+  // corner_valid_i | cdc_rptr (fetch side), cdc_wptr | ready_i (load side), built once at the start of simulation (next_trigger(a | b) allocates a list per sleep)
+  sc_core::sc_event_or_list wake_fetch_, wake_load_;
   bool frame_open_ = false;
   sc_core::sc_time frame_t0_ = sc_core::SC_ZERO_TIME;
   sc_core::sc_time fc_period_ = sc_core::SC_ZERO_TIME;  // zero: clk_i is no clock, never sleep

@@ -228,13 +228,21 @@ void CornerDetector::sleep_if_idle(bool vsync, bool hsync, bool active) {
   if (hsync_matters && hsync) return;
   wake_only_ = true;
   clk_demand_.set(false);
-  // (Event lists as expressions: next_trigger keeps a pointer to the list.)
   if (state_ == State::WaitField)  // active_i is ignored until a field starts
     next_trigger(vsync_i.value_changed_event());
   else if (!hsync_matters)
-    next_trigger(vsync_i.value_changed_event() | active_i.value_changed_event());
+    next_trigger(wake_field_);
   else
-    next_trigger(vsync_i.value_changed_event() | active_i.value_changed_event() | hsync_i.value_changed_event());
+    next_trigger(wake_line_);
+}
+
+void CornerDetector::start_of_simulation() {
+  clk_demand_.attach(clk_i);
+  for (sc_core::sc_event_or_list* list : {&wake_field_, &wake_line_}) {
+    *list |= vsync_i.value_changed_event();
+    *list |= active_i.value_changed_event();
+  }
+  wake_line_ |= hsync_i.value_changed_event();
 }
 
 void CornerDetector::step_pipeline(const Pix& in) {

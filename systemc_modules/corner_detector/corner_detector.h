@@ -109,8 +109,10 @@ class CornerDetector : public sc_core::sc_module {
 
  private:
   // Demands the pixel clock while awake (on at the start), releases it while asleep.
-  void start_of_simulation() override { clk_demand_.attach(clk_i); }
+  void start_of_simulation() override;
   ClockDemand clk_demand_;
+  // vsync_i | active_i (| hsync_i), built once at the start of simulation (next_trigger(a | b) allocates a list per sleep)
+  sc_core::sc_event_or_list wake_field_, wake_line_;
   bool wake_only_ = false;  // the next activation is a wake-up by an input, not an edge
   std::uint64_t activations_ = 0;
 

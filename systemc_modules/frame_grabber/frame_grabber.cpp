@@ -36,6 +36,8 @@ FrameGrabber::FrameGrabber(const sc_core::sc_module_name& name, const FrameGrabb
 void FrameGrabber::start_of_simulation() {
   pclk_demand_.attach(pclk_i);
   mclk_demand_.attach(mclk_i);
+  wake_blanking_ |= active_i.value_changed_event();
+  wake_blanking_ |= vsync_i.value_changed_event();
 }
 
 std::uint32_t FrameGrabber::from_gray(std::uint32_t g) const {
@@ -142,7 +144,7 @@ void FrameGrabber::on_pclk() {
   if (!vs && !act) {  // blanking: nothing to do until an input changes
     p_wake_only_ = true;
     pclk_demand_.set(false);
-    next_trigger(active_i.value_changed_event() | vsync_i.value_changed_event());
+    next_trigger(wake_blanking_);
   }
 }
 

@@ -191,6 +191,7 @@ class FrameGrabber : public sc_core::sc_module {
   // Pixel side state.
   bool p_wake_only_ = false;
   ClockDemand pclk_demand_;           // on while the pixel side is awake (GatedClock only)
+  sc_core::sc_event_or_list wake_blanking_;  // active_i | vsync_i, built once at the start of simulation (next_trigger(a | b) allocates a list per sleep)
   bool in_field_ = false;
   bool first_pending_ = false;
   bool parity_ = false;

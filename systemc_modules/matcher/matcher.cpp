@@ -38,6 +38,12 @@ void Matcher::start_of_simulation() {
   clk_demand_.attach(clk_i);
   period_ = clock_period(clk_i);
   bulk_ = params_.bulk_steps && !params_.probes && period_ != sc_core::SC_ZERO_TIME;
+  for (sc_core::sc_event_or_list* list : {&wake_inputs_, &wake_inputs_or_consumer_}) {
+    *list |= start_i.value_changed_event();
+    *list |= buf_we_i.value_changed_event();
+    *list |= rst_i.value_changed_event();
+  }
+  wake_inputs_or_consumer_ |= result_ready_i.value_changed_event();
 }
 
 void Matcher::backdoor_load(const std::uint8_t* corr, const std::uint8_t* search) {
@@ -218,23 +224,13 @@ void Matcher::on_clock() {
   clocked_ = false;
   clk_demand_.set(false);
   bulk_left_ = steps > 0 ? steps - 1 : 0;
-  // (Event lists as expressions: next_trigger keeps a pointer to the list.) With bulk
-  // steps result_ready_i is listened to only when it can pop (the FIFO fills only at an
-  // edge the process is clocked on): a consumer toggling it would wake the process.
-  if (bulk_ && fifo_.empty()) {
-    if (steps == 0)
-      next_trigger(start_i.value_changed_event() | buf_we_i.value_changed_event() | rst_i.value_changed_event());
-    else
-      next_trigger(period_ * static_cast<double>(steps - 1) + period_ / 2.0,
-                   start_i.value_changed_event() | buf_we_i.value_changed_event() | rst_i.value_changed_event());
-  } else if (steps == 0) {
-    next_trigger(start_i.value_changed_event() | buf_we_i.value_changed_event() |
-                 result_ready_i.value_changed_event() | rst_i.value_changed_event());
-  } else {
-    next_trigger(period_ * static_cast<double>(steps - 1) + period_ / 2.0,
-                 start_i.value_changed_event() | buf_we_i.value_changed_event() |
-                     result_ready_i.value_changed_event() | rst_i.value_changed_event());
-  }
+  // With bulk steps result_ready_i is listened to only when it can pop (the FIFO fills
+  // only at an edge the process is clocked on): a consumer toggling it would wake the process.
+  const sc_core::sc_event_or_list& wake = (bulk_ && fifo_.empty()) ? wake_inputs_ : wake_inputs_or_consumer_;
+  if (steps == 0)
+    next_trigger(wake);
+  else
+    next_trigger(period_ * static_cast<double>(steps - 1) + period_ / 2.0, wake);
 }
 
 void Matcher::write_outputs(bool done) {

@@ -157,6 +157,8 @@ class Matcher : public sc_core::sc_module {
   bool ready_ = true;
   bool clocked_ = true;  // false while asleep (waiting for an input to change)
   ClockDemand clk_demand_;  // on while awake (GatedClock only)
+  // start_i | buf_we_i | rst_i (| result_ready_i), built once at the start of simulation (next_trigger(a | b) allocates a list per sleep)
+  sc_core::sc_event_or_list wake_inputs_, wake_inputs_or_consumer_;
   bool done_pulse_ = false;
   std::uint64_t active_cycles_ = 0, busy_cycles_ = 0, activations_ = 0;
   // Bulk steps.
