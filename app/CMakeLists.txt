@@ -4,12 +4,13 @@ add_library(uwme_app
   input.cpp
   outputs.cpp
   params.cpp
+  quality.cpp
   run.cpp
   session.cpp
   schedule.cpp)
 target_include_directories(uwme_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uwme_app PUBLIC uwme_reference uwme_host uwme_stimuli
-  opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
+  opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_features2d opencv_calib3d
   yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 
 # The SystemC views of the accelerator (--model rtl), in their own library so that the

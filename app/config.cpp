@@ -124,6 +124,13 @@ std::vector<KeySpec> make_table() {
       real_key("host.overlap_threshold", "0.4", "", 0, 1,
                "A new reference is taken when the current image's overlap with the reference falls below this "
                "fraction of the image."),
+      // --- quality of a run against an independent truth (docs/quality.md) ------------
+      real_key("quality.tolerance_px", "2", "px", 0.1, 100,
+               "A pair is right when it lies within this distance of the true position (gt.csv beside the input "
+               "frames) or of the SIFT + RANSAC estimate."),
+      bool_key("quality.sift", "false",
+               "Rate every kept pair against a SIFT + RANSAC homography of its frame and reference (for footage "
+               "without ground truth; slow)."),
   };
 }
 

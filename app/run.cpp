@@ -110,7 +110,7 @@ int run_command(const Config& cfg, const RunOptions& options) {
 
   const cv::Size size(cfg.get_i("video.width"), cfg.get_i("video.height"));
   FrameSource source(options.input, size, cfg.get_bool("video.resize"));
-  RunSession session(cfg, options.out, size);
+  RunSession session(cfg, options.out, size, options.input);
 
   const auto t0 = std::chrono::steady_clock::now();
   std::string error;

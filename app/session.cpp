@@ -18,13 +18,16 @@ std::array<double, 9> row_major(const host::Homography& h) {
 
 }  // namespace
 
-RunSession::RunSession(const Config& cfg, const std::filesystem::path& out_dir, cv::Size size)
+RunSession::RunSession(const Config& cfg, const std::filesystem::path& out_dir, cv::Size size,
+                       const std::filesystem::path& input)
     : cfg_(cfg),
       out_(out_dir),
       acc_(accelerator_params(cfg)),
       host_(host_params(cfg), size),
       period_us_(1e6 / cfg.get_double("video.fps")),
-      predict_(cfg.get_bool("host.predict")) {}
+      predict_(cfg.get_bool("host.predict")),
+      quality_({cfg.get_double("quality.tolerance_px"), cfg.get_bool("quality.sift")},
+               input.empty() ? std::vector<cv::Matx33d>{} : QualityMeter::ground_truth_of(input), out_dir, size) {}
 
 NextReference RunSession::next_reference() const {
   NextReference r;
@@ -80,6 +83,7 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
       p.kept = hr.kept[i];
       out_.write_pair(p);
     }
+    quality_.frame(k, image, acc.pairs, hr);
     totals_.host_wall_us += hr.host_wall_us;
     totals_.match_points += acc.corners;
     ++totals_.matched_frames;
@@ -144,6 +148,7 @@ void RunSession::finish(const std::string& model, double wall_s, bool interrupte
   } else {
     r["mosaic"] = {{"offset", {0, 0}}, {"size", {0, 0}}, {"pixels_written", 0}};
   }
+  if (quality_.enabled()) r["quality"] = quality_.summary();
   if (extra.is_object()) r.merge_patch(extra);
   if (!error.empty()) r["error"] = error;
   out_.write_report(r);

@@ -15,6 +15,7 @@
 #include "app/config.h"
 #include "app/input.h"
 #include "app/outputs.h"
+#include "app/quality.h"
 #include "host_model/host_software.h"
 #include "reference_model/accelerator.h"
 #include "reference_model/prediction.h"
@@ -44,7 +45,9 @@ struct NextReference {
 
 class RunSession {
  public:
-  RunSession(const Config& cfg, const std::filesystem::path& out_dir, cv::Size size);
+  // input: the frames' folder or video (its gt.csv, if any, is the ground truth of quality.csv).
+  RunSession(const Config& cfg, const std::filesystem::path& out_dir, cv::Size size,
+             const std::filesystem::path& input = {});
 
   // The reference and prediction frame k (k ≥ 1) is matched against (frame 0: none).
   NextReference next_reference() const;
@@ -81,6 +84,7 @@ class RunSession {
   bool predict_;
   bool host_started_ = false;
   Totals totals_;
+  QualityMeter quality_;
 };
 
 }  // namespace uwme::app

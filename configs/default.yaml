@@ -69,3 +69,7 @@ host:
   predict: true
   reference: mosaic     # mosaic | keyframe | previous
   overlap_threshold: 0.4
+
+quality:                # against gt.csv beside the input frames, or SIFT + RANSAC (docs/quality.md)
+  tolerance_px: 2
+  sift: false

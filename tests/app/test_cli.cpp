@@ -1,6 +1,7 @@
 // uwme-sim as its users run it: exit status, one-line errors naming the culprit, the
 // output files of SPEC §9, and end-to-end accuracy against the generator's ground truth.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -218,6 +219,63 @@ TEST(Cli, EndToEndWithMovingObjectsAndRansac) {
   const auto r = run_uwme_sim(run_args(sequence_dir(), out, "--set host.homography=ransac"));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_LE(median_pose_error(sequence_dir(), out), 0.5);
+}
+
+TEST(Cli, QualityAgainstGroundTruthIsRecomputableFromTheOutputs) {
+  // quality.csv / report.json "quality" from gt.csv beside the frames: recomputed here
+  // from pairs.csv, frames.csv and gt.csv alone (keyframe references: raw images, so the
+  // true position of c in the reference of frame j is H_j^-1·H_k·c).
+  const fs::path out = temp_dir("quality");
+  const auto r = run_uwme_sim(run_args(sequence_dir(), out, "--frames 8 --set host.reference=keyframe"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto gt = uwme::stimuli::read_gt_csv(sequence_dir() / "gt.csv");
+  const auto pairs = read_csv(out / "pairs.csv");
+  ASSERT_GT(pairs.size(), 100u);
+  const int f = column(pairs[0], "frame"), rf = column(pairs[0], "ref_frame"), src = column(pairs[0], "ref_source"),
+            cx = column(pairs[0], "cx"), kept_col = column(pairs[0], "kept");
+  long long n = 0, right = 0, kept = 0, kept_right = 0;
+  for (std::size_t i = 1; i < pairs.size(); ++i) {
+    ASSERT_EQ(pairs[i][src], "frame");
+    const cv::Matx33d truth = gt[std::stoul(pairs[i][rf])].inv() * gt[std::stoul(pairs[i][f])];
+    const cv::Vec3d t = truth * cv::Vec3d(std::stod(pairs[i][cx]), std::stod(pairs[i][cx + 1]), 1.0);
+    const double d = std::hypot(t[0] / t[2] - std::stod(pairs[i][cx + 2]), t[1] / t[2] - std::stod(pairs[i][cx + 3]));
+    const bool ok = d <= 2.0, keep = pairs[i][kept_col] == "1";
+    ++n;
+    right += ok;
+    kept += keep;
+    kept_right += ok && keep;
+  }
+  std::ifstream in(out / "report.json");
+  const auto q = nlohmann::json::parse(in).at("quality").at("ground_truth");
+  EXPECT_EQ(q.at("pairs").get<long long>(), n);
+  EXPECT_EQ(q.at("right").get<long long>(), right);
+  EXPECT_EQ(q.at("kept").get<long long>(), kept);
+  EXPECT_EQ(q.at("kept_right").get<long long>(), kept_right);
+  EXPECT_DOUBLE_EQ(q.at("precision").get<double>(), double(kept_right) / kept);
+  EXPECT_DOUBLE_EQ(q.at("recall").get<double>(), double(kept_right) / right);
+  // The drift is the last frame's pose error against its ground truth.
+  const auto frames = read_csv(out / "frames.csv");
+  const int m11 = column(frames[0], "m11");
+  uwme::host::Homography est, truth;
+  for (int e = 0; e < 9; ++e) {
+    est(e / 3, e % 3) = std::stod(frames.back()[m11 + e]);
+    truth(e / 3, e % 3) = gt[std::stoul(frames.back()[0])](e / 3, e % 3);
+  }
+  EXPECT_NEAR(q.at("drift_px").get<double>(), uwme::host::mean_corner_error(est, truth, cv::Size(420, 288)), 1e-6);
+  EXPECT_EQ(read_csv(out / "quality.csv").size(), frames.size() - 1);  // header + frames 1..7
+}
+
+TEST(Cli, SiftRatingAgreesWithGroundTruth) {
+  // quality.sift rates kept pairs against a SIFT + RANSAC homography: on a generated
+  // sequence that estimate must say what the ground truth says about the same pairs.
+  const fs::path out = temp_dir("quality_sift");
+  const auto r = run_uwme_sim(run_args(sequence_dir(), out, "--frames 5 --set quality.sift=true"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(out / "report.json");
+  const auto q = nlohmann::json::parse(in).at("quality");
+  EXPECT_EQ(q.at("sift").at("frames_unrated").get<int>(), 0);
+  EXPECT_EQ(q.at("sift").at("kept_pairs_rated").get<long long>(), q.at("ground_truth").at("kept").get<long long>());
+  EXPECT_NEAR(q.at("sift").at("agreement").get<double>(), q.at("ground_truth").at("precision").get<double>(), 0.03);
 }
 
 TEST(Cli, FramesOptionLimitsTheRun) {

@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Measures the quality figures of issue 4 (docs/quality.md) with the reference model:
+# on generated sequences of every scene (ground truth from gt.csv) with keyframe and
+# mosaic references, and, when the real Sparus II frames are there, against SIFT +
+# RANSAC. Prints a Markdown table per part; the runs stay in the output folder.
+#
+# Usage: scripts/quality.sh [OUT] [FRAMES] [SPARUS_DIR]
+#   OUT         output folder (default out/quality)
+#   FRAMES      frames per generated sequence (default 60)
+#   SPARUS_DIR  the 384×288 Sparus II frames (default ../shared/data/sparus_seabed)
+# Needs a built build/uwme-sim (scripts/demo.sh or scripts/test.sh builds it).
+set -euo pipefail
+
+UWME_SCRIPT_NAME="quality.sh"
+# shellcheck source=lib/common.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib/common.sh"
+cd "$UWME_ROOT"
+
+case "${1:-}" in -h|--help) sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}' "$0"; exit 0 ;; esac
+out="${1:-out/quality}"
+frames="${2:-60}"
+sparus="${3:-../shared/data/sparus_seabed}"
+sim="build/uwme-sim"
+[[ -x "$sim" ]] || uwme_die "$sim is not built (run scripts/demo.sh first)"
+mkdir -p "$out"
+
+field() {  # field REPORT.json PYTHON-EXPRESSION-ON-q
+  python3 -c "import json,sys; q=json.load(open(sys.argv[1]))['quality']; print($2)" "$1"
+}
+
+echo "| scene | seed | reference | pairs right | precision | recall | drift px | path px | drift % |"
+echo "|---|---|---|---|---|---|---|---|---|"
+for scene in mixed rocks sand algae turbid; do
+  for seed in 1 2; do
+    seq="$out/seq_${scene}_${seed}"
+    [[ -f "$seq/gt.csv" ]] || "$sim" stimuli --out "$seq" --scene "$scene" --seed "$seed" --frames "$frames" >/dev/null
+    for ref in keyframe mosaic; do
+      run="$out/run_${scene}_${seed}_${ref}"
+      "$sim" run --model reference --quiet --input "$seq" --out "$run" --set host.reference="$ref"
+      r="$run/report.json"
+      printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$scene" "$seed" "$ref" \
+        "$(field "$r" "'%.3f' % q['ground_truth']['right_before_rejection']")" \
+        "$(field "$r" "'%.3f' % q['ground_truth']['precision']")" \
+        "$(field "$r" "'%.3f' % q['ground_truth']['recall']")" \
+        "$(field "$r" "'%.2f' % q['ground_truth']['drift_px']")" \
+        "$(field "$r" "'%.0f' % q['ground_truth']['path_px']")" \
+        "$(field "$r" "'%.2f' % q['ground_truth']['drift_percent_of_path']")"
+    done
+  done
+done
+
+if [[ -d "$sparus" ]]; then
+  echo
+  echo "| real frames | reference | frames rated | kept pairs rated | agreeing within 2 px |"
+  echo "|---|---|---|---|---|"
+  for ref in mosaic keyframe previous; do
+    run="$out/run_sparus_${ref}"
+    "$sim" run --model reference --quiet --input "$sparus" --out "$run" --set video.width=384 \
+      --set quality.sift=true --set host.reference="$ref"
+    r="$run/report.json"
+    printf '| %s | %s | %s | %s | %s |\n' "$(basename "$sparus")" "$ref" \
+      "$(field "$r" "'%d of %d' % (q['sift']['frames'] - q['sift']['frames_unrated'], q['sift']['frames'])")" \
+      "$(field "$r" "q['sift']['kept_pairs_rated']")" \
+      "$(field "$r" "'%.3f' % q['sift']['agreement']")"
+  done
+fi
