@@ -90,6 +90,11 @@ std::vector<KeySpec> make_table() {
       {"trace.scopes", KeyType::String, "*", "", 1, kUnbounded, {},
        "With --vcd: comma-separated globs of the hierarchical block names to trace, e.g. "
        "`tb.accelerator.matcher*,tb.accelerator.board`; `*` = every block."},
+      // --- host: which pairs can be right at all ---------------------------------------
+      real_key("host.window_margin", "2", "px", -1, 100,
+               "Pairs whose predicted position (eq. 4.3) lies less than this inside the part of the reference where "
+               "a correlation window fits are dropped before texture rejection (their search window was clamped "
+               "into the image, or the point is not in the reference); −1 keeps every pair."),
       // --- host: texture outlier rejection (thesis 4.4, SPEC §6) ----------------------
       bool_key("host.outlier.enabled", "true", "Reject pairs by texture similarity before estimating the homography."),
       choice_key("host.outlier.operator", "L5S5", {"L3L3", "E3E3", "L5S5", "E5S5", "E5L5"},

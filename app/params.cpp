@@ -24,6 +24,8 @@ AcceleratorParams accelerator_params(const Config& cfg) {
 
 host::HostParams host_params(const Config& cfg) {
   host::HostParams h;
+  h.corr_half = (cfg.get_i("match.corr_window") - 1) / 2;
+  h.window_margin_px = cfg.get_double("host.window_margin");
   h.outlier_rejection = cfg.get_bool("host.outlier.enabled");
   h.texture.op = {*host::parse_laws_mask(cfg.get_string("host.outlier.operator")),
                   *host::parse_texture_statistic(cfg.get_string("host.outlier.statistic"))};

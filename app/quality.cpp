@@ -28,7 +28,8 @@ Eigen::Vector2d map(const host::Homography& h, double x, double y) {
 // Levenberg-Marquardt); nullopt with fewer than kMinInliers inliers.
 constexpr int kMinInliers = 20;
 std::optional<host::Homography> sift_homography(const cv::Mat& current, const cv::Mat& reference) {
-  static const cv::Ptr<cv::SIFT> sift = cv::SIFT::create();
+  // A low contrast threshold (0.01 instead of 0.04): underwater frames are dim and hazy.
+  static const cv::Ptr<cv::SIFT> sift = cv::SIFT::create(0, 3, 0.01);
   std::vector<cv::KeyPoint> kc, kr;
   cv::Mat dc, dr;
   sift->detectAndCompute(current, cv::noArray(), kc, dc);

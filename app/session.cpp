@@ -84,6 +84,7 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
       out_.write_pair(p);
     }
     quality_.frame(k, image, acc.pairs, hr);
+    totals_.outside_window += hr.outside_count;
     totals_.host_wall_us += hr.host_wall_us;
     totals_.match_points += acc.corners;
     ++totals_.matched_frames;
@@ -135,7 +136,11 @@ void RunSession::finish(const std::string& model, double wall_s, bool interrupte
               {"wall_s", wall_s},
               {"frames_per_wall_second", wall_s > 0 ? t.frames / wall_s : 0.0},
               {"interrupted", interrupted}};
-  r["results"] = {{"corners", t.corners}, {"pairs", t.pairs}, {"kept", t.kept}, {"status", t.status}};
+  r["results"] = {{"corners", t.corners},
+                  {"pairs", t.pairs},
+                  {"outside_window", t.outside_window},  // dropped by host.window_margin
+                  {"kept", t.kept},
+                  {"status", t.status}};
   r["input"] = {{"colour_converted_frames", t.converted_colour},
                 {"depth_scaled_frames", t.scaled_depth},
                 {"resized_frames", t.resized}};

@@ -68,7 +68,7 @@ class RunSession {
  private:
   struct Totals {
     int frames = 0, frames_budget_met = 0;
-    long long corners = 0, pairs = 0, kept = 0;
+    long long corners = 0, pairs = 0, kept = 0, outside_window = 0;
     double corner_us = 0, match_us = 0, pci_us = 0, frame_us_sum = 0, frame_us_max = 0, host_wall_us = 0;
     long long match_points = 0;
     int matched_frames = 0;

@@ -52,6 +52,7 @@ trace:                  # with --vcd: which frames and blocks are recorded
   scopes: "*"
 
 host:
+  window_margin: 2      # px; pairs predicted outside the reference's window area are dropped
   outlier:              # Laws texture rejection (4.4, table 4.3)
     enabled: true
     operator: L5S5

@@ -16,17 +16,40 @@ HostFrameResult HostSoftware::process(int frame, const cv::Mat& current, const s
   r.reference = controller_.reference();
   const std::size_t n = pairs.size();
 
-  // Texture outlier rejection on the raw current image and the reference as sent.
+  // Window check: is the predicted position far enough inside the reference?
   r.kept.assign(n, true);
   r.similarity.assign(n, std::numeric_limits<double>::quiet_NaN());
   r.threshold = std::numeric_limits<double>::quiet_NaN();
+  if (params_.window_margin_px >= 0 && !r.reference.image.empty()) {
+    const Homography predicted = controller_.prediction();  // unchanged since it was sent
+    const double lo = params_.corr_half + params_.window_margin_px;
+    const double hi_x = r.reference.image.cols - 1 - lo, hi_y = r.reference.image.rows - 1 - lo;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d q = predicted * Eigen::Vector3d(pairs[i].cx, pairs[i].cy, 1.0);
+      const double x = q.x() / q.z(), y = q.y() / q.z();
+      if (!(x >= lo && x <= hi_x && y >= lo && y <= hi_y)) {  // (NaN: outside)
+        r.kept[i] = false;
+        ++r.outside_count;
+      }
+    }
+  }
+
+  // Texture outlier rejection (raw current image, reference as sent) of the rest: the
+  // threshold is taken over the pairs that can be right.
   if (params_.outlier_rejection && n > 0) {
     std::vector<TexturePair> tp;
+    std::vector<std::size_t> index;
     tp.reserve(n);
-    for (const auto& p : pairs) tp.push_back({{p.cx, p.cy}, {p.rx, p.ry}});
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!r.kept[i]) continue;
+      tp.push_back({{pairs[i].cx, pairs[i].cy}, {pairs[i].rx, pairs[i].ry}});
+      index.push_back(i);
+    }
     TextureDecision d = texture_reject(current, r.reference.image, tp, params_.texture);
-    r.similarity = std::move(d.similarity);
-    r.kept = std::move(d.kept);
+    for (std::size_t j = 0; j < index.size(); ++j) {
+      r.similarity[index[j]] = d.similarity[j];
+      r.kept[index[j]] = d.kept[j];
+    }
     r.threshold = d.threshold;
   }
 

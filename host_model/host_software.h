@@ -19,6 +19,14 @@ namespace uwme::host {
 enum class Estimator { Dlt, Ransac, Lmeds };
 
 struct HostParams {
+  // Pairs whose predicted position (the prediction this frame's search windows were
+  // centred with, eq. 4.3) lies less than window_margin_px inside the part of the
+  // reference where a correlation window fits ([α, W−1−α] × [α, H−1−α], α = corr_half)
+  // cannot hold the true match: the accelerator clamped their search window into the
+  // image, or the point is not in the reference at all. They are dropped before texture
+  // rejection (kept = false, similarity NaN). A negative margin keeps every pair.
+  int corr_half = 7;
+  double window_margin_px = 2.0;
   bool outlier_rejection = true;
   TextureParams texture;
   Estimator estimator = Estimator::Dlt;
@@ -36,7 +44,8 @@ struct AcceleratorPair {
 struct HostFrameResult {
   ReferenceImage reference;          // what this frame was matched against
   std::vector<double> similarity;    // texture similarity per pair (NaN when rejection is off)
-  std::vector<bool> kept;            // per pair, after outlier rejection
+  std::vector<bool> kept;            // per pair, after the window check and outlier rejection
+  int outside_count = 0;             // pairs dropped by the window check
   double threshold = 0;              // texture threshold (NaN when off)
   int kept_count = 0;
   std::optional<Homography> estimate;  // rHc from the kept pairs, if any

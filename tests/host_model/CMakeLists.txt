@@ -5,4 +5,5 @@ uwme_add_gtest(test_host_model
     test_texture.cpp
     test_mosaic.cpp
     test_controller.cpp
+    test_host_software.cpp
   LIBS uwme_host opencv_imgcodecs)

@@ -1,0 +1,93 @@
+// HostSoftware's window check (host_software.h): pairs whose predicted position lies
+// less than window_margin_px inside the reference's correlation-window area
+// [α, W−1−α] are dropped before texture rejection. Frames are crops of a real image
+// translated by 25 px per frame, so the prediction is known: the identity for frame 1
+// (reference frame 0 just taken), T(25, 0) for frame 2.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "host_model/host_software.h"
+
+namespace uwme::host {
+namespace {
+
+constexpr int kW = 200, kH = 150, kStep = 25;
+
+cv::Mat crop(const cv::Mat& big, int k) { return big(cv::Rect(10 + k * kStep, 20, kW, kH)).clone(); }
+
+// True pairs of frame k against frame 0 at the given current positions.
+std::vector<AcceleratorPair> true_pairs(int k, const std::vector<cv::Point>& at) {
+  std::vector<AcceleratorPair> out;
+  for (const cv::Point& c : at) out.push_back({static_cast<int>(out.size()), c.x, c.y, c.x + k * kStep, c.y, 0});
+  return out;
+}
+
+const std::vector<cv::Point> kInterior = {{40, 40}, {60, 100}, {80, 60}, {100, 110}, {120, 30}, {70, 75}, {50, 120}};
+
+TEST(HostSoftware, PairsPredictedOutsideTheReferenceWindowAreaAreDropped) {
+  const cv::Mat big = cv::imread(std::string(UWME_OPENCV_SAMPLES_DIR) + "/aero1.jpg", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(big.empty());
+  HostParams p;
+  p.corr_half = 7;
+  p.window_margin_px = 2;  // window area for the predicted position: [9, W − 10] × [9, H − 10]
+  p.outlier_rejection = false;
+  p.controller.mode = ReferenceMode::Keyframe;
+  p.controller.overlap_threshold = 0.1;  // frame 0 stays the reference
+  HostSoftware host(p, {kW, kH});
+  host.first_frame(crop(big, 0));
+
+  // Frame 1, prediction = identity: x = 8 and x = 191 fall outside, 9 and 190 inside;
+  // y = 8 outside, y = 140 (= H − 10) inside.
+  std::vector<cv::Point> at = kInterior;
+  for (cv::Point c : {cv::Point(8, 50), cv::Point(9, 50), cv::Point(190, 50), cv::Point(191, 50), cv::Point(60, 8),
+                      cv::Point(60, 140)})
+    at.push_back(c);
+  const HostFrameResult r1 = host.process(1, crop(big, 1), true_pairs(1, at));
+  const std::vector<bool> expected1 = {true, true, true, true, true, true, true, false, true, true, false, false, true};
+  EXPECT_EQ(r1.kept, expected1);
+  EXPECT_EQ(r1.outside_count, 3);
+  ASSERT_TRUE(r1.estimate.has_value());
+  EXPECT_NEAR((*r1.estimate)(0, 2), kStep, 1e-6);
+
+  // Frame 2, prediction = rHc(1) = T(25, 0) (estimated, so not exact to the last bit): a
+  // point at x = 164 is predicted at 189, inside; one at x = 166 at 191, outside.
+  const std::vector<cv::Point> at2 = {{40, 40}, {60, 100}, {80, 60}, {100, 110}, {164, 50}, {166, 50}};
+  const HostFrameResult r2 = host.process(2, crop(big, 2), true_pairs(2, at2));
+  EXPECT_EQ(r2.kept, (std::vector<bool>{true, true, true, true, true, false}));
+  EXPECT_EQ(r2.outside_count, 1);
+}
+
+TEST(HostSoftware, TextureRejectionJudgesOnlyThePairsInsideTheWindowArea) {
+  const cv::Mat big = cv::imread(std::string(UWME_OPENCV_SAMPLES_DIR) + "/aero1.jpg", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(big.empty());
+  HostParams p;
+  p.controller.mode = ReferenceMode::Keyframe;
+  p.controller.overlap_threshold = 0.1;
+  HostSoftware host(p, {kW, kH});
+  const cv::Mat f0 = crop(big, 0), f1 = crop(big, 1);
+  host.first_frame(f0);
+  std::vector<cv::Point> at = kInterior;
+  at.push_back({5, 60});  // outside
+  std::vector<AcceleratorPair> pairs = true_pairs(1, at);
+  pairs[2].rx += 30;  // a wrong match inside
+  const HostFrameResult r = host.process(1, f1, pairs);
+  EXPECT_FALSE(r.kept.back());
+  EXPECT_TRUE(std::isnan(r.similarity.back()));
+  // The decision on the others is texture_reject's on exactly those pairs.
+  std::vector<TexturePair> inside;
+  for (std::size_t i = 0; i + 1 < pairs.size(); ++i)
+    inside.push_back({{pairs[i].cx, pairs[i].cy}, {pairs[i].rx, pairs[i].ry}});
+  const TextureDecision d = texture_reject(f1, f0, inside, p.texture);
+  EXPECT_DOUBLE_EQ(r.threshold, d.threshold);
+  for (std::size_t i = 0; i < inside.size(); ++i) {
+    EXPECT_EQ(r.kept[i], d.kept[i]) << i;
+    EXPECT_DOUBLE_EQ(r.similarity[i], d.similarity[i]) << i;
+  }
+  EXPECT_FALSE(r.kept[2]) << "the wrong match inside is rejected by texture";
+}
+
+}  // namespace
+}  // namespace uwme::host
