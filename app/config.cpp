@@ -119,6 +119,9 @@ std::vector<KeySpec> make_table() {
                  "Estimator of rHc: the normalised 8-unknown DLT of eq. 4.5 on the kept pairs, or OpenCV's RANSAC / "
                  "LMedS for comparison."),
       real_key("host.ransac_threshold", "2", "px", 0.1, 100, "Reprojection threshold for host.homography=ransac."),
+      real_key("host.refine_px", "2", "px", 0, 100,
+               "DLT: after the first estimate drop kept pairs with a residual above max(this, 3 robust σ) and "
+               "estimate again until none is dropped; 0 = off (the thesis' single DLT)."),
       int_key("host.min_pairs", "4", "pairs", 4, 10000,
               "Fewer kept pairs than this: the frame keeps the previous motion (status few_pairs)."),
       bool_key("host.predict", "true",
@@ -129,6 +132,9 @@ std::vector<KeySpec> make_table() {
       real_key("host.overlap_threshold", "0.4", "", 0, 1,
                "A new reference is taken when the current image's overlap with the reference falls below this "
                "fraction of the image."),
+      real_key("host.renew_kept_fraction", "0.5", "", 0, 1,
+               "Mosaic / keyframe references: also a new reference when a frame keeps fewer pairs than this "
+               "fraction of corner.n_points (the reference no longer matches well); 0 = overlap rule only."),
       // --- quality of a run against an independent truth (docs/quality.md) ------------
       real_key("quality.tolerance_px", "2", "px", 0.1, 100,
                "A pair is right when it lies within this distance of the true position (gt.csv beside the input "

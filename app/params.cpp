@@ -40,10 +40,13 @@ host::HostParams host_params(const Config& cfg) {
   h.texture.epsilon = cfg.get_double("host.outlier.epsilon");
   h.estimator = *host::parse_estimator(cfg.get_string("host.homography"));
   h.ransac_threshold_px = cfg.get_double("host.ransac_threshold");
+  h.refine_px = cfg.get_double("host.refine_px");
   h.controller.mode = *host::parse_reference_mode(cfg.get_string("host.reference"));
   h.controller.overlap_threshold = cfg.get_double("host.overlap_threshold");
   h.controller.predict = cfg.get_bool("host.predict");
   h.controller.min_pairs = cfg.get_i("host.min_pairs");
+  h.controller.renew_below_kept =
+      static_cast<int>(std::ceil(cfg.get_double("host.renew_kept_fraction") * cfg.get_i("corner.n_points")));
   return h;
 }
 

@@ -66,10 +66,12 @@ host:
     statistic2: abs_mean
   homography: dlt       # dlt | ransac | lmeds
   ransac_threshold: 2
+  refine_px: 2          # DLT: drop residuals above max(2 px, 3 robust sigma), estimate again (0: off)
   min_pairs: 4
   predict: true
   reference: mosaic     # mosaic | keyframe | previous
   overlap_threshold: 0.4
+  renew_kept_fraction: 0.5  # also a new reference when fewer than this fraction of N pairs are kept
 
 quality:                # against gt.csv beside the input frames, or SIFT + RANSAC (docs/quality.md)
   tolerance_px: 2

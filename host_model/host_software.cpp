@@ -1,5 +1,6 @@
 #include "host_model/host_software.h"
 
+#include <algorithm>
 #include <chrono>
 #include <limits>
 
@@ -54,14 +55,20 @@ HostFrameResult HostSoftware::process(int frame, const cv::Mat& current, const s
   }
 
   std::vector<PointPair> kept_pairs;
+  std::vector<std::size_t> kept_index;
   for (std::size_t i = 0; i < n; ++i)
-    if (r.kept[i])
+    if (r.kept[i]) {
       kept_pairs.push_back({Eigen::Vector2d(pairs[i].cx, pairs[i].cy), Eigen::Vector2d(pairs[i].rx, pairs[i].ry)});
+      kept_index.push_back(i);
+    }
   r.kept_count = static_cast<int>(kept_pairs.size());
 
   if (r.kept_count >= params_.controller.min_pairs) {
     switch (params_.estimator) {
-      case Estimator::Dlt: r.estimate = estimate_homography_dlt(kept_pairs); break;
+      case Estimator::Dlt:
+        r.estimate = estimate_homography_dlt(kept_pairs);
+        if (params_.refine_px > 0) refine(r, kept_pairs, kept_index);
+        break;
       case Estimator::Ransac:
         r.estimate = estimate_homography_robust(kept_pairs, RobustMethod::Ransac, params_.ransac_threshold_px, nullptr);
         break;
@@ -73,6 +80,38 @@ HostFrameResult HostSoftware::process(int frame, const cv::Mat& current, const s
   r.update = controller_.update(frame, current, r.estimate, r.kept_count);
   r.host_wall_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   return r;
+}
+
+void HostSoftware::refine(HostFrameResult& r, std::vector<PointPair>& kept_pairs,
+                          std::vector<std::size_t>& kept_index) const {
+  for (int round = 0; round < 10 && r.estimate; ++round) {
+    std::vector<double> res(kept_pairs.size());
+    for (std::size_t i = 0; i < kept_pairs.size(); ++i)
+      res[i] = (project(*r.estimate, kept_pairs[i].current) - kept_pairs[i].reference).norm();
+    std::vector<double> sorted = res;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+    const double limit = std::max(params_.refine_px, 3.0 * 1.4826 * sorted[sorted.size() / 2]);
+    std::vector<PointPair> keep;
+    std::vector<std::size_t> keep_index;
+    for (std::size_t i = 0; i < kept_pairs.size(); ++i) {
+      if (res[i] <= limit) {
+        keep.push_back(kept_pairs[i]);
+        keep_index.push_back(kept_index[i]);
+      } else {
+        r.kept[kept_index[i]] = false;
+        ++r.refined_out;
+      }
+    }
+    if (keep.size() == kept_pairs.size()) return;
+    kept_pairs = std::move(keep);
+    kept_index = std::move(keep_index);
+    r.kept_count = static_cast<int>(kept_pairs.size());
+    if (r.kept_count < params_.controller.min_pairs) {
+      r.estimate.reset();
+      return;
+    }
+    r.estimate = estimate_homography_dlt(kept_pairs);
+  }
 }
 
 std::optional<Estimator> parse_estimator(const std::string& s) {

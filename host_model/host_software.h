@@ -30,6 +30,10 @@ struct HostParams {
   bool outlier_rejection = true;
   TextureParams texture;
   Estimator estimator = Estimator::Dlt;
+  // DLT only: after the first estimate, drop kept pairs whose reprojection residual
+  // exceeds max(refine_px, 3 robust σ) (σ = 1.4826 · median residual) and estimate
+  // again, until no pair is dropped (at most 10 rounds); refine_px ≤ 0: off.
+  double refine_px = 0;
   double ransac_threshold_px = 2.0;
   ControllerParams controller;
 };
@@ -46,6 +50,7 @@ struct HostFrameResult {
   std::vector<double> similarity;    // texture similarity per pair (NaN when rejection is off)
   std::vector<bool> kept;            // per pair, after the window check and outlier rejection
   int outside_count = 0;             // pairs dropped by the window check
+  int refined_out = 0;               // kept pairs dropped by the residual refinement
   double threshold = 0;              // texture threshold (NaN when off)
   int kept_count = 0;
   std::optional<Homography> estimate;  // rHc from the kept pairs, if any
@@ -65,6 +70,8 @@ class HostSoftware {
   const HostParams& params() const { return params_; }
 
  private:
+  void refine(HostFrameResult& r, std::vector<PointPair>& kept_pairs, std::vector<std::size_t>& kept_index) const;
+
   HostParams params_;
   MosaicController controller_;
 };

@@ -72,7 +72,7 @@ FrameUpdate MosaicController::update(int frame, const cv::Mat& current,
       break;
     case ReferenceMode::Keyframe:
     case ReferenceMode::Mosaic:
-      if (u.overlap < params_.overlap_threshold) {
+      if (u.overlap < params_.overlap_threshold || (usable && kept_pairs < params_.renew_below_kept)) {
         cv::Mat img = params_.mode == ReferenceMode::Keyframe
                           ? grey_copy(current)
                           : mosaic_.cut(u.mHc, current.size(), grey_copy(current));

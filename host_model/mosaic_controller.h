@@ -21,6 +21,9 @@ struct ControllerParams {
   double overlap_threshold = 0.4;  // a new reference when overlap_fraction < this
   bool predict = true;             // a-priori rHc for the next frame; identity if false
   int min_pairs = 4;               // fewer kept pairs: the frame is not used
+  // Mosaic / Keyframe: also a new reference when a usable frame kept fewer pairs than
+  // this (the reference has stopped working for matching, whatever the overlap); 0: off.
+  int renew_below_kept = 0;
 };
 
 struct ReferenceImage {

@@ -159,6 +159,27 @@ TEST(HostController, PredictionIsTheChainedPreviousMotionAndIdentityAfterASwitch
   }
 }
 
+TEST(HostController, FewKeptPairsRenewTheReferenceWhenAsked) {
+  // Overlap stays above the threshold (one step: 7/8), so only renew_below_kept acts.
+  Sequence s;
+  ASSERT_TRUE(s.ok());
+  for (int renew : {0, 20}) {
+    ControllerParams p;
+    p.mode = ReferenceMode::Keyframe;
+    p.renew_below_kept = renew;
+    MosaicController c(p, {kW, kH});
+    c.start(s.frame(0));
+    const FrameUpdate u1 = c.update(1, s.frame(1), c.reference().mHr.inverse() * Sequence::mHc(1), 30);
+    EXPECT_FALSE(u1.new_reference) << "30 kept pairs are enough";
+    const FrameUpdate u2 = c.update(2, s.frame(2), c.reference().mHr.inverse() * Sequence::mHc(2), 19);
+    EXPECT_EQ(u2.new_reference, renew > 0);
+    EXPECT_EQ(c.reference().frame, renew > 0 ? 2 : 0);
+    // A frame that is not usable (fewer than min_pairs) never renews: its pose is a guess.
+    const FrameUpdate u3 = c.update(3, s.frame(3), c.reference().mHr.inverse() * Sequence::mHc(3), 3);
+    EXPECT_FALSE(u3.new_reference);
+  }
+}
+
 TEST(HostController, FewPairsKeepsThePreviousMotionAndLeavesTheMosaicAlone) {
   Sequence s;
   ASSERT_TRUE(s.ok());

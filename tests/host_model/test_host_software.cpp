@@ -89,5 +89,44 @@ TEST(HostSoftware, TextureRejectionJudgesOnlyThePairsInsideTheWindowArea) {
   EXPECT_FALSE(r.kept[2]) << "the wrong match inside is rejected by texture";
 }
 
+TEST(HostSoftware, ResidualRefinementDropsWhatTheFirstDltCouldNotExplain) {
+  // Texture rejection off, 30 true pairs of a 25 px translation on a grid and three
+  // gross outliers (as many pairs as a frame keeps): one DLT is pulled off; the
+  // refinement drops the three and recovers T(25, 0).
+  const cv::Mat big = cv::imread(std::string(UWME_OPENCV_SAMPLES_DIR) + "/aero1.jpg", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(big.empty());
+  std::vector<cv::Point> at;
+  for (int y = 20; y <= 130; y += 22)
+    for (int x = 20; x <= 160; x += 35) at.push_back({x, y});
+  ASSERT_EQ(at.size(), 30u);
+  std::vector<AcceleratorPair> pairs = true_pairs(1, at);
+  pairs[3].rx += 12;
+  pairs[8].ry -= 9;
+  pairs[20].rx -= 7;
+  for (double refine : {0.0, 2.0}) {
+    HostParams p;
+    p.outlier_rejection = false;
+    p.refine_px = refine;
+    HostSoftware host(p, {kW, kH});
+    host.first_frame(crop(big, 0));
+    const HostFrameResult r = host.process(1, crop(big, 1), pairs);
+    ASSERT_TRUE(r.estimate.has_value());
+    Homography truth = Homography::Identity();
+    truth(0, 2) = kStep;
+    const double err = mean_corner_error(*r.estimate, truth, {kW, kH});
+    if (refine == 0) {
+      EXPECT_GT(err, 0.5) << "a single DLT is pulled by the outliers";
+      EXPECT_EQ(r.kept_count, 30);
+    } else {
+      EXPECT_LT(err, 1e-6);
+      EXPECT_EQ(r.refined_out, 3);
+      EXPECT_EQ(r.kept_count, 27);
+      EXPECT_FALSE(r.kept[3]);
+      EXPECT_FALSE(r.kept[8]);
+      EXPECT_FALSE(r.kept[20]);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace uwme::host
