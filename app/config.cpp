@@ -129,6 +129,10 @@ std::vector<KeySpec> make_table() {
       choice_key("host.reference", "mosaic", {"mosaic", "keyframe", "previous"},
                  "Next reference image: cut from the mosaic when the overlap falls below the threshold (the thesis' "
                  "controller), the raw image of the frame last added (same rule), or always the previous frame."),
+      real_key("host.cpu_speedup", "60", "×", 1, 1e6,
+               "Host CPU model: how much faster the host is than the thesis' AMD K7 1300 MHz of table 6.9 (0.34 s "
+               "outlier rejection, 0.06 s motion estimation, 0.21 s mosaic per 420×288 frame). In the RTL model the "
+               "host's reply goes down that modelled time after the frame's results."),
       real_key("host.overlap_threshold", "0.4", "", 0, 1,
                "A new reference is taken when the current image's overlap with the reference falls below this "
                "fraction of the image."),

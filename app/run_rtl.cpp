@@ -136,6 +136,7 @@ void register_rtl_model() {
       reply.has_reference = next.has_reference;
       reply.reference = next.image;
       reply.prediction = next.prediction;
+      reply.host_time = sc_core::sc_time(session.last_host_cpu_us(), sc_core::SC_US);
       return reply;
     };
 
@@ -274,6 +275,7 @@ void register_rtl_model() {
         add(k, "image_up", m.image_up_start_us, m.image_up_end_us);
       }
     }
+    for (const tb::HostInterval& h : bench.host_intervals()) add(h.frame, "host", h.start_us, h.end_us);
     if (!schedule.empty()) {
       write_schedule_csv(options.out / "schedule.csv", schedule);
       ScheduleStyle style;

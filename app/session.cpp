@@ -27,7 +27,9 @@ RunSession::RunSession(const Config& cfg, const std::filesystem::path& out_dir, 
       period_us_(1e6 / cfg.get_double("video.fps")),
       predict_(cfg.get_bool("host.predict")),
       quality_({cfg.get_double("quality.tolerance_px"), cfg.get_bool("quality.sift")},
-               input.empty() ? std::vector<cv::Matx33d>{} : QualityMeter::ground_truth_of(input), out_dir, size) {}
+               input.empty() ? std::vector<cv::Matx33d>{} : QualityMeter::ground_truth_of(input), out_dir, size),
+      cpu_model_{cfg.get_double("host.cpu_speedup")},
+      size_(size) {}
 
 NextReference RunSession::next_reference() const {
   NextReference r;
@@ -48,6 +50,8 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
 
   FrameRow row;
   row.frame = k;
+  const host::HostCpuTime cpu = cpu_model_.frame_time(size_);
+  last_host_cpu_us_ = 0;
   row.corners = acc.corners;
   if (acc.dropped) {
     row.status = "dropped";
@@ -57,6 +61,7 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
     host_.first_frame(image);
     host_started_ = true;
     row.status = "initial";
+    last_host_cpu_us_ = cpu.mosaic_us;
   } else {
     const host::HostFrameResult hr = host_.process(k, image, acc.pairs);
     row.ref_frame = hr.reference.frame;
@@ -86,6 +91,10 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
     quality_.frame(k, image, acc.pairs, hr);
     totals_.outside_window += hr.outside_count;
     totals_.host_wall_us += hr.host_wall_us;
+    totals_.host_cpu.outlier_us += cpu.outlier_us;
+    totals_.host_cpu.estimate_us += cpu.estimate_us;
+    totals_.host_cpu.mosaic_us += cpu.mosaic_us;
+    last_host_cpu_us_ = cpu.total_us();
     totals_.match_points += acc.corners;
     ++totals_.matched_frames;
   }
@@ -127,7 +136,15 @@ void RunSession::finish(const std::string& model, double wall_s, bool interrupte
         {"us_max", t.frame_us_max},
         {"budget_us", period_us_},
         {"frames_within_budget", t.frames_budget_met}}},
-      {"host", {{"wall_us_per_frame", t.matched_frames ? t.host_wall_us / t.matched_frames : 0.0}}}};
+      {"host",
+       {{"wall_us_per_frame", t.matched_frames ? t.host_wall_us / t.matched_frames : 0.0},
+        // The CPU model (host.cpu_speedup, thesis table 6.9 scaled), per processed frame.
+        {"model",
+         {{"cpu_speedup_vs_k7_1300", cpu_model_.speedup},
+          {"outlier_us", t.host_cpu.outlier_us / matched},
+          {"estimate_us", t.host_cpu.estimate_us / matched},
+          {"mosaic_us", t.host_cpu.mosaic_us / matched},
+          {"us_per_frame", t.host_cpu.total_us() / matched}}}}}};
   if (stages.is_object()) st.merge_patch(stages);  // (a null patch would replace everything)
   r["stages"] = st;
   r["sim"] = {{"model", model},

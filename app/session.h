@@ -16,6 +16,7 @@
 #include "app/input.h"
 #include "app/outputs.h"
 #include "app/quality.h"
+#include "host_model/cpu_model.h"
 #include "host_model/host_software.h"
 #include "reference_model/accelerator.h"
 #include "reference_model/prediction.h"
@@ -55,6 +56,10 @@ class RunSession {
   void record_frame(int k, const cv::Mat& image, const AcceleratorOutput& acc, const FrameTimingRow& timing,
                     const FrameNotes& notes);
   int frames() const { return totals_.frames; }
+  // The modelled host CPU time of the frame record_frame() last handled (host.cpu_speedup;
+  // 0 for a dropped frame, only the mosaic for the first): how long after the frame's
+  // results the host's reply goes down in a timed model.
+  double last_host_cpu_us() const { return last_host_cpu_us_; }
 
   // The report (and mosaic) at the end; `sim` is merged into report.json's "sim" block,
   // `stages` into "stages".
@@ -70,6 +75,7 @@ class RunSession {
     int frames = 0, frames_budget_met = 0;
     long long corners = 0, pairs = 0, kept = 0, outside_window = 0;
     double corner_us = 0, match_us = 0, pci_us = 0, frame_us_sum = 0, frame_us_max = 0, host_wall_us = 0;
+    host::HostCpuTime host_cpu;  // modelled, summed over the frames the host processed
     long long match_points = 0;
     int matched_frames = 0;
     int converted_colour = 0, scaled_depth = 0, resized = 0;
@@ -85,6 +91,9 @@ class RunSession {
   bool host_started_ = false;
   Totals totals_;
   QualityMeter quality_;
+  host::HostCpuModel cpu_model_;
+  cv::Size size_;
+  double last_host_cpu_us_ = 0;
 };
 
 }  // namespace uwme::app

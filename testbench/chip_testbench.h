@@ -60,6 +60,15 @@ struct HostReply {
   bool has_reference = false;
   cv::Mat reference;               // CV_8UC1, width x height
   FixedHomography prediction = FixedHomography::identity();
+  // The host CPU's (modelled) time for this frame: the command goes down this much after
+  // the frame's results were read.
+  sc_core::sc_time host_time = sc_core::SC_ZERO_TIME;
+};
+
+// When the host worked on a frame (simulated time, µs).
+struct HostInterval {
+  int frame = -1;
+  double start_us = 0, end_us = 0;
 };
 
 class ChipTestbench : public sc_core::sc_module {
@@ -78,6 +87,7 @@ class ChipTestbench : public sc_core::sc_module {
 
   int frames_in() const { return frames_in_; }
   int frames_out() const { return frames_out_; }
+  const std::vector<HostInterval>& host_intervals() const { return host_intervals_; }
   const std::string& error() const { return error_; }  // watchdog / protocol error, empty if none
   bool done() const { return done_; }
   const sc_core::sc_event& done_event() const { return done_event_; }
@@ -88,6 +98,7 @@ class ChipTestbench : public sc_core::sc_module {
   void host_thread();
   ChipFrame read_frame(int k);
   void send_command(const HostReply& reply);
+  std::vector<HostInterval> host_intervals_;
 
   ChipTestbenchConfig config_;
   NextFrame next_frame_;

@@ -2,9 +2,11 @@
 // pairs as the reference model, the cycle anchors in report.json measured, the
 // schedule, and waveforms that GTKWave's tools read.
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -83,6 +85,49 @@ TEST(CliRtl, PairsEqualTheReferenceModelAndAnchorsAreMeasured) {
     EXPECT_GT(report["memory"][mem]["words_read"].get<long long>(), 0) << mem;
   EXPECT_TRUE(fs::exists(rtl / "schedule.csv"));
   EXPECT_TRUE(fs::exists(rtl / "schedule.png"));
+}
+
+TEST(CliRtl, HostCpuModelDelaysTheReplyAndASlowHostMakesTheBoardDropFrames) {
+  // host.cpu_speedup scales thesis table 6.9 (0.34 + 0.06 + 0.21 s per 420x288 frame on
+  // a K7-1300): the host lane of schedule.csv lasts exactly that, from the moment the
+  // frame's image is up. At 20x (30.5 ms) the reference for the next frame comes too
+  // late and the board drops frames; at 60x (10.2 ms, the default) it does not.
+  for (const double speedup : {60.0, 20.0}) {
+    const fs::path out = temp_dir("host_cpu_" + std::to_string(static_cast<int>(speedup)));
+    const auto r = run_uwme_sim("run --model rtl --quiet --frames 6 --input '" + kDefault.string() + "' --out '" +
+                                out.string() + "' --set host.cpu_speedup=" + std::to_string(speedup));
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::map<int, bool> dropped_frame;
+    for (const std::string& line : lines(out / "frames.csv"))
+      if (!line.empty() && std::isdigit(static_cast<unsigned char>(line[0])))
+        dropped_frame[std::stoi(line)] = line.find(",dropped") != std::string::npos;
+    std::map<int, double> image_up_end;
+    int host_rows = 0;
+    for (const std::string& line : lines(out / "schedule.csv")) {
+      std::stringstream ss(line);
+      std::string frame, stage, t0, t1;
+      std::getline(ss, frame, ',');
+      std::getline(ss, stage, ',');
+      std::getline(ss, t0, ',');
+      std::getline(ss, t1, ',');
+      if (stage == "image_up") image_up_end[std::stoi(frame)] = std::stod(t1);
+      if (stage != "host") continue;
+      ++host_rows;
+      const int k = std::stoi(frame);
+      // Frame 0: the mosaic only; a dropped frame: nothing to do.
+      const double expected = dropped_frame[k] ? 0.0 : (k == 0 ? 210e3 : 610e3) / speedup;
+      EXPECT_NEAR(std::stod(t1) - std::stod(t0), expected, 1e-3) << "frame " << k;
+      if (dropped_frame[k]) continue;
+      ASSERT_TRUE(image_up_end.count(k)) << k;
+      EXPECT_GE(std::stod(t0), image_up_end[k]);
+      EXPECT_LT(std::stod(t0) - image_up_end[k], 5.0) << "the host starts when the image is up";
+    }
+    EXPECT_GE(host_rows, 4);
+    int dropped = 0;
+    for (const auto& [k, d] : dropped_frame) dropped += d;
+    if (speedup == 60.0) EXPECT_EQ(dropped, 0);
+    else EXPECT_GT(dropped, 0);
+  }
 }
 
 TEST(CliRtl, VcdWindowAndScopesWithGtkwaveSaveFile) {
