@@ -7,7 +7,8 @@ add_library(uwme_app
   quality.cpp
   run.cpp
   session.cpp
-  schedule.cpp)
+  schedule.cpp
+  viz.cpp)
 target_include_directories(uwme_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uwme_app PUBLIC uwme_reference uwme_host uwme_stimuli
   opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_features2d opencv_calib3d

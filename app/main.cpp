@@ -160,7 +160,7 @@ int main(int argc, char** argv) {
   std::string input, out, config_file, model, vcd;
   std::vector<std::string> sets;
   long long frames = -1;
-  bool quiet = false;
+  bool quiet = false, verbose = false, viz = false;
   run->add_option("--input", input, "Folder of images (name order) or a video file")->required();
   run->add_option("--out", out, "Output folder")->required();
   run->add_option("--config", config_file, "YAML configuration (defaults: configs/default.yaml)");
@@ -169,6 +169,9 @@ int main(int argc, char** argv) {
   run->add_option("--frames", frames, "Process at most N frames (overrides sim.frames)");
   run->add_option("--vcd", vcd, "Write a VCD waveform (RTL model)");
   run->add_flag("--quiet", quiet, "No progress output");
+  run->add_flag("--verbose", verbose, "One line per frame on stderr (corners, pairs, kept, status, frame time)");
+  run->add_flag("--viz", viz, "Per-frame pictures in OUT/viz: match vectors (kept green, rejected red) and the "
+                              "stage timeline against the frame period");
 
   // stimuli
   auto* stim = app.add_subcommand("stimuli", "Write synthetic underwater sequences with exact ground truth");
@@ -228,6 +231,8 @@ int main(int argc, char** argv) {
       options.out = out;
       if (!vcd.empty()) options.vcd = vcd;
       options.quiet = quiet;
+      options.verbose = verbose;
+      options.viz = viz;
       uwme::app::install_stop_handlers();
       return uwme::app::run_command(cfg, options);
     }

@@ -32,7 +32,7 @@ int run_reference(const Config& cfg, const RunOptions& options, FrameSource& sou
   if (options.vcd) throw ConfigError("--vcd: waveforms come from the RTL model (--model rtl), not the reference model");
   const long long max_frames = cfg.get_int("sim.frames");
   timing::FrameTimingInputs ti = timing_inputs(cfg);
-  const ProgressLine progress(options.quiet, source.size_hint());
+  const ProgressLine progress(options.quiet || options.verbose, source.size_hint());
   for (int k = 0; max_frames == 0 || k < max_frames; ++k) {
     if (const int sig = g_stop_signal.load()) return 128 + sig;
     std::optional<cv::Mat> frame;
@@ -66,14 +66,21 @@ int run_reference(const Config& cfg, const RunOptions& options, FrameSource& sou
 
 }  // namespace
 
-ProgressLine::ProgressLine(bool quiet, long long total) : enabled_(!quiet && ::isatty(STDERR_FILENO)), total_(total) {}
+ProgressLine::ProgressLine(bool quiet, long long total)
+    : enabled_(!quiet && ::isatty(STDERR_FILENO)), total_(total), start_(std::chrono::steady_clock::now()) {}
 ProgressLine::~ProgressLine() {
   if (enabled_ && shown_) std::fputc('\n', stderr);
 }
 void ProgressLine::update(int frames) const {
   if (!enabled_) return;
   shown_ = true;
-  std::fprintf(stderr, "\ruwme-sim: frame %d%s", frames, total_ > 0 ? fmt::format("/{}", total_).c_str() : "");
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double fps = s > 0 ? frames / s : 0.0;
+  std::string line = fmt::format("\ruwme-sim: frame {}", frames);
+  if (total_ > 0) line += fmt::format("/{}", total_);
+  line += fmt::format(", {:.1f} frames/s", fps);
+  if (total_ > 0 && fps > 0) line += fmt::format(", ETA {:.0f} s", std::max(0.0, (total_ - frames) / fps));
+  std::fprintf(stderr, "%s   ", line.c_str());
 }
 
 void register_model(const std::string& name, ModelRunner runner) { model_registry()[name] = std::move(runner); }
@@ -111,6 +118,8 @@ int run_command(const Config& cfg, const RunOptions& options) {
   const cv::Size size(cfg.get_i("video.width"), cfg.get_i("video.height"));
   FrameSource source(options.input, size, cfg.get_bool("video.resize"));
   RunSession session(cfg, options.out, size, options.input);
+  if (options.viz) session.enable_viz();
+  if (options.verbose) session.enable_verbose();
 
   const auto t0 = std::chrono::steady_clock::now();
   std::string error;

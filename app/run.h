@@ -2,6 +2,7 @@
 // `uwme-sim run`: camera → accelerator view → host → next reference, frame by frame,
 // with the outputs of SPEC §9.
 #include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -19,6 +20,8 @@ struct RunOptions {
   std::filesystem::path out;
   std::optional<std::string> vcd;
   bool quiet = false;
+  bool verbose = false;  // one line per frame on stderr
+  bool viz = false;      // per-frame pictures in OUT/viz
 };
 
 // Set by SIGINT/SIGTERM: the run finishes the current frame, writes its outputs with
@@ -39,6 +42,7 @@ class ProgressLine {
  private:
   bool enabled_;
   long long total_;
+  std::chrono::steady_clock::time_point start_;
   mutable bool shown_ = false;
 };
 

@@ -85,7 +85,7 @@ void register_rtl_model() {
     if (sc_core::sc_get_status() != sc_core::SC_ELABORATION || sc_core::sc_get_curr_simcontext()->elaboration_done())
       throw std::logic_error("the RTL model elaborates once per process");
     const long long max_frames = cfg.get_int("sim.frames");
-    const ProgressLine progress(options.quiet, source.size_hint());
+    const ProgressLine progress(options.quiet || options.verbose, source.size_hint());
     std::deque<FrameNotes> pending_notes;  // per frame that entered the board, oldest first
     int status = 0;
     int entered = 0;

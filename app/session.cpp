@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include "app/params.h"
 #include "reference_model/bit_widths.h"
@@ -29,7 +30,8 @@ RunSession::RunSession(const Config& cfg, const std::filesystem::path& out_dir, 
       quality_({cfg.get_double("quality.tolerance_px"), cfg.get_bool("quality.sift")},
                input.empty() ? std::vector<cv::Matx33d>{} : QualityMeter::ground_truth_of(input), out_dir, size),
       cpu_model_{cfg.get_double("host.cpu_speedup")},
-      size_(size) {}
+      size_(size),
+      out_dir_(out_dir) {}
 
 NextReference RunSession::next_reference() const {
   NextReference r;
@@ -50,6 +52,7 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
 
   FrameRow row;
   row.frame = k;
+  std::vector<PairFate> hr_fates;
   const host::HostCpuTime cpu = cpu_model_.frame_time(size_);
   last_host_cpu_us_ = 0;
   row.corners = acc.corners;
@@ -64,6 +67,8 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
     last_host_cpu_us_ = cpu.mosaic_us;
   } else {
     const host::HostFrameResult hr = host_.process(k, image, acc.pairs);
+    for (std::size_t i = 0; i < acc.pairs.size(); ++i)
+      hr_fates.push_back(hr.kept[i] ? PairFate::Kept : hr.outside[i] ? PairFate::OutsideWindow : PairFate::Rejected);
     row.ref_frame = hr.reference.frame;
     row.ref_source = hr.reference.source;
     row.pairs = static_cast<int>(acc.pairs.size());
@@ -105,6 +110,11 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
   row.budget_met = timing.frame_us <= period_us_;
   out_.write_frame(row);
   out_.flush();
+  if (viz_) write_viz(k, image, acc, hr_fates, timing, row.status);
+  if (verbose_)
+    std::fprintf(stderr, "frame %d: %d corners, %d pairs, %d kept, %s, accelerator %.2f ms, host %.2f ms (model)\n", k,
+                 row.corners, row.pairs, row.kept, row.status.c_str(), timing.frame_us / 1000.0,
+                 last_host_cpu_us_ / 1000.0);
 
   ++totals_.frames;
   totals_.frames_budget_met += row.budget_met;
@@ -117,6 +127,28 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
   totals_.frame_us_sum += timing.frame_us;
   totals_.frame_us_max = std::max(totals_.frame_us_max, timing.frame_us);
   totals_.status[row.status]++;
+}
+
+void RunSession::write_viz(int k, const cv::Mat& image, const AcceleratorOutput& acc,
+                           const std::vector<PairFate>& fates, const FrameTimingRow& timing,
+                           const std::string& status) const {
+  const std::filesystem::path dir = out_dir_ / "viz";
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  const std::string caption = fmt::format("frame {} ({}): accelerator {:.2f} ms{}, host {:.2f} ms (model)", k, status,
+                                          timing.frame_us / 1000.0, timing.frame_us <= period_us_ ? " fits" : " LATE",
+                                          last_host_cpu_us_ / 1000.0);
+  const std::filesystem::path match = dir / fmt::format("match_{:04d}.png", k);
+  if (!cv::imwrite(match.string(), draw_match_overlay(image, acc.pairs, fates, caption)))
+    throw std::runtime_error(match.string() + ": cannot write");
+  std::vector<TimelineBar> bars = {{"corner det.", timing.corner_us}, {"matching", timing.match_us},
+                                   {"PCI", timing.pci_us}};
+  const double waits = timing.frame_us - timing.corner_us - timing.match_us - timing.pci_us;
+  if (waits > 0) bars.push_back({"fetch, waits", waits});
+  bars.push_back({"host (model)", last_host_cpu_us_});
+  const std::filesystem::path tl = dir / fmt::format("timeline_{:04d}.png", k);
+  if (!cv::imwrite(tl.string(), draw_frame_timeline(bars, period_us_, caption)))
+    throw std::runtime_error(tl.string() + ": cannot write");
 }
 
 void RunSession::finish(const std::string& model, double wall_s, bool interrupted, const std::string& error,

@@ -16,6 +16,7 @@
 #include "app/input.h"
 #include "app/outputs.h"
 #include "app/quality.h"
+#include "app/viz.h"
 #include "host_model/cpu_model.h"
 #include "host_model/host_software.h"
 #include "reference_model/accelerator.h"
@@ -56,6 +57,10 @@ class RunSession {
   void record_frame(int k, const cv::Mat& image, const AcceleratorOutput& acc, const FrameTimingRow& timing,
                     const FrameNotes& notes);
   int frames() const { return totals_.frames; }
+  // --viz: per-frame pictures in OUT/viz (app/viz.h).
+  void enable_viz() { viz_ = true; }
+  // --verbose: one line per frame on stderr.
+  void enable_verbose() { verbose_ = true; }
   // The modelled host CPU time of the frame record_frame() last handled (host.cpu_speedup;
   // 0 for a dropped frame, only the mosaic for the first): how long after the frame's
   // results the host's reply goes down in a timed model.
@@ -82,6 +87,9 @@ class RunSession {
     std::map<std::string, int> status;
   };
 
+  void write_viz(int k, const cv::Mat& image, const AcceleratorOutput& acc, const std::vector<PairFate>& fates,
+                 const FrameTimingRow& timing, const std::string& status) const;
+
   const Config& cfg_;
   RunOutputs out_;
   AcceleratorParams acc_;
@@ -94,6 +102,8 @@ class RunSession {
   host::HostCpuModel cpu_model_;
   cv::Size size_;
   double last_host_cpu_us_ = 0;
+  bool viz_ = false, verbose_ = false;
+  std::filesystem::path out_dir_;
 };
 
 }  // namespace uwme::app

@@ -19,6 +19,7 @@ HostFrameResult HostSoftware::process(int frame, const cv::Mat& current, const s
 
   // Window check: is the predicted position far enough inside the reference?
   r.kept.assign(n, true);
+  r.outside.assign(n, false);
   r.similarity.assign(n, std::numeric_limits<double>::quiet_NaN());
   r.threshold = std::numeric_limits<double>::quiet_NaN();
   if (params_.window_margin_px >= 0 && !r.reference.image.empty()) {
@@ -30,6 +31,7 @@ HostFrameResult HostSoftware::process(int frame, const cv::Mat& current, const s
       const double x = q.x() / q.z(), y = q.y() / q.z();
       if (!(x >= lo && x <= hi_x && y >= lo && y <= hi_y)) {  // (NaN: outside)
         r.kept[i] = false;
+        r.outside[i] = true;
         ++r.outside_count;
       }
     }

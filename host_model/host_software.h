@@ -49,6 +49,7 @@ struct HostFrameResult {
   ReferenceImage reference;          // what this frame was matched against
   std::vector<double> similarity;    // texture similarity per pair (NaN when rejection is off)
   std::vector<bool> kept;            // per pair, after the window check and outlier rejection
+  std::vector<bool> outside;         // per pair: dropped by the window check
   int outside_count = 0;             // pairs dropped by the window check
   int refined_out = 0;               // kept pairs dropped by the residual refinement
   double threshold = 0;              // texture threshold (NaN when off)

@@ -278,6 +278,37 @@ TEST(Cli, SiftRatingAgreesWithGroundTruth) {
   EXPECT_NEAR(q.at("sift").at("agreement").get<double>(), q.at("ground_truth").at("precision").get<double>(), 0.03);
 }
 
+TEST(Cli, VizWritesOverlaysAndTimelinesAndVerboseOneLinePerFrame) {
+  const fs::path out = temp_dir("viz");
+  const auto r = run_uwme_sim(run_args(sequence_dir(), out, "--frames 3 --viz --verbose"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (int k = 0; k < 3; ++k) {
+    const cv::Mat match = cv::imread((out / "viz" / cv::format("match_%04d.png", k)).string(), cv::IMREAD_COLOR);
+    ASSERT_FALSE(match.empty()) << k;
+    EXPECT_EQ(match.cols, 2 * 420);  // twice the frame, a caption bar on top
+    EXPECT_EQ(match.rows, 2 * 288 + 22);
+    EXPECT_FALSE(cv::imread((out / "viz" / cv::format("timeline_%04d.png", k)).string()).empty()) << k;
+  }
+  // Frame 1 keeps pairs (pairs.csv), so its overlay has green (kept) vectors.
+  const cv::Mat m1 = cv::imread((out / "viz" / "match_0001.png").string(), cv::IMREAD_COLOR);
+  int green = 0;
+  for (int y = 22; y < m1.rows; ++y)
+    for (int x = 0; x < m1.cols; ++x) {
+      const cv::Vec3b p = m1.at<cv::Vec3b>(y, x);
+      green += p[1] > 150 && p[0] < 100 && p[2] < 100;
+    }
+  EXPECT_GT(green, 50);
+  // --verbose: one line per frame, with the status frames.csv has.
+  const auto frames = read_csv(out / "frames.csv");
+  std::stringstream err(r.err);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(err, l);)
+    if (l.rfind("frame ", 0) == 0) lines.push_back(l);
+  ASSERT_EQ(lines.size(), 3u) << r.err;
+  const int status = column(frames[0], "status");
+  for (int k = 0; k < 3; ++k) EXPECT_NE(lines[k].find(", " + frames[k + 1][status] + ","), std::string::npos) << lines[k];
+}
+
 TEST(Cli, FramesOptionLimitsTheRun) {
   const fs::path out = temp_dir("frames");
   const auto r = run_uwme_sim(run_args(sequence_dir(), out, "--frames 3"));
