@@ -3,7 +3,7 @@
 # build/), then runs the simulator on the shipped default sequence.
 #
 # Usage: scripts/demo.sh
-# Outputs: out/demo/{frames.csv,pairs.csv,report.json,mosaic.png,schedule.csv,schedule.png,waves.vcd,waves.gtkw}
+# Outputs: out/demo/{frames.csv,pairs.csv,quality.csv,report.json,mosaic.png,schedule.csv,schedule.png,viz/,waves.vcd,waves.gtkw}
 set -euo pipefail
 
 UWME_SCRIPT_NAME="demo.sh"
@@ -31,9 +31,9 @@ out="out/demo"
 mkdir -p "$out"
 # The default model (configs/default.yaml: rtl): the whole board simulated, with the
 # first frame after the initial one recorded as a VCD for GTKWave.
-uwme_info "running: $sim run --input $input --out $out --vcd $out/waves.vcd --set trace.start_frame=1"
+uwme_info "running: $sim run --input $input --out $out --viz --vcd $out/waves.vcd --set trace.start_frame=1"
 rc=0
-"$sim" run --input "$input" --out "$out" --vcd "$out/waves.vcd" --set trace.start_frame=1 \
+"$sim" run --input "$input" --out "$out" --viz --vcd "$out/waves.vcd" --set trace.start_frame=1 \
   --set 'trace.scopes=tb.accelerator.corner_detector,tb.accelerator.address_generator,tb.accelerator.matcher,tb.accelerator.board' \
   || rc=$?
 if ((rc != 0)); then
@@ -42,7 +42,7 @@ if ((rc != 0)); then
 fi
 
 uwme_info "done; outputs in $UWME_ROOT/$out:"
-for f in frames.csv pairs.csv report.json mosaic.png schedule.png waves.vcd waves.gtkw; do
+for f in frames.csv pairs.csv quality.csv report.json mosaic.png schedule.png viz/match_0001.png viz/timeline_0001.png waves.vcd waves.gtkw; do
   if [[ -f "$out/$f" ]]; then
     printf '  %s\n' "$out/$f"
   else
