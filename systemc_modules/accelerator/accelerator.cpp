@@ -199,6 +199,7 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, const AcceleratorC
   ag.buf_sel_o(buf_sel);
   ag.buf_addr_o(buf_addr);
   ag.buf_data_o(buf_data);
+  ag.buf_count_o(buf_count);
   ag.start_o(start);
   ag.point_cx_o(point_cx);
   ag.point_cy_o(point_cy);
@@ -214,6 +215,7 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, const AcceleratorC
   matcher.buf_sel_i(buf_sel);
   matcher.buf_addr_i(buf_addr);
   matcher.buf_data_i(buf_data);
+  matcher.buf_count_i(buf_count);
   matcher.start_i(start);
   matcher.point_cx_i(point_cx);
   matcher.point_cy_i(point_cy);

@@ -111,7 +111,8 @@ class Accelerator : public sc_core::sc_module {
   sig<bool> buf_we{"buf_we"}, buf_sel{"buf_sel"}, start{"start"}, match_ready{"match_ready"}, frame_done{"frame_done"};
   sig<std::uint16_t> buf_addr{"buf_addr"}, point_cx{"point_cx"}, point_cy{"point_cy"}, search_cx{"search_cx"},
       search_cy{"search_cy"};
-  sig<std::uint8_t> buf_data{"buf_data"};
+  sig<std::uint32_t> buf_data{"buf_data"};  // up to 4 pixels, byte 0 at buf_addr
+  sig<std::uint8_t> buf_count{"buf_count"};  // 1..4 valid bytes of buf_data
   // Matcher -> board.
   sig<bool> matcher_rst{"matcher_rst"}, matcher_busy{"matcher_busy"}, matcher_done{"matcher_done"},
       result_valid{"result_valid"}, result_ready{"result_ready"}, result_found{"result_found"},

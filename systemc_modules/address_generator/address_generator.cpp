@@ -241,16 +241,17 @@ void AddressGenerator::on_fc_clock() {
     in_frame_ = true;
     const Entry& e = fifo_[rptr_ % depth];
     if (!e.command) {
-      if (lane_ < 0) lane_ = e.lo;
+      // The whole entry in one write: lanes lo..hi shifted down to byte 0, the bytes
+      // above count cleared.
+      const unsigned count = static_cast<unsigned>(e.hi - e.lo) + 1u;
+      const std::uint32_t mask = count >= 4 ? 0xFFFFFFFFu : (1u << (8 * count)) - 1u;
       we = true;
       buf_sel_o.write(e.sel);
-      buf_addr_o.write(static_cast<std::uint16_t>(e.addr + (lane_ - e.lo)));
-      buf_data_o.write(static_cast<std::uint8_t>(e.data >> (8 * lane_)));
+      buf_addr_o.write(e.addr);
+      buf_data_o.write((e.data >> (8 * e.lo)) & mask);
+      buf_count_o.write(static_cast<std::uint8_t>(count));
       ++load_cycles_;
-      if (++lane_ > e.hi) {
-        lane_ = -1;
-        ++rptr_;
-      }
+      ++rptr_;
     } else if (ready) {
       start = true;
       point_cx_o.write(e.cx);
@@ -327,6 +328,7 @@ void AddressGenerator::trace(sc_core::sc_trace_file* tf) const {
   t(buf_sel_o, "buf_sel_o");
   t(buf_addr_o, "buf_addr_o");
   t(buf_data_o, "buf_data_o");
+  t(buf_count_o, "buf_count_o");
   t(start_o, "start_o");
   t(point_cx_o, "point_cx_o");
   t(point_cy_o, "point_cy_o");

@@ -24,16 +24,25 @@
 //   delay of each synchroniser, signals `cdc_wptr`, `cdc_rptr`). The write side issues a
 //   burst only when the FIFO (as its synchronised read pointer shows it) has room for
 //   every word in flight plus the burst plus one command entry.
-//   The load side drains one pixel (byte lane) per fc clock into the matcher, so a
-//   point costs n² + (2p+1)² fc clocks of loading, far less than T_PE (eq. 6.14).
+//   The load side drains one FIFO entry per fc clock into the matcher: the lanes lo..hi
+//   of one SDRAM word (1 to 4 pixels of one window row, consecutive buffer addresses)
+//   in ONE write of the matcher's 4-byte window-buffer port (buf_data_o byte k = the
+//   pixel at buf_addr_o + k, buf_count_o = hi − lo + 1). A point costs one fc clock per
+//   SDRAM word of its windows: a row of w pixels starting at pixel address a spans
+//   ceil((a mod 4 + w) / 4) words, i.e. 4–5 per 15-pixel row and 8 per 29-pixel row,
+//   292–307 clocks for 15×15 / 29×29 (66–73 for 7×7 / 13×13), far less than T_PE
+//   (eq. 6.14).
 //
 // ---- Ports ---------------------------------------------------------------------------
 //   memory domain: corner_valid_i / corner_addr_i / corner_last_i / corner_ready_o
 //     (transfer at an edge where valid and ready are both 1; ready registered);
 //     cur_* and ref_*: SDRAM masters (sdram.h protocol: transfer where req and ack are
 //     1, read data rvalid one word per clock in order). Reads only (we_o = 0).
-//   fc domain: buf_we_o, buf_sel_o, buf_addr_o, buf_data_o, start_o, point_cx/cy_o,
-//     search_cx/cy_o to the matcher; ready_i from its ready_o (ignored the clock after
+//   fc domain: buf_we_o, buf_sel_o, buf_addr_o, buf_data_o (32 bits, byte 0 at
+//     buf_addr_o), buf_count_o (3 bits used: 1..4 valid bytes; bytes ≥ count are 0),
+//     start_o, point_cx/cy_o, search_cx/cy_o to the matcher (its window buffers are 4
+//     byte-wide banks interleaved by address mod 4, so such a write touches each bank at
+//     most once); ready_i from its ready_o (ignored the clock after
 //     a start, as the matcher requires). frame_done_o: one-clock pulse with the start of
 //     the point that came with corner_last_i.
 //   Prediction: load_prediction() before the frame (the host's registers, sent over PCI
@@ -93,7 +102,8 @@ class AddressGenerator : public sc_core::sc_module {
   sc_core::sc_in<bool> clk_i{"clk_i"};
   sc_core::sc_out<bool> buf_we_o{"buf_we_o"}, buf_sel_o{"buf_sel_o"};
   sc_core::sc_out<std::uint16_t> buf_addr_o{"buf_addr_o"};
-  sc_core::sc_out<std::uint8_t> buf_data_o{"buf_data_o"};
+  sc_core::sc_out<std::uint32_t> buf_data_o{"buf_data_o"};   // byte k: pixel at buf_addr_o + k
+  sc_core::sc_out<std::uint8_t> buf_count_o{"buf_count_o"};   // 1..4 valid bytes (3 bits used)
   sc_core::sc_out<bool> start_o{"start_o"};
   sc_core::sc_out<std::uint16_t> point_cx_o{"point_cx_o"}, point_cy_o{"point_cy_o"};
   sc_core::sc_out<std::uint16_t> search_cx_o{"search_cx_o"}, search_cy_o{"search_cy_o"};
@@ -117,7 +127,7 @@ class AddressGenerator : public sc_core::sc_module {
   std::uint64_t requests() const { return requests_; }
   std::uint64_t mem_activations() const { return mem_activations_; }  // fetch process runs
   // fc clocks:
-  std::uint64_t load_cycles() const { return load_cycles_; }          // bytes written into the matcher
+  std::uint64_t load_cycles() const { return load_cycles_; }          // clocks with buf_we_o = 1 (= FIFO word entries)
   std::uint64_t stall_cycles() const { return stall_cycles_; }        // matcher ready, its next point not loaded
   std::uint64_t frame_cycles() const { return frame_cycles_; }        // first entry seen → last start
   std::uint64_t points_started() const { return points_started_; }
@@ -180,7 +190,6 @@ class AddressGenerator : public sc_core::sc_module {
 
   // ---- fc-domain state
   std::uint32_t rptr_ = 0, wptr_sync_[2] = {0, 0};
-  int lane_ = -1;                // next lane of the head word (-1: not started)
   bool started_last_ = false;    // start_o was driven at the previous edge
   bool in_frame_ = false;
   bool fc_clocked_ = true;

@@ -185,14 +185,18 @@ void Matcher::on_clock() {
 
   const bool done = advance();
 
-  // Window-buffer write port (load bank).
+  // Window-buffer write port (load bank): bytes addr … addr + count − 1, byte k of the
+  // data word to address addr + k (bank (addr + k) mod 4: each bank at most once).
   if (buf_we_i.read()) {
-    const unsigned addr = buf_addr_i.read();
+    const unsigned addr = buf_addr_i.read(), count = buf_count_i.read();
+    const std::uint32_t data = buf_data_i.read();
     std::vector<std::uint8_t>& buf = buf_sel_i.read() ? search_[load_bank_] : corr_[load_bank_];
-    if (addr >= buf.size())
-      SC_REPORT_ERROR(kMsg, "buf_addr_i outside the window buffer");
+    if (count < 1 || count > 4)
+      SC_REPORT_ERROR(kMsg, "buf_count_i outside 1..4");
+    else if (addr + count > buf.size())
+      SC_REPORT_ERROR(kMsg, "buf_addr_i + buf_count_i outside the window buffer");
     else
-      buf[addr] = buf_data_i.read();
+      for (unsigned k = 0; k < count; ++k) buf[addr + k] = static_cast<std::uint8_t>(data >> (8 * k));
   }
   // Start of a point: the bank just loaded goes to the array.
   if (start_i.read()) {
@@ -283,6 +287,7 @@ void Matcher::trace(sc_core::sc_trace_file* tf) const {
   t(buf_sel_i, "buf_sel_i");
   t(buf_addr_i, "buf_addr_i");
   t(buf_data_i, "buf_data_i");
+  t(buf_count_i, "buf_count_i");
   t(start_i, "start_i");
   t(point_cx_i, "point_cx_i");
   t(point_cy_i, "point_cy_i");

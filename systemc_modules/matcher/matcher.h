@@ -6,10 +6,17 @@
 //
 // Ports (clock fc = match.clock_mhz):
 //   rst_i            synchronous reset, active high (buffer contents are kept)
-//   buf_we_i …       window-buffer write port (one byte per clock), for the address
-//                    generator: buf_sel_i = 0 correlation window (n×n, addr = y·n + x),
-//                    1 search window ((2p+1)², addr = y·(2p+1) + x); writes go to the LOAD
-//                    bank, which the array never reads
+//   buf_we_i …       window-buffer write port, up to 4 consecutive pixels per clock (one
+//                    SDRAM word's lanes of one window row, from the address generator):
+//                    buf_sel_i = 0 correlation window (n×n, addr = y·n + x), 1 search
+//                    window ((2p+1)², addr = y·(2p+1) + x); buf_data_i byte k is the pixel
+//                    at buf_addr_i + k for k < buf_count_i (1..4; bytes above are ignored).
+//                    Each window buffer is 4 byte-wide banks interleaved by address mod 4
+//                    (pixel a: entry a / 4 of bank a mod 4), so a write of up to 4
+//                    consecutive bytes at any alignment touches each bank at most once:
+//                    one bank write port each, no second cycle for unaligned words.
+//                    Writes go to the LOAD bank (of the double buffer), which the array
+//                    never reads
 //   start_i          one-clock pulse with point_cx/cy_i (point in the current image) and
 //                    search_cx/cy_i (search-window centre, already clamped). Swaps the
 //                    banks: the array takes the bank just loaded. Allowed only while
@@ -73,7 +80,8 @@ class Matcher : public sc_core::sc_module {
   sc_core::sc_in<bool> buf_we_i{"buf_we_i"};
   sc_core::sc_in<bool> buf_sel_i{"buf_sel_i"};              // 0 correlation, 1 search
   sc_core::sc_in<std::uint16_t> buf_addr_i{"buf_addr_i"};   // < (2p+1)² ≤ 841: 10 bits
-  sc_core::sc_in<std::uint8_t> buf_data_i{"buf_data_i"};    // 8-bit pixel
+  sc_core::sc_in<std::uint32_t> buf_data_i{"buf_data_i"};   // byte k: 8-bit pixel at buf_addr_i + k
+  sc_core::sc_in<std::uint8_t> buf_count_i{"buf_count_i"};  // valid bytes, 1..4 (3 bits used)
   // Point command.
   sc_core::sc_in<bool> start_i{"start_i"};
   sc_core::sc_in<std::uint16_t> point_cx_i{"point_cx_i"};   // image coordinates: 10 bits
@@ -116,7 +124,7 @@ class Matcher : public sc_core::sc_module {
   int pes() const { return array_.pes(); }
   int ppe_latency_cycles() const { return ppe_.latency_cycles(); }
   // Back door for test drivers: writes a whole point's windows into the load bank in
-  // zero time (same effect as n² + (2p+1)² port writes).
+  // zero time (same effect as port writes of all n² + (2p+1)² pixels).
   void backdoor_load(const std::uint8_t* corr, const std::uint8_t* search);
   // Edges the matcher processed: clocked, or stepped in bulk (while asleep in bulk: up to
   // now). Edges slept through with nothing in flight are not counted (speed metric).
@@ -143,7 +151,10 @@ class Matcher : public sc_core::sc_module {
 
   MatcherParams params_;
   int n_, p_, a_, k_, side_;
-  std::vector<std::uint8_t> corr_[2], search_[2];  // two banks of each window buffer
+  // Two banks (double buffer) of each window buffer, in raster order. The hardware's
+  // four address-interleaved byte banks of each are this array split by address mod 4;
+  // the port writes up to 4 consecutive entries per clock.
+  std::vector<std::uint8_t> corr_[2], search_[2];
   int load_bank_ = 0;
   YangArray array_;
   Ppe ppe_;

@@ -86,6 +86,7 @@ class AgBench : public sc_core::sc_module, public MatcherWires {
     ag.buf_sel_o(sel);
     ag.buf_addr_o(addr);
     ag.buf_data_o(data);
+    ag.buf_count_o(count);
     ag.start_o(start);
     ag.point_cx_o(cx);
     ag.point_cy_o(cy);

@@ -7,6 +7,7 @@
 // run_accelerator(...).matches; the cycle counts are printed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -166,8 +167,30 @@ TEST(AddressGeneratorFrame, MatchesRunAccelerator) {
 #endif
     const std::uint64_t t_pe = static_cast<std::uint64_t>(uwme::timing::pe_cycles_per_point(cfg.n, cfg.side));
     const std::uint64_t total = b.last_done_edge + 1;  // fc clocks from the corner hand-over to the last result
-    const std::uint64_t load = static_cast<std::uint64_t>(cfg.n * cfg.n + cfg.side * cfg.side);
-    EXPECT_EQ(b.ag.load_cycles(), load * ex.size());
+    // Load clocks: one write per SDRAM word of a window row (4 pixels a word), i.e. a row
+    // of w pixels starting at pixel address r takes ceil((r mod 4 + w) / 4) writes; rows
+    // from the reference model's point and clamped search centre and the frame bases.
+    auto row_words = [&](std::uint32_t base, int x0, int y, int w) {
+      const std::uint32_t r = base + static_cast<std::uint32_t>(y * cur.cols + x0);
+      return static_cast<std::uint64_t>((r % 4 + static_cast<std::uint32_t>(w) + 3) / 4);
+    };
+    auto point_words = [&](const uwme::MatchResult& e) {
+      const int a = (cfg.n - 1) / 2, p = (cfg.side - 1) / 2;
+      std::uint64_t words = 0;
+      for (int i = 0; i < cfg.n; ++i) words += row_words(cfg.cur_base, e.cx - a, e.cy - a + i, cfg.n);
+      for (int i = 0; i < cfg.side; ++i) words += row_words(cfg.ref_base, e.sx - p, e.sy - p + i, cfg.side);
+      return words;
+    };
+    std::uint64_t load_total = 0, load_min = ~0ull, load_max = 0;
+    for (const auto& e : ex) {
+      const std::uint64_t w = point_words(e);
+      load_total += w;
+      load_min = std::min(load_min, w);
+      load_max = std::max(load_max, w);
+    }
+    const std::uint64_t load = point_words(ex.front());  // the first point's
+    EXPECT_EQ(b.ag.load_cycles(), load_total);
+    EXPECT_EQ(b.ag.words_read(), load_total);
     EXPECT_EQ(b.ag.points_started(), ex.size());
     EXPECT_EQ(b.array_busy_clocks, ex.size() * t_pe);
     const bool is_stress = cfg.fc_mhz != 15.0;
@@ -184,7 +207,7 @@ TEST(AddressGeneratorFrame, MatchesRunAccelerator) {
         "[ %-13s] %s %2dx%-2d/%2dx%-2d  %zu points  search centres moved: %d\n"
         "    fc = %.0f MHz: total %llu clocks = %.3f ms (first start at %llu, last result at %llu)\n"
         "    matcher: T_PE %llu, array busy %llu, array idle %llu clocks; AG stall (ready, next point not loaded) %llu\n"
-        "    AG load port: %llu fc clocks (%llu per point), AG frame span %llu fc clocks\n"
+        "    AG load port: %llu fc clocks (first point %llu, per point %llu…%llu), AG frame span %llu fc clocks\n"
         "    SDRAM clock 133.33 MHz: fetch busy %llu clocks (%.1f per point = %.2f fc clocks), SDRAM wait (req, no ack) %llu,\n"
         "        %llu requests, %llu words read (%.1f per point), fetch process runs %llu, load process runs %llu\n"
         "    SDRAM cur: hits %llu empties %llu misses %llu refreshes %llu; ref: hits %llu empties %llu misses %llu refreshes %llu\n",
@@ -194,7 +217,8 @@ TEST(AddressGeneratorFrame, MatchesRunAccelerator) {
         static_cast<unsigned long long>(b.array_busy_clocks),
         static_cast<unsigned long long>(b.last_done_edge + 1 - b.array_busy_clocks),
         static_cast<unsigned long long>(b.ag.stall_cycles()), static_cast<unsigned long long>(b.ag.load_cycles()),
-        static_cast<unsigned long long>(load), static_cast<unsigned long long>(b.ag.frame_cycles()),
+        static_cast<unsigned long long>(load), static_cast<unsigned long long>(load_min),
+        static_cast<unsigned long long>(load_max), static_cast<unsigned long long>(b.ag.frame_cycles()),
         static_cast<unsigned long long>(b.ag.fetch_cycles()),
         static_cast<double>(b.ag.fetch_cycles()) / static_cast<double>(ex.size()),
         static_cast<double>(b.ag.fetch_cycles()) / static_cast<double>(ex.size()) * cfg.fc_mhz / 133.333,

@@ -2,9 +2,12 @@
 // The signals around one uwme::rtl::Matcher and their binding, shared by the matcher's
 // test benches. A bench derives from sc_module first and from this second, so the
 // signals are created inside the bench's hierarchy.
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <random>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -19,7 +22,8 @@ struct MatcherWires {
       done{"done"}, res_valid{"res_valid"}, res_ready{"res_ready"}, found{"found"}, kept{"kept"};
   sc_core::sc_signal<std::uint16_t> addr{"addr"}, cx{"cx"}, cy{"cy"}, sx{"sx"}, sy{"sy"}, rcx{"rcx"}, rcy{"rcy"},
       rrx{"rrx"}, rry{"rry"};
-  sc_core::sc_signal<std::uint8_t> data{"data"};
+  sc_core::sc_signal<std::uint32_t> data{"data"};  // window-buffer write: byte k at addr + k
+  sc_core::sc_signal<std::uint8_t> count{"count"};  // … for k < count (1..4)
   sc_core::sc_signal<std::int32_t> score{"score"};
 
   // The head of the result FIFO as the signals show it.
@@ -42,6 +46,7 @@ struct MatcherWires {
     dut.buf_sel_i(sel);
     dut.buf_addr_i(addr);
     dut.buf_data_i(data);
+    dut.buf_count_i(count);
     dut.start_i(start);
     dut.point_cx_i(cx);
     dut.point_cy_i(cy);
@@ -61,6 +66,41 @@ struct MatcherWires {
     dut.result_kept_o(kept);
   }
 };
+
+// One write of the matcher's window-buffer port: count (1..4) consecutive pixels.
+struct BufWrite {
+  bool sel = false;        // 0 correlation, 1 search window
+  std::uint16_t addr = 0;  // buffer address of byte 0
+  std::uint32_t data = 0;  // byte k: pixel at addr + k (bytes ≥ count are 0)
+  std::uint8_t count = 0;
+};
+
+// The writes that load the side × side window with top-left pixel (x0, y0) of img into
+// buffer sel, cut as the address generator cuts them: each window row is split at the
+// 4-pixel word boundaries of its pixel address y·cols + x in the raster image, one
+// write per word (the rows of an image whose width is not a multiple of 4 start at
+// every word phase). Appended to out; returns the number of writes.
+inline std::size_t append_window_writes(std::vector<BufWrite>& out, const cv::Mat& img, int x0, int y0, int side,
+                                        bool sel) {
+  const std::size_t before = out.size();
+  for (int i = 0; i < side; ++i) {
+    const long row = static_cast<long>(y0 + i) * img.cols + x0;  // pixel address of the row's first pixel
+    int x = 0;
+    while (x < side) {
+      const int room = 4 - static_cast<int>((row + x) % 4);  // pixels left in this word
+      const int count = std::min(room, side - x);
+      BufWrite w;
+      w.sel = sel;
+      w.addr = static_cast<std::uint16_t>(i * side + x);
+      for (int k = 0; k < count; ++k)
+        w.data |= static_cast<std::uint32_t>(img.at<std::uint8_t>(y0 + i, x0 + x + k)) << (8 * k);
+      w.count = static_cast<std::uint8_t>(count);
+      out.push_back(w);
+      x += count;
+    }
+  }
+  return out.size() - before;
+}
 
 // A size × size window of uniform random pixels in [lo, hi] (the benches' synthetic
 // correlation and search windows).

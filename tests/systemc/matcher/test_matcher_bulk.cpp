@@ -43,7 +43,7 @@ struct Scenario {
   int fifo_depth = 4;
   int sqrt_stages = 0;
   int points = 40;
-  bool port_load = true;      // window bytes through buf_we_i (else the back door)
+  bool port_load = true;      // windows through the write port, 1–4 pixels a clock (else the back door)
   double gap_p = 0.0;         // chance of an idle clock before a written byte
   int max_start_delay = 0;    // clocks between seeing ready_o and start_i: 0 … max
   bool random_stalls = true;  // consumer: res_ready low 1/8 of the clocks (needs every edge)
@@ -190,8 +190,18 @@ class Copy : public sc_core::sc_module, public uwme::test::MatcherWires {
     if (job_ < jobs_.size()) {
       const Job& j = jobs_[job_];
       const int n = s_.n, a = (n - 1) / 2, side = s_.side, p = (side - 1) / 2;
-      const int corr = n * n, total = corr + side * side;
-      if (byte_ < total && !s_.port_load && !started_last) {
+      const int corr = n * n;
+      if (!planned_) {  // this point's port writes, cut at word boundaries as the address generator does
+        writes_.clear();
+        if (s_.port_load) {
+          uwme::test::append_window_writes(writes_, *j.cur, j.point.x - a, j.point.y - a, n, false);
+          uwme::test::append_window_writes(writes_, *j.ref, j.centre.x - p, j.centre.y - p, side, true);
+        }
+        write_ = 0;
+        planned_ = true;
+        loaded_ = false;
+      }
+      if (!loaded_ && !s_.port_load && !started_last) {
         // (Not on the edge after a start: the matcher swaps the banks on that edge, and
         // the back door writes the load bank in zero time, so the order would matter.)
         std::vector<std::uint8_t> cw(static_cast<std::size_t>(corr)), sw(static_cast<std::size_t>(side * side));
@@ -202,24 +212,20 @@ class Copy : public sc_core::sc_module, public uwme::test::MatcherWires {
           for (int x = 0; x < side; ++x)
             sw[static_cast<std::size_t>(y * side + x)] = j.ref->at<std::uint8_t>(j.centre.y - p + y, j.centre.x - p + x);
         dut.backdoor_load(cw.data(), sw.data());
-        byte_ = total;
+        loaded_ = true;
       }
-      if (byte_ < total && !s_.port_load) {
+      if (!loaded_ && !s_.port_load) {
         need_next = true;
-      } else if (byte_ < total) {  // load through the write port, with idle clocks
+      } else if (!loaded_) {  // load through the write port (up to 4 pixels a clock), with idle clocks
         need_next = true;
         if (!(s_.gap_p > 0 && std::uniform_real_distribution<double>(0, 1)(rng_) < s_.gap_p)) {
-          const bool is_corr = byte_ < corr;
-          const int idx = is_corr ? byte_ : byte_ - corr;
-          const int w = is_corr ? n : side;
-          const int x = idx % w, y = idx / w;
-          const std::uint8_t pix = is_corr ? j.cur->at<std::uint8_t>(j.point.y - a + y, j.point.x - a + x)
-                                           : j.ref->at<std::uint8_t>(j.centre.y - p + y, j.centre.x - p + x);
+          const uwme::test::BufWrite& w = writes_[write_++];
           we.write(true);
-          sel.write(!is_corr);
-          addr.write(static_cast<std::uint16_t>(idx));
-          data.write(pix);
-          ++byte_;
+          sel.write(w.sel);
+          addr.write(w.addr);
+          data.write(w.data);
+          count.write(w.count);
+          loaded_ = write_ == writes_.size();
         }
       } else if (ready.read() && !started_last && !rst_now) {
         if (start_at_ < 0)
@@ -231,7 +237,7 @@ class Copy : public sc_core::sc_module, public uwme::test::MatcherWires {
           sx.write(static_cast<std::uint16_t>(j.centre.x));
           sy.write(static_cast<std::uint16_t>(j.centre.y));
           ++job_;
-          byte_ = 0;
+          planned_ = false;
           start_at_ = -1;
           started_ = true;
           need_next = true;  // start_i falls on the next edge; the next load begins
@@ -265,7 +271,10 @@ class Copy : public sc_core::sc_module, public uwme::test::MatcherWires {
   std::mt19937 rng_;
   std::vector<std::int64_t> ready_toggles_, resets_;
   std::size_t job_ = 0;
-  int byte_ = 0;
+  std::vector<uwme::test::BufWrite> writes_;  // the current point's port writes (port_load)
+  std::size_t write_ = 0;                     // next of them
+  bool planned_ = false;                      // writes_ made for job_
+  bool loaded_ = false;                       // job_'s windows are in the load bank
   std::int64_t start_at_ = -1;
   bool started_ = false;
   bool wake_only_ = false;

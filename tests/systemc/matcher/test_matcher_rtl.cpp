@@ -13,6 +13,7 @@
 // flat current, flat reference, partly flat reference).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -70,6 +71,8 @@ class Bench : public sc_core::sc_module, public uwme::test::MatcherWires {
   std::vector<PpeRec> ppe_recs;
   std::vector<ResultRec> results;
   std::vector<std::int64_t> start_edges, busy_runs, busy_run_end, done_edges;
+  std::vector<std::int64_t> load_clocks;  // write-port clocks of each point (1 to 4 pixels each)
+  unsigned write_kinds = 0;               // bit 4·(count − 1) + addr mod 4 of every write seen
   std::int64_t edge = 0, last_edge_active = 0;
   bool finished = false;
 
@@ -123,21 +126,21 @@ class Bench : public sc_core::sc_module, public uwme::test::MatcherWires {
     res_ready.write(rng_() % 8 != 0);
     if (job_ >= jobs.size()) return;
     const Job& j = jobs[job_];
-    const int n = dut.params().match.corr_window, a = (n - 1) / 2;
-    const int side = dut.params().match.search_window, p = (side - 1) / 2;
-    const int corr_bytes = n * n, total = corr_bytes + side * side;
-    if (byte_ < total) {  // load the window buffers through the write port
-      const bool is_corr = byte_ < corr_bytes;
-      const int idx = is_corr ? byte_ : byte_ - corr_bytes;
-      const int w = is_corr ? n : side;
-      const int x = idx % w, y = idx / w;
-      const std::uint8_t pix = is_corr ? j.cur->at<std::uint8_t>(j.point.y - a + y, j.point.x - a + x)
-                                       : j.ref->at<std::uint8_t>(j.centre.y - p + y, j.centre.x - p + x);
+    if (writes_.empty()) {  // this point's windows, cut into word writes as the address generator does
+      const int n = dut.params().match.corr_window, a = (n - 1) / 2;
+      const int side = dut.params().match.search_window, p = (side - 1) / 2;
+      uwme::test::append_window_writes(writes_, *j.cur, j.point.x - a, j.point.y - a, n, false);
+      uwme::test::append_window_writes(writes_, *j.ref, j.centre.x - p, j.centre.y - p, side, true);
+      load_clocks.push_back(static_cast<std::int64_t>(writes_.size()));
+    }
+    if (write_ < writes_.size()) {  // load the window buffers through the write port
+      const uwme::test::BufWrite& w = writes_[write_++];
+      write_kinds |= 1u << (4 * (w.count - 1) + w.addr % 4);
       we.write(true);
-      sel.write(!is_corr);
-      addr.write(static_cast<std::uint16_t>(idx));
-      data.write(pix);
-      ++byte_;
+      sel.write(w.sel);
+      addr.write(w.addr);
+      data.write(w.data);
+      count.write(w.count);
       return;
     }
     if (ready.read()) {
@@ -147,13 +150,15 @@ class Bench : public sc_core::sc_module, public uwme::test::MatcherWires {
       sx.write(static_cast<std::uint16_t>(j.centre.x));
       sy.write(static_cast<std::uint16_t>(j.centre.y));
       ++job_;
-      byte_ = 0;
+      writes_.clear();
+      write_ = 0;
     }
   }
 
   std::mt19937 rng_;
   std::size_t job_ = 0;
-  int byte_ = 0;
+  std::vector<uwme::test::BufWrite> writes_;  // the current point's port writes
+  std::size_t write_ = 0;                     // next of them
   std::int64_t run_ = 0;
 };
 
@@ -406,7 +411,7 @@ TEST(MatcherRtl, CyclesPerPointEqualEq614) {
     std::int64_t min_period = 1 << 30;
     for (std::size_t i = 1; i < b->start_edges.size(); ++i)
       min_period = std::min(min_period, b->start_edges[i] - b->start_edges[i - 1]);
-    const int load = n * n + side * side;
+    const std::int64_t load = *std::max_element(b->load_clocks.begin(), b->load_clocks.end());
     if (load + 2 <= measured) {
       EXPECT_EQ(min_period, measured) << b->name() << ": back to back, no bubble";
     }
@@ -419,6 +424,21 @@ TEST(MatcherRtl, CyclesPerPointEqualEq614) {
     std::printf("[ cycles   ] %-8s array cycles/point measured %5lld, eq. 6.14 %5lld%s; shortest start-to-start %lld\n",
                 b->name(), static_cast<long long>(measured), static_cast<long long>(formula),
                 measured == formula ? "" : " (p != 2α: see docs/rtl_matcher.md)", static_cast<long long>(period));
+  }
+}
+
+TEST(MatcherRtl, WritePortCoverage) {
+  // The drivers cut the window rows at word boundaries of their image addresses: every
+  // count 1…4 occurs, and 2- to 4-pixel writes start at every bank (addr mod 4).
+  ASSERT_TRUE(g_simulated);
+  for (const auto& b : g_benches) {
+    const unsigned k = b->write_kinds;
+    for (int count = 1; count <= 4; ++count)
+      EXPECT_NE((k >> (4 * (count - 1))) & 0xFu, 0u) << b->name() << ": no write of " << count << " pixels";
+    EXPECT_EQ((k >> 12) & 0xFu, 0xFu) << b->name() << ": 4-pixel writes at every alignment";
+    std::printf("[ writes   ] %-8s write kinds (count, addr mod 4): %04x, %lld…%lld writes per point\n", b->name(),
+                k, static_cast<long long>(*std::min_element(b->load_clocks.begin(), b->load_clocks.end())),
+                static_cast<long long>(*std::max_element(b->load_clocks.begin(), b->load_clocks.end())));
   }
 }
 
