@@ -4,10 +4,11 @@
 # mosaic references, and, when the real Sparus II frames are there, against SIFT +
 # RANSAC. Prints a Markdown table per part; the runs stay in the output folder.
 #
-# Usage: scripts/quality.sh [OUT] [FRAMES] [SPARUS_DIR]
+# Usage: scripts/quality.sh [OUT] [FRAMES] [SPARUS_DIR] [KEY=VALUE...]
 #   OUT         output folder (default out/quality)
 #   FRAMES      frames per generated sequence (default 60)
 #   SPARUS_DIR  the 384×288 Sparus II frames (default ../shared/data/sparus_seabed)
+#   KEY=VALUE   further config overrides for every run, e.g. corner.p_bits=48
 # Needs a built build/uwme-sim (scripts/demo.sh or scripts/test.sh builds it).
 set -euo pipefail
 
@@ -20,6 +21,8 @@ case "${1:-}" in -h|--help) sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}
 out="${1:-out/quality}"
 frames="${2:-60}"
 sparus="${3:-../shared/data/sparus_seabed}"
+extra=()
+for kv in "${@:4}"; do extra+=(--set "$kv"); done
 sim="build/uwme-sim"
 [[ -x "$sim" ]] || uwme_die "$sim is not built (run scripts/demo.sh first)"
 mkdir -p "$out"
@@ -36,7 +39,7 @@ for scene in mixed rocks sand algae turbid; do
     [[ -f "$seq/gt.csv" ]] || "$sim" stimuli --out "$seq" --scene "$scene" --seed "$seed" --frames "$frames" >/dev/null
     for ref in keyframe mosaic; do
       run="$out/run_${scene}_${seed}_${ref}"
-      "$sim" run --model reference --quiet --input "$seq" --out "$run" --set host.reference="$ref"
+      "$sim" run --model reference --quiet --input "$seq" --out "$run" --set host.reference="$ref" "${extra[@]}"
       r="$run/report.json"
       printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$scene" "$seed" "$ref" \
         "$(field "$r" "'%.3f' % q['ground_truth']['right_before_rejection']")" \
@@ -56,7 +59,7 @@ if [[ -d "$sparus" ]]; then
   for ref in mosaic keyframe previous; do
     run="$out/run_sparus_${ref}"
     "$sim" run --model reference --quiet --input "$sparus" --out "$run" --set video.width=384 \
-      --set quality.sift=true --set host.reference="$ref"
+      --set quality.sift=true --set host.reference="$ref" "${extra[@]}"
     r="$run/report.json"
     printf '| %s | %s | %s | %s | %s |\n' "$(basename "$sparus")" "$ref" \
       "$(field "$r" "'%d of %d' % (q['sift']['frames'] - q['sift']['frames_unrated'], q['sift']['frames'])")" \
