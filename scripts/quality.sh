@@ -8,7 +8,8 @@
 #   OUT         output folder (default out/quality)
 #   FRAMES      frames per generated sequence (default 60)
 #   SPARUS_DIR  the 384×288 Sparus II frames (default ../shared/data/sparus_seabed)
-#   KEY=VALUE   further config overrides for every run, e.g. corner.p_bits=48
+#   KEY=VALUE   further config overrides for every run, e.g. corner.p_bits=48; a
+#               FILE.yaml instead is passed as --config (e.g. configs/quality.yaml)
 # Needs a built build/uwme-sim (scripts/demo.sh or scripts/test.sh builds it).
 set -euo pipefail
 
@@ -22,7 +23,9 @@ out="${1:-out/quality}"
 frames="${2:-60}"
 sparus="${3:-../shared/data/sparus_seabed}"
 extra=()
-for kv in "${@:4}"; do extra+=(--set "$kv"); done
+for kv in "${@:4}"; do
+  if [[ "$kv" == *.yaml ]]; then extra+=(--config "$kv"); else extra+=(--set "$kv"); fi
+done
 sim="build/uwme-sim"
 [[ -x "$sim" ]] || uwme_die "$sim is not built (run scripts/demo.sh first)"
 mkdir -p "$out"

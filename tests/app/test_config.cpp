@@ -51,6 +51,19 @@ TEST(Config, DefaultYamlSetsEveryKeyToTheTableDefault) {
     EXPECT_NE(from_file.origin(spec.key), "default") << spec.key << " missing from configs/default.yaml";
 }
 
+TEST(Config, QualityYamlChangesOnlyTheDocumentedKeys) {
+  // configs/quality.yaml (docs/quality.md): the P width and the texture ε, nothing else.
+  Config quality;
+  quality.load_yaml_file(std::string(UWME_SOURCE_DIR) + "/configs/quality.yaml");
+  EXPECT_NO_THROW(quality.validate());
+  EXPECT_EQ(quality.get_int("corner.p_bits"), 48);
+  EXPECT_DOUBLE_EQ(quality.get_double("host.outlier.epsilon"), 0.02);
+  std::vector<std::string> changed;
+  for (const auto& spec : uwme::app::config_keys())
+    if (quality.origin(spec.key) != "default") changed.push_back(spec.key);
+  EXPECT_EQ(changed, (std::vector<std::string>{"corner.p_bits", "host.outlier.epsilon"}));
+}
+
 TEST(Config, DefaultsAreTheThesisDesignPoint) {
   // SPEC §9 / table 6.15: 420×288, N = 100, 15×15 in 29×29, fc = 15 MHz, model rtl.
   const Config c;
