@@ -1,11 +1,8 @@
 // Whole-chip testbench: PAL camera -> accelerator board -> PCI -> host, in one
-// simulation (thesis fig. 6.1 and 6.15). The host side is a thread that plays the
-// host PC's driver: it waits for the board's interrupt (done_frames_o), reads the pairs
-// and the current image from host memory (where the board's DMA put them), hands them
-// to the host software (a callback: the same code the reference model's run uses) and
-// writes the next reference image and prediction into host memory, then the command
-// register. It ends the simulation when the video stream has ended and every frame
-// that entered the board has come back.
+// simulation (thesis fig. 6.1 and 6.15). The host side is the HostDriver module
+// (host_driver.h), which talks to the board only through its PCI registers and the
+// host RAM the board's DMA uses, and runs the host software through a callback (the
+// same code the reference model's run uses).
 #pragma once
 
 #include <functional>
@@ -21,6 +18,7 @@
 #include "systemc_modules/accelerator/accelerator.h"
 #include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
+#include "testbench/host_driver.h"
 #include "testbench/pal_source.h"
 
 namespace uwme::tb {
@@ -41,42 +39,11 @@ struct ChipTestbenchConfig {
   bool stop_when_done = true;      // sc_stop() at the end (false: several benches in one simulation)
 };
 
-struct ReceivedPair {
-  int point = 0;
-  int cx = 0, cy = 0, rx = 0, ry = 0;
-  std::int32_t score = 0;
-};
-
-struct ChipFrame {
-  int frame = 0;
-  bool dropped = false;
-  cv::Mat image;                   // the current image as received over PCI
-  std::vector<ReceivedPair> pairs; // kept pairs, in point order
-  rtl::FrameMonitor monitor;
-};
-
-// What the host decides after a frame: the reference for the next frame.
-struct HostReply {
-  bool has_reference = false;
-  cv::Mat reference;               // CV_8UC1, width x height
-  FixedHomography prediction = FixedHomography::identity();
-  // The host CPU's (modelled) time for this frame: the command goes down this much after
-  // the frame's results were read.
-  sc_core::sc_time host_time = sc_core::SC_ZERO_TIME;
-};
-
-// When the host worked on a frame (simulated time, µs).
-struct HostInterval {
-  int frame = -1;
-  double start_us = 0, end_us = 0;
-};
-
 class ChipTestbench : public sc_core::sc_module {
  public:
   using NextFrame = std::function<bool(cv::Mat& frame)>;          // false: end of the stream
-  using FrameDone = std::function<HostReply(const ChipFrame& frame)>;
+  using FrameDone = HostDriver::FrameDone;
 
-  UWME_SC_HAS_PROCESS(ChipTestbench);
   ChipTestbench(const sc_core::sc_module_name& name, const ChipTestbenchConfig& config, NextFrame next_frame,
                 FrameDone frame_done);
 
@@ -84,30 +51,22 @@ class ChipTestbench : public sc_core::sc_module {
   std::unique_ptr<sc_core::sc_signal<bool>> pixel_clock, memory_clock, compute_clock, pci_clock;
   PalSource video;
   rtl::Accelerator accelerator;
+  HostDriver host;
 
-  int frames_in() const { return frames_in_; }
-  int frames_out() const { return frames_out_; }
-  const std::vector<HostInterval>& host_intervals() const { return host_intervals_; }
-  const std::string& error() const { return error_; }  // watchdog / protocol error, empty if none
-  bool done() const { return done_; }
-  const sc_core::sc_event& done_event() const { return done_event_; }
+  int frames_in() const { return host.frames_in(); }
+  int frames_out() const { return host.frames_out(); }
+  const std::vector<HostInterval>& host_intervals() const { return host.intervals(); }
+  const std::string& error() const { return host.error(); }  // watchdog / protocol error, empty if none
+  bool done() const { return host.done(); }
+  const sc_core::sc_event& done_event() const { return host.done_event(); }
   // Stop accepting frames (e.g. on SIGINT): the stream ends after the current one.
   void request_end() { end_requested_ = true; }
 
  private:
-  void host_thread();
-  ChipFrame read_frame(int k);
-  void send_command(const HostReply& reply);
-  std::vector<HostInterval> host_intervals_;
 
   ChipTestbenchConfig config_;
   NextFrame next_frame_;
-  FrameDone frame_done_;
-  int frames_in_ = 0, frames_out_ = 0;
-  bool stream_ended_ = false, end_requested_ = false;
-  std::string error_;
-  bool done_ = false;
-  sc_core::sc_event done_event_, stream_end_event_;
+  bool end_requested_ = false;
 
   sc_core::sc_signal<std::uint8_t> pixel{"pixel"};
   sc_core::sc_signal<bool> hsync{"hsync"}, vsync{"vsync"}, field{"field"}, active{"active"};

@@ -1,0 +1,113 @@
+#include "testbench/host_driver.h"
+
+#include <cstring>
+
+#include <fmt/format.h>
+
+namespace uwme::tb {
+
+HostDriver::HostDriver(const sc_core::sc_module_name& name, std::vector<std::uint8_t>& ram,
+                       const HostDriverParams& params, FrameDone frame_done, MonitorProbe monitor)
+    : sc_core::sc_module(name),
+      ram_(ram),
+      params_(params),
+      frame_done_(std::move(frame_done)),
+      monitor_(std::move(monitor)) {
+  SC_THREAD(run);
+}
+
+void HostDriver::stream_ended() {
+  stream_ended_ = true;
+  stream_end_event_.notify(sc_core::SC_ZERO_TIME);  // the host may be waiting for nothing more
+}
+
+void HostDriver::send_command(const HostReply& reply) {
+  const HostMemoryMap& m = params_.map;
+  if (reply.has_reference) {
+    for (int i = 0; i < 9; ++i) {
+      const auto v = static_cast<std::uint64_t>(reply.prediction.q[static_cast<std::size_t>(i)]);
+      for (int byte = 0; byte < 8; ++byte)
+        ram_[m.prediction + 8 * i + byte] = static_cast<std::uint8_t>(v >> (8 * byte));
+    }
+    const cv::Mat& ref = reply.reference;
+    if (ref.type() != CV_8UC1 || ref.cols != m.width || ref.rows != m.height)
+      SC_REPORT_FATAL("uwme/tb/host", "host reference image of the wrong size or type");
+    for (int y = 0; y < ref.rows; ++y)
+      std::memcpy(&ram_[m.reference + static_cast<std::size_t>(y) * ref.cols], ref.ptr(y),
+                  static_cast<std::size_t>(ref.cols));
+  }
+  cmd_has_ref_o.write(reply.has_reference);
+  cmd_toggle_ = !cmd_toggle_;
+  cmd_toggle_o.write(cmd_toggle_);
+}
+
+ChipFrame HostDriver::read_frame(int k) {
+  const HostMemoryMap& m = params_.map;
+  auto word = [&](std::uint32_t addr) {
+    return static_cast<std::uint32_t>(ram_[addr]) | (static_cast<std::uint32_t>(ram_[addr + 1]) << 8) |
+           (static_cast<std::uint32_t>(ram_[addr + 2]) << 16) | (static_cast<std::uint32_t>(ram_[addr + 3]) << 24);
+  };
+  ChipFrame f;
+  f.frame = k;
+  f.dropped = done_dropped_i.read();
+  if (monitor_) f.monitor = monitor_(k);
+  if (f.dropped) return f;
+  const std::uint32_t count = word(m.pairs);
+  if (count != done_pairs_i.read())
+    SC_REPORT_ERROR("uwme/tb/host", "pair count in host memory differs from the status register");
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const std::uint32_t a = m.pairs + 4 + 12 * i;
+    const std::uint32_t w0 = word(a), w1 = word(a + 4), w2 = word(a + 8);
+    ReceivedPair p;
+    p.cx = static_cast<int>(w0 & 0xFFFFu);
+    p.cy = static_cast<int>(w0 >> 16);
+    p.rx = static_cast<int>(w1 & 0xFFFFu);
+    p.ry = static_cast<int>(w1 >> 16);
+    // 22-bit two's-complement score in bits 21..0, point index above.
+    const std::uint32_t s = w2 & 0x3FFFFFu;
+    p.score = static_cast<std::int32_t>(s ^ 0x200000u) - 0x200000;
+    p.point = static_cast<int>(w2 >> 22);
+    f.pairs.push_back(p);
+  }
+  f.image.create(m.height, m.width, CV_8UC1);
+  for (int y = 0; y < m.height; ++y)
+    std::memcpy(f.image.ptr(y), &ram_[m.image + static_cast<std::size_t>(y) * m.width],
+                static_cast<std::size_t>(m.width));
+  return f;
+}
+
+void HostDriver::run() {
+  // Frame 0 has no reference: the host says so before the first field.
+  send_command(HostReply{});
+  const sc_core::sc_time watchdog = params_.watchdog;
+  for (;;) {
+    if (stream_ended_ && frames_out_ >= frames_in_) break;
+    const sc_core::sc_time waited_from = sc_core::sc_time_stamp();
+    wait(watchdog, done_frames_i.value_changed_event() | stream_end_event_);
+    if (done_frames_i.read() == static_cast<std::uint32_t>(frames_out_)) {
+      if (stream_ended_ && frames_out_ >= frames_in_) break;
+      if (sc_core::sc_time_stamp() - waited_from >= watchdog) {
+        error_ = fmt::format("simulation stalled: no frame finished in {:.0f} ms of simulated time (frame {} is in the "
+                             "board, {} entered)",
+                             watchdog.to_seconds() * 1e3, frames_out_, frames_in_);
+        break;
+      }
+      continue;  // the stream ended; frames are still in the board
+    }
+    while (static_cast<std::uint32_t>(frames_out_) < done_frames_i.read()) {
+      const ChipFrame f = read_frame(frames_out_);
+      ++frames_out_;
+      const HostReply reply = frame_done_(f);
+      const double t0 = sc_core::sc_time_stamp().to_seconds() * 1e6;
+      if (reply.host_time > sc_core::SC_ZERO_TIME) wait(reply.host_time);  // the host at work
+      intervals_.push_back({f.frame, t0, sc_core::sc_time_stamp().to_seconds() * 1e6});
+      // No reference for a frame that will not come.
+      if (!(stream_ended_ && frames_out_ >= frames_in_)) send_command(reply);
+    }
+  }
+  done_ = true;
+  done_event_.notify(sc_core::SC_ZERO_TIME);
+  if (params_.stop_when_done) sc_core::sc_stop();
+}
+
+}  // namespace uwme::tb
