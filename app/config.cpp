@@ -126,6 +126,9 @@ std::vector<KeySpec> make_table() {
               "Fewer kept pairs than this: the frame keeps the previous motion (status few_pairs)."),
       bool_key("host.predict", "true",
                "Centre each search window on the prediction rHc(k−1)·c (eq. 4.3) instead of on the point itself."),
+      bool_key("host.predict_velocity", "false",
+               "With host.predict: centre the search windows where the last frame-to-frame motion, repeated, puts the "
+               "point (constant velocity) instead of where the previous frame was (eq. 4.3)."),
       choice_key("host.reference", "mosaic", {"mosaic", "keyframe", "previous"},
                  "Next reference image: cut from the mosaic when the overlap falls below the threshold (the thesis' "
                  "controller), the raw image of the frame last added (same rule), or always the previous frame."),

@@ -44,6 +44,7 @@ host::HostParams host_params(const Config& cfg) {
   h.controller.mode = *host::parse_reference_mode(cfg.get_string("host.reference"));
   h.controller.overlap_threshold = cfg.get_double("host.overlap_threshold");
   h.controller.predict = cfg.get_bool("host.predict");
+  h.controller.predict_velocity = cfg.get_bool("host.predict_velocity");
   h.controller.min_pairs = cfg.get_i("host.min_pairs");
   h.controller.renew_below_kept =
       static_cast<int>(std::ceil(cfg.get_double("host.renew_kept_fraction") * cfg.get_i("corner.n_points")));

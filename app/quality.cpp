@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <vector>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
@@ -76,7 +78,9 @@ QualityMeter::QualityMeter(const QualityParams& params, std::vector<cv::Matx33d>
   const std::filesystem::path path = out_dir / "quality.csv";
   csv_ = std::fopen(path.string().c_str(), "wb");
   if (csv_ == nullptr) throw std::runtime_error(path.string() + ": cannot create");
-  std::fputs("frame,pairs,kept,right,kept_right,precision,recall,pose_error_px,sift_inliers_ok,sift_agree\n", csv_);
+  std::fputs("frame,pairs,kept,right,kept_right,precision,recall,pose_error_px,sift_inliers_ok,sift_agree,"
+             "sift_median_px\n",
+             csv_);
   std::fflush(csv_);
 }
 
@@ -124,6 +128,7 @@ void QualityMeter::frame(int k, const cv::Mat& current, const std::vector<host::
   }
 
   int sift_ok = -1, sift_agree = -1;
+  double sift_median = nan;
   if (params_.sift) {
     ++sift_frames_;
     const std::optional<host::Homography> h = sift_homography(current, host.reference.image);
@@ -133,13 +138,19 @@ void QualityMeter::frame(int k, const cv::Mat& current, const std::vector<host::
     } else {
       sift_ok = 1;
       sift_agree = 0;
+      std::vector<double> dist;
       for (std::size_t i = 0; i < pairs.size() && i < host.kept.size(); ++i) {
         if (!host.kept[i]) continue;
         const Eigen::Vector2d t = map(*h, pairs[i].cx, pairs[i].cy);
-        const bool ok = (t - Eigen::Vector2d(pairs[i].rx, pairs[i].ry)).norm() <= params_.tolerance_px;
+        dist.push_back((t - Eigen::Vector2d(pairs[i].rx, pairs[i].ry)).norm());
+        const bool ok = dist.back() <= params_.tolerance_px;
         ++sift_kept_;
         sift_agree_ += ok;
         sift_agree += ok;
+      }
+      if (!dist.empty()) {
+        std::nth_element(dist.begin(), dist.begin() + static_cast<std::ptrdiff_t>(dist.size() / 2), dist.end());
+        sift_median = dist[dist.size() / 2];
       }
     }
   }
@@ -155,8 +166,10 @@ void QualityMeter::frame(int k, const cv::Mat& current, const std::vector<host::
   }
   if (sift_ok >= 0) std::fprintf(csv_, ",%d", sift_ok);
   else std::fputs(",", csv_);
-  if (sift_agree >= 0) std::fprintf(csv_, ",%d\n", sift_agree);
-  else std::fputs(",\n", csv_);
+  if (sift_agree >= 0) std::fprintf(csv_, ",%d", sift_agree);
+  else std::fputs(",", csv_);
+  put_number(csv_, sift_median);
+  std::fputc('\n', csv_);
   std::fflush(csv_);
 }
 

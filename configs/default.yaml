@@ -69,6 +69,7 @@ host:
   refine_px: 2          # DLT: drop residuals above max(2 px, 3 robust sigma), estimate again (0: off)
   min_pairs: 4
   predict: true
+  predict_velocity: false   # true: constant-velocity prediction instead of eq. 4.3's
   cpu_speedup: 60       # host CPU model: × the thesis' K7-1300 (table 6.9): 10.2 ms per frame
   reference: mosaic     # mosaic | keyframe | previous
   overlap_threshold: 0.4

@@ -31,6 +31,7 @@ void MosaicController::start(const cv::Mat& frame0) {
   mosaic_.add(frame0, id);
   poses_[0] = id;
   last_mHc_ = id;
+  prev_mHc_ = id;
   last_frame_ = 0;
   ref_ = ReferenceImage{grey_copy(frame0), id, 0, "frame"};
   started_ = true;
@@ -38,6 +39,11 @@ void MosaicController::start(const cv::Mat& frame0) {
 
 Homography MosaicController::prediction() const {
   if (!params_.predict) return Homography::Identity();
+  if (params_.predict_velocity) {
+    const Homography step = prev_mHc_.inverse() * last_mHc_;  // frame k−1 -> frame k−2
+    const Homography ahead = last_mHc_ * step;
+    if (ahead.allFinite()) return normalised(ref_.mHr.inverse() * ahead);
+  }
   return normalised(ref_.mHr.inverse() * last_mHc_);
 }
 
@@ -60,6 +66,7 @@ FrameUpdate MosaicController::update(int frame, const cv::Mat& current,
     u.status = "few_pairs";
   }
   poses_[frame] = u.mHc;
+  prev_mHc_ = last_mHc_;
   last_mHc_ = u.mHc;
   last_frame_ = frame;
 

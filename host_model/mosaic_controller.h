@@ -20,6 +20,9 @@ struct ControllerParams {
   ReferenceMode mode = ReferenceMode::Mosaic;
   double overlap_threshold = 0.4;  // a new reference when overlap_fraction < this
   bool predict = true;             // a-priori rHc for the next frame; identity if false
+  // Constant velocity: predict frame k at mHc(k−1)·mHc(k−2)⁻¹·mHc(k−1) (the last
+  // frame-to-frame motion once more) instead of at mHc(k−1) (eq. 4.3: rHc(k−1)·c).
+  bool predict_velocity = false;
   int min_pairs = 4;               // fewer kept pairs: the frame is not used
   // Mosaic / Keyframe: also a new reference when a usable frame kept fewer pairs than
   // this (the reference has stopped working for matching, whatever the overlap); 0: off.
@@ -84,6 +87,7 @@ class MosaicController {
   ReferenceImage ref_;
   std::map<int, Homography> poses_;
   Homography last_mHc_ = Homography::Identity();
+  Homography prev_mHc_ = Homography::Identity();  // the frame before last_mHc_'s
   int last_frame_ = -1;
   bool started_ = false;
 };

@@ -52,7 +52,8 @@ TEST(Config, DefaultYamlSetsEveryKeyToTheTableDefault) {
 }
 
 TEST(Config, QualityYamlChangesOnlyTheDocumentedKeys) {
-  // configs/quality.yaml (docs/quality.md): the P width and the texture ε, nothing else.
+  // configs/quality.yaml (docs/quality.md): the P width, the texture ε and constant-velocity
+  // prediction, nothing else.
   Config quality;
   quality.load_yaml_file(std::string(UWME_SOURCE_DIR) + "/configs/quality.yaml");
   EXPECT_NO_THROW(quality.validate());
@@ -61,7 +62,8 @@ TEST(Config, QualityYamlChangesOnlyTheDocumentedKeys) {
   std::vector<std::string> changed;
   for (const auto& spec : uwme::app::config_keys())
     if (quality.origin(spec.key) != "default") changed.push_back(spec.key);
-  EXPECT_EQ(changed, (std::vector<std::string>{"corner.p_bits", "host.outlier.epsilon"}));
+  EXPECT_TRUE(quality.get_bool("host.predict_velocity"));
+  EXPECT_EQ(changed, (std::vector<std::string>{"corner.p_bits", "host.outlier.epsilon", "host.predict_velocity"}));
 }
 
 TEST(Config, DefaultsAreTheThesisDesignPoint) {

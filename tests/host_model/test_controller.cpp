@@ -159,6 +159,23 @@ TEST(HostController, PredictionIsTheChainedPreviousMotionAndIdentityAfterASwitch
   }
 }
 
+TEST(HostController, ConstantVelocityPredictionRepeatsTheLastMotion) {
+  // 25 px per frame against reference frame 0: after frames 1 and 2, eq. 4.3 predicts
+  // frame 3 where frame 2 was (50 px), constant velocity one step further (75 px).
+  Sequence s;
+  ASSERT_TRUE(s.ok());
+  for (bool velocity : {false, true}) {
+    ControllerParams p;
+    p.mode = ReferenceMode::Keyframe;
+    p.overlap_threshold = 0.1;
+    p.predict_velocity = velocity;
+    MosaicController c(p, {kW, kH});
+    c.start(s.frame(0));
+    for (int k = 1; k <= 2; ++k) c.update(k, s.frame(k), Sequence::mHc(k), 30);
+    EXPECT_LT((c.prediction() - translation((velocity ? 3 : 2) * kStep, 0)).norm(), 1e-9) << velocity;
+  }
+}
+
 TEST(HostController, FewKeptPairsRenewTheReferenceWhenAsked) {
   // Overlap stays above the threshold (one step: 7/8), so only renew_below_kept acts.
   Sequence s;
