@@ -36,18 +36,8 @@ using uwme::rtl::GatedClock;
 using uwme::rtl::PciDma;
 using uwme::rtl::PciParams;
 
-class Driver : public sc_core::sc_module {
+class Driver : public uwme::test::PciDriverPorts {
  public:
-  sc_core::sc_in<bool> clk_i{"clk_i"};
-  sc_core::sc_out<bool> start_o{"start_o"}, dir_o{"dir_o"};
-  sc_core::sc_out<std::uint32_t> host_addr_o{"host_addr_o"}, len_o{"len_o"};
-  sc_core::sc_in<bool> busy_i{"busy_i"}, done_i{"done_i"};
-  sc_core::sc_in<std::uint32_t> down_data_i{"down_data_i"};
-  sc_core::sc_in<bool> down_valid_i{"down_valid_i"};
-  sc_core::sc_out<bool> down_ready_o{"down_ready_o"};
-  sc_core::sc_out<std::uint32_t> up_data_o{"up_data_o"};
-  sc_core::sc_out<bool> up_valid_o{"up_valid_o"};
-  sc_core::sc_in<bool> up_ready_i{"up_ready_i"};
 
   bool up = false;
   std::uint32_t len = 0;
@@ -60,7 +50,7 @@ class Driver : public sc_core::sc_module {
   std::uint64_t device_runs = 0;
 
   UWME_SC_HAS_PROCESS(Driver);
-  explicit Driver(const sc_core::sc_module_name& n) : sc_core::sc_module(n) {
+  explicit Driver(const sc_core::sc_module_name& n) : PciDriverPorts(n) {
     SC_METHOD(control);
     sensitive << clk_i.pos();
     dont_initialize();

@@ -20,6 +20,20 @@
 
 namespace uwme::rtl::test {
 
+// A detector configuration of the tests' tables.
+inline CornerDetectorParams detector_params(int w, int h, int n, SpeMode mode, int lambda, int margin,
+                                            int p_bits = 34) {
+  CornerDetectorParams p;
+  p.width = w;
+  p.height = h;
+  p.corner.n_points = n;
+  p.corner.spe_mode = mode;
+  p.corner.lambda = lambda;
+  p.corner.margin = margin;
+  p.corner.p_bits = p_bits;
+  return p;
+}
+
 struct VideoTiming {
   int samples_per_line = 512;  // clocks per line (without gaps)
   int lines_per_field = 312;

@@ -70,17 +70,6 @@ std::vector<cv::Mat> frames_210() {
   return f;
 }
 
-CornerDetectorParams make(int w, int h, int n, SpeMode mode, int lambda, int margin, int p_bits = 34) {
-  CornerDetectorParams p;
-  p.width = w;
-  p.height = h;
-  p.corner.n_points = n;
-  p.corner.spe_mode = mode;
-  p.corner.lambda = lambda;
-  p.corner.margin = margin;
-  p.corner.p_bits = p_bits;
-  return p;
-}
 
 // Number of fields whose list differs; prints the first difference of each.
 int compare_lane(const Lane& lane, const std::string& label) {
@@ -133,16 +122,16 @@ TEST(RtlCornerDetector, CornerListsOfConsecutiveFieldsEqualTheReference) {
     bool gaps;
   };
   const std::vector<Cfg> cfgs = {
-      {"cd420_n100_full", make(420, 288, 100, SpeMode::Full, 1000, 14), true, false},
-      {"cd420_n100_ts", make(420, 288, 100, SpeMode::TimeShared, 1000, 14), true, false},
-      {"cd420_n37_ts_l500_m3_gaps", make(420, 288, 37, SpeMode::TimeShared, 500, 3), true, true},
-      {"cd420_n250_full_l20000_p24", make(420, 288, 250, SpeMode::Full, 20000, 5, 24), true, false},
-      {"cd210_n50_full_m7", make(210, 144, 50, SpeMode::Full, 1000, 7), false, false},
-      {"cd210_n33_ts_l0_m3_gaps", make(210, 144, 33, SpeMode::TimeShared, 0, 3), false, true},
-      {"cd210_n100_full_lneg_p30_gaps", make(210, 144, 100, SpeMode::Full, -300, 4, 30), false, true},
-      {"cd210_n1_full", make(210, 144, 1, SpeMode::Full, 1000, 3), false, false},
-      {"cd210_n1_ts", make(210, 144, 1, SpeMode::TimeShared, 1000, 3), false, false},
-      {"cd210_n2_ts_gaps", make(210, 144, 2, SpeMode::TimeShared, 1000, 3), false, true},
+      {"cd420_n100_full", detector_params(420, 288, 100, SpeMode::Full, 1000, 14), true, false},
+      {"cd420_n100_ts", detector_params(420, 288, 100, SpeMode::TimeShared, 1000, 14), true, false},
+      {"cd420_n37_ts_l500_m3_gaps", detector_params(420, 288, 37, SpeMode::TimeShared, 500, 3), true, true},
+      {"cd420_n250_full_l20000_p24", detector_params(420, 288, 250, SpeMode::Full, 20000, 5, 24), true, false},
+      {"cd210_n50_full_m7", detector_params(210, 144, 50, SpeMode::Full, 1000, 7), false, false},
+      {"cd210_n33_ts_l0_m3_gaps", detector_params(210, 144, 33, SpeMode::TimeShared, 0, 3), false, true},
+      {"cd210_n100_full_lneg_p30_gaps", detector_params(210, 144, 100, SpeMode::Full, -300, 4, 30), false, true},
+      {"cd210_n1_full", detector_params(210, 144, 1, SpeMode::Full, 1000, 3), false, false},
+      {"cd210_n1_ts", detector_params(210, 144, 1, SpeMode::TimeShared, 1000, 3), false, false},
+      {"cd210_n2_ts_gaps", detector_params(210, 144, 2, SpeMode::TimeShared, 1000, 3), false, true},
   };
   std::vector<std::unique_ptr<Lane>> lanes;
   std::vector<Lane*> ptrs;

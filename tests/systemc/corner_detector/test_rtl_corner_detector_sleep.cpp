@@ -216,16 +216,6 @@ void expect_same(const Copy& s, const Copy& c, std::size_t want_fields, const st
               100.0 * static_cast<double>(a.activations()) / static_cast<double>(b.activations()));
 }
 
-CornerDetectorParams make(int w, int h, int n, SpeMode mode, int lambda, int margin) {
-  CornerDetectorParams p;
-  p.width = w;
-  p.height = h;
-  p.corner.n_points = n;
-  p.corner.spe_mode = mode;
-  p.corner.lambda = lambda;
-  p.corner.margin = margin;
-  return p;
-}
 
 std::vector<cv::Mat> frames(int w, int h, unsigned seed) {
   std::vector<cv::Mat> f;
@@ -260,27 +250,27 @@ TEST(RtlCornerDetectorSleep, SameOutputsAtTheSameEdgesAsClockedOnEveryEdge) {
   tight.lines_per_field = 4 + 144;
 
   std::vector<std::unique_ptr<SharedLane>> shared;
-  shared.push_back(std::make_unique<SharedLane>("cd420_ts_gaps", make(420, 288, 37, SpeMode::TimeShared, 500, 3),
+  shared.push_back(std::make_unique<SharedLane>("cd420_ts_gaps", detector_params(420, 288, 37, SpeMode::TimeShared, 500, 3),
                                                 frames(420, 288, 1), p8, pal_gaps, 1));
-  shared.push_back(std::make_unique<SharedLane>("cd420_full", make(420, 288, 100, SpeMode::Full, 1000, 14),
+  shared.push_back(std::make_unique<SharedLane>("cd420_full", detector_params(420, 288, 100, SpeMode::Full, 1000, 14),
                                                 frames(420, 288, 5), p8, pal, 2));
-  shared.push_back(std::make_unique<SharedLane>("cd210_n1", make(210, 144, 1, SpeMode::Full, 1000, 3),
+  shared.push_back(std::make_unique<SharedLane>("cd210_n1", detector_params(210, 144, 1, SpeMode::Full, 1000, 3),
                                                 frames(210, 144, 10), p4, small, 3));
-  shared.push_back(std::make_unique<SharedLane>("cd210_ts_gaps", make(210, 144, 33, SpeMode::TimeShared, 0, 3),
+  shared.push_back(std::make_unique<SharedLane>("cd210_ts_gaps", detector_params(210, 144, 33, SpeMode::TimeShared, 0, 3),
                                                 frames(210, 144, 20), p4, small_gaps, 4));
-  shared.push_back(std::make_unique<SharedLane>("cd210_tight", make(210, 144, 50, SpeMode::Full, 1000, 3),
+  shared.push_back(std::make_unique<SharedLane>("cd210_tight", detector_params(210, 144, 50, SpeMode::Full, 1000, 3),
                                                 frames(210, 144, 30), p4, tight, 5));
   {  // lines of 200 pixels into a W = 210 detector: hsync mid-line, fields never complete
     std::vector<cv::Mat> narrow;
     for (unsigned k = 0; k < 3; ++k) narrow.push_back(random_blocks(200, 144, 40 + k));
-    shared.push_back(std::make_unique<SharedLane>("cd210_short_lines", make(210, 144, 20, SpeMode::Full, 1000, 3),
+    shared.push_back(std::make_unique<SharedLane>("cd210_short_lines", detector_params(210, 144, 20, SpeMode::Full, 1000, 3),
                                                   narrow, p4, small_gaps, 6));
   }
 
   std::vector<std::unique_ptr<PalLane>> pal_lanes;
   {
     tb::PalSourceParams sp;  // 420×288 @ 8 MHz, one image per field
-    pal_lanes.push_back(std::make_unique<PalLane>("pal420", sp, make(420, 288, 100, SpeMode::Full, 1000, 14),
+    pal_lanes.push_back(std::make_unique<PalLane>("pal420", sp, detector_params(420, 288, 100, SpeMode::Full, 1000, 14),
                                                   frames(420, 288, 50)));
     tb::PalSourceParams sp2;  // 210×144 @ 4 MHz, images in field 1 only, a short line in image 1
     sp2.width = 210;
@@ -289,7 +279,7 @@ TEST(RtlCornerDetectorSleep, SameOutputsAtTheSameEdgesAsClockedOnEveryEdge) {
     sp2.fields_per_image = 2;
     sp2.fault = tb::PalFault::short_line;
     sp2.fault_frame = 1;
-    pal_lanes.push_back(std::make_unique<PalLane>("pal210_short_line", sp2, make(210, 144, 60, SpeMode::TimeShared, 1000, 5),
+    pal_lanes.push_back(std::make_unique<PalLane>("pal210_short_line", sp2, detector_params(210, 144, 60, SpeMode::TimeShared, 1000, 5),
                                                   frames(210, 144, 60)));
   }
 

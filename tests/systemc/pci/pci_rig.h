@@ -1,8 +1,7 @@
 #pragma once
 // One PciDma wired to a test's device side, shared by the PCI tests. `Driver` is the
-// test's sc_module that mirrors the DMA's control and stream ports (start_o, dir_o,
-// host_addr_o, len_o, busy_i, done_i, down_data_i, down_valid_i, down_ready_o,
-// up_data_o, up_valid_o, up_ready_i) and has a clk_i; both are clocked by `clk`.
+// test's sc_module, derived from PciDriverPorts (the mirror of the DMA's control and
+// stream ports, and a clk_i); both are clocked by `clk`.
 #include <cstdint>
 #include <string>
 
@@ -11,6 +10,24 @@
 #include "systemc_modules/pci/pci_dma.h"
 
 namespace uwme::test {
+
+// The device side's mirror of PciDma's ports, the base of every test's Driver.
+class PciDriverPorts : public sc_core::sc_module {
+ public:
+  sc_core::sc_in<bool> clk_i{"clk_i"};
+  sc_core::sc_out<bool> start_o{"start_o"}, dir_o{"dir_o"};
+  sc_core::sc_out<std::uint32_t> host_addr_o{"host_addr_o"}, len_o{"len_o"};
+  sc_core::sc_in<bool> busy_i{"busy_i"}, done_i{"done_i"};
+  sc_core::sc_in<std::uint32_t> down_data_i{"down_data_i"};
+  sc_core::sc_in<bool> down_valid_i{"down_valid_i"};
+  sc_core::sc_out<bool> down_ready_o{"down_ready_o"};
+  sc_core::sc_out<std::uint32_t> up_data_o{"up_data_o"};
+  sc_core::sc_out<bool> up_valid_o{"up_valid_o"};
+  sc_core::sc_in<bool> up_ready_i{"up_ready_i"};
+
+ protected:
+  explicit PciDriverPorts(const sc_core::sc_module_name& n) : sc_core::sc_module(n) {}
+};
 
 template <class Driver>
 struct PciRig {
