@@ -15,12 +15,7 @@ namespace uwme::app {
 
 namespace {
 
-host::Homography to_eigen(const cv::Matx33d& m) {
-  host::Homography h;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) h(i, j) = m(i, j);
-  return h;
-}
+host::Homography to_eigen(const cv::Matx33d& m) { return host::from_cv(cv::Mat(m)); }
 
 Eigen::Vector2d map(const host::Homography& h, double x, double y) {
   return (h * Eigen::Vector3d(x, y, 1.0)).hnormalized();
@@ -50,10 +45,7 @@ std::optional<host::Homography> sift_homography(const cv::Mat& current, const cv
   cv::Mat mask;
   const cv::Mat h = cv::findHomography(pc, pr, cv::RANSAC, 1.5, mask, 10000, 0.9999);
   if (h.empty() || cv::countNonZero(mask) < kMinInliers) return std::nullopt;
-  host::Homography e;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) e(i, j) = h.at<double>(i, j);
-  return e / e(2, 2);
+  return host::normalised(host::from_cv(h));
 }
 
 void put_number(std::FILE* f, double v) {

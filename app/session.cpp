@@ -29,8 +29,8 @@ RunSession::RunSession(const Config& cfg, const std::filesystem::path& out_dir, 
       predict_(cfg.get_bool("host.predict")),
       quality_({cfg.get_double("quality.tolerance_px"), cfg.get_bool("quality.sift")},
                input.empty() ? std::vector<cv::Matx33d>{} : QualityMeter::ground_truth_of(input), out_dir, size),
-      cpu_model_{cfg.get_double("host.cpu_speedup")},
-      size_(size),
+      cpu_frame_(host::HostCpuModel{cfg.get_double("host.cpu_speedup")}.frame_time(size)),
+      cpu_speedup_(cfg.get_double("host.cpu_speedup")),
       out_dir_(out_dir) {}
 
 NextReference RunSession::next_reference() const {
@@ -53,7 +53,7 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
   FrameRow row;
   row.frame = k;
   std::vector<PairFate> hr_fates;
-  const host::HostCpuTime cpu = cpu_model_.frame_time(size_);
+  const host::HostCpuTime& cpu = cpu_frame_;
   last_host_cpu_us_ = 0;
   row.corners = acc.corners;
   if (acc.dropped) {
@@ -67,8 +67,9 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
     last_host_cpu_us_ = cpu.mosaic_us;
   } else {
     const host::HostFrameResult hr = host_.process(k, image, acc.pairs);
-    for (std::size_t i = 0; i < acc.pairs.size(); ++i)
-      hr_fates.push_back(hr.kept[i] ? PairFate::Kept : hr.outside[i] ? PairFate::OutsideWindow : PairFate::Rejected);
+    if (viz_)
+      for (std::size_t i = 0; i < acc.pairs.size(); ++i)
+        hr_fates.push_back(hr.kept[i] ? PairFate::Kept : hr.outside[i] ? PairFate::OutsideWindow : PairFate::Rejected);
     row.ref_frame = hr.reference.frame;
     row.ref_source = hr.reference.source;
     row.pairs = static_cast<int>(acc.pairs.size());
@@ -172,7 +173,7 @@ void RunSession::finish(const std::string& model, double wall_s, bool interrupte
        {{"wall_us_per_frame", t.matched_frames ? t.host_wall_us / t.matched_frames : 0.0},
         // The CPU model (host.cpu_speedup, thesis table 6.9 scaled), per processed frame.
         {"model",
-         {{"cpu_speedup_vs_k7_1300", cpu_model_.speedup},
+         {{"cpu_speedup_vs_k7_1300", cpu_speedup_},
           {"outlier_us", t.host_cpu.outlier_us / matched},
           {"estimate_us", t.host_cpu.estimate_us / matched},
           {"mosaic_us", t.host_cpu.mosaic_us / matched},

@@ -99,8 +99,8 @@ class RunSession {
   bool host_started_ = false;
   Totals totals_;
   QualityMeter quality_;
-  host::HostCpuModel cpu_model_;
-  cv::Size size_;
+  host::HostCpuTime cpu_frame_;  // the CPU model's time of one frame (the same for every frame)
+  double cpu_speedup_;
   double last_host_cpu_us_ = 0;
   bool viz_ = false, verbose_ = false;
   std::filesystem::path out_dir_;

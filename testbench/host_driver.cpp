@@ -37,8 +37,7 @@ void HostDriver::send_command(const HostReply& reply) {
                   static_cast<std::size_t>(ref.cols));
   }
   cmd_has_ref_o.write(reply.has_reference);
-  cmd_toggle_ = !cmd_toggle_;
-  cmd_toggle_o.write(cmd_toggle_);
+  cmd_toggle_o.write(!cmd_toggle_o.read());
 }
 
 ChipFrame HostDriver::read_frame(int k) {

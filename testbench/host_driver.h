@@ -102,7 +102,7 @@ class HostDriver : public sc_core::sc_module {
   FrameDone frame_done_;
   MonitorProbe monitor_;
   int frames_in_ = 0, frames_out_ = 0;
-  bool stream_ended_ = false, done_ = false, cmd_toggle_ = false;
+  bool stream_ended_ = false, done_ = false;
   std::string error_;
   std::vector<HostInterval> intervals_;
   sc_core::sc_event done_event_, stream_end_event_;
