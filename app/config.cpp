@@ -120,8 +120,12 @@ std::vector<KeySpec> make_table() {
                  "LMedS for comparison."),
       real_key("host.ransac_threshold", "2", "px", 0.1, 100, "Reprojection threshold for host.homography=ransac."),
       real_key("host.refine_px", "2", "px", 0, 100,
-               "DLT: after the first estimate drop kept pairs with a residual above max(this, 3 robust σ) and "
-               "estimate again until none is dropped; 0 = off (the thesis' single DLT)."),
+               "Geometric check after the first estimate: keep the pairs whose residual is within max(this, "
+               "host.refine_sigma robust σ), fit the DLT to them, repeat until the set is stable; 0 = off (the "
+               "thesis' single DLT; with ransac / lmeds their own inliers are kept)."),
+      real_key("host.refine_sigma", "3", "σ", 0, 10,
+               "Widening of the refinement's gate by the robust spread of the residuals (σ = 1.4826 · median); 0 = "
+               "the gate is host.refine_px alone (use with a robust start, host.homography=ransac)."),
       int_key("host.min_pairs", "4", "pairs", 4, 10000,
               "Fewer kept pairs than this: the frame keeps the previous motion (status few_pairs)."),
       bool_key("host.predict", "true",

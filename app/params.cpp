@@ -41,6 +41,7 @@ host::HostParams host_params(const Config& cfg) {
   h.estimator = *host::parse_estimator(cfg.get_string("host.homography"));
   h.ransac_threshold_px = cfg.get_double("host.ransac_threshold");
   h.refine_px = cfg.get_double("host.refine_px");
+  h.refine_sigma = cfg.get_double("host.refine_sigma");
   h.controller.mode = *host::parse_reference_mode(cfg.get_string("host.reference"));
   h.controller.overlap_threshold = cfg.get_double("host.overlap_threshold");
   h.controller.predict = cfg.get_bool("host.predict");

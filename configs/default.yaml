@@ -66,7 +66,8 @@ host:
     statistic2: abs_mean
   homography: dlt       # dlt | ransac | lmeds
   ransac_threshold: 2
-  refine_px: 2          # DLT: drop residuals above max(2 px, 3 robust sigma), estimate again (0: off)
+  refine_px: 2          # keep residuals within max(2 px, refine_sigma robust sigma), fit again (0: off)
+  refine_sigma: 3
   min_pairs: 4
   predict: true
   predict_velocity: false   # true: constant-velocity prediction instead of eq. 4.3's

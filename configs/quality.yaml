@@ -8,5 +8,9 @@ host:
   predict_velocity: true  # an AUV keeps its velocity from frame to frame: the search window
                           # follows the motion instead of staying where the last frame was
   outlier:
-    epsilon: 0.02       # texture rejection tuned for recall: the DLT's residual refinement
-                        # (host.refine_px) removes what texture cannot tell apart
+    enabled: false      # texture rejection also removes right pairs whose texture changed
+                        # (turbidity, lighting): with a consensus below it is not needed
+  homography: ransac    # the majority of the pairs decides (the thesis' 2005 host could not
+                        # afford it, table 6.9; ours can) ...
+  refine_sigma: 0       # ... and every pair is judged against it at the accuracy asked for
+                        # (host.refine_px = 2 px = quality.tolerance_px)

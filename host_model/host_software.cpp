@@ -66,54 +66,65 @@ HostFrameResult HostSoftware::process(int frame, const cv::Mat& current, const s
   r.kept_count = static_cast<int>(kept_pairs.size());
 
   if (r.kept_count >= params_.controller.min_pairs) {
+    // A start (the thesis' DLT on every kept pair, or a robust estimator's consensus),
+    // then the geometric check of the kept pairs against it.
+    std::vector<bool> inliers(kept_pairs.size(), true);
     switch (params_.estimator) {
       case Estimator::Dlt:
         r.estimate = estimate_homography_dlt(kept_pairs);
-        if (params_.refine_px > 0) refine(r, kept_pairs, kept_index);
         break;
       case Estimator::Ransac:
-        r.estimate = estimate_homography_robust(kept_pairs, RobustMethod::Ransac, params_.ransac_threshold_px, nullptr);
+      case Estimator::Lmeds: {
+        const RobustMethod method = params_.estimator == Estimator::Ransac ? RobustMethod::Ransac : RobustMethod::Lmeds;
+        r.estimate = estimate_homography_robust(kept_pairs, method, params_.ransac_threshold_px, &inliers);
         break;
-      case Estimator::Lmeds:
-        r.estimate = estimate_homography_robust(kept_pairs, RobustMethod::Lmeds, params_.ransac_threshold_px, nullptr);
-        break;
+      }
     }
+    if (r.estimate) select_consistent(r, kept_pairs, kept_index, inliers);
   }
   r.update = controller_.update(frame, current, r.estimate, r.kept_count);
   r.host_wall_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
 
-void HostSoftware::refine(HostFrameResult& r, std::vector<PointPair>& kept_pairs,
-                          std::vector<std::size_t>& kept_index) const {
-  for (int round = 0; round < 10 && r.estimate; ++round) {
-    std::vector<double> res(kept_pairs.size());
-    for (std::size_t i = 0; i < kept_pairs.size(); ++i)
-      res[i] = (project(*r.estimate, kept_pairs[i].current) - kept_pairs[i].reference).norm();
-    std::vector<double> sorted = res;
-    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
-    const double limit = std::max(params_.refine_px, 3.0 * 1.4826 * sorted[sorted.size() / 2]);
-    std::vector<PointPair> keep;
-    std::vector<std::size_t> keep_index;
-    for (std::size_t i = 0; i < kept_pairs.size(); ++i) {
-      if (res[i] <= limit) {
-        keep.push_back(kept_pairs[i]);
-        keep_index.push_back(kept_index[i]);
-      } else {
-        r.kept[kept_index[i]] = false;
-        ++r.refined_out;
+void HostSoftware::select_consistent(HostFrameResult& r, const std::vector<PointPair>& candidates,
+                                    const std::vector<std::size_t>& candidate_index, std::vector<bool> inliers) const {
+  const auto subset = [&](const std::vector<bool>& mask) {
+    std::vector<PointPair> out;
+    for (std::size_t i = 0; i < candidates.size(); ++i)
+      if (mask[i]) out.push_back(candidates[i]);
+    return out;
+  };
+  // Guided refinement: every round judges all texture-kept pairs against the current
+  // estimate (so a pair the start wrongly dropped comes back) and fits the DLT to those
+  // within max(refine_px, refine_sigma robust σ), until the set no longer changes.
+  if (params_.refine_px > 0) {
+    std::vector<double> res(candidates.size());
+    for (int round = 0; round < 10 && r.estimate; ++round) {
+      for (std::size_t i = 0; i < candidates.size(); ++i)
+        res[i] = (project(*r.estimate, candidates[i].current) - candidates[i].reference).norm();
+      std::vector<double> sorted = res;
+      std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+      const double limit = std::max(params_.refine_px, params_.refine_sigma * 1.4826 * sorted[sorted.size() / 2]);
+      std::vector<bool> next(candidates.size());
+      for (std::size_t i = 0; i < candidates.size(); ++i) next[i] = res[i] <= limit;
+      if (round > 0 && next == inliers) break;
+      inliers = std::move(next);
+      const std::vector<PointPair> fit = subset(inliers);
+      if (static_cast<int>(fit.size()) < params_.controller.min_pairs) {
+        r.estimate.reset();
+        break;
       }
+      r.estimate = estimate_homography_dlt(fit);
     }
-    if (keep.size() == kept_pairs.size()) return;
-    kept_pairs = std::move(keep);
-    kept_index = std::move(keep_index);
-    r.kept_count = static_cast<int>(kept_pairs.size());
-    if (r.kept_count < params_.controller.min_pairs) {
-      r.estimate.reset();
-      return;
-    }
-    r.estimate = estimate_homography_dlt(kept_pairs);
   }
+  r.kept_count = 0;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    r.kept[candidate_index[i]] = inliers[i];
+    r.kept_count += inliers[i] ? 1 : 0;
+    r.refined_out += inliers[i] ? 0 : 1;
+  }
+  if (r.kept_count < params_.controller.min_pairs) r.estimate.reset();
 }
 
 std::optional<Estimator> parse_estimator(const std::string& s) {

@@ -30,10 +30,14 @@ struct HostParams {
   bool outlier_rejection = true;
   TextureParams texture;
   Estimator estimator = Estimator::Dlt;
-  // DLT only: after the first estimate, drop kept pairs whose reprojection residual
-  // exceeds max(refine_px, 3 robust σ) (σ = 1.4826 · median residual) and estimate
-  // again, until no pair is dropped (at most 10 rounds); refine_px ≤ 0: off.
+  // After the start estimate (DLT or the robust estimator's), keep the texture-kept
+  // pairs whose reprojection residual is within max(refine_px, refine_sigma · σ)
+  // (σ = 1.4826 · median residual of them all), fit the DLT to those, and repeat until
+  // the set no longer changes (at most 10 rounds); refine_px ≤ 0: off. A robust start
+  // can use refine_sigma = 0 (the gate is then the accuracy asked for); a DLT start on
+  // contaminated pairs needs the σ term, or a biased start would drop everything.
   double refine_px = 0;
+  double refine_sigma = 3.0;
   double ransac_threshold_px = 2.0;
   ControllerParams controller;
 };
@@ -71,7 +75,10 @@ class HostSoftware {
   const HostParams& params() const { return params_; }
 
  private:
-  void refine(HostFrameResult& r, std::vector<PointPair>& kept_pairs, std::vector<std::size_t>& kept_index) const;
+  // Keeps the texture-kept pairs that agree with the estimate (see the .cpp); inliers
+  // is the start's verdict (all true after a DLT start).
+  void select_consistent(HostFrameResult& r, const std::vector<PointPair>& candidates,
+                         const std::vector<std::size_t>& candidate_index, std::vector<bool> inliers) const;
 
   HostParams params_;
   MosaicController controller_;

@@ -52,18 +52,21 @@ TEST(Config, DefaultYamlSetsEveryKeyToTheTableDefault) {
 }
 
 TEST(Config, QualityYamlChangesOnlyTheDocumentedKeys) {
-  // configs/quality.yaml (docs/quality.md): the P width, the texture ε and constant-velocity
-  // prediction, nothing else.
+  // configs/quality.yaml (docs/quality.md): the P width, constant-velocity prediction,
+  // and the consensus host (RANSAC start, tolerance gate, no texture rejection).
   Config quality;
   quality.load_yaml_file(std::string(UWME_SOURCE_DIR) + "/configs/quality.yaml");
   EXPECT_NO_THROW(quality.validate());
   EXPECT_EQ(quality.get_int("corner.p_bits"), 48);
-  EXPECT_DOUBLE_EQ(quality.get_double("host.outlier.epsilon"), 0.02);
+  EXPECT_TRUE(quality.get_bool("host.predict_velocity"));
+  EXPECT_FALSE(quality.get_bool("host.outlier.enabled"));
+  EXPECT_EQ(quality.get_string("host.homography"), "ransac");
+  EXPECT_DOUBLE_EQ(quality.get_double("host.refine_sigma"), 0.0);
   std::vector<std::string> changed;
   for (const auto& spec : uwme::app::config_keys())
     if (quality.origin(spec.key) != "default") changed.push_back(spec.key);
-  EXPECT_TRUE(quality.get_bool("host.predict_velocity"));
-  EXPECT_EQ(changed, (std::vector<std::string>{"corner.p_bits", "host.outlier.epsilon", "host.predict_velocity"}));
+  EXPECT_EQ(changed, (std::vector<std::string>{"corner.p_bits", "host.outlier.enabled", "host.homography",
+                                               "host.refine_sigma", "host.predict_velocity"}));
 }
 
 TEST(Config, DefaultsAreTheThesisDesignPoint) {

@@ -128,5 +128,55 @@ TEST(HostSoftware, ResidualRefinementDropsWhatTheFirstDltCouldNotExplain) {
   }
 }
 
+// A robust start and the tolerance gate (configs/quality.yaml: ransac, refine_sigma = 0):
+// 30 pairs of frame 1, of which 9 are off by 1 px (right within 2 px), 3 by 3 px and a
+// consistent cluster of 6 by 10 px (a matcher locked on the next ripple). RANSAC at
+// 0.5 px keeps only the exact pairs; the guided refinement brings the 1-px pairs back
+// (every round judges all texture-kept pairs) and drops the 3-px ones and the cluster.
+TEST(HostSoftware, GuidedRefinementKeepsExactlyThePairsWithinTheGate) {
+  const cv::Mat big = cv::imread(std::string(UWME_OPENCV_SAMPLES_DIR) + "/aero1.jpg", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(big.empty());
+  std::vector<cv::Point> at;
+  for (int y = 20; y <= 130; y += 22)
+    for (int x = 20; x <= 160; x += 35) at.push_back({x, y});
+  ASSERT_EQ(at.size(), 30u);
+  std::vector<AcceleratorPair> pairs = true_pairs(1, at);
+  std::vector<bool> right(pairs.size(), true);
+  for (int i : {1, 5, 9, 13, 17, 21}) pairs[i].rx += (i % 4 == 1) ? 1 : -1;
+  for (int i : {3, 11, 19}) pairs[i].ry += 1;
+  for (int i : {7, 15, 23}) {
+    pairs[i].rx += 3;
+    right[i] = false;
+  }
+  for (int i : {24, 25, 26, 27, 28, 29}) {
+    pairs[i].rx += 10;
+    right[i] = false;
+  }
+  for (double refine : {0.0, 2.0}) {
+    HostParams p;
+    p.outlier_rejection = false;
+    p.estimator = Estimator::Ransac;
+    p.ransac_threshold_px = 0.5;
+    p.refine_px = refine;
+    p.refine_sigma = 0;
+    HostSoftware host(p, {kW, kH});
+    host.first_frame(crop(big, 0));
+    const HostFrameResult r = host.process(1, crop(big, 1), pairs);
+    ASSERT_TRUE(r.estimate.has_value());
+    Homography truth = Homography::Identity();
+    truth(0, 2) = kStep;
+    if (refine == 0) {
+      // RANSAC's own inliers: the exact pairs only.
+      EXPECT_EQ(r.kept_count, 12);
+      for (int i : {1, 3, 7, 24}) EXPECT_FALSE(r.kept[static_cast<std::size_t>(i)]) << i;
+    } else {
+      EXPECT_EQ(r.kept, right);
+      EXPECT_EQ(r.kept_count, 21);
+      EXPECT_EQ(r.refined_out, 9);
+      EXPECT_LT(mean_corner_error(*r.estimate, truth, {kW, kH}), 0.5);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace uwme::host
