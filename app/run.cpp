@@ -89,7 +89,7 @@ nlohmann::json reference_stages(const Config& cfg) {
   const auto ti = timing_inputs(cfg);
   const auto latency = timing::corner_latency_cycles(ti.width);
   const auto per_point = timing::pe_cycles_per_point(ti.corr_window, ti.search_window);
-  return {{"timing_source", "thesis equations 6.13/6.14 (reference model)"},
+  return {{"timing_source", "closed forms: thesis equations 6.13/6.14 and the RTL's drain, hand-over, PCI bursts (reference model)"},
           {"corner",
            {{"latency_cycles", latency},
             {"us", static_cast<double>(latency) / ti.pixel_clock_mhz},

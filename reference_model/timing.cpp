@@ -2,15 +2,29 @@
 
 #include "reference_model/bit_widths.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace uwme::timing {
 
 std::int64_t ppe_latency_cycles(int corr_window) { return widths::sqrt_bits(corr_window) + kPpeExtraStages; }
 
+namespace {
+constexpr std::int64_t kPredictionBytes = 9 * 8;  // nine Q39.24 words
+constexpr std::int64_t kPairBytes = 4 * 2 + 4;    // cx, cy, rx, ry (16 bit) + score (32 bit)
+constexpr std::int64_t kHeaderBytes = 4;          // pair count
+}  // namespace
+
+double pci_block_clocks(std::int64_t bytes, double bytes_per_clock) {
+  double clocks = 0;
+  for (std::int64_t left = bytes; left > 0; left -= kPciBurstBytes)
+    clocks += std::ceil(static_cast<double>(std::min(left, kPciBurstBytes)) / bytes_per_clock) +
+              static_cast<double>(kPciBurstOverheadClocks);
+  return clocks;
+}
+
 std::int64_t pci_bytes(const FrameTimingInputs& in) {
   const std::int64_t image = std::int64_t{in.width} * in.height;
-  constexpr std::int64_t kPredictionBytes = 9 * 8;  // nine Q39.24 words
-  constexpr std::int64_t kPairBytes = 4 * 2 + 4;    // cx, cy, rx, ry (16 bit) + score (32 bit)
-  constexpr std::int64_t kHeaderBytes = 4;          // pair count
   const std::int64_t down = in.has_reference ? image + kPredictionBytes : 0;
   const std::int64_t up = image + kHeaderBytes + kPairBytes * in.pairs_sent;
   return down + up;
@@ -18,13 +32,18 @@ std::int64_t pci_bytes(const FrameTimingInputs& in) {
 
 FrameTiming frame_timing(const FrameTimingInputs& in) {
   FrameTiming t;
-  t.corner_cycles = corner_latency_cycles(in.width) + in.n_points;  // + SPE drain
+  t.corner_cycles = corner_end_of_field_cycles(in.n_points);
   t.corner_us = static_cast<double>(t.corner_cycles) / in.pixel_clock_mhz;
   if (in.has_reference && in.matched_points > 0)
     t.match_cycles = in.matched_points * pe_cycles_per_point(in.corr_window, in.search_window) +
-                     ppe_latency_cycles(in.corr_window);
+                     ppe_latency_cycles(in.corr_window) + kPairHandOverCycles;
   t.match_us = static_cast<double>(t.match_cycles) / in.match_clock_mhz;
-  t.pci_us = static_cast<double>(pci_bytes(in)) / (in.pci_clock_mhz * in.pci_bytes_per_clock);
+  const std::int64_t image = std::int64_t{in.width} * in.height;
+  double clocks = pci_block_clocks(kHeaderBytes + kPairBytes * in.pairs_sent, in.pci_bytes_per_clock) +
+                  pci_block_clocks(image, in.pci_bytes_per_clock);
+  if (in.has_reference)
+    clocks += pci_block_clocks(kPredictionBytes, in.pci_bytes_per_clock) + pci_block_clocks(image, in.pci_bytes_per_clock);
+  t.pci_us = clocks / in.pci_clock_mhz;
   t.frame_us = t.corner_us + t.match_us + t.pci_us;
   return t;
 }

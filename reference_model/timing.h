@@ -1,7 +1,8 @@
 #pragma once
-// The thesis' timing equations, as the reference model's figures for a frame. The RTL
-// measures these cycles in simulation and is tested against them; the reference model
-// reports them so that its frames.csv has the same columns.
+// The thesis' timing equations, and the closed forms of the accelerator as built (the RTL
+// of systemc_modules/, docs/timing.md) that the reference model reports in frames.csv.
+// The RTL measures its cycles in simulation; tests compare the two (tests/app/
+// test_cli_rtl.cpp) and the RTL's anchors against the thesis' equations.
 #include <cstdint>
 
 namespace uwme::timing {
@@ -21,6 +22,25 @@ constexpr std::int64_t pe_cycles_per_point(int corr_window, int search_window) {
 constexpr int kPpeExtraStages = 3;
 std::int64_t ppe_latency_cycles(int corr_window);
 
+// The design's end of a field (docs/timing.md, "array of SPE"): after the field's last
+// pixel the pipeline drains for 8 clocks until COMPARE has evaluated the last NMS centre
+// (W−4, H−4) — its 7×7 support ends at the last pixel, eight registers behind IN — then
+// the SPE array is read out best first, one corner per clock (N clocks, as table 6.10's
+// 12.5 µs), and settles / hands over in 2 more.
+constexpr std::int64_t kCornerDrainCycles = 8, kSpeHandOverCycles = 2;
+constexpr std::int64_t corner_end_of_field_cycles(int n_points) {
+  return kCornerDrainCycles + n_points + kSpeHandOverCycles;
+}
+
+// The PPE's result goes through a FIFO into the pair RAM: 2 fc clocks that table 6.13's
+// T_PPE does not count (docs/timing.md, "PPE").
+constexpr std::int64_t kPairHandOverCycles = 2;
+
+// One PCI DMA block (systemc_modules/pci/pci_dma.h): bursts of at most 256 bytes, each
+// with 2 clocks of arbitration, 1 of address and 1 of turnaround around its data phases.
+constexpr std::int64_t kPciBurstBytes = 256, kPciBurstOverheadClocks = 4;
+double pci_block_clocks(std::int64_t bytes, double bytes_per_clock);
+
 struct FrameTimingInputs {
   int width = 420, height = 288;
   double pixel_clock_mhz = 8.0;
@@ -35,14 +55,16 @@ struct FrameTimingInputs {
 };
 
 struct FrameTiming {
-  std::int64_t corner_cycles = 0;  // pixel clocks after the field's last pixel: latency + SPE drain
-  std::int64_t match_cycles = 0;   // fc cycles: points · T_PE + T_PPE (the PPE is pipelined)
+  std::int64_t corner_cycles = 0;  // pixel clocks after the field's last pixel (drain + read-out)
+  std::int64_t match_cycles = 0;   // fc cycles: points · T_PE + T_PPE + hand-over (the PPE is pipelined)
   double corner_us = 0, match_us = 0, pci_us = 0, frame_us = 0;
 };
 
 // Bytes on PCI per frame: the reference image and the prediction (9 words) down, the
 // pairs (4 × 16-bit coordinates + 32-bit score) and the current image up.
 std::int64_t pci_bytes(const FrameTimingInputs& in);
+// The frame's PCI time is that of its four blocks (pci_block_clocks); what the RTL adds
+// is the wait for the PCI clock edge that samples each start, under one clock per block.
 FrameTiming frame_timing(const FrameTimingInputs& in);
 
 constexpr double kFramePeriodUs = 40000.0;  // 25 frames/s

@@ -56,9 +56,14 @@ TEST(Timing, PciTimeOfOneImageIs366ms) {
   // count, are tolerated; they are not in the thesis' figure).
   EXPECT_GE(pci_bytes(in), one_image);
   EXPECT_LE(pci_bytes(in), one_image + 8);
+  EXPECT_NEAR(one_image / 33.0, 3665.45, 0.01);  // the thesis' "about 3.66 ms"
+  // As built, every 256-byte burst costs 4 clocks more (pci_dma.h): 473 bursts of the
+  // image, 1 of the pair count.
   const FrameTiming t = frame_timing(in);
-  EXPECT_NEAR(t.pci_us, 3665.45, 1.0);       // "about 3.66 ms"
-  EXPECT_NEAR(one_image / 33.0, 3665.45, 0.01);
+  EXPECT_NEAR(t.pci_us, (one_image + 4 * 473 + 4 + 4) / 33.0, 1e-9);
+  EXPECT_DOUBLE_EQ(pci_block_clocks(256, 1.0), 260.0);
+  EXPECT_DOUBLE_EQ(pci_block_clocks(257, 1.0), 265.0);
+  EXPECT_DOUBLE_EQ(pci_block_clocks(120960, 4.0), 30240.0 + 1892.0);  // pci_dma.h: 32132 clocks
 }
 
 TEST(Timing, PciBytesPerFrame) {
@@ -78,7 +83,9 @@ TEST(Timing, PciBytesPerFrame) {
   }
   in.pci_bytes_per_clock = 4.0;  // a 32-bit burst
   in.pairs_sent = 100;
-  EXPECT_NEAR(frame_timing(in).pci_us, pci_bytes(in) / (33.0 * 4.0), 1e-6);
+  // Prediction, reference, pairs (4 + 1200 bytes: 5 bursts), image.
+  const double bursts = 1 + 473 + 5 + 473;
+  EXPECT_NEAR(frame_timing(in).pci_us, (pci_bytes(in) / 4.0 + 4 * bursts) / 33.0, 1e-9);  // all bursts whole words
 }
 
 TEST(Timing, FrameOfTable615FitsTheBudget) {
@@ -86,12 +93,13 @@ TEST(Timing, FrameOfTable615FitsTheBudget) {
   in.matched_points = 100;
   in.pairs_sent = 100;
   const FrameTiming t = frame_timing(in);
-  EXPECT_EQ(t.match_cycles, 100 * 3389 + ppe_latency_cycles(15));
+  EXPECT_EQ(t.match_cycles, 100 * 3389 + ppe_latency_cycles(15) + kPairHandOverCycles);
   EXPECT_NEAR(t.match_us, t.match_cycles / 15.0, 1e-6);
-  EXPECT_GE(t.corner_cycles, corner_latency_cycles(420));
+  // After the last pixel: drain, N clocks of read-out (table 6.10's 12.5 µs), hand-over.
+  EXPECT_EQ(t.corner_cycles, kCornerDrainCycles + 100 + kSpeHandOverCycles);
   EXPECT_NEAR(t.corner_us, t.corner_cycles / 8.0, 1e-6);
   // Table 6.10's "Total" (latency + N cycles of the SPE array): 329.75 µs.
-  EXPECT_NEAR(t.corner_us, 329.75, 1.0);
+  EXPECT_NEAR((corner_latency_cycles(420) + 100) / 8.0, 329.75, 1.0);
   EXPECT_GE(t.frame_us, t.match_us);
   EXPECT_GE(t.frame_us, t.pci_us);
   EXPECT_LT(t.frame_us, kFramePeriodUs);
@@ -101,7 +109,7 @@ TEST(Timing, FrameOfTable615FitsTheBudget) {
   // With no reference (first frame) nothing is matched: at most the PPE's latency.
   in.has_reference = false;
   in.matched_points = 0;
-  EXPECT_LE(frame_timing(in).match_cycles, ppe_latency_cycles(15));
+  EXPECT_EQ(frame_timing(in).match_cycles, 0);
 }
 
 }  // namespace
