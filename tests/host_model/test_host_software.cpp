@@ -25,6 +25,28 @@ std::vector<AcceleratorPair> true_pairs(int k, const std::vector<cv::Point>& at)
   return out;
 }
 
+// 30 points on a 5 × 6 grid of the interior (as many pairs as a frame keeps).
+std::vector<cv::Point> grid30() {
+  std::vector<cv::Point> at;
+  for (int y = 20; y <= 130; y += 22)
+    for (int x = 20; x <= 160; x += 35) at.push_back({x, y});
+  return at;
+}
+
+// Frames 0 and 1 (crops of big) through a host with parameters p: frame 1's result.
+HostFrameResult second_frame(const cv::Mat& big, const HostParams& p, const std::vector<AcceleratorPair>& pairs) {
+  HostSoftware host(p, {kW, kH});
+  host.first_frame(crop(big, 0));
+  return host.process(1, crop(big, 1), pairs);
+}
+
+// The true motion of one frame: T(kStep, 0).
+Homography one_step() {
+  Homography t = Homography::Identity();
+  t(0, 2) = kStep;
+  return t;
+}
+
 const std::vector<cv::Point> kInterior = {{40, 40}, {60, 100}, {80, 60}, {100, 110}, {120, 30}, {70, 75}, {50, 120}};
 
 TEST(HostSoftware, PairsPredictedOutsideTheReferenceWindowAreaAreDropped) {
@@ -95,11 +117,7 @@ TEST(HostSoftware, ResidualRefinementDropsWhatTheFirstDltCouldNotExplain) {
   // refinement drops the three and recovers T(25, 0).
   const cv::Mat big = cv::imread(std::string(UWME_OPENCV_SAMPLES_DIR) + "/aero1.jpg", cv::IMREAD_GRAYSCALE);
   ASSERT_FALSE(big.empty());
-  std::vector<cv::Point> at;
-  for (int y = 20; y <= 130; y += 22)
-    for (int x = 20; x <= 160; x += 35) at.push_back({x, y});
-  ASSERT_EQ(at.size(), 30u);
-  std::vector<AcceleratorPair> pairs = true_pairs(1, at);
+  std::vector<AcceleratorPair> pairs = true_pairs(1, grid30());
   pairs[3].rx += 12;
   pairs[8].ry -= 9;
   pairs[20].rx -= 7;
@@ -107,12 +125,9 @@ TEST(HostSoftware, ResidualRefinementDropsWhatTheFirstDltCouldNotExplain) {
     HostParams p;
     p.outlier_rejection = false;
     p.refine_px = refine;
-    HostSoftware host(p, {kW, kH});
-    host.first_frame(crop(big, 0));
-    const HostFrameResult r = host.process(1, crop(big, 1), pairs);
+    const HostFrameResult r = second_frame(big, p, pairs);
     ASSERT_TRUE(r.estimate.has_value());
-    Homography truth = Homography::Identity();
-    truth(0, 2) = kStep;
+    const Homography truth = one_step();
     const double err = mean_corner_error(*r.estimate, truth, {kW, kH});
     if (refine == 0) {
       EXPECT_GT(err, 0.5) << "a single DLT is pulled by the outliers";
@@ -136,11 +151,7 @@ TEST(HostSoftware, ResidualRefinementDropsWhatTheFirstDltCouldNotExplain) {
 TEST(HostSoftware, GuidedRefinementKeepsExactlyThePairsWithinTheGate) {
   const cv::Mat big = cv::imread(std::string(UWME_OPENCV_SAMPLES_DIR) + "/aero1.jpg", cv::IMREAD_GRAYSCALE);
   ASSERT_FALSE(big.empty());
-  std::vector<cv::Point> at;
-  for (int y = 20; y <= 130; y += 22)
-    for (int x = 20; x <= 160; x += 35) at.push_back({x, y});
-  ASSERT_EQ(at.size(), 30u);
-  std::vector<AcceleratorPair> pairs = true_pairs(1, at);
+  std::vector<AcceleratorPair> pairs = true_pairs(1, grid30());
   std::vector<bool> right(pairs.size(), true);
   for (int i : {1, 5, 9, 13, 17, 21}) pairs[i].rx += (i % 4 == 1) ? 1 : -1;
   for (int i : {3, 11, 19}) pairs[i].ry += 1;
@@ -159,12 +170,9 @@ TEST(HostSoftware, GuidedRefinementKeepsExactlyThePairsWithinTheGate) {
     p.ransac_threshold_px = 0.5;
     p.refine_px = refine;
     p.refine_sigma = 0;
-    HostSoftware host(p, {kW, kH});
-    host.first_frame(crop(big, 0));
-    const HostFrameResult r = host.process(1, crop(big, 1), pairs);
+    const HostFrameResult r = second_frame(big, p, pairs);
     ASSERT_TRUE(r.estimate.has_value());
-    Homography truth = Homography::Identity();
-    truth(0, 2) = kStep;
+    const Homography truth = one_step();
     if (refine == 0) {
       // RANSAC's own inliers: the exact pairs only.
       EXPECT_EQ(r.kept_count, 12);
