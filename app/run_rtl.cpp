@@ -91,6 +91,7 @@ void register_rtl_model() {
     int entered = 0;
     const tb::ChipTestbenchConfig chip = chip_config(cfg);
     const double fc_mhz = chip.clocks.compute_hz / 1e6, pix_mhz = chip.clocks.pixel_hz / 1e6;
+    const double pci_mhz = chip.clocks.pci_hz / 1e6;
 
     auto next_frame = [&](cv::Mat& frame) {
       if (status != 0) return false;
@@ -125,7 +126,9 @@ void register_rtl_model() {
       t.corner_us = static_cast<double>(m.corner_cycles) / pix_mhz;
       // Fetch before the first point and stalls are part of the matcher's frame time.
       t.match_us = static_cast<double>(m.fetch_cycles + m.match_cycles) / fc_mhz;
-      t.pci_us = m.pci_us;
+      // Counted PCI clocks at the nominal frequency (the simulated time also holds the
+      // time resolution's rounding of the 30.303 ns period, 0.12 clock per image).
+      t.pci_us = static_cast<double>(m.pci_clocks) / pci_mhz;
       t.frame_us = t.corner_us + t.match_us + t.pci_us;
       const FrameNotes notes = pending_notes.empty() ? FrameNotes{} : pending_notes.front();
       if (!pending_notes.empty()) pending_notes.pop_front();

@@ -16,7 +16,7 @@ constexpr std::int64_t kHeaderBytes = 4;          // pair count
 }  // namespace
 
 double pci_block_clocks(std::int64_t bytes, double bytes_per_clock) {
-  double clocks = 0;
+  double clocks = static_cast<double>(kPciStartClocks);
   for (std::int64_t left = bytes; left > 0; left -= kPciBurstBytes)
     clocks += std::ceil(static_cast<double>(std::min(left, kPciBurstBytes)) / bytes_per_clock) +
               static_cast<double>(kPciBurstOverheadClocks);

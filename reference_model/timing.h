@@ -38,7 +38,9 @@ constexpr std::int64_t kPairHandOverCycles = 2;
 
 // One PCI DMA block (systemc_modules/pci/pci_dma.h): bursts of at most 256 bytes, each
 // with 2 clocks of arbitration, 1 of address and 1 of turnaround around its data phases.
-constexpr std::int64_t kPciBurstBytes = 256, kPciBurstOverheadClocks = 4;
+// The board controller writes a block's start at a PCI edge and the DMA samples it at
+// the next: one clock per block before its first burst.
+constexpr std::int64_t kPciBurstBytes = 256, kPciBurstOverheadClocks = 4, kPciStartClocks = 1;
 double pci_block_clocks(std::int64_t bytes, double bytes_per_clock);
 
 struct FrameTimingInputs {
@@ -63,8 +65,8 @@ struct FrameTiming {
 // Bytes on PCI per frame: the reference image and the prediction (9 words) down, the
 // pairs (4 × 16-bit coordinates + 32-bit score) and the current image up.
 std::int64_t pci_bytes(const FrameTimingInputs& in);
-// The frame's PCI time is that of its four blocks (pci_block_clocks); what the RTL adds
-// is the wait for the PCI clock edge that samples each start, under one clock per block.
+// The frame's PCI time is that of its blocks (pci_block_clocks): pairs and current image
+// up, and with a reference the prediction and the reference image down.
 FrameTiming frame_timing(const FrameTimingInputs& in);
 
 constexpr double kFramePeriodUs = 40000.0;  // 25 frames/s

@@ -36,6 +36,7 @@ void BoardController::start_of_simulation() {
   // The monitors convert measured times to clock cycles (looked up once, not per edge).
   pclk_period_us_ = clock_period(pclk_i).to_seconds() * 1e6;
   fclk_period_us_ = clock_period(fclk_i).to_seconds() * 1e6;
+  pci_period_us_ = clock_period(pci_clk_i).to_seconds() * 1e6;
   // Awake at the start: each process runs its first edge and then sleeps until needed.
   pixel_demand_.attach(pclk_i);
   memory_demand_.attach(mclk_i);
@@ -491,6 +492,7 @@ void BoardController::on_pci() {
       case PciJob::DownImage: {
         FrameMonitor& mon = monitors_[pci_ref_frame_];
         mon.pci_us += t1 - dma_t0_;
+        mon.pci_clocks += static_cast<std::uint64_t>(std::llround((t1 - dma_t0_) / pci_period_us_));
         mon.ref_down_end_us = t1;
         pending_has_ref_ = true;
         ++pci_ref_frame_;
@@ -500,6 +502,7 @@ void BoardController::on_pci() {
       case PciJob::UpPairs: {
         FrameMonitor& mon = monitors_[pci_frame_];
         mon.pci_us += t1 - dma_t0_;
+        mon.pci_clocks += static_cast<std::uint64_t>(std::llround((t1 - dma_t0_) / pci_period_us_));
         mon.pairs_up_start_us = dma_t0_;
         mon.pairs_up_end_us = t1;
         break;
@@ -507,6 +510,7 @@ void BoardController::on_pci() {
       case PciJob::UpImage: {
         FrameMonitor& mon = monitors_[pci_frame_];
         mon.pci_us += t1 - dma_t0_;
+        mon.pci_clocks += static_cast<std::uint64_t>(std::llround((t1 - dma_t0_) / pci_period_us_));
         mon.image_up_start_us = dma_t0_;
         mon.image_up_end_us = t1;
         done_dropped_o.write(false);

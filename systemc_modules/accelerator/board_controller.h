@@ -94,7 +94,8 @@ struct FrameMonitor {
   double release_us = 0, first_start_us = 0, last_result_us = 0;
   double ref_down_start_us = -1, ref_down_end_us = -1;
   double pairs_up_start_us = 0, pairs_up_end_us = 0, image_up_start_us = 0, image_up_end_us = 0;
-  double pci_us = 0;
+  double pci_us = 0;                 // the same, as simulated time (in the time resolution's grid)
+  std::uint64_t pci_clocks = 0;      // PCI clocks of the frame's DMA jobs, each from its start edge to done
 };
 
 class BoardController : public sc_core::sc_module {
@@ -320,7 +321,7 @@ class BoardController : public sc_core::sc_module {
   std::uint64_t corner_latency_ = 0;
   std::function<std::uint64_t()> latency_probe_;
   double vsync_us_ = 0, last_pixel_us_ = 0;
-  double pclk_period_us_ = 0, fclk_period_us_ = 0;  // from the bound clocks, at start of simulation
+  double pclk_period_us_ = 0, fclk_period_us_ = 0, pci_period_us_ = 0;  // from the bound clocks, at start of simulation
   bool active_seen_ = false;
   std::uint64_t mem_activations_ = 0, pci_activations_ = 0;
 };

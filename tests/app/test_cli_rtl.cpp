@@ -51,9 +51,10 @@ std::vector<std::vector<std::string>> cells_of(const fs::path& p) {
   return out;
 }
 
-// frames.csv without the PCI and frame times (pci_us, frame_us), which the RTL measures
-// and the reference model computes from the design's closed forms (reference_model/
-// timing.h); corner_cycles, match_cycles and budget_met are compared as they are.
+// frames.csv without frame_us, which in the RTL also holds the matcher's first window
+// fetch from SDRAM; corner_cycles, match_cycles, pci_us and budget_met, measured by the
+// RTL and computed from the design's closed forms by the reference model
+// (reference_model/timing.h), are compared as they are.
 std::vector<std::string> host_columns(const fs::path& p) {
   std::vector<std::string> out;
   for (const std::string& l : lines(p)) {
@@ -63,7 +64,7 @@ std::vector<std::string> host_columns(const fs::path& p) {
     if (cells.size() < 30) return {};
     std::string keep;
     for (std::size_t i = 0; i < cells.size(); ++i)
-      if (i != 26 && i != 27) keep += cells[i] + ",";
+      if (i != 27) keep += cells[i] + ",";
     out.push_back(keep);
   }
   return out;
@@ -85,17 +86,14 @@ TEST(CliRtl, PairsEqualTheReferenceModelAndAnchorsAreMeasured) {
   EXPECT_GT(lines(rtl / "pairs.csv").size(), 100u);
   EXPECT_EQ(host_columns(rtl / "frames.csv"), host_columns(ref / "frames.csv"));
   ASSERT_EQ(host_columns(rtl / "frames.csv").size(), 4u);
-  // PCI: the RTL waits for the PCI clock edge that samples each DMA start (under one
-  // clock per block, four blocks a frame); the frame time also holds the matcher's first
-  // window fetch from SDRAM (≈ 300 fc clocks = 20 µs), which the reference model leaves out.
+  // The RTL's frame time also holds the matcher's first window fetch from SDRAM (≈ 300
+  // fc clocks = 20 µs, depending on the SDRAMs' rows and refresh), which the reference
+  // model leaves out.
   const auto rc = cells_of(rtl / "frames.csv"), qc = cells_of(ref / "frames.csv");
   ASSERT_EQ(rc.size(), qc.size());
   for (std::size_t k = 1; k < rc.size(); ++k) {
     ASSERT_EQ(rc[k].size(), 30u);
     ASSERT_EQ(qc[k].size(), 30u);
-    const double pci_r = std::stod(rc[k][26]), pci_q = std::stod(qc[k][26]);
-    EXPECT_GE(pci_r, pci_q) << "frame " << k - 1;
-    EXPECT_LE(pci_r - pci_q, 4.0 / 33.0) << "frame " << k - 1;
     const double frame_r = std::stod(rc[k][27]), frame_q = std::stod(qc[k][27]);
     EXPECT_GE(frame_r, frame_q) << "frame " << k - 1;
     EXPECT_LE(frame_r - frame_q, 0.001 * frame_q) << "frame " << k - 1;

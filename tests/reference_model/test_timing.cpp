@@ -57,13 +57,13 @@ TEST(Timing, PciTimeOfOneImageIs366ms) {
   EXPECT_GE(pci_bytes(in), one_image);
   EXPECT_LE(pci_bytes(in), one_image + 8);
   EXPECT_NEAR(one_image / 33.0, 3665.45, 0.01);  // the thesis' "about 3.66 ms"
-  // As built, every 256-byte burst costs 4 clocks more (pci_dma.h): 473 bursts of the
-  // image, 1 of the pair count.
+  // As built, every 256-byte burst costs 4 clocks more (pci_dma.h) and every block one
+  // clock for its start: 473 bursts of the image, 1 of the pair count.
   const FrameTiming t = frame_timing(in);
-  EXPECT_NEAR(t.pci_us, (one_image + 4 * 473 + 4 + 4) / 33.0, 1e-9);
-  EXPECT_DOUBLE_EQ(pci_block_clocks(256, 1.0), 260.0);
-  EXPECT_DOUBLE_EQ(pci_block_clocks(257, 1.0), 265.0);
-  EXPECT_DOUBLE_EQ(pci_block_clocks(120960, 4.0), 30240.0 + 1892.0);  // pci_dma.h: 32132 clocks
+  EXPECT_NEAR(t.pci_us, (one_image + 4 * 473 + 4 + 4 + 2) / 33.0, 1e-9);
+  EXPECT_DOUBLE_EQ(pci_block_clocks(256, 1.0), 1 + 260.0);
+  EXPECT_DOUBLE_EQ(pci_block_clocks(257, 1.0), 1 + 265.0);
+  EXPECT_DOUBLE_EQ(pci_block_clocks(120960, 4.0), 1 + 30240.0 + 1892.0);  // pci_dma.h: 32132 clocks
 }
 
 TEST(Timing, PciBytesPerFrame) {
@@ -85,7 +85,7 @@ TEST(Timing, PciBytesPerFrame) {
   in.pairs_sent = 100;
   // Prediction, reference, pairs (4 + 1200 bytes: 5 bursts), image.
   const double bursts = 1 + 473 + 5 + 473;
-  EXPECT_NEAR(frame_timing(in).pci_us, (pci_bytes(in) / 4.0 + 4 * bursts) / 33.0, 1e-9);  // all bursts whole words
+  EXPECT_NEAR(frame_timing(in).pci_us, (pci_bytes(in) / 4.0 + 4 * bursts + 4) / 33.0, 1e-9);  // whole words
 }
 
 TEST(Timing, FrameOfTable615FitsTheBudget) {
