@@ -17,8 +17,8 @@ target_link_libraries(uwme_app PUBLIC uwme_reference uwme_host uwme_stimuli
 # The SystemC views of the accelerator (--model rtl), in their own library so that the
 # rest of the program and its tests do not need SystemC.
 if(UWME_WITH_SYSTEMC)
-  add_library(uwme_app_rtl STATIC run_rtl.cpp)
-  target_link_libraries(uwme_app_rtl PUBLIC uwme_app uwme_chip_testbench uwme_sc_tracing)
+  add_library(uwme_app_rtl STATIC chip_run.cpp run_rtl.cpp run_tlm.cpp)
+  target_link_libraries(uwme_app_rtl PUBLIC uwme_app uwme_chip_testbench uwme_chip_testbench_lt uwme_sc_tracing)
 endif()
 
 add_executable(uwme-sim main.cpp)

@@ -36,6 +36,9 @@ std::vector<KeySpec> make_table() {
                  "Which view of the accelerator runs: the bit-accurate reference model, the cycle-accurate "
                  "SystemC RTL model, or the TLM-2.0 loosely-timed model. `--model` overrides it."),
       int_key("sim.frames", "0", "frames", 0, 1e9, "Frames to process from the input; 0 = all. `--frames` overrides it."),
+      real_key("sim.quantum_us", "10", "µs", 0.001, 1e6,
+               "TLM view: the quantum keeper's global quantum (how far a block's local time may run ahead of "
+               "the kernel's before it synchronises)."),
       // --- video input (thesis 6.3.2, tables 6.7/6.8) --------------------------------
       int_key("video.width", "420", "px", 16, 4096, "Active pixels per line (table 6.7: 630, 524, 420, 210)."),
       int_key("video.height", "288", "lines", 16, 4096, "Active lines per field (table 6.7: 288 or 144)."),

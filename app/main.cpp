@@ -30,6 +30,7 @@
 
 #ifdef UWME_WITH_SYSTEMC
 #include "app/run_rtl.h"
+#include "app/run_tlm.h"
 // libsystemc's own main() would call sc_main; uwme-sim has its own main and elaborates
 // the RTL model on demand (app/run_rtl.cpp), so this one is never called.
 extern "C" int sc_main(int, char**) { return 1; }
@@ -150,6 +151,7 @@ int main(int argc, char** argv) {
 #ifdef UWME_WITH_SYSTEMC
   ::setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "DISABLE", 0);  // stdout/stderr are the program's, not the kernel's
   uwme::app::register_rtl_model();
+  uwme::app::register_tlm_model();
 #endif
   CLI::App app{"uwme-sim: virtual prototype of an FPGA motion-estimation accelerator for underwater video"};
   app.require_subcommand(1);

@@ -62,6 +62,7 @@ timing::FrameTimingInputs timing_inputs(const Config& cfg) {
   t.match_clock_mhz = cfg.get_double("match.clock_mhz");
   t.pci_clock_mhz = cfg.get_double("pci.clock_mhz");
   t.pci_bytes_per_clock = cfg.get_double("pci.bytes_per_clock");
+  t.pci_burst_bytes = cfg.get_i("pci.burst_bytes");
   t.n_points = cfg.get_i("corner.n_points");
   return t;
 }

@@ -11,6 +11,7 @@
 #define SC_INCLUDE_DYNAMIC_PROCESSES
 #include <systemc>
 
+#include "app/chip_run.h"
 #include "app/input.h"
 #include "app/params.h"
 #include "app/run.h"
@@ -23,36 +24,6 @@
 namespace uwme::app {
 
 namespace {
-
-tb::ChipTestbenchConfig chip_config(const Config& cfg) {
-  tb::ChipTestbenchConfig c;
-  rtl::AcceleratorConfig& a = c.accelerator;
-  a.width = cfg.get_i("video.width");
-  a.height = cfg.get_i("video.height");
-  a.algorithm = accelerator_params(cfg);
-  a.max_points = std::max(256, a.algorithm.corner.n_points);
-  a.sdram.cas_latency = cfg.get_i("memory.cas_latency");
-  a.sdram.t_rcd = cfg.get_i("memory.t_rcd");
-  a.sdram.t_rp = cfg.get_i("memory.t_rp");
-  a.sdram.t_ras = cfg.get_i("memory.t_ras");
-  a.sdram.t_rrd = cfg.get_i("memory.t_rrd");
-  a.sdram.t_wr = cfg.get_i("memory.t_wr");
-  a.sdram.t_rfc = cfg.get_i("memory.t_rfc");
-  a.sdram.t_refi = cfg.get_i("memory.t_refi");
-  a.sdram.refresh_enabled = cfg.get_bool("memory.refresh");
-  a.sdram.max_burst = cfg.get_i("memory.burst");
-  a.sdram.clock_hz = cfg.get_double("memory.clock_mhz") * 1e6;
-  a.pci.bytes_per_clock = static_cast<int>(cfg.get_double("pci.bytes_per_clock"));
-  a.pci.burst_bytes = cfg.get_i("pci.burst_bytes");
-  a.pci.clock_hz = cfg.get_double("pci.clock_mhz") * 1e6;
-  c.clocks.pixel_hz = cfg.get_double("video.pixel_clock_mhz") * 1e6;
-  c.clocks.memory_hz = a.sdram.clock_hz;
-  c.clocks.compute_hz = cfg.get_double("match.clock_mhz") * 1e6;
-  c.clocks.pci_hz = a.pci.clock_hz;
-  c.video.fault = tb::pal_fault_from_string(cfg.get_string("testbench.fault"));
-  c.video.fault_frame = cfg.get_i("testbench.fault_frame");
-  return c;
-}
 
 void check_rtl(const Config& cfg, const RunOptions&) {
   const double bpc = cfg.get_double("pci.bytes_per_clock");
@@ -84,71 +55,8 @@ void register_rtl_model() {
              std::string& error, nlohmann::json& stages, nlohmann::json& extra) {
     if (sc_core::sc_get_status() != sc_core::SC_ELABORATION || sc_core::sc_get_curr_simcontext()->elaboration_done())
       throw std::logic_error("the RTL model elaborates once per process");
-    const long long max_frames = cfg.get_int("sim.frames");
-    const ProgressLine progress(options.quiet || options.verbose, source.size_hint());
-    std::deque<FrameNotes> pending_notes;  // per frame that entered the board, oldest first
-    int status = 0;
-    int entered = 0;
-    const tb::ChipTestbenchConfig chip = chip_config(cfg);
-    const double fc_mhz = chip.clocks.compute_hz / 1e6, pix_mhz = chip.clocks.pixel_hz / 1e6;
-    const double pci_mhz = chip.clocks.pci_hz / 1e6;
-
-    auto next_frame = [&](cv::Mat& frame) {
-      if (status != 0) return false;
-      if (const int sig = g_stop_signal.load()) {
-        status = 128 + sig;
-        return false;
-      }
-      if (max_frames > 0 && entered >= max_frames) return false;
-      FrameNotes notes;
-      try {
-        std::optional<cv::Mat> f = source.next(&notes);
-        if (!f) return false;
-        frame = *f;
-      } catch (const InputError& e) {
-        error = e.what();
-        status = 2;
-        return false;
-      }
-      pending_notes.push_back(notes);
-      ++entered;
-      return true;
-    };
-    auto frame_done = [&](const tb::ChipFrame& f) {
-      const rtl::FrameMonitor& m = f.monitor;
-      AcceleratorOutput acc;
-      acc.corners = static_cast<int>(m.corners);
-      acc.dropped = f.dropped;
-      for (const tb::ReceivedPair& p : f.pairs) acc.pairs.push_back({p.point, p.cx, p.cy, p.rx, p.ry, p.score});
-      FrameTimingRow t;
-      t.corner_cycles = static_cast<long long>(m.corner_cycles);
-      t.match_cycles = static_cast<long long>(m.match_cycles);
-      t.corner_us = static_cast<double>(m.corner_cycles) / pix_mhz;
-      // Fetch before the first point and stalls are part of the matcher's frame time.
-      t.match_us = static_cast<double>(m.fetch_cycles + m.match_cycles) / fc_mhz;
-      // Counted PCI clocks at the nominal frequency (the simulated time also holds the
-      // time resolution's rounding of the 30.303 ns period, 0.12 clock per image).
-      t.pci_us = static_cast<double>(m.pci_clocks) / pci_mhz;
-      t.frame_us = t.corner_us + t.match_us + t.pci_us;
-      const FrameNotes notes = pending_notes.empty() ? FrameNotes{} : pending_notes.front();
-      if (!pending_notes.empty()) pending_notes.pop_front();
-      session.record_frame(f.frame, f.image, acc, t, notes);
-      progress.update(session.frames());
-      const NextReference next = session.next_reference();
-      tb::HostReply reply;
-      reply.has_reference = next.has_reference;
-      reply.reference = next.image;
-      reply.prediction = next.prediction;
-      reply.host_time = sc_core::sc_time(session.last_host_cpu_us(), sc_core::SC_US);
-      return reply;
-    };
-
-    // Kernel messages: no banner line for "stopped by user"; errors and fatals of the
-    // blocks end the run as an error (exit status 2, outputs of finished frames kept).
-    sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
-    sc_core::sc_report_handler::set_actions(sc_core::SC_ERROR, sc_core::SC_THROW);
-    sc_core::sc_report_handler::set_actions(sc_core::SC_FATAL, sc_core::SC_THROW);
-    tb::ChipTestbench bench("tb", chip, next_frame, frame_done);
+    ChipRun run(cfg, options, source, session, error);
+    tb::ChipTestbench bench("tb", run.chip(), run.next_frame(), run.frame_done());
 
     // Waveforms: the blocks that trace.scopes selects, recorded over frames
     // [trace.start_frame, trace.start_frame + trace.frames), each frame one PAL frame
@@ -186,20 +94,7 @@ void register_rtl_model() {
         vcd->set_recording(false);
       });
     }
-    try {
-      sc_core::sc_start();
-    } catch (const sc_core::sc_report& e) {
-      error = fmt::format("RTL simulation at {}: {}: {}", sc_core::sc_time_stamp().to_string(), e.get_msg_type(),
-                          e.get_msg());
-      status = 2;
-    } catch (const std::exception& e) {
-      error = fmt::format("RTL simulation at {}: {}", sc_core::sc_time_stamp().to_string(), e.what());
-      status = 2;
-    }
-    if (!bench.error().empty() && status == 0) {
-      error = bench.error();
-      status = 2;
-    }
+    run.simulate("RTL", bench.error());
 
     if (vcd != nullptr) {
       const std::filesystem::path vcd_path = vcd->path();
@@ -216,34 +111,8 @@ void register_rtl_model() {
                         {"end_us", window_end.to_seconds() * 1e6}};
     }
 
-    // Stages measured in the simulation.
     const auto& monitors = bench.accelerator.board.monitors();
-    double per_point_sum = 0, fetch_sum = 0, ppe_sum = 0, stall_sum = 0;
-    int per_point_n = 0, fetch_n = 0;
-    for (const auto& [k, m] : monitors) {
-      if (m.corners > 1 && m.array_cycles > 0) {
-        const double per_point = static_cast<double>(m.array_cycles) / (m.corners - 1);
-        per_point_sum += per_point;
-        ppe_sum += static_cast<double>(m.match_cycles) - static_cast<double>(m.array_cycles) - per_point;
-        ++per_point_n;
-      }
-      if (m.first_start_us > 0) {
-        fetch_sum += static_cast<double>(m.fetch_cycles);
-        stall_sum += static_cast<double>(m.stall_cycles);
-        ++fetch_n;
-      }
-    }
-    const double per_point = per_point_n ? per_point_sum / per_point_n : 0.0;
-    stages = {{"timing_source", "simulation (RTL model)"},
-              {"corner",
-               {{"latency_cycles", bench.accelerator.board.corner_latency_cycles()},
-                {"us", static_cast<double>(bench.accelerator.board.corner_latency_cycles()) / pix_mhz}}},
-              {"match",
-               {{"cycles_per_point", per_point},
-                {"ppe_cycles", per_point_n ? ppe_sum / per_point_n : 0.0},
-                {"fetch_cycles_per_frame", fetch_n ? fetch_sum / fetch_n : 0.0},
-                {"stall_cycles_per_frame", fetch_n ? stall_sum / fetch_n : 0.0},
-                {"us_per_point", per_point / fc_mhz}}}};
+    stages = run.stages(monitors, bench.accelerator.board.corner_latency_cycles(), "simulation (RTL model)");
     nlohmann::json memories = nlohmann::json::object();
     const rtl::Sdram* mems[] = {&bench.accelerator.frame_memory0, &bench.accelerator.frame_memory1,
                                 &bench.accelerator.reference_memory};
@@ -259,35 +128,7 @@ void register_rtl_model() {
                                                 {"stall_cycles", mem->stall_cycles()}};
     extra["memory"] = memories;
 
-    // The frame schedule (thesis fig. 6.15) as it happened in the simulation.
-    std::vector<ScheduleEntry> schedule;
-    auto add = [&](int k, const char* stage, double t0, double t1) {
-      if (t0 >= 0 && t1 >= t0) schedule.push_back({k, stage, t0, t1});
-    };
-    for (const auto& [k, m] : monitors) {
-      if (m.frame < 0) continue;
-      add(k, "capture", m.capture_start_us, m.capture_end_us);
-      add(k, "corner", m.capture_end_us, m.corner_end_us);
-      if (m.ref_down_start_us >= 0) add(k, "reference_down", m.ref_down_start_us, m.ref_down_end_us);
-      if (m.first_start_us > 0) {
-        add(k, "fetch", m.release_us, m.first_start_us);
-        add(k, "match", m.first_start_us, m.last_result_us);
-      }
-      if (m.image_up_end_us > 0) {
-        add(k, "pairs_up", m.pairs_up_start_us, m.pairs_up_end_us);
-        add(k, "image_up", m.image_up_start_us, m.image_up_end_us);
-      }
-    }
-    for (const tb::HostInterval& h : bench.host_intervals()) add(h.frame, "host", h.start_us, h.end_us);
-    if (!schedule.empty()) {
-      write_schedule_csv(options.out / "schedule.csv", schedule);
-      ScheduleStyle style;
-      style.period_us = session.period_us();
-      style.first_frame = 0;
-      style.frames = std::min(4, session.frames());
-      if (!cv::imwrite((options.out / "schedule.png").string(), draw_schedule(schedule, style)))
-        throw std::runtime_error((options.out / "schedule.png").string() + ": cannot write");
-    }
+    run.write_schedule(monitors, bench.host_intervals());
     // Simulation effort: clock edges per domain (a gated domain stops while its blocks sleep).
     nlohmann::json clocks = nlohmann::json::object();
     const std::pair<const char*, const sc_core::sc_signal<bool>*> domains[] = {
@@ -314,7 +155,7 @@ void register_rtl_model() {
     extra["sim"] = {{"simulated_us", sc_core::sc_time_stamp().to_seconds() * 1e6},
                     {"clock_edges", clocks},
                     {"activations", activations}};
-    return status;
+    return run.status();
   };
   register_model("rtl", m);
 }

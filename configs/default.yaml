@@ -3,6 +3,7 @@
 sim:
   model: rtl            # reference | rtl | tlm
   frames: 0             # 0 = every frame of the input
+  quantum_us: 10        # TLM: quantum keeper's global quantum
 
 video:                  # one PAL field per frame (thesis 6.3.2, table 6.7)
   width: 420

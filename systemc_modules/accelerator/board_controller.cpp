@@ -170,6 +170,7 @@ void BoardController::on_memory() {
     if (!grabbed_.empty()) {
       info.memory = grabbed_.front().memory;
       info.grabbed = grabbed_.front().ok;
+      info.stored = info.grabbed;
       info.drop_reason = info.grabbed ? "" : "frame memory still in use (accelerator behind)";
       grabbed_.pop_front();
     } else {
@@ -221,6 +222,12 @@ void BoardController::on_memory() {
           phase_ = MemPhase::Stream;
         } else {
           if (!cur_.list_lost) release_list();
+          // A field that was stored but is dropped (its corner list was lost) sends no
+          // image up: its frame memory goes back to the grabber here.
+          if (cur_.stored && !cur_.grabbed) {
+            memory_busy_[cur_.memory] = false;
+            sel_o[cur_.memory].write(cur_.memory == 0 ? kGrabber0 : kGrabber1);
+          }
           finish_frame(0);
         }
       }

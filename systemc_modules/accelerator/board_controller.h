@@ -213,6 +213,7 @@ class BoardController : public sc_core::sc_module {
     int memory = 0;
     std::string drop_reason;
     bool list_lost = false;     // no free corner-list bank when the list was read out
+    bool stored = false;        // its field is in frame memory `memory` (reserved for it)
   };
   struct Grabbed {
     int memory;

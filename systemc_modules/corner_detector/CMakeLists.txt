@@ -2,3 +2,7 @@
 # P, non-maximum suppression and the SPE array, one clocked process.
 add_library(uwme_rtl_corner_detector STATIC corner_detector.cpp)
 target_link_libraries(uwme_rtl_corner_detector PUBLIC uwme_systemc_common uwme_reference uwme_rtl_clock)
+
+# Loosely-timed view (corner_detector_lt.h): the reference kernel with the RTL's latency.
+add_library(uwme_tlm_corner_detector STATIC corner_detector_lt.cpp)
+target_link_libraries(uwme_tlm_corner_detector PUBLIC uwme_systemc_common uwme_reference)

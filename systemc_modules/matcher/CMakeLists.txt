@@ -8,3 +8,8 @@ add_library(uwme_rtl_matcher STATIC
 # uwme_reference only for shared types and constants (WindowSums, MatchParams, widths::):
 # the RTL computes every result itself, cycle by cycle.
 target_link_libraries(uwme_rtl_matcher PUBLIC uwme_systemc_common uwme_rtl_clock uwme_reference)
+
+# Loosely-timed view (matcher_lt.h): the reference kernel with the RTL's fetch and
+# match cycles.
+add_library(uwme_tlm_matcher STATIC matcher_lt.cpp)
+target_link_libraries(uwme_tlm_matcher PUBLIC uwme_systemc_common uwme_reference)

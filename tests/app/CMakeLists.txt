@@ -17,3 +17,10 @@ if(UWME_WITH_SYSTEMC)
   target_compile_definitions(test_cli_rtl PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
   add_dependencies(test_cli_rtl uwme-sim)
 endif()
+
+# `uwme-sim run --model tlm` against --model rtl (both need the SystemC views).
+if(UWME_WITH_SYSTEMC)
+  uwme_add_gtest(test_cli_tlm SOURCES test_cli_tlm.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 900)
+  target_compile_definitions(test_cli_tlm PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
+  add_dependencies(test_cli_tlm uwme-sim)
+endif()

@@ -1,6 +1,8 @@
 #pragma once
-// Runs the real uwme-sim executable and captures what a user sees.
+// Runs the real uwme-sim executable and captures what a user sees; reads what it wrote.
+#include <filesystem>
 #include <string>
+#include <vector>
 
 namespace uwme::test {
 
@@ -12,5 +14,14 @@ struct CliResult {
 
 // `args` is appended to the executable's path and run by /bin/sh.
 CliResult run_uwme_sim(const std::string& args);
+
+// A fresh, empty folder for one test's outputs: <tmp>/<prefix>_<pid>/<name>.
+std::filesystem::path fresh_dir(const std::string& prefix, const std::string& name);
+std::string read_text(const std::filesystem::path& p);
+std::vector<std::string> read_lines(const std::filesystem::path& p);
+// Comma-separated cells of every line (a trailing comma gives an empty last cell).
+std::vector<std::vector<std::string>> read_csv_cells(const std::filesystem::path& p);
+// The lines of a CSV file without the column named `column` (empty if it has none).
+std::vector<std::string> csv_without_column(const std::filesystem::path& p, const std::string& column);
 
 }  // namespace uwme::test

@@ -19,56 +19,16 @@ using uwme::test::run_uwme_sim;
 
 namespace {
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("uwme_cli_rtl_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::vector<std::string> lines(const fs::path& p) {
-  std::vector<std::string> out;
-  std::ifstream in(p);
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
-}
-
-std::vector<std::vector<std::string>> cells_of(const fs::path& p) {
-  std::vector<std::vector<std::string>> out;
-  for (const std::string& l : lines(p)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(l);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    out.push_back(cells);
-  }
-  return out;
-}
+fs::path temp_dir(const std::string& name) { return uwme::test::fresh_dir("uwme_cli_rtl", name); }
+std::string read_file(const fs::path& p) { return uwme::test::read_text(p); }
+std::vector<std::string> lines(const fs::path& p) { return uwme::test::read_lines(p); }
+std::vector<std::vector<std::string>> cells_of(const fs::path& p) { return uwme::test::read_csv_cells(p); }
 
 // frames.csv without frame_us, which in the RTL also holds the matcher's first window
 // fetch from SDRAM; corner_cycles, match_cycles, pci_us and budget_met, measured by the
 // RTL and computed from the design's closed forms by the reference model
 // (reference_model/timing.h), are compared as they are.
-std::vector<std::string> host_columns(const fs::path& p) {
-  std::vector<std::string> out;
-  for (const std::string& l : lines(p)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(l);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    if (cells.size() < 30) return {};
-    std::string keep;
-    for (std::size_t i = 0; i < cells.size(); ++i)
-      if (i != 27) keep += cells[i] + ",";
-    out.push_back(keep);
-  }
-  return out;
-}
+std::vector<std::string> host_columns(const fs::path& p) { return uwme::test::csv_without_column(p, "frame_us"); }
 
 const fs::path kDefault = fs::path(UWME_SOURCE_DIR) / "stimuli/default";
 

@@ -1,0 +1,67 @@
+#include "app/run_tlm.h"
+
+#include <fmt/format.h>
+#include <systemc>
+
+#include "app/chip_run.h"
+#include "testbench/chip_testbench_lt.h"
+
+namespace uwme::app {
+
+namespace {
+
+void check_tlm(const Config& cfg, const RunOptions& options) {
+  if (options.vcd) throw ConfigError("--vcd: the TLM view has no signals to trace (waveforms come from --model rtl)");
+  if (cfg.get_string("testbench.fault") != "none")
+    throw ConfigError("config key 'testbench.fault': video-timing faults are pin-level (--model rtl)");
+  if (std::fabs(cfg.get_double("video.fps") - 25.0) > 1e-9)
+    throw ConfigError("config key 'video.fps': the testbench is a PAL camera (25 frames/s, one field each)");
+  try {
+    tlmv::check_tlm_config(tb::accelerator_lt_config(chip_config(cfg), sc_core::SC_ZERO_TIME));
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    const auto colon = what.find(": ");
+    throw ConfigError(colon == std::string::npos ? what
+                                                 : fmt::format("config key '{}': {}", what.substr(0, colon),
+                                                               what.substr(colon + 2)));
+  }
+}
+
+}  // namespace
+
+void register_tlm_model() {
+  ModelRunner m;
+  m.check = check_tlm;
+  m.run = [](const Config& cfg, const RunOptions& options, FrameSource& source, RunSession& session,
+             std::string& error, nlohmann::json& stages, nlohmann::json& extra) {
+    if (sc_core::sc_get_status() != sc_core::SC_ELABORATION || sc_core::sc_get_curr_simcontext()->elaboration_done())
+      throw std::logic_error("the TLM model elaborates once per process");
+    ChipRun run(cfg, options, source, session, error);
+    const sc_core::sc_time quantum(cfg.get_double("sim.quantum_us"), sc_core::SC_US);
+    tb::ChipTestbenchLt bench("tb", run.chip(), quantum, run.next_frame(), run.frame_done());
+    run.simulate("TLM", bench.error());
+
+    const tlmv::AcceleratorLt& acc = bench.accelerator;
+    stages = run.stages(acc.monitors(), acc.corner_latency_cycles(),
+                        "TLM-2.0 loosely timed (reference kernels, RTL cycle behaviour annotated)");
+    nlohmann::json memories = nlohmann::json::object();
+    for (const tlmv::SdramLt* mem : {&acc.frame_memory0, &acc.frame_memory1, &acc.reference_memory})
+      memories[std::string(mem->basename())] = {{"requests", mem->requests()},
+                                                {"words_read", mem->words_read()},
+                                                {"words_written", mem->words_written()},
+                                                {"row_hits", mem->row_hits()},
+                                                {"row_misses", mem->row_misses()},
+                                                {"row_empties", mem->row_empties()}};
+    extra["memory"] = memories;
+    run.write_schedule(acc.monitors(), bench.host_intervals());
+    extra["sim"] = {{"simulated_us", sc_core::sc_time_stamp().to_seconds() * 1e6},
+                    {"quantum_us", quantum.to_seconds() * 1e6},
+                    {"video_transactions", bench.video.transactions()},
+                    {"pci_transfers", acc.pci.transfers()},
+                    {"quantum_syncs", acc.syncs()}};
+    return run.status();
+  };
+  register_model("tlm", m);
+}
+
+}  // namespace uwme::app

@@ -1,0 +1,29 @@
+#include "systemc_modules/matcher/matcher_lt.h"
+
+#include "reference_model/timing.h"
+
+namespace uwme::tlmv {
+
+MatchFrameLt MatcherLt::match(const cv::Mat& current, const cv::Mat& reference, const std::vector<Corner>& corners,
+                              const FixedHomography& prediction) const {
+  MatchFrameLt out;
+  if (corners.empty()) return out;
+  const MatchParams& m = params_.match;
+  const int p = search_half(m), a = corr_half(m);
+  out.results.reserve(corners.size());
+  for (const Corner& c : corners) {
+    const cv::Point centre = clamp_search_centre(prediction.project(c.x, c.y), p, reference.cols, reference.rows);
+    out.results.push_back(match_point(current, reference, {c.x, c.y}, centre, m));
+  }
+  const MatchResult& first = out.results.front();
+  out.fetch_cycles = window_words(first.cx - a, m.corr_window) + window_words(first.sx - p, m.search_window) +
+                     kFetchOverheadCycles;
+  const auto t_pe = static_cast<std::uint64_t>(timing::pe_cycles_per_point(m.corr_window, m.search_window));
+  const auto points = static_cast<std::uint64_t>(corners.size());
+  out.array_cycles = (points - 1) * t_pe;
+  out.match_cycles = points * t_pe + static_cast<std::uint64_t>(timing::ppe_latency_cycles(m.corr_window)) +
+                     static_cast<std::uint64_t>(timing::kPairHandOverCycles);
+  return out;
+}
+
+}  // namespace uwme::tlmv

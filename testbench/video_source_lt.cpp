@@ -1,0 +1,66 @@
+#include "testbench/video_source_lt.h"
+
+#include <stdexcept>
+#include <vector>
+
+#include <tlm_utils/tlm_quantumkeeper.h>
+
+#include "systemc_modules/accelerator/accelerator_lt.h"
+
+namespace uwme::tb {
+
+VideoSourceLt::VideoSourceLt(const sc_core::sc_module_name& name, const PalSourceParams& params)
+    : sc_core::sc_module(name), params_(params), timing_(pal_timing(params)) {
+  if (params.fields_per_image != 2) throw std::invalid_argument("VideoSourceLt: one image per PAL frame only");
+  if (params.fault != PalFault::none) throw std::invalid_argument("VideoSourceLt: video-timing faults are pin-level");
+  SC_THREAD(run);
+}
+
+void VideoSourceLt::run() {
+  const sc_core::sc_time t = sc_core::sc_time(1.0 / params_.clock_hz, sc_core::SC_SEC);
+  const double n = timing_.samples_per_line;
+  const double frame_samples = n * (timing_.lines_field1 + timing_.lines_field2);
+  tlm_utils::tlm_quantumkeeper qk;
+  std::vector<std::uint8_t> line(static_cast<std::size_t>(params_.width));
+  tlm::tlm_generic_payload trans;
+  tlmv::VideoLineExtension ext;
+  trans.set_extension(&ext);
+  for (int k = 0;; ++k) {
+    // The image is taken at the start of its field, as the pin view takes it.
+    const sc_core::sc_time field_start = t * (frame_samples * k);
+    if (field_start > sc_core::sc_time_stamp()) wait(field_start - sc_core::sc_time_stamp());
+    qk.reset();
+    cv::Mat frame;
+    if (!callback_ || !callback_(frame)) break;
+    if (frame.type() != CV_8UC1 || frame.cols != params_.width || frame.rows != params_.height)
+      SC_REPORT_FATAL("uwme/tb/video_lt", "frame of the wrong size or type");
+    ext.image = k;
+    ext.vsync = field_start + t;  // sample 0 of line 0, sampled at the first edge
+    for (int r = 0; r < params_.height; ++r) {
+      const int field_line = params_.first_active_line + r * timing_.line_step;
+      const double last_sample = n * field_line + timing_.h_active_start + params_.width - 1;
+      const sc_core::sc_time at = field_start + t * (last_sample + 1);
+      const sc_core::sc_time now = sc_core::sc_time_stamp();
+      sc_core::sc_time delay = at > now ? at - now : sc_core::SC_ZERO_TIME;
+      std::copy(frame.ptr(r), frame.ptr(r) + params_.width, line.begin());
+      ext.row = r;
+      ext.last_row = r + 1 == params_.height;
+      trans.set_command(tlm::TLM_WRITE_COMMAND);
+      trans.set_address(static_cast<std::uint64_t>(r) * static_cast<std::uint64_t>(params_.width));
+      trans.set_data_ptr(line.data());
+      trans.set_data_length(static_cast<unsigned int>(line.size()));
+      trans.set_streaming_width(static_cast<unsigned int>(line.size()));
+      trans.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+      socket->b_transport(trans, delay);
+      ++transactions_;
+      if (trans.is_response_error()) SC_REPORT_ERROR("uwme/tb/video_lt", "the board refused a video line");
+      qk.set(delay);
+      if (qk.need_sync()) qk.sync();
+    }
+    qk.sync();
+    ++frames_sent_;
+  }
+  trans.clear_extension(&ext);
+}
+
+}  // namespace uwme::tb
