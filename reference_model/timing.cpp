@@ -15,10 +15,10 @@ constexpr std::int64_t kPairBytes = 4 * 2 + 4;    // cx, cy, rx, ry (16 bit) + s
 constexpr std::int64_t kHeaderBytes = 4;          // pair count
 }  // namespace
 
-double pci_block_clocks(std::int64_t bytes, double bytes_per_clock) {
+double pci_block_clocks(std::int64_t bytes, double bytes_per_clock, std::int64_t burst_bytes) {
   double clocks = static_cast<double>(kPciStartClocks);
-  for (std::int64_t left = bytes; left > 0; left -= kPciBurstBytes)
-    clocks += std::ceil(static_cast<double>(std::min(left, kPciBurstBytes)) / bytes_per_clock) +
+  for (std::int64_t left = bytes; left > 0; left -= burst_bytes)
+    clocks += std::ceil(static_cast<double>(std::min(left, burst_bytes)) / bytes_per_clock) +
               static_cast<double>(kPciBurstOverheadClocks);
   return clocks;
 }
@@ -39,10 +39,10 @@ FrameTiming frame_timing(const FrameTimingInputs& in) {
                      ppe_latency_cycles(in.corr_window) + kPairHandOverCycles;
   t.match_us = static_cast<double>(t.match_cycles) / in.match_clock_mhz;
   const std::int64_t image = std::int64_t{in.width} * in.height;
-  double clocks = pci_block_clocks(kHeaderBytes + kPairBytes * in.pairs_sent, in.pci_bytes_per_clock) +
-                  pci_block_clocks(image, in.pci_bytes_per_clock);
+  double clocks = pci_block_clocks(kHeaderBytes + kPairBytes * in.pairs_sent, in.pci_bytes_per_clock, in.pci_burst_bytes) +
+                  pci_block_clocks(image, in.pci_bytes_per_clock, in.pci_burst_bytes);
   if (in.has_reference)
-    clocks += pci_block_clocks(kPredictionBytes, in.pci_bytes_per_clock) + pci_block_clocks(image, in.pci_bytes_per_clock);
+    clocks += pci_block_clocks(kPredictionBytes, in.pci_bytes_per_clock, in.pci_burst_bytes) + pci_block_clocks(image, in.pci_bytes_per_clock, in.pci_burst_bytes);
   t.pci_us = clocks / in.pci_clock_mhz;
   t.frame_us = t.corner_us + t.match_us + t.pci_us;
   return t;

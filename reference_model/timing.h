@@ -41,7 +41,7 @@ constexpr std::int64_t kPairHandOverCycles = 2;
 // The board controller writes a block's start at a PCI edge and the DMA samples it at
 // the next: one clock per block before its first burst.
 constexpr std::int64_t kPciBurstBytes = 256, kPciBurstOverheadClocks = 4, kPciStartClocks = 1;
-double pci_block_clocks(std::int64_t bytes, double bytes_per_clock);
+double pci_block_clocks(std::int64_t bytes, double bytes_per_clock, std::int64_t burst_bytes = kPciBurstBytes);
 
 struct FrameTimingInputs {
   int width = 420, height = 288;
@@ -50,6 +50,7 @@ struct FrameTimingInputs {
   double match_clock_mhz = 15.0;
   double pci_clock_mhz = 33.0;
   double pci_bytes_per_clock = 1.0;  // the thesis' 3.66 ms per image: one byte per PCI clock
+  int pci_burst_bytes = static_cast<int>(kPciBurstBytes);
   int n_points = 100;                // SPE array size (drain cycles)
   int matched_points = 0;            // points actually searched this frame
   bool has_reference = true;
