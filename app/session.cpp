@@ -1,5 +1,7 @@
 #include "app/session.h"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 
 #include <fmt/format.h>
@@ -9,6 +11,15 @@
 #include "reference_model/bit_widths.h"
 
 namespace uwme::app {
+
+namespace {
+// The process's peak resident set so far (the kernel's high-water mark), MB.
+double peak_rss_mb() {
+  rusage u{};
+  if (getrusage(RUSAGE_SELF, &u) != 0) return 0.0;
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KB on Linux
+}
+}  // namespace
 
 namespace {
 
@@ -185,6 +196,7 @@ void RunSession::finish(const std::string& model, double wall_s, bool interrupte
               {"simulated_us", t.frames * period_us_},
               {"wall_s", wall_s},
               {"frames_per_wall_second", wall_s > 0 ? t.frames / wall_s : 0.0},
+              {"peak_rss_mb", peak_rss_mb()},
               {"interrupted", interrupted}};
   r["results"] = {{"corners", t.corners},
                   {"pairs", t.pairs},

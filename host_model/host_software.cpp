@@ -48,7 +48,15 @@ HostFrameResult HostSoftware::process(int frame, const cv::Mat& current, const s
       tp.push_back({{pairs[i].cx, pairs[i].cy}, {pairs[i].rx, pairs[i].ry}});
       index.push_back(i);
     }
-    TextureDecision d = texture_reject(current, r.reference.image, tp, params_.texture);
+    const ReferenceImage& ref = r.reference;
+    if (reference_energy_.frame != ref.frame || reference_energy_.source != ref.source ||
+        reference_energy_.data != ref.image.data) {
+      const bool from_current = ref.source == "frame" && current_energy_.frame == ref.frame;
+      reference_energy_ = {ref.frame, ref.source, ref.image.data,
+                           from_current ? current_energy_.maps : texture_energies(ref.image, params_.texture)};
+    }
+    current_energy_ = {frame, "frame", current.data, texture_energies(current, params_.texture)};
+    TextureDecision d = texture_reject(current_energy_.maps, reference_energy_.maps, tp, params_.texture);
     for (std::size_t j = 0; j < index.size(); ++j) {
       r.similarity[index[j]] = d.similarity[j];
       r.kept[index[j]] = d.kept[j];

@@ -82,6 +82,16 @@ class HostSoftware {
 
   HostParams params_;
   MosaicController controller_;
+  // Texture energy maps kept across frames: the reference's while it serves (it is the
+  // same image for many frames), and the current frame's, which a reference taken from
+  // that frame's raw image reuses.
+  struct EnergyCache {
+    int frame = -1;
+    std::string source;
+    const unsigned char* data = nullptr;
+    TextureEnergies maps;
+  };
+  EnergyCache reference_energy_, current_energy_;
 };
 
 std::optional<Estimator> parse_estimator(const std::string& s);

@@ -85,27 +85,50 @@ double bilinear_clamped(const cv::Mat& img, double x, double y) {
   return (1 - fy) * top + fy * bot;
 }
 
-// Warps `frame` into `patch` / `hit` (both box-sized): patch(v, u) = frame(mHc⁻¹·X) for
-// X = box.tl + (u, v), hit = 1 where X lies in the frame's footprint.
-template <typename T>
-void warp_into(const cv::Mat& frame, const Homography& inv, const cv::Rect& box, cv::Mat& patch,
-               cv::Mat& hit) {
-  patch.create(box.size(), frame.type());
-  patch.setTo(0);
+// The pre-image of mosaic pixel X under mHc (inv = mHc⁻¹) if it lies in the frame's
+// pixel area [−0.5, w−0.5) × [−0.5, h−0.5).
+inline bool pre_image(const Homography& inv, int X, int Y, double xmax, double ymax, double& x, double& y) {
+  const Eigen::Vector3d q = inv * Eigen::Vector3d(X, Y, 1.0);
+  if (!(q.z() != 0)) return false;
+  x = q.x() / q.z();
+  y = q.y() / q.z();
+  return x >= -0.5 && x < xmax && y >= -0.5 && y < ymax;
+}
+
+// hit (box-sized) = 1 where X = box.tl + (u, v) lies in the frame's footprint.
+void footprint(const cv::Mat& frame, const Homography& inv, const cv::Rect& box, cv::Mat& hit) {
   hit = cv::Mat::zeros(box.size(), CV_8U);
   const double xmax = frame.cols - 0.5, ymax = frame.rows - 0.5;
+  double x = 0, y = 0;
   for (int v = 0; v < box.height; ++v) {
-    T* prow = patch.ptr<T>(v);
     unsigned char* hrow = hit.ptr<unsigned char>(v);
-    for (int u = 0; u < box.width; ++u) {
-      const Eigen::Vector3d q = inv * Eigen::Vector3d(box.x + u, box.y + v, 1.0);
-      if (!(q.z() != 0)) continue;
-      const double x = q.x() / q.z(), y = q.y() / q.z();
-      if (!(x >= -0.5 && x < xmax && y >= -0.5 && y < ymax)) continue;
-      prow[u] = round_to<T>(bilinear_clamped<T>(frame, x, y));
-      hrow[u] = 1;
+    for (int u = 0; u < box.width; ++u) hrow[u] = pre_image(inv, box.x + u, box.y + v, xmax, ymax, x, y) ? 1 : 0;
+  }
+}
+
+// Use first: the footprint's mosaic pixels that no earlier frame wrote get the frame's
+// bilinear sample (only those are sampled: most of a frame overlaps the last one).
+template <typename T>
+std::int64_t write_unwritten(const cv::Mat& frame, const Homography& inv, const cv::Rect& box, const cv::Rect& tight,
+                             const cv::Mat& hit, cv::Point offset, cv::Mat& image, cv::Mat& written) {
+  const double xmax = frame.cols - 0.5, ymax = frame.rows - 0.5;
+  std::int64_t n = 0;
+  double x = 0, y = 0;
+  for (int v = tight.y; v < tight.y + tight.height; ++v) {
+    const unsigned char* hrow = hit.ptr<unsigned char>(v);
+    const int mv = box.y + v + offset.y;
+    unsigned char* wrow = written.ptr<unsigned char>(mv);
+    T* irow = image.ptr<T>(mv);
+    for (int u = tight.x; u < tight.x + tight.width; ++u) {
+      const int mu = box.x + u + offset.x;
+      if (!hrow[u] || wrow[mu]) continue;
+      pre_image(inv, box.x + u, box.y + v, xmax, ymax, x, y);
+      irow[mu] = round_to<T>(bilinear_clamped<T>(frame, x, y));
+      wrow[mu] = 255;
+      ++n;
     }
   }
+  return n;
 }
 
 template <typename T>
@@ -202,9 +225,8 @@ bool Mosaic::add(const cv::Mat& frame_in, const Homography& mHc) {
     if (box.width > max_side_ + 3 || box.height > max_side_ + 3) return false;
   }
 
-  cv::Mat patch, hit;
-  if (type == CV_8U) warp_into<unsigned char>(frame, inv, box, patch, hit);
-  else warp_into<float>(frame, inv, box, patch, hit);
+  cv::Mat hit;
+  footprint(frame, inv, box, hit);
   const cv::Rect tight = cv::boundingRect(hit);
   if (tight.area() == 0) return true;  // nothing of the frame falls on a pixel centre
   const cv::Rect tight0(box.x + tight.x, box.y + tight.y, tight.width, tight.height);
@@ -215,21 +237,9 @@ bool Mosaic::add(const cv::Mat& frame_in, const Homography& mHc) {
     if (have.width > max_side_ || have.height > max_side_) return false;
   }
   grow_to(tight0);
-
-  for (int v = 0; v < tight.height; ++v) {
-    const unsigned char* hrow = hit.ptr<unsigned char>(tight.y + v);
-    const int mv = tight0.y + v + offset_.y;
-    unsigned char* wrow = written_.ptr<unsigned char>(mv);
-    for (int u = 0; u < tight.width; ++u) {
-      if (!hrow[tight.x + u]) continue;
-      const int mu = tight0.x + u + offset_.x;
-      if (wrow[mu]) continue;  // use first
-      if (type == CV_8U) image_.at<unsigned char>(mv, mu) = patch.at<unsigned char>(tight.y + v, tight.x + u);
-      else image_.at<float>(mv, mu) = patch.at<float>(tight.y + v, tight.x + u);
-      wrow[mu] = 255;
-      ++pixels_written_;
-    }
-  }
+  pixels_written_ += type == CV_8U
+                         ? write_unwritten<unsigned char>(frame, inv, box, tight, hit, offset_, image_, written_)
+                         : write_unwritten<float>(frame, inv, box, tight, hit, offset_, image_, written_);
   return true;
 }
 

@@ -188,30 +188,38 @@ double rejection_threshold(std::vector<double> similarities, double epsilon) {
   return 0.5 * (mean + q);
 }
 
+TextureEnergies texture_energies(const cv::Mat& image, const TextureParams& params) {
+  check_params(params);
+  TextureEnergies e;
+  e.op1 = texture_energy(image, params.op, params.energy_window);
+  if (params.op2.has_value() && params.combine != Combine::None)
+    e.op2 = texture_energy(image, *params.op2, params.energy_window);
+  return e;
+}
+
 TextureDecision texture_reject(const cv::Mat& current, const cv::Mat& reference,
+                               const std::vector<TexturePair>& pairs, const TextureParams& params) {
+  check_params(params);
+  if (pairs.empty()) return {};
+  return texture_reject(texture_energies(current, params), texture_energies(reference, params), pairs, params);
+}
+
+TextureDecision texture_reject(const TextureEnergies& current, const TextureEnergies& reference,
                                const std::vector<TexturePair>& pairs, const TextureParams& params) {
   check_params(params);
   TextureDecision d;
   if (pairs.empty()) return d;
-
   const bool two = params.op2.has_value() && params.combine != Combine::None;
-  const int m = params.neighbourhood, s = params.subsample, w = params.energy_window;
-
-  const cv::Mat ec1 = texture_energy(current, params.op, w);
-  const cv::Mat er1 = texture_energy(reference, params.op, w);
-  cv::Mat ec2, er2;
-  if (two) {
-    ec2 = texture_energy(current, *params.op2, w);
-    er2 = texture_energy(reference, *params.op2, w);
-  }
-
+  if (current.op1.empty() || reference.op1.empty() || (two && (current.op2.empty() || reference.op2.empty())))
+    throw std::invalid_argument("texture_reject: energy maps missing for the operators asked for");
+  const int m = params.neighbourhood, s = params.subsample;
   d.similarity.reserve(pairs.size());
   for (const auto& p : pairs) {
-    double sim = vector_similarity(characterisation_vector(ec1, p.current, m, s),
-                                   characterisation_vector(er1, p.reference, m, s));
+    double sim = vector_similarity(characterisation_vector(current.op1, p.current, m, s),
+                                   characterisation_vector(reference.op1, p.reference, m, s));
     if (two) {
-      const double sim2 = vector_similarity(characterisation_vector(ec2, p.current, m, s),
-                                            characterisation_vector(er2, p.reference, m, s));
+      const double sim2 = vector_similarity(characterisation_vector(current.op2, p.current, m, s),
+                                            characterisation_vector(reference.op2, p.reference, m, s));
       sim = params.combine == Combine::Sum ? sim + sim2 : std::min(sim, sim2);
     }
     d.similarity.push_back(sim);

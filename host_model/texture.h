@@ -78,10 +78,21 @@ struct TextureDecision {
   double threshold = 0;
 };
 
+// The energy maps texture_reject needs of one image: params.op's, and op2's when two
+// operators are combined (empty otherwise).
+struct TextureEnergies {
+  cv::Mat op1, op2;
+};
+TextureEnergies texture_energies(const cv::Mat& image, const TextureParams& params);
+
 // Energy maps are computed once per image and operator. With op2 and Combine::Sum or
 // Combine::Min the per-pair similarity is the sum / minimum of the two operators'.
 // Throws std::invalid_argument on bad parameters (even m < 1, s < 0, even window, …).
 TextureDecision texture_reject(const cv::Mat& current, const cv::Mat& reference,
+                               const std::vector<TexturePair>& pairs, const TextureParams& params);
+// The same with the images' energy maps already computed (a reference serves many
+// frames: the host computes its maps once).
+TextureDecision texture_reject(const TextureEnergies& current, const TextureEnergies& reference,
                                const std::vector<TexturePair>& pairs, const TextureParams& params);
 
 // Names, for configuration and reports: "L5S5", "abs_mean", "sum", ...

@@ -186,5 +186,39 @@ TEST(HostSoftware, GuidedRefinementKeepsExactlyThePairsWithinTheGate) {
   }
 }
 
+// The host keeps the reference's texture energy maps while it serves and reuses the
+// current frame's when that frame becomes the reference: in every mode, each frame's
+// similarities must be exactly what texture rejection computes afresh from the current
+// image and the reference image the frame was matched against.
+TEST(HostSoftware, ReusedEnergyMapsGiveTheSimilaritiesOfAFreshComputation) {
+  const cv::Mat big = cv::imread(std::string(UWME_OPENCV_SAMPLES_DIR) + "/aero1.jpg", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(big.empty());
+  for (ReferenceMode mode : {ReferenceMode::Previous, ReferenceMode::Keyframe, ReferenceMode::Mosaic}) {
+    HostParams p;
+    p.window_margin_px = -1;  // every pair goes to texture rejection
+    p.refine_px = 0;
+    p.controller.mode = mode;
+    p.controller.overlap_threshold = 0.75;  // a new keyframe / mosaic reference every other frame
+    HostSoftware host(p, {kW, kH});
+    host.first_frame(crop(big, 0));
+    int renewals = 0;
+    for (int k = 1; k <= 6; ++k) {
+      // Pairs of frame k against the reference it is matched with (translation only).
+      const int ref_frame = host.controller().reference().frame;
+      std::vector<AcceleratorPair> pairs = true_pairs(k - ref_frame, grid30());
+      const cv::Mat current = crop(big, k);
+      const HostFrameResult r = host.process(k, current, pairs);
+      std::vector<TexturePair> tp;
+      for (const AcceleratorPair& q : pairs) tp.push_back({{q.cx, q.cy}, {q.rx, q.ry}});
+      const TextureDecision fresh = texture_reject(current, r.reference.image, tp, p.texture);
+      ASSERT_EQ(r.similarity.size(), fresh.similarity.size());
+      for (std::size_t i = 0; i < fresh.similarity.size(); ++i)
+        EXPECT_EQ(r.similarity[i], fresh.similarity[i]) << "frame " << k << ", pair " << i;
+      renewals += r.update.new_reference ? 1 : 0;
+    }
+    EXPECT_GE(renewals, 2) << "the reference must change during the test";
+  }
+}
+
 }  // namespace
 }  // namespace uwme::host

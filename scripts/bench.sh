@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# The speed of the three views side by side, in one run on the same 420×288 frames
+# (docs/performance.md, issue 5): the reference model's kernels against OpenCV doing the
+# same work (bench/bench_reference, Google Benchmark), and the whole loop of each model
+# (`uwme-sim run`, accelerator + host) in simulated frames per wall second, with the
+# ratios. Prints a Markdown table; --update-docs also writes it into docs/performance.md
+# (between the "bench.sh" markers), so that page's table is this script's output.
+#
+# Usage: scripts/bench.sh [--update-docs] [OUT] [FRAMES]
+#   OUT     folder for the runs and the raw benchmark JSON (default out/bench)
+#   FRAMES  frames of stimuli/default per model run (default 30, all of it)
+# Needs a built build/ (scripts/demo.sh or scripts/test.sh builds it). Timing belongs
+# here, not in ctest: run it on an otherwise idle machine and compare within one run.
+set -euo pipefail
+
+UWME_SCRIPT_NAME="bench.sh"
+# shellcheck source=lib/common.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib/common.sh"
+cd "$UWME_ROOT"
+
+case "${1:-}" in -h|--help) sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}' "$0"; exit 0 ;; esac
+update_docs=0
+if [[ "${1:-}" == "--update-docs" ]]; then update_docs=1; shift; fi
+out="${1:-out/bench}"
+frames="${2:-30}"
+sim="build/uwme-sim"
+bench="build/bench/bench_reference"
+[[ -x "$sim" ]] || uwme_die "$sim is not built (run scripts/demo.sh first)"
+[[ -x "$bench" ]] || uwme_die "$bench is not built (run scripts/test.sh first)"
+mkdir -p "$out"
+
+uwme_info "reference kernels vs OpenCV (Google Benchmark, 5 repetitions)"
+"$bench" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
+  --benchmark_out="$out/bench_reference.json" --benchmark_out_format=json >"$out/bench_reference.log" 2>&1
+for model in reference tlm rtl; do
+  uwme_info "uwme-sim run --model $model ($frames frames)"
+  "$sim" run --model "$model" --quiet --input stimuli/default --frames "$frames" --out "$out/run_$model"
+done
+
+table="$(python3 - "$out" "$frames" <<'EOF'
+import json, sys, os
+out, frames = sys.argv[1], int(sys.argv[2])
+b = json.load(open(f"{out}/bench_reference.json"))
+med = {x["run_name"]: x["real_time"] for x in b["benchmarks"] if x.get("aggregate_name") == "median"}
+def ms(name): return med[name]
+run = {m: json.load(open(f"{out}/run_{m}/report.json"))["sim"] for m in ("reference", "tlm", "rtl")}
+fps = {m: run[m]["frames_per_wall_second"] for m in run}
+rows = [
+    ("reference model: corners + 100 matches, ms/frame", "%.2f" % ms("BM_Reference_CornersAndMatches"),
+     "OpenCV, same work: %.2f ms" % ms("BM_OpenCV_CornersAndMatches"),
+     "%.1f× faster" % (ms("BM_OpenCV_CornersAndMatches") / ms("BM_Reference_CornersAndMatches")), "≥ 5×"),
+    ("reference model: corners only, ms/frame", "%.2f" % ms("BM_Reference_Corners"),
+     "OpenCV: %.2f ms" % ms("BM_OpenCV_Corners"),
+     "%.1f×" % (ms("BM_OpenCV_Corners") / ms("BM_Reference_Corners")), ""),
+    ("reference model: 100 matches, ms/frame", "%.2f" % ms("BM_Reference_Matches100"),
+     "OpenCV: %.2f ms" % ms("BM_OpenCV_Matches100"),
+     "%.1f×" % (ms("BM_OpenCV_Matches100") / ms("BM_Reference_Matches100")), ""),
+    ("whole loop, --model reference, frames/wall s", "%.1f" % fps["reference"], "", "", ""),
+    ("whole loop, --model tlm, frames/wall s", "%.1f" % fps["tlm"], "peak RSS %.0f MB" % run["tlm"]["peak_rss_mb"],
+     "%.1f× the RTL" % (fps["tlm"] / fps["rtl"]), "≥ 100 (500)"),
+    ("whole loop, --model rtl, frames/wall s", "%.2f" % fps["rtl"], "peak RSS %.0f MB" % run["rtl"]["peak_rss_mb"],
+     "%.2f× real time" % (fps["rtl"] / 25.0), "≥ 5 (25)"),
+]
+print("| measured | value | beside it | ratio | goal |")
+print("|---|---|---|---|---|")
+for r in rows: print("| " + " | ".join(r) + " |")
+print()
+print(f"`scripts/bench.sh` ({os.cpu_count()} cores, one process per "
+      f"model, one after the other), stimuli/default, {frames} frames per run; kernel times are Google "
+      f"Benchmark medians of 5 repetitions on two default frames.")
+EOF
+)"
+printf '%s\n' "$table"
+
+if (( update_docs )); then
+  python3 - docs/performance.md "$table" <<'EOF'
+import sys, re
+path, table = sys.argv[1], sys.argv[2]
+doc = open(path).read()
+begin, end = "<!-- bench.sh begin -->", "<!-- bench.sh end -->"
+if begin not in doc or end not in doc:
+    sys.exit(f"{path}: no '{begin}' ... '{end}' block to update")
+head, rest = doc.split(begin, 1)
+_, tail = rest.split(end, 1)
+open(path, "w").write(head + begin + "\n" + table + "\n" + end + tail)
+EOF
+  uwme_info "docs/performance.md updated"
+fi
