@@ -23,6 +23,12 @@ double pci_block_clocks(std::int64_t bytes, double bytes_per_clock, std::int64_t
   return clocks;
 }
 
+std::int64_t image_up_wait_clocks(double bytes_per_clock) {
+  // Start, arbitration (2) and address (1), then the first data phase of 4 bytes.
+  const double first_phase_done = static_cast<double>(kPciStartClocks) + 3.0 + std::ceil(4.0 / bytes_per_clock);
+  return std::max<std::int64_t>(0, kUploadFirstWordClock - static_cast<std::int64_t>(first_phase_done));
+}
+
 std::int64_t pci_bytes(const FrameTimingInputs& in) {
   const std::int64_t image = std::int64_t{in.width} * in.height;
   const std::int64_t down = in.has_reference ? image + kPredictionBytes : 0;
@@ -40,7 +46,8 @@ FrameTiming frame_timing(const FrameTimingInputs& in) {
   t.match_us = static_cast<double>(t.match_cycles) / in.match_clock_mhz;
   const std::int64_t image = std::int64_t{in.width} * in.height;
   double clocks = pci_block_clocks(kHeaderBytes + kPairBytes * in.pairs_sent, in.pci_bytes_per_clock, in.pci_burst_bytes) +
-                  pci_block_clocks(image, in.pci_bytes_per_clock, in.pci_burst_bytes);
+                  pci_block_clocks(image, in.pci_bytes_per_clock, in.pci_burst_bytes) +
+                  static_cast<double>(image_up_wait_clocks(in.pci_bytes_per_clock));
   if (in.has_reference)
     clocks += pci_block_clocks(kPredictionBytes, in.pci_bytes_per_clock, in.pci_burst_bytes) + pci_block_clocks(image, in.pci_bytes_per_clock, in.pci_burst_bytes);
   t.pci_us = clocks / in.pci_clock_mhz;

@@ -43,6 +43,13 @@ constexpr std::int64_t kPairHandOverCycles = 2;
 constexpr std::int64_t kPciBurstBytes = 256, kPciBurstOverheadClocks = 4, kPciStartClocks = 1;
 double pci_block_clocks(std::int64_t bytes, double bytes_per_clock, std::int64_t burst_bytes = kPciBurstBytes);
 
+// Uploading the current image, the board's uploader delivers the first word to the DMA's
+// FIFO in PCI clock 6 of the job (the job's start crossing into the memory domain, the
+// SDRAM read, the FIFO's crossing back; measured on the RTL): a first data phase that
+// would complete earlier (4 bytes per clock: in clock 1 + 2 + 1 + 1 = 5) waits for it.
+constexpr std::int64_t kUploadFirstWordClock = 6;
+std::int64_t image_up_wait_clocks(double bytes_per_clock);
+
 struct FrameTimingInputs {
   int width = 420, height = 288;
   double pixel_clock_mhz = 8.0;

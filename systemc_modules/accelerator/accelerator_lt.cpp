@@ -321,6 +321,9 @@ void AcceleratorLt::run_job(const PciJob& j) {
     case Job::UpImage: {
       const int m = j.frame % 2;
       pci_transport(tlm::TLM_WRITE_COMMAND, image_addr(), dmi_[m], frame_bytes_, delay);
+      // The uploader's first word reaches the DMA's FIFO a few clocks into the job.
+      delay += pci.clock_period() *
+               static_cast<double>(timing::image_up_wait_clocks(static_cast<double>(config_.board.pci.bytes_per_clock)));
       mon.image_up_start_us = start;
       break;
     }

@@ -72,6 +72,8 @@ TEST(CliTlm, EqualsTheRtlOnOtherScenesAndTheSmallVideoFormat) {
   const auto g = run_uwme_sim("stimuli --out '" + seq.string() + "' --scene turbid --seed 3 --frames 5");
   ASSERT_EQ(g.status, 0) << g.err;
   expect_tlm_equals_rtl("turbid", seq, "--config '" + (fs::path(UWME_SOURCE_DIR) / "configs/quality.yaml").string() + "'");
+  // A 32-bit PCI with shorter bursts (the closed form's other parameters).
+  expect_tlm_equals_rtl("pci32", kDefault, "--frames 3 --set pci.bytes_per_clock=4 --set pci.burst_bytes=128");
   // Table 6.7's 210x144 at 4 MHz (every other line of the active window).
   expect_tlm_equals_rtl("small", kDefault,
                         "--frames 3 --set video.width=210 --set video.height=144 --set video.pixel_clock_mhz=4 "

@@ -85,7 +85,12 @@ TEST(Timing, PciBytesPerFrame) {
   in.pairs_sent = 100;
   // Prediction, reference, pairs (4 + 1200 bytes: 5 bursts), image.
   const double bursts = 1 + 473 + 5 + 473;
-  EXPECT_NEAR(frame_timing(in).pci_us, (pci_bytes(in) / 4.0 + 4 * bursts + 4) / 33.0, 1e-9);  // whole words
+  // + one wait state: the image's first word is not in the DMA's FIFO when a 4-byte data
+  // phase could take it (clock 5 of the job; it arrives in clock 6).
+  EXPECT_NEAR(frame_timing(in).pci_us, (pci_bytes(in) / 4.0 + 4 * bursts + 4 + 1) / 33.0, 1e-9);  // whole words
+  EXPECT_EQ(image_up_wait_clocks(4.0), 1);
+  EXPECT_EQ(image_up_wait_clocks(2.0), 0);
+  EXPECT_EQ(image_up_wait_clocks(1.0), 0);
 }
 
 TEST(Timing, FrameOfTable615FitsTheBudget) {
