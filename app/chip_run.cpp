@@ -1,5 +1,6 @@
 #include "app/chip_run.h"
 
+#include <cmath>
 #include <optional>
 
 #include <fmt/format.h>
@@ -40,6 +41,25 @@ tb::ChipTestbenchConfig chip_config(const Config& cfg) {
   c.video.fault = tb::pal_fault_from_string(cfg.get_string("testbench.fault"));
   c.video.fault_frame = cfg.get_i("testbench.fault_frame");
   return c;
+}
+
+void check_chip_config(const Config& cfg, const std::function<void(const tb::ChipTestbenchConfig&)>& check_board) {
+  const double bpc = cfg.get_double("pci.bytes_per_clock");
+  if (bpc != 1 && bpc != 2 && bpc != 4)
+    throw ConfigError(fmt::format("config key 'pci.bytes_per_clock': the board's PCI moves 1, 2 or 4 bytes per "
+                                  "clock, not {}",
+                                  bpc));
+  if (std::fabs(cfg.get_double("video.fps") - 25.0) > 1e-9)
+    throw ConfigError("config key 'video.fps': the testbench is a PAL camera (25 frames/s, one field each)");
+  try {
+    check_board(chip_config(cfg));
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    const auto colon = what.find(": ");
+    throw ConfigError(colon == std::string::npos ? what
+                                                 : fmt::format("config key '{}': {}", what.substr(0, colon),
+                                                               what.substr(colon + 2)));
+  }
 }
 
 ChipRun::ChipRun(const Config& cfg, const RunOptions& options, FrameSource& source, RunSession& session,

@@ -6,6 +6,7 @@
 // schedule (schedule.csv / schedule.png). run_rtl.cpp and run_tlm.cpp add what only
 // their view has.
 #include <deque>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -22,6 +23,12 @@ namespace uwme::app {
 
 // The chip testbench's configuration from the run's config (both views).
 tb::ChipTestbenchConfig chip_config(const Config& cfg);
+
+// What both SystemC views need of the config (a PCI of 1, 2 or 4 bytes per clock, the
+// PAL camera's 25 frames/s) and the board's own limits: `check_board` throws
+// std::invalid_argument with a message that starts with the key ("match.prefilter: ...").
+// Throws ConfigError naming the key.
+void check_chip_config(const Config& cfg, const std::function<void(const tb::ChipTestbenchConfig&)>& check_board);
 
 class ChipRun {
  public:

@@ -26,25 +26,8 @@ namespace uwme::app {
 namespace {
 
 void check_rtl(const Config& cfg, const RunOptions&) {
-  const double bpc = cfg.get_double("pci.bytes_per_clock");
-  if (bpc != 1 && bpc != 2 && bpc != 4)
-    throw ConfigError(fmt::format("config key 'pci.bytes_per_clock': the RTL PCI model moves 1, 2 or 4 bytes per "
-                                  "clock, not {}",
-                                  bpc));
-  if (std::fabs(cfg.get_double("video.fps") - 25.0) > 1e-9)
-    throw ConfigError("config key 'video.fps': the RTL testbench is a PAL camera (25 frames/s, one field each)");
-  try {
-    rtl::check_rtl_config(chip_config(cfg).accelerator);
-  } catch (const std::invalid_argument& e) {
-    // The board's messages start with the key they are about ("match.prefilter: ...").
-    const std::string what = e.what();
-    const auto colon = what.find(": ");
-    throw ConfigError(colon == std::string::npos ? what
-                                                 : fmt::format("config key '{}': {}", what.substr(0, colon),
-                                                               what.substr(colon + 2)));
-  }
+  check_chip_config(cfg, [](const tb::ChipTestbenchConfig& chip) { rtl::check_rtl_config(chip.accelerator); });
 }
-
 
 }  // namespace
 

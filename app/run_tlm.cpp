@@ -14,17 +14,9 @@ void check_tlm(const Config& cfg, const RunOptions& options) {
   if (options.vcd) throw ConfigError("--vcd: the TLM view has no signals to trace (waveforms come from --model rtl)");
   if (cfg.get_string("testbench.fault") != "none")
     throw ConfigError("config key 'testbench.fault': video-timing faults are pin-level (--model rtl)");
-  if (std::fabs(cfg.get_double("video.fps") - 25.0) > 1e-9)
-    throw ConfigError("config key 'video.fps': the testbench is a PAL camera (25 frames/s, one field each)");
-  try {
-    tlmv::check_tlm_config(tb::accelerator_lt_config(chip_config(cfg), sc_core::SC_ZERO_TIME));
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    const auto colon = what.find(": ");
-    throw ConfigError(colon == std::string::npos ? what
-                                                 : fmt::format("config key '{}': {}", what.substr(0, colon),
-                                                               what.substr(colon + 2)));
-  }
+  check_chip_config(cfg, [](const tb::ChipTestbenchConfig& chip) {
+    tlmv::check_tlm_config(tb::accelerator_lt_config(chip, sc_core::SC_ZERO_TIME));
+  });
 }
 
 }  // namespace

@@ -11,22 +11,9 @@ std::unique_ptr<sc_core::sc_signal<bool>> make_clock(const char* name, double hz
   return std::make_unique<sc_core::sc_clock>(name, period_of(hz));
 }
 
-HostDriverParams host_params(const ChipTestbenchConfig& c, const rtl::BoardController& board,
-                             int samples_per_line) {
-  HostDriverParams p;
-  p.map.prediction = rtl::BoardController::kPredictionAddr;
-  p.map.reference = board.reference_addr();
-  p.map.pairs = board.pairs_addr();
-  p.map.image = board.image_addr();
-  p.map.width = c.accelerator.width;
-  p.map.height = c.accelerator.height;
-  const sc_core::sc_time frame_period = period_of(c.clocks.pixel_hz) * (2.0 * samples_per_line * 312.5);
-  p.watchdog = frame_period * c.watchdog_frames;
-  p.stop_when_done = c.stop_when_done;
-  return p;
-}
+}  // namespace
 
-PalSourceParams video_params(const ChipTestbenchConfig& c) {
+PalSourceParams chip_video_params(const ChipTestbenchConfig& c) {
   PalSourceParams p = c.video;
   p.width = c.accelerator.width;
   p.height = c.accelerator.height;
@@ -36,7 +23,14 @@ PalSourceParams video_params(const ChipTestbenchConfig& c) {
   return p;
 }
 
-}  // namespace
+bool take_frame(bool end_requested, HostDriver& host, const std::function<bool(cv::Mat&)>& next, cv::Mat& frame) {
+  if (end_requested || host.stream_has_ended() || !next(frame)) {
+    host.stream_ended();
+    return false;
+  }
+  host.frame_entered();
+  return true;
+}
 
 ChipTestbench::ChipTestbench(const sc_core::sc_module_name& name, const ChipTestbenchConfig& config,
                              NextFrame next_frame, FrameDone frame_done)
@@ -45,9 +39,9 @@ ChipTestbench::ChipTestbench(const sc_core::sc_module_name& name, const ChipTest
       memory_clock(make_clock("memory_clock", config.clocks.memory_hz, config.gated_clocks)),
       compute_clock(make_clock("compute_clock", config.clocks.compute_hz, config.gated_clocks)),
       pci_clock(make_clock("pci_clock", config.clocks.pci_hz, config.gated_clocks)),
-      video("video", video_params(config)),
+      video("video", chip_video_params(config)),
       accelerator("accelerator", config.accelerator),
-      host("host", accelerator.pci.host(), host_params(config, accelerator.board, video.timing().samples_per_line),
+      host("host", accelerator.pci.host(), chip_host_params(config, accelerator.board, video.timing().samples_per_line),
            std::move(frame_done),
            [this](int k) { return accelerator.board.monitors().at(k); }),
       config_(config),
@@ -58,14 +52,7 @@ ChipTestbench::ChipTestbench(const sc_core::sc_module_name& name, const ChipTest
   video.vsync_o(vsync);
   video.field_o(field);
   video.active_o(active);
-  video.set_frame_callback([this](cv::Mat& frame) {
-    if (end_requested_ || host.stream_has_ended() || !next_frame_(frame)) {
-      host.stream_ended();
-      return false;
-    }
-    host.frame_entered();
-    return true;
-  });
+  video.set_frame_callback([this](cv::Mat& frame) { return take_frame(end_requested_, host, next_frame_, frame); });
 
   accelerator.pclk_i(*pixel_clock);
   accelerator.mclk_i(*memory_clock);
@@ -76,17 +63,7 @@ ChipTestbench::ChipTestbench(const sc_core::sc_module_name& name, const ChipTest
   accelerator.vsync_i(vsync);
   accelerator.field_i(field);
   accelerator.active_i(active);
-  accelerator.cmd_toggle_i(cmd_toggle);
-  accelerator.cmd_has_ref_i(cmd_has_ref);
-  accelerator.done_frames_o(done_frames);
-  accelerator.done_dropped_o(done_dropped);
-  accelerator.done_pairs_o(done_pairs);
-
-  host.cmd_toggle_o(cmd_toggle);
-  host.cmd_has_ref_o(cmd_has_ref);
-  host.done_frames_i(done_frames);
-  host.done_dropped_i(done_dropped);
-  host.done_pairs_i(done_pairs);
+  host_signals_.connect(accelerator, host);
 }
 
 }  // namespace uwme::tb

@@ -39,6 +39,54 @@ struct ChipTestbenchConfig {
   bool stop_when_done = true;      // sc_stop() at the end (false: several benches in one simulation)
 };
 
+// The board's PCI registers and interrupt as the host sees them, for either view of the
+// board (both have the same cmd_* inputs and done_* outputs).
+struct HostSignals {
+  sc_core::sc_signal<bool> cmd_toggle{"cmd_toggle"}, cmd_has_ref{"cmd_has_ref"};
+  sc_core::sc_signal<std::uint32_t> done_frames{"done_frames"}, done_pairs{"done_pairs"};
+  sc_core::sc_signal<bool> done_dropped{"done_dropped"};
+
+  template <class Board>
+  void connect(Board& board, HostDriver& host) {
+    board.cmd_toggle_i(cmd_toggle);
+    board.cmd_has_ref_i(cmd_has_ref);
+    board.done_frames_o(done_frames);
+    board.done_dropped_o(done_dropped);
+    board.done_pairs_o(done_pairs);
+    host.cmd_toggle_o(cmd_toggle);
+    host.cmd_has_ref_o(cmd_has_ref);
+    host.done_frames_i(done_frames);
+    host.done_dropped_i(done_dropped);
+    host.done_pairs_i(done_pairs);
+  }
+};
+
+// The PAL source's parameters in the chip testbench (either view of the camera):
+// one image field per PAL frame, the board's size and pixel clock.
+PalSourceParams chip_video_params(const ChipTestbenchConfig& c);
+
+// The host driver's parameters: the board's host-RAM layout (either view's board has
+// the same *_addr()), the watchdog in frame periods.
+template <class Board>
+HostDriverParams chip_host_params(const ChipTestbenchConfig& c, const Board& board, int samples_per_line) {
+  HostDriverParams p;
+  p.map.prediction = board.prediction_addr();
+  p.map.reference = board.reference_addr();
+  p.map.pairs = board.pairs_addr();
+  p.map.image = board.image_addr();
+  p.map.width = c.accelerator.width;
+  p.map.height = c.accelerator.height;
+  const sc_core::sc_time frame_period =
+      sc_core::sc_time(1.0 / c.clocks.pixel_hz, sc_core::SC_SEC) * (2.0 * samples_per_line * 312.5);
+  p.watchdog = frame_period * c.watchdog_frames;
+  p.stop_when_done = c.stop_when_done;
+  return p;
+}
+
+// The camera's next frame for either view: from `next` unless the stream was ended (then
+// the host is told so).
+bool take_frame(bool end_requested, HostDriver& host, const std::function<bool(cv::Mat&)>& next, cv::Mat& frame);
+
 class ChipTestbench : public sc_core::sc_module {
  public:
   using NextFrame = std::function<bool(cv::Mat& frame)>;          // false: end of the stream
@@ -70,9 +118,7 @@ class ChipTestbench : public sc_core::sc_module {
 
   sc_core::sc_signal<std::uint8_t> pixel{"pixel"};
   sc_core::sc_signal<bool> hsync{"hsync"}, vsync{"vsync"}, field{"field"}, active{"active"};
-  sc_core::sc_signal<bool> cmd_toggle{"cmd_toggle"}, cmd_has_ref{"cmd_has_ref"};
-  sc_core::sc_signal<std::uint32_t> done_frames{"done_frames"}, done_pairs{"done_pairs"};
-  sc_core::sc_signal<bool> done_dropped{"done_dropped"};
+  HostSignals host_signals_;
 };
 
 }  // namespace uwme::tb

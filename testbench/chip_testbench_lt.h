@@ -44,9 +44,7 @@ class ChipTestbenchLt : public sc_core::sc_module {
  private:
   NextFrame next_frame_;
   bool end_requested_ = false;
-  sc_core::sc_signal<bool> cmd_toggle{"cmd_toggle"}, cmd_has_ref{"cmd_has_ref"};
-  sc_core::sc_signal<std::uint32_t> done_frames{"done_frames"}, done_pairs{"done_pairs"};
-  sc_core::sc_signal<bool> done_dropped{"done_dropped"};
+  HostSignals host_signals_;
 };
 
 }  // namespace uwme::tb

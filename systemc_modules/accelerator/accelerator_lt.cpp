@@ -74,8 +74,8 @@ cv::Mat AcceleratorLt::memory_view(int m) {
   return cv::Mat(config_.board.height, config_.board.width, CV_8UC1, dmi_[m]);
 }
 
-void AcceleratorLt::memory_transport(int m, tlm::tlm_command cmd, std::uint64_t addr, std::uint8_t* data,
-                                     std::size_t len, sc_core::sc_time& delay) {
+void AcceleratorLt::transport(tlm_utils::simple_initiator_socket<AcceleratorLt>& socket, tlm::tlm_command cmd,
+                              std::uint64_t addr, std::uint8_t* data, std::size_t len, sc_core::sc_time& delay) {
   tlm::tlm_generic_payload trans;
   trans.set_command(cmd);
   trans.set_address(addr);
@@ -83,22 +83,9 @@ void AcceleratorLt::memory_transport(int m, tlm::tlm_command cmd, std::uint64_t 
   trans.set_data_length(static_cast<unsigned int>(len));
   trans.set_streaming_width(static_cast<unsigned int>(len));
   trans.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-  tlm_utils::simple_initiator_socket<AcceleratorLt>* sockets[] = {&mem_socket0, &mem_socket1, &mem_socket2};
-  (*sockets[m])->b_transport(trans, delay);
-  if (trans.is_response_error()) SC_REPORT_ERROR("uwme/tlm/board", trans.get_response_string().c_str());
-}
-
-void AcceleratorLt::pci_transport(tlm::tlm_command cmd, std::uint64_t host_addr, std::uint8_t* data, std::size_t len,
-                                  sc_core::sc_time& delay) {
-  tlm::tlm_generic_payload trans;
-  trans.set_command(cmd);
-  trans.set_address(host_addr);
-  trans.set_data_ptr(data);
-  trans.set_data_length(static_cast<unsigned int>(len));
-  trans.set_streaming_width(static_cast<unsigned int>(len));
-  trans.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-  pci_socket->b_transport(trans, delay);
-  if (trans.is_response_error()) SC_REPORT_ERROR("uwme/tlm/pci", trans.get_response_string().c_str());
+  socket->b_transport(trans, delay);
+  if (trans.is_response_error())
+    SC_REPORT_ERROR("uwme/tlm/board", (std::string(socket.basename()) + ": " + trans.get_response_string()).c_str());
 }
 
 // ---- Frame grabber and corner detector (in the camera's thread, at its local time) ----
@@ -126,8 +113,9 @@ void AcceleratorLt::video_line(tlm::tlm_generic_payload& trans, sc_core::sc_time
   }
   if (!capture_dropped_) {
     sc_core::sc_time write_delay = sc_core::SC_ZERO_TIME;  // hidden behind the grabber's FIFO
-    memory_transport(m, tlm::TLM_WRITE_COMMAND, static_cast<std::uint64_t>(line->row) * config_.board.width,
-                     trans.get_data_ptr(), trans.get_data_length(), write_delay);
+    transport(m == 0 ? mem_socket0 : mem_socket1, tlm::TLM_WRITE_COMMAND,
+              static_cast<std::uint64_t>(line->row) * config_.board.width, trans.get_data_ptr(),
+              trans.get_data_length(), write_delay);
   } else {
     // Not stored, but the corner detector sees the stream all the same (as in the RTL).
     if (dropped_field_.empty()) dropped_field_.create(config_.board.height, config_.board.width, CV_8UC1);
@@ -297,7 +285,7 @@ void AcceleratorLt::run_job(const PciJob& j) {
   switch (j.job) {
     case Job::DownPrediction: {
       buffer.resize(9 * 8);
-      pci_transport(tlm::TLM_READ_COMMAND, prediction_addr(), buffer.data(), buffer.size(), delay);
+      transport(pci_socket, tlm::TLM_READ_COMMAND, prediction_addr(), buffer.data(), buffer.size(), delay);
       FixedHomography h;
       for (int i = 0; i < 9; ++i) {
         std::uint64_t v = 0;
@@ -310,17 +298,17 @@ void AcceleratorLt::run_job(const PciJob& j) {
     }
     case Job::DownImage:
       buffer.resize(frame_bytes_);
-      pci_transport(tlm::TLM_READ_COMMAND, reference_addr(), buffer.data(), buffer.size(), delay);
+      transport(pci_socket, tlm::TLM_READ_COMMAND, reference_addr(), buffer.data(), buffer.size(), delay);
       break;
     case Job::UpPairs: {
       std::vector<std::uint8_t>& rec = pair_records_[j.frame];
-      pci_transport(tlm::TLM_WRITE_COMMAND, pairs_addr(), rec.data(), rec.size(), delay);
+      transport(pci_socket, tlm::TLM_WRITE_COMMAND, pairs_addr(), rec.data(), rec.size(), delay);
       mon.pairs_up_start_us = start;
       break;
     }
     case Job::UpImage: {
       const int m = j.frame % 2;
-      pci_transport(tlm::TLM_WRITE_COMMAND, image_addr(), dmi_[m], frame_bytes_, delay);
+      transport(pci_socket, tlm::TLM_WRITE_COMMAND, image_addr(), dmi_[m], frame_bytes_, delay);
       // The uploader's first word reaches the DMA's FIFO a few clocks into the job.
       delay += pci.clock_period() *
                static_cast<double>(timing::image_up_wait_clocks(static_cast<double>(config_.board.pci.bytes_per_clock)));

@@ -114,12 +114,10 @@ class AcceleratorLt : public sc_core::sc_module {
   void match_thread();
   void pci_thread();
   void run_job(const PciJob& j);
-  void memory_transport(int memory, tlm::tlm_command cmd, std::uint64_t addr, std::uint8_t* data, std::size_t len,
-                        sc_core::sc_time& delay);
-  void pci_transport(tlm::tlm_command cmd, std::uint64_t host_addr, std::uint8_t* data, std::size_t len,
-                     sc_core::sc_time& delay);
+  // One b_transport of `len` bytes through `socket`; a response error is an SC_ERROR.
+  void transport(tlm_utils::simple_initiator_socket<AcceleratorLt>& socket, tlm::tlm_command cmd, std::uint64_t addr,
+                 std::uint8_t* data, std::size_t len, sc_core::sc_time& delay);
   cv::Mat memory_view(int memory);  // W x H view of a frame memory (DMI)
-  SdramLt& memory(int m) { return m == 0 ? frame_memory0 : m == 1 ? frame_memory1 : reference_memory; }
 
   AcceleratorLtConfig config_;
   std::uint32_t frame_bytes_ = 0;

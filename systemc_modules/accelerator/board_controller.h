@@ -180,6 +180,7 @@ class BoardController : public sc_core::sc_module {
   UWME_SC_HAS_PROCESS(BoardController);
   BoardController(const sc_core::sc_module_name& name, const BoardParams& params, AddressGenerator& ag);
 
+  std::uint32_t prediction_addr() const { return kPredictionAddr; }
   std::uint32_t reference_addr() const { return 128; }
   std::uint32_t pairs_addr() const { return align(reference_addr() + frame_bytes_); }
   std::uint32_t image_addr() const { return align(pairs_addr() + 4 + 12 * static_cast<std::uint32_t>(params_.max_points)); }
