@@ -28,13 +28,16 @@ bench="build/bench/bench_reference"
 [[ -x "$sim" ]] || uwme_die "$sim is not built (run scripts/demo.sh first)"
 [[ -x "$bench" ]] || uwme_die "$bench is not built (run scripts/test.sh first)"
 mkdir -p "$out"
+# One core, as issue 5 asks (OpenCV would otherwise spread the host's filters over all).
+pin=()
+if command -v taskset >/dev/null 2>&1; then pin=(taskset -c 0); fi
 
 uwme_info "reference kernels vs OpenCV (Google Benchmark, 5 repetitions)"
-"$bench" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
+"${pin[@]}" "$bench" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
   --benchmark_out="$out/bench_reference.json" --benchmark_out_format=json >"$out/bench_reference.log" 2>&1
 for model in reference tlm rtl; do
   uwme_info "uwme-sim run --model $model ($frames frames)"
-  "$sim" run --model "$model" --quiet --input stimuli/default --frames "$frames" --out "$out/run_$model"
+  "${pin[@]}" "$sim" run --model "$model" --quiet --input stimuli/default --frames "$frames" --out "$out/run_$model"
 done
 
 table="$(python3 - "$out" "$frames" <<'EOF'
@@ -65,9 +68,9 @@ print("| measured | value | beside it | ratio | goal |")
 print("|---|---|---|---|---|")
 for r in rows: print("| " + " | ".join(r) + " |")
 print()
-print(f"`scripts/bench.sh` ({os.cpu_count()} cores, one process per "
-      f"model, one after the other), stimuli/default, {frames} frames per run; kernel times are Google "
-      f"Benchmark medians of 5 repetitions on two default frames.")
+print(f"`scripts/bench.sh`: one core (`taskset -c 0`) of {os.cpu_count()}, one process per model, one after "
+      f"the other, stimuli/default, {frames} frames per run; kernel times are Google Benchmark medians of 5 "
+      f"repetitions on two default frames.")
 EOF
 )"
 printf '%s\n' "$table"
