@@ -8,8 +8,11 @@ add_library(uwme_app
   run.cpp
   session.cpp
   schedule.cpp
+  sweep.cpp
   viz.cpp)
 target_include_directories(uwme_app PUBLIC ${PROJECT_SOURCE_DIR})
+# `uwme-sim sweep` draws its plots with this script (Debian's matplotlib).
+target_compile_definitions(uwme_app PRIVATE UWME_PLOT_SWEEP_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_sweep.py")
 target_link_libraries(uwme_app PUBLIC uwme_reference uwme_host uwme_stimuli
   opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_features2d opencv_calib3d
   yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)

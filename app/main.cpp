@@ -26,6 +26,7 @@
 #include "app/input.h"
 #include "app/run.h"
 #include "app/schedule.h"
+#include "app/sweep.h"
 #include "stimuli/generator.h"
 
 #ifdef UWME_WITH_SYSTEMC
@@ -193,6 +194,17 @@ int main(int argc, char** argv) {
   stim->add_option("--height", stim_height, "Frame height (default 288)");
   stim->add_option("--set", stim_sets, "Override one generator parameter: name=value (see sequence.yaml)");
 
+  // sweep
+  auto* sweep = app.add_subcommand("sweep", "Run many configurations of a sweep file, each as its own process");
+  uwme::app::SweepOptions sweep_options;
+  std::string sweep_config, sweep_out;
+  sweep->add_option("--config", sweep_config, "Sweep file (YAML: input, frames, model, base, set, sweep)")->required();
+  sweep->add_option("--out", sweep_out, "Output folder: points/NNNN per point, sweep.csv, plots")->required();
+  sweep->add_option("--jobs", sweep_options.jobs, "Points run at the same time")->capture_default_str();
+  sweep->add_option("--emit", sweep_options.emit, "slurm: write OUT/sweep.slurm (a job array) instead of running");
+  sweep->add_flag("--merge", sweep_options.merge, "Only build sweep.csv and the plots from the finished points");
+  sweep->add_option("--point", sweep_options.point, "Run only point K (what a Slurm array task does)");
+
   // config
   auto* conf = app.add_subcommand("config", "Print the resolved configuration, or the key reference");
   bool markdown = false;
@@ -237,6 +249,12 @@ int main(int argc, char** argv) {
       options.viz = viz;
       uwme::app::install_stop_handlers();
       return uwme::app::run_command(cfg, options);
+    }
+    if (*sweep) {
+      sweep_options.config = sweep_config;
+      sweep_options.out = sweep_out;
+      uwme::app::install_stop_handlers();
+      return uwme::app::sweep_command(sweep_options);
     }
     if (*sched) return schedule_command(sched_input, sched_out, sched_from, sched_frames, sched_period_us);
     if (*stim) return stimuli_command(stim_out, stim_frames, stim_seed, scenes, stim_width, stim_height, stim_sets);

@@ -21,6 +21,8 @@ UWME_DEBIAN_PACKAGES=(
   gtkwave
   # scripts/build_systemc.sh: apt-get source, unpacking Accellera's tarball
   dpkg-dev xz-utils
+  # tables of scripts/quality.sh and scripts/bench.sh, plots of `uwme-sim sweep`
+  python3 python3-matplotlib
 )
 
 name="install_deps.sh"

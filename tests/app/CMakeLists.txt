@@ -24,3 +24,8 @@ if(UWME_WITH_SYSTEMC)
   target_compile_definitions(test_cli_tlm PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
   add_dependencies(test_cli_tlm uwme-sim)
 endif()
+
+# `uwme-sim sweep` (reference model points: no SystemC needed).
+uwme_add_gtest(test_sweep SOURCES test_sweep.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 300)
+target_compile_definitions(test_sweep PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
+add_dependencies(test_sweep uwme-sim)

@@ -1,0 +1,416 @@
+#include "app/sweep.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "app/config.h"
+#include "app/run.h"
+
+extern char** environ;
+
+namespace uwme::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string where(const fs::path& file, const YAML::Node& node) {
+  const YAML::Mark m = node.Mark();
+  return m.line >= 0 ? fmt::format("{}:{}", file.string(), m.line + 1) : file.string();
+}
+
+fs::path relative_to(const fs::path& file, const std::string& p) {
+  const fs::path path(p);
+  return path.is_absolute() ? path : file.parent_path() / path;
+}
+
+std::vector<std::string> scalars(const fs::path& file, const std::string& key, const YAML::Node& list) {
+  if (!list.IsSequence() || list.size() == 0)
+    throw ConfigError(fmt::format("{}: sweep key '{}': a non-empty list of values is needed", where(file, list), key));
+  std::vector<std::string> out;
+  for (const YAML::Node& v : list) {
+    if (!v.IsScalar())
+      throw ConfigError(fmt::format("{}: sweep key '{}': values must be scalars", where(file, v), key));
+    out.push_back(v.Scalar());
+  }
+  return out;
+}
+
+std::string point_name(int i) { return fmt::format("{:04d}", i); }
+
+// point.yaml: the point's values, one `key: value` line each.
+std::string point_yaml(const SweepSpec& s, std::size_t i) {
+  std::string y;
+  for (std::size_t k = 0; k < s.keys.size(); ++k) y += s.keys[k] + ": " + s.points[i][k] + "\n";
+  return y;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A point is done when its report.json is complete and not interrupted.
+bool point_done(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::exists(dir / "report.json", ec)) return false;
+  try {
+    const nlohmann::json r = nlohmann::json::parse(read_text(dir / "report.json"));
+    return r.contains("sim") && !r["sim"].value("interrupted", true);
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+std::vector<std::string> run_arguments(const SweepSpec& s, std::size_t i, const fs::path& dir) {
+  std::vector<std::string> a = {"run", "--quiet", "--input", s.input.string(), "--out", dir.string(), "--model",
+                                s.model};
+  if (s.frames > 0) a.insert(a.end(), {"--frames", std::to_string(s.frames)});
+  if (!s.base.empty()) a.insert(a.end(), {"--config", s.base.string()});
+  for (const auto& [k, v] : s.set) a.insert(a.end(), {"--set", k + "=" + v});
+  for (std::size_t k = 0; k < s.keys.size(); ++k) a.insert(a.end(), {"--set", s.keys[k] + "=" + s.points[i][k]});
+  return a;
+}
+
+// Starts `uwme-sim run` for point i with stdout and stderr into DIR/log.txt.
+pid_t spawn_point(const SweepSpec& s, std::size_t i, const fs::path& dir) {
+  const std::vector<std::string> args = run_arguments(s, i, dir);
+  std::vector<char*> argv;
+  std::string exe = "/proc/self/exe";
+  argv.push_back(exe.data());
+  std::vector<std::string> copy = args;
+  for (std::string& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  const std::string log = (dir / "log.txt").string();
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) throw std::runtime_error(fmt::format("{}: cannot start uwme-sim: {}", dir.string(), std::strerror(rc)));
+  return pid;
+}
+
+std::string last_line(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return last;
+}
+
+std::string csv_cell(std::string v) {
+  if (v.find_first_of(",\"\n") == std::string::npos) return v;
+  std::string q = "\"";
+  for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string number(double v) { return fmt::format("{:.6g}", v); }
+
+}  // namespace
+
+SweepSpec read_sweep(const fs::path& file) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(fmt::format("{}: cannot read the sweep file", file.string()));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(fmt::format("{}:{}: {}", file.string(), e.mark.line + 1, e.msg));
+  }
+  if (!root.IsMap()) throw ConfigError(fmt::format("{}: a sweep file is a map (input, sweep, ...)", file.string()));
+  SweepSpec s;
+  s.file = file;
+  const std::set<std::string> known = {"input", "frames", "model", "base", "set", "sweep"};
+  for (const auto& kv : root) {
+    const std::string k = kv.first.as<std::string>();
+    if (!known.count(k))
+      throw ConfigError(fmt::format("{}: unknown sweep-file key '{}' (input, frames, model, base, set, sweep)",
+                                    where(file, kv.first), k));
+  }
+  if (!root["input"] || !root["input"].IsScalar())
+    throw ConfigError(fmt::format("{}: 'input' (the sequence every point runs) is missing", file.string()));
+  s.input = relative_to(file, root["input"].Scalar());
+  if (root["frames"]) {
+    try {
+      s.frames = root["frames"].as<long long>();
+    } catch (const YAML::Exception&) {
+      throw ConfigError(fmt::format("{}: 'frames' must be a whole number", where(file, root["frames"])));
+    }
+  }
+  if (root["model"]) s.model = root["model"].Scalar();
+  if (s.model != "reference" && s.model != "rtl" && s.model != "tlm")
+    throw ConfigError(fmt::format("{}: 'model' is reference, rtl or tlm, not '{}'", where(file, root["model"]), s.model));
+  if (root["base"]) s.base = relative_to(file, root["base"].Scalar());
+  std::set<std::string> seen;
+  if (root["set"]) {
+    if (!root["set"].IsMap()) throw ConfigError(fmt::format("{}: 'set' is a map key: value", where(file, root["set"])));
+    for (const auto& kv : root["set"]) {
+      const std::string k = kv.first.as<std::string>();
+      if (!find_key(k)) throw ConfigError(fmt::format("{}: set: unknown config key '{}'", where(file, kv.first), k));
+      s.set.emplace_back(k, kv.second.Scalar());
+      seen.insert(k);
+    }
+  }
+  const YAML::Node sweep = root["sweep"];
+  if (!sweep || !sweep.IsSequence() || sweep.size() == 0)
+    throw ConfigError(fmt::format("{}: 'sweep' (a list of keys with their values) is missing", file.string()));
+
+  // Each entry: one or more keys whose values go together.
+  std::vector<std::vector<std::vector<std::string>>> entries;  // entry -> row -> values
+  for (const YAML::Node& e : sweep) {
+    if (!e.IsMap() || e.size() != 1)
+      throw ConfigError(fmt::format("{}: a sweep entry is `key: [values]` or `zip: {{key: [values], ...}}`",
+                                    where(file, e)));
+    const std::string head = e.begin()->first.as<std::string>();
+    std::vector<std::pair<std::string, std::vector<std::string>>> cols;
+    if (head == "zip") {
+      const YAML::Node z = e.begin()->second;
+      if (!z.IsMap() || z.size() == 0) throw ConfigError(fmt::format("{}: zip: a map of keys to lists", where(file, z)));
+      for (const auto& kv : z) cols.emplace_back(kv.first.as<std::string>(), scalars(file, kv.first.as<std::string>(), kv.second));
+    } else {
+      cols.emplace_back(head, scalars(file, head, e.begin()->second));
+    }
+    const std::size_t n = cols.front().second.size();
+    std::vector<std::vector<std::string>> rows(n);
+    for (const auto& [key, values] : cols) {
+      if (!find_key(key)) throw ConfigError(fmt::format("{}: sweep: unknown config key '{}'", where(file, e), key));
+      if (!seen.insert(key).second)
+        throw ConfigError(fmt::format("{}: sweep key '{}' is given twice (or also under set)", where(file, e), key));
+      if (values.size() != n)
+        throw ConfigError(fmt::format("{}: zip: '{}' has {} values, '{}' has {}", where(file, e), key, values.size(),
+                                      cols.front().first, n));
+      s.keys.push_back(key);
+      for (std::size_t r = 0; r < n; ++r) rows[r].push_back(values[r]);
+    }
+    entries.push_back(std::move(rows));
+  }
+  // The product, first entry slowest.
+  std::vector<std::vector<std::string>> points = {{}};
+  for (const auto& rows : entries) {
+    std::vector<std::vector<std::string>> next;
+    for (const auto& p : points)
+      for (const auto& r : rows) {
+        std::vector<std::string> q = p;
+        q.insert(q.end(), r.begin(), r.end());
+        next.push_back(std::move(q));
+      }
+    points = std::move(next);
+  }
+  s.points = std::move(points);
+
+  // Every point's configuration must be valid before anything runs.
+  for (std::size_t i = 0; i < s.points.size(); ++i) {
+    try {
+      Config cfg;
+      if (!s.base.empty()) cfg.load_yaml_file(s.base.string());
+      for (const auto& [k, v] : s.set) cfg.set(k, v, file.string() + ": set");
+      for (std::size_t k = 0; k < s.keys.size(); ++k) cfg.set(s.keys[k], s.points[i][k], file.string() + ": sweep");
+      cfg.set("sim.model", s.model, file.string() + ": model");
+      cfg.validate();
+    } catch (const ConfigError& e) {
+      std::string values;
+      for (std::size_t k = 0; k < s.keys.size(); ++k) values += (k ? ", " : "") + s.keys[k] + "=" + s.points[i][k];
+      throw ConfigError(fmt::format("{}: point {} ({}): {}", file.string(), i, values, e.what()));
+    }
+  }
+  return s;
+}
+
+namespace {
+
+// OUT/sweep.csv from the points' report.json files; returns the number of points done.
+std::size_t write_sweep_csv(const SweepSpec& s, const fs::path& out, const std::map<std::size_t, std::string>& failed) {
+  const fs::path points = out / "points";
+  std::vector<nlohmann::json> reports(s.points.size());
+  bool quality = false;
+  for (std::size_t i = 0; i < s.points.size(); ++i) {
+    if (!point_done(points / point_name(static_cast<int>(i)))) continue;
+    reports[i] = nlohmann::json::parse(read_text(points / point_name(static_cast<int>(i)) / "report.json"));
+    quality = quality || (reports[i].contains("quality") && reports[i]["quality"].contains("ground_truth"));
+  }
+  const fs::path csv = out / "sweep.csv";
+  const fs::path tmp = out / "sweep.csv.tmp";
+  std::ofstream f(tmp);
+  if (!f) throw std::runtime_error(fmt::format("{}: cannot write", csv.string()));
+  f << "point";
+  for (const std::string& k : s.keys) f << "," << k;
+  f << ",status,frames,cycles_per_point,frame_us,frame_us_max,budget_met,fps_max,kept_pairs";
+  if (quality) f << ",precision,recall,drift_percent";
+  f << "\n";
+  std::size_t done = 0;
+  for (std::size_t i = 0; i < s.points.size(); ++i) {
+    f << i;
+    for (const std::string& v : s.points[i]) f << "," << csv_cell(v);
+    const nlohmann::json& r = reports[i];
+    if (r.is_null()) {
+      const auto it = failed.find(i);
+      f << "," << (it == failed.end() ? "missing" : "failed") << ",,,,,,,";
+      if (quality) f << ",,,";
+      f << "\n";
+      continue;
+    }
+    ++done;
+    const nlohmann::json& st = r["stages"];
+    const double us_max = st["frame"].value("us_max", 0.0);
+    const long long frames = r["sim"].value("frames", 0LL);
+    f << ",ok," << frames << "," << number(st["match"].value("cycles_per_point", 0.0)) << ","
+      << number(st["frame"].value("us_mean", 0.0)) << "," << number(us_max) << ","
+      << (st["frame"].value("frames_within_budget", -1LL) == frames ? 1 : 0) << ","
+      << (us_max > 0 ? number(1e6 / us_max) : "") << "," << r["results"].value("kept", 0LL);
+    if (quality) {
+      if (r.contains("quality") && r["quality"].contains("ground_truth")) {
+        const nlohmann::json& q = r["quality"]["ground_truth"];
+        f << "," << number(q.value("precision", 0.0)) << "," << number(q.value("recall", 0.0)) << ","
+          << number(q.value("drift_percent_of_path", 0.0));
+      } else {
+        f << ",,,";
+      }
+    }
+    f << "\n";
+  }
+  f.close();
+  fs::rename(tmp, csv);
+  return done;
+}
+
+// The plots, by scripts/plot_sweep.py with Debian's matplotlib; a missing matplotlib
+// is said once and is not an error.
+void plot(const fs::path& out) {
+  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string cmd = fmt::format("'{}' '{}' '{}' 2>&1", python, UWME_PLOT_SWEEP_SCRIPT, (out / "sweep.csv").string());
+  std::FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return;
+  char buf[512];
+  std::string said;
+  while (std::fgets(buf, sizeof buf, p)) said += buf;
+  const int rc = ::pclose(p);
+  if (rc != 0 || !said.empty()) std::fprintf(stderr, "uwme-sim sweep: plots: %s", said.empty() ? "failed\n" : said.c_str());
+}
+
+void write_slurm(const SweepSpec& s, const SweepOptions& o) {
+  const fs::path script = o.out / "sweep.slurm";
+  std::ofstream f(script);
+  if (!f) throw std::runtime_error(fmt::format("{}: cannot write", script.string()));
+  char exe[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
+  const std::string self = n > 0 ? std::string(exe, static_cast<std::size_t>(n)) : "uwme-sim";
+  f << "#!/bin/bash\n"
+    << "# One Slurm array task per point of " << fs::absolute(s.file).string() << " (" << s.points.size()
+    << " points).\n"
+    << "# Submit: sbatch " << fs::absolute(script).string() << "\n"
+    << "# Afterwards: uwme-sim sweep --config ... --out ... --merge builds sweep.csv from the points that finished.\n"
+    << "#SBATCH --job-name=uwme-sweep\n"
+    << "#SBATCH --array=0-" << s.points.size() - 1 << "\n"
+    << "#SBATCH --ntasks=1\n"
+    << "#SBATCH --cpus-per-task=1\n"
+    << "#SBATCH --output=" << fs::absolute(o.out / "points").string() << "/slurm-%a.log\n"
+    << "set -euo pipefail\n"
+    << "exec '" << self << "' sweep --config '" << fs::absolute(s.file).string() << "' --out '"
+    << fs::absolute(o.out).string() << "' --point \"$SLURM_ARRAY_TASK_ID\"\n";
+  f.close();
+  fs::permissions(script, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
+  std::printf("%s\n", script.string().c_str());
+}
+
+}  // namespace
+
+int sweep_command(const SweepOptions& o) {
+  const SweepSpec s = read_sweep(o.config);
+  if (o.jobs < 1) throw ConfigError(fmt::format("--jobs {}: at least 1", o.jobs));
+  if (o.point >= static_cast<int>(s.points.size()))
+    throw ConfigError(fmt::format("--point {}: the sweep has {} points (0 … {})", o.point, s.points.size(),
+                                  s.points.size() - 1));
+  std::error_code ec;
+  fs::create_directories(o.out / "points", ec);
+  if (ec) throw std::runtime_error(fmt::format("{}: cannot create the output folder: {}", o.out.string(), ec.message()));
+  if (o.emit == "slurm") {
+    write_slurm(s, o);
+    return 0;
+  }
+  if (!o.emit.empty()) throw ConfigError(fmt::format("--emit {}: only 'slurm' is known", o.emit));
+
+  std::map<std::size_t, std::string> failed;
+  if (!o.merge) {
+    std::vector<std::size_t> todo;
+    for (std::size_t i = 0; i < s.points.size(); ++i) {
+      if (o.point >= 0 && static_cast<int>(i) != o.point) continue;
+      const fs::path dir = o.out / "points" / point_name(static_cast<int>(i));
+      const fs::path marker = dir / "point.yaml";
+      if (fs::exists(marker) && read_text(marker) != point_yaml(s, i))
+        throw ConfigError(fmt::format("{}: holds another point than {} of {} (the sweep changed since it ran; use "
+                                      "another --out)",
+                                      dir.string(), i, o.config.string()));
+      if (point_done(dir)) continue;  // resume
+      fs::create_directories(dir, ec);
+      std::ofstream(marker) << point_yaml(s, i);
+      todo.push_back(i);
+    }
+    std::fprintf(stderr, "uwme-sim sweep: %zu points, %zu to run, %d at a time\n", s.points.size(), todo.size(),
+                 std::min<int>(o.jobs, static_cast<int>(std::max<std::size_t>(todo.size(), 1))));
+    std::map<pid_t, std::size_t> running;
+    std::size_t next = 0, finished = 0;
+    int stop = 0;
+    while (next < todo.size() || !running.empty()) {
+      if (!stop) stop = g_stop_signal.load();
+      while (!stop && next < todo.size() && static_cast<int>(running.size()) < o.jobs) {
+        const std::size_t i = todo[next++];
+        running[spawn_point(s, i, o.out / "points" / point_name(static_cast<int>(i)))] = i;
+      }
+      int status = 0;
+      const pid_t pid = ::waitpid(-1, &status, 0);
+      if (pid < 0) {
+        if (errno == EINTR) continue;
+        break;
+      }
+      const auto it = running.find(pid);
+      if (it == running.end()) continue;
+      const std::size_t i = it->second;
+      running.erase(it);
+      ++finished;
+      const fs::path dir = o.out / "points" / point_name(static_cast<int>(i));
+      const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 && point_done(dir);
+      if (!ok && !(stop && WIFEXITED(status) && WEXITSTATUS(status) >= 128)) {
+        failed[i] = last_line(dir / "log.txt");
+        std::fprintf(stderr, "uwme-sim sweep: point %zu failed: %s\n", i, failed[i].c_str());
+      }
+      std::fprintf(stderr, "uwme-sim sweep: %zu/%zu done\n", finished, todo.size());
+    }
+    if (stop) {
+      write_sweep_csv(s, o.out, failed);
+      std::fprintf(stderr, "uwme-sim sweep: interrupted; run it again to resume\n");
+      return 128 + stop;
+    }
+    if (o.point >= 0) return failed.empty() ? 0 : 1;  // a Slurm task: --merge collects
+  }
+  const std::size_t done = write_sweep_csv(s, o.out, failed);
+  plot(o.out);
+  std::printf("%s\n", (o.out / "sweep.csv").string().c_str());
+  if (done < s.points.size())
+    std::fprintf(stderr, "uwme-sim sweep: %zu of %zu points done\n", done, s.points.size());
+  return failed.empty() ? 0 : 1;
+}
+
+}  // namespace uwme::app
