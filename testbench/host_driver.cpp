@@ -56,17 +56,9 @@ ChipFrame HostDriver::read_frame(int k) {
     SC_REPORT_ERROR("uwme/tb/host", "pair count in host memory differs from the status register");
   for (std::uint32_t i = 0; i < count; ++i) {
     const std::uint32_t a = m.pairs + 4 + 12 * i;
-    const std::uint32_t w0 = word(a), w1 = word(a + 4), w2 = word(a + 8);
-    ReceivedPair p;
-    p.cx = static_cast<int>(w0 & 0xFFFFu);
-    p.cy = static_cast<int>(w0 >> 16);
-    p.rx = static_cast<int>(w1 & 0xFFFFu);
-    p.ry = static_cast<int>(w1 >> 16);
-    // 22-bit two's-complement score in bits 21..0, point index above.
-    const std::uint32_t s = w2 & 0x3FFFFFu;
-    p.score = static_cast<std::int32_t>(s ^ 0x200000u) - 0x200000;
-    p.point = static_cast<int>(w2 >> 22);
-    f.pairs.push_back(p);
+    rtl::PairRecord rec;
+    rec.w = {word(a), word(a + 4), word(a + 8)};
+    f.pairs.push_back({rec.point(), rec.cx(), rec.cy(), rec.rx(), rec.ry(), rec.score()});
   }
   f.image.create(m.height, m.width, CV_8UC1);
   for (int y = 0; y < m.height; ++y)

@@ -395,10 +395,8 @@ void BoardController::on_fc() {
     const std::uint32_t point = fc_results_++;
     if (result_kept_i.read()) {
       if (fc_pairs_ < pair_ram_.size()) {
-        PairRecord& r = pair_ram_[fc_pairs_++];
-        r.w[0] = static_cast<std::uint32_t>(result_cx_i.read()) | (static_cast<std::uint32_t>(result_cy_i.read()) << 16);
-        r.w[1] = static_cast<std::uint32_t>(result_rx_i.read()) | (static_cast<std::uint32_t>(result_ry_i.read()) << 16);
-        r.w[2] = (static_cast<std::uint32_t>(result_score_i.read()) & 0x3FFFFFu) | (point << 22);
+        pair_ram_[fc_pairs_++] = PairRecord::encode(result_cx_i.read(), result_cy_i.read(), result_rx_i.read(),
+                                                    result_ry_i.read(), result_score_i.read(), point);
       }
     }
     fc_last_result_us_ = now_us();

@@ -58,6 +58,7 @@
 
 #include "reference_model/prediction.h"
 #include "systemc_modules/accelerator/cdc.h"
+#include "systemc_modules/accelerator/pair_record.h"
 #include "systemc_modules/address_generator/address_generator.h"
 #include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
@@ -205,7 +206,6 @@ class BoardController : public sc_core::sc_module {
   // they live as long as the module.
   sc_core::sc_event_or_list wake_pixel_, wake_memory_, wake_fc_, wake_pci_idle_, wake_pci_word_;
 
-  struct PairRecord { std::uint32_t w[3]; };
   struct ListInfo {
     int frame = 0;
     int bank = 0;
