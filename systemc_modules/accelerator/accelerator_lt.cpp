@@ -216,20 +216,18 @@ void AcceleratorLt::match_thread() {
       qk.reset();
       qk.inc(t_fc_ * static_cast<double>(r.fetch_cycles));
       mon.first_start_us = us(qk.get_current_time());
-      const auto t_pe = static_cast<double>(timing::pe_cycles_per_point(config_.board.algorithm.match.corr_window,
-                                                                        config_.board.algorithm.match.search_window));
       // The list is streamed into the address generator, one corner per memory clock,
       // as matching starts: then its bank is free.
       list_release_[static_cast<std::size_t>(p.list)] =
           sc_core::sc_time_stamp() + frame_memory0.clock_period() * static_cast<double>(r.results.size());
       for (std::size_t i = 0; i < r.results.size(); ++i) {
-        qk.inc(t_fc_ * t_pe);
+        qk.inc(t_fc_ * static_cast<double>(r.cycles_per_point));
         if (qk.need_sync()) {
           qk.sync();
           ++syncs_;
         }
       }
-      qk.inc(t_fc_ * static_cast<double>(r.match_cycles - r.results.size() * static_cast<std::uint64_t>(t_pe)));
+      qk.inc(t_fc_ * static_cast<double>(r.match_cycles - r.results.size() * r.cycles_per_point));  // PPE, hand-over
       qk.sync();
       ++syncs_;
       mon.last_result_us = us(sc_core::sc_time_stamp());
@@ -237,19 +235,16 @@ void AcceleratorLt::match_thread() {
       mon.stall_cycles = r.fetch_cycles - MatcherLt::kFetchOverheadCycles;  // the matcher waits for the first windows
       mon.match_cycles = r.match_cycles;
       mon.array_cycles = r.array_cycles;
-      // Pair RAM records, as the RTL's PCI side sends them: cx | cy << 16,
-      // rx | ry << 16, score[21:0] | point << 22.
+      // The pair RAM's records (pair_record.h), little-endian, after the count.
       std::uint32_t count = 0;
-      auto put = [&records](std::uint32_t w) {
-        for (int b = 0; b < 4; ++b) records.push_back(static_cast<std::uint8_t>(w >> (8 * b)));
-      };
       for (std::size_t i = 0; i < r.results.size(); ++i) {
         const MatchResult& res = r.results[i];
         if (!res.kept) continue;
         ++count;
-        put(static_cast<std::uint32_t>(res.cx) | (static_cast<std::uint32_t>(res.cy) << 16));
-        put(static_cast<std::uint32_t>(res.rx) | (static_cast<std::uint32_t>(res.ry) << 16));
-        put((static_cast<std::uint32_t>(res.score) & 0x3FFFFFu) | (static_cast<std::uint32_t>(i) << 22));
+        const rtl::PairRecord rec =
+            rtl::PairRecord::encode(res.cx, res.cy, res.rx, res.ry, res.score, static_cast<std::uint32_t>(i));
+        for (std::uint32_t w : rec.w)
+          for (int b = 0; b < 4; ++b) records.push_back(static_cast<std::uint8_t>(w >> (8 * b)));
       }
       std::memcpy(records.data(), &count, 4);  // little-endian host
       mon.pairs = count;

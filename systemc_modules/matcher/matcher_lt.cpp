@@ -20,6 +20,7 @@ MatchFrameLt MatcherLt::match(const cv::Mat& current, const cv::Mat& reference, 
                      kFetchOverheadCycles;
   const auto t_pe = static_cast<std::uint64_t>(timing::pe_cycles_per_point(m.corr_window, m.search_window));
   const auto points = static_cast<std::uint64_t>(corners.size());
+  out.cycles_per_point = t_pe;
   out.array_cycles = (points - 1) * t_pe;
   out.match_cycles = points * t_pe + static_cast<std::uint64_t>(timing::ppe_latency_cycles(m.corr_window)) +
                      static_cast<std::uint64_t>(timing::kPairHandOverCycles);

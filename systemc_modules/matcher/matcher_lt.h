@@ -24,6 +24,7 @@ struct MatchFrameLt {
   std::uint64_t fetch_cycles = 0;    // fc clocks, list release -> first point started
   std::uint64_t match_cycles = 0;    // fc clocks, first point started -> last result
   std::uint64_t array_cycles = 0;    // fc clocks between the first and the last start
+  std::uint64_t cycles_per_point = 0;  // T_PE (eq. 6.14): the spacing of the starts
 };
 
 class MatcherLt {
