@@ -55,7 +55,7 @@ HostFrameResult HostSoftware::process(int frame, const cv::Mat& current, const s
       reference_energy_ = {ref.frame, ref.source, ref.image.data,
                            from_current ? current_energy_.maps : texture_energies(ref.image, params_.texture)};
     }
-    current_energy_ = {frame, "frame", current.data, texture_energies(current, params_.texture)};
+    current_energy_ = {frame, texture_energies(current, params_.texture)};
     TextureDecision d = texture_reject(current_energy_.maps, reference_energy_.maps, tp, params_.texture);
     for (std::size_t j = 0; j < index.size(); ++j) {
       r.similarity[index[j]] = d.similarity[j];

@@ -85,13 +85,18 @@ class HostSoftware {
   // Texture energy maps kept across frames: the reference's while it serves (it is the
   // same image for many frames), and the current frame's, which a reference taken from
   // that frame's raw image reuses.
-  struct EnergyCache {
+  struct ReferenceEnergies {
     int frame = -1;
     std::string source;
     const unsigned char* data = nullptr;
     TextureEnergies maps;
   };
-  EnergyCache reference_energy_, current_energy_;
+  struct FrameEnergies {
+    int frame = -1;
+    TextureEnergies maps;
+  };
+  ReferenceEnergies reference_energy_;
+  FrameEnergies current_energy_;
 };
 
 std::optional<Estimator> parse_estimator(const std::string& s);
