@@ -1,23 +1,15 @@
 #include "app/run_rtl.h"
 
-#include <cmath>
-#include <deque>
-#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
-#include <opencv2/imgcodecs.hpp>
 // sc_spawn: the thread that opens and closes the waveform window.
 #define SC_INCLUDE_DYNAMIC_PROCESSES
 #include <systemc>
 
 #include "app/chip_run.h"
-#include "app/input.h"
-#include "app/params.h"
 #include "app/run.h"
-#include "app/schedule.h"
 #include "app/session.h"
-#include "reference_model/timing.h"
 #include "systemc_modules/common/tracing.h"
 #include "testbench/chip_testbench.h"
 

@@ -1,6 +1,5 @@
 #include "app/run_tlm.h"
 
-#include <fmt/format.h>
 #include <systemc>
 
 #include "app/chip_run.h"

@@ -6,14 +6,13 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -68,17 +67,18 @@ std::string read_text(const fs::path& p) {
   return ss.str();
 }
 
-// A point is done when its report.json is complete and not interrupted.
-bool point_done(const fs::path& dir) {
+// A point's report.json when the point is done (complete and not interrupted).
+std::optional<nlohmann::json> finished_report(const fs::path& dir) {
   std::error_code ec;
-  if (!fs::exists(dir / "report.json", ec)) return false;
+  if (!fs::exists(dir / "report.json", ec)) return std::nullopt;
   try {
-    const nlohmann::json r = nlohmann::json::parse(read_text(dir / "report.json"));
-    return r.contains("sim") && !r["sim"].value("interrupted", true);
+    nlohmann::json r = nlohmann::json::parse(read_text(dir / "report.json"));
+    if (r.contains("sim") && !r["sim"].value("interrupted", true)) return r;
   } catch (const std::exception&) {
-    return false;
   }
+  return std::nullopt;
 }
+bool point_done(const fs::path& dir) { return finished_report(dir).has_value(); }
 
 std::vector<std::string> run_arguments(const SweepSpec& s, std::size_t i, const fs::path& dir) {
   std::vector<std::string> a = {"run", "--quiet", "--input", s.input.string(), "--out", dir.string(), "--model",
@@ -92,12 +92,11 @@ std::vector<std::string> run_arguments(const SweepSpec& s, std::size_t i, const 
 
 // Starts `uwme-sim run` for point i with stdout and stderr into DIR/log.txt.
 pid_t spawn_point(const SweepSpec& s, std::size_t i, const fs::path& dir) {
-  const std::vector<std::string> args = run_arguments(s, i, dir);
+  std::vector<std::string> args = run_arguments(s, i, dir);
   std::vector<char*> argv;
   std::string exe = "/proc/self/exe";
   argv.push_back(exe.data());
-  std::vector<std::string> copy = args;
-  for (std::string& a : copy) argv.push_back(a.data());
+  for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
@@ -247,8 +246,9 @@ std::size_t write_sweep_csv(const SweepSpec& s, const fs::path& out, const std::
   std::vector<nlohmann::json> reports(s.points.size());
   bool quality = false;
   for (std::size_t i = 0; i < s.points.size(); ++i) {
-    if (!point_done(points / point_name(static_cast<int>(i)))) continue;
-    reports[i] = nlohmann::json::parse(read_text(points / point_name(static_cast<int>(i)) / "report.json"));
+    std::optional<nlohmann::json> r = finished_report(points / point_name(static_cast<int>(i)));
+    if (!r) continue;
+    reports[i] = std::move(*r);
     quality = quality || (reports[i].contains("quality") && reports[i]["quality"].contains("ground_truth"));
   }
   const fs::path csv = out / "sweep.csv";
