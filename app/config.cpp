@@ -59,6 +59,13 @@ std::vector<KeySpec> make_table() {
               "n: correlation window n×n, odd (n = 2α+1; 15 is the largest whose radicand fits the 64-bit PPE)."),
       int_key("match.search_window", "29", "px", 5, 63,
               "Search window (2p+1)×(2p+1), odd and larger than the correlation window; [(2p+1)−2α]² candidates."),
+      choice_key("match.array", "yang", {"yang", "ab1", "as1"},
+                 "PE array (thesis fig. 6.6/6.7, table 5.2): Yang's linear array of (2p+1)−2α PEs (eq. 6.14), or the "
+                 "AB1 (n PEs, accumulation after the array) or AS1 ((2p+1)−2α PEs) arrays, n·(2p'+1)·(2p'+n) cycles "
+                 "per point with p' = p − α. The pairs are the same; cycles and resources differ."),
+      int_key("match.arrays", "1", "arrays", 1, 16,
+              "K: PE arrays (each with its PPE and max block) working on different points in parallel; the window "
+              "fetches share the one SDRAM port."),
       real_key("match.clock_mhz", "15", "MHz", 0.1, 500, "fc: clock of the PE array and PPE (table 6.13: 15 MHz)."),
       real_key("match.min_score", "0.5", "", -1, 1,
                "Pairs whose best MNCC score is below this are dropped by the accelerator (compared in the PPE's "

@@ -13,6 +13,8 @@ AcceleratorParams accelerator_params(const Config& cfg) {
   p.match.search_window = cfg.get_i("match.search_window");
   p.match.min_score_fixed =
       static_cast<std::int32_t>(std::llround(cfg.get_double("match.min_score") * widths::kScoreOne));
+  p.match.array = *parse_array_kind(cfg.get_string("match.array"));
+  p.match.arrays = cfg.get_i("match.arrays");
   p.prefilter = cfg.get_bool("match.prefilter");
   p.corner.lambda = cfg.get_i("corner.lambda");
   p.corner.n_points = cfg.get_i("corner.n_points");
@@ -63,6 +65,7 @@ timing::FrameTimingInputs timing_inputs(const Config& cfg) {
   t.pci_clock_mhz = cfg.get_double("pci.clock_mhz");
   t.pci_bytes_per_clock = cfg.get_double("pci.bytes_per_clock");
   t.pci_burst_bytes = cfg.get_i("pci.burst_bytes");
+  t.array = *parse_array_kind(cfg.get_string("match.array"));
   t.n_points = cfg.get_i("corner.n_points");
   return t;
 }

@@ -88,7 +88,7 @@ void register_model(const std::string& name, ModelRunner runner) { model_registr
 nlohmann::json reference_stages(const Config& cfg) {
   const auto ti = timing_inputs(cfg);
   const auto latency = timing::corner_latency_cycles(ti.width);
-  const auto per_point = timing::pe_cycles_per_point(ti.corr_window, ti.search_window);
+  const auto per_point = timing::array_cycles_per_point(ti.array, ti.corr_window, ti.search_window);
   return {{"timing_source", "closed forms: thesis equations 6.13/6.14 and the RTL's drain, hand-over, PCI bursts (reference model)"},
           {"corner",
            {{"latency_cycles", latency},

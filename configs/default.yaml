@@ -18,9 +18,11 @@ corner:                 # modified Tomasi–Kanade detector and SPE array (6.2.1
   p_bits: 34
   spe: full             # full | time_shared
 
-match:                  # MNCC on the Yang linear PE array (6.2.2–6.2.5)
+match:                  # MNCC on a linear PE array (6.2.2–6.2.5)
   corr_window: 15
   search_window: 29
+  array: yang           # yang | ab1 | as1 (fig. 6.6/6.7, table 5.2)
+  arrays: 1             # K PE arrays on different points in parallel
   clock_mhz: 15
   min_score: 0.5
   prefilter: false

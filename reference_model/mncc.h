@@ -17,6 +17,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "reference_model/array_kind.h"
+
 namespace uwme {
 
 struct WindowSums {
@@ -44,6 +46,8 @@ struct MatchParams {
   int corr_window = 15;     // n = 2α+1
   int search_window = 29;   // 2p+1
   std::int32_t min_score_fixed = -(1 << 20);  // pairs scoring below are dropped
+  ArrayKind array = ArrayKind::Yang;  // the PE array (reference_model/array_kind.h)
+  int arrays = 1;           // K PE arrays (with their PPEs) on different points in parallel
 };
 
 inline int corr_half(const MatchParams& m) { return (m.corr_window - 1) / 2; }    // α

@@ -41,7 +41,7 @@ FrameTiming frame_timing(const FrameTimingInputs& in) {
   t.corner_cycles = corner_end_of_field_cycles(in.n_points);
   t.corner_us = static_cast<double>(t.corner_cycles) / in.pixel_clock_mhz;
   if (in.has_reference && in.matched_points > 0)
-    t.match_cycles = in.matched_points * pe_cycles_per_point(in.corr_window, in.search_window) +
+    t.match_cycles = in.matched_points * array_cycles_per_point(in.array, in.corr_window, in.search_window) +
                      ppe_latency_cycles(in.corr_window) + kPairHandOverCycles;
   t.match_us = static_cast<double>(t.match_cycles) / in.match_clock_mhz;
   const std::int64_t image = std::int64_t{in.width} * in.height;

@@ -3,7 +3,10 @@
 // of systemc_modules/, docs/timing.md) that the reference model reports in frames.csv.
 // The RTL measures its cycles in simulation; tests compare the two (tests/app/
 // test_cli_rtl.cpp) and the RTL's anchors against the thesis' equations.
+#include <algorithm>
 #include <cstdint>
+
+#include "reference_model/array_kind.h"
 
 namespace uwme::timing {
 
@@ -16,6 +19,23 @@ constexpr std::int64_t corner_latency_cycles(int width) { return 3 * (2 * std::i
 constexpr std::int64_t pe_cycles_per_point(int corr_window, int search_window) {
   const std::int64_t a = (corr_window - 1) / 2, p = (search_window - 1) / 2;
   return (2 * a + 1) * (p + 1) * (2 * p + 1 - 2 * a) + 2 * a;
+}
+
+// The PE arrays as built (systemc_modules/matcher/*_array.h): cycles per point with points
+// back to back, and PEs. K = (2p+1) − 2α candidates per line; table 5.2 with the FSBMA
+// displacement p' = p − α (so 2p'+1 = K and 2p'+n = 2p+1):
+//   Yang: K·n·L − (L − n) + (K − 1) with r-rows of L = max(p+1, n) slots, which is
+//         eq. 6.14 (table 5.2's n·(2p'+1)² + 2α) when p = 2α;
+//   AB1, AS1: n·(2p'+1)·(2p'+n) = n·K·(2p+1) (eq. 5.4, 5.6).
+constexpr std::int64_t array_cycles_per_point(ArrayKind array, int corr_window, int search_window) {
+  const std::int64_t n = corr_window, side = search_window, k = side - (n - 1);
+  if (array != ArrayKind::Yang) return n * k * side;
+  const std::int64_t l = std::max<std::int64_t>((side - 1) / 2 + 1, n);
+  return k * n * l - (l - n) + (k - 1);
+}
+// PEs: n for AB1, K for AS1 and Yang (table 5.2).
+constexpr int array_pes(ArrayKind array, int corr_window, int search_window) {
+  return array == ArrayKind::AB1 ? corr_window : search_window - (corr_window - 1);
 }
 
 // Table 6.13: T_PPE ≈ the square root's bits plus the multiplier, divider and max stages.
@@ -58,6 +78,7 @@ struct FrameTimingInputs {
   double pci_clock_mhz = 33.0;
   double pci_bytes_per_clock = 1.0;  // the thesis' 3.66 ms per image: one byte per PCI clock
   int pci_burst_bytes = static_cast<int>(kPciBurstBytes);
+  ArrayKind array = ArrayKind::Yang;
   int n_points = 100;                // SPE array size (drain cycles)
   int matched_points = 0;            // points actually searched this frame
   bool has_reference = true;

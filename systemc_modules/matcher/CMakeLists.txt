@@ -1,8 +1,12 @@
-# Matcher RTL view (thesis 6.2.2–6.2.5): window buffers, Yang PE array, PPE with Li's
-# pipelined square root, max block, result FIFO. docs/rtl_matcher.md describes it.
+# Matcher RTL view (thesis 6.2.2–6.2.5): window buffers, PE array (Yang, AB1, AS1), PPE
+# with Li's pipelined square root, max block, result FIFO, K lanes of them.
+# docs/rtl_matcher.md describes it.
 add_library(uwme_rtl_matcher STATIC
+  ab1_array.cpp
+  as1_array.cpp
   li_sqrt_unit.cpp
   matcher.cpp
+  pe_array.cpp
   ppe.cpp
   yang_array.cpp)
 # uwme_reference only for shared types and constants (WindowSums, MatchParams, widths::):

@@ -21,14 +21,11 @@ Matcher::Matcher(const sc_core::sc_module_name& name, const MatcherParams& param
       a_((params.match.corr_window - 1) / 2),
       k_(params.match.search_window - (params.match.corr_window - 1)),
       side_(params.match.search_window),
-      array_(params.match.corr_window, params.match.search_window),
-      ppe_(params.match.corr_window, params.sqrt_stages) {
+      fifo_capacity_(params.fifo_depth + std::max(params.match.arrays, 1) - 1) {
   if (params_.fifo_depth < 1) SC_REPORT_FATAL(kMsg, "fifo_depth must be ≥ 1");
+  if (params_.match.arrays < 1) SC_REPORT_FATAL(kMsg, "match.arrays must be ≥ 1");
   static_assert(widths::kPixelBits == 8, "8-bit pixels");
-  for (int b = 0; b < 2; ++b) {
-    corr_[b].assign(static_cast<std::size_t>(n_ * n_), 0);
-    search_[b].assign(static_cast<std::size_t>(side_ * side_), 0);
-  }
+  for (int l = 0; l < params_.match.arrays; ++l) lanes_.push_back(std::make_unique<Lane>(params_));
   SC_METHOD(on_clock);
   sensitive << clk_i.pos();
   dont_initialize();
@@ -46,16 +43,32 @@ void Matcher::start_of_simulation() {
   wake_inputs_or_consumer_ |= result_ready_i.value_changed_event();
 }
 
+Matcher::Lane::Lane(const MatcherParams& p)
+    : k(p.match.search_window - (p.match.corr_window - 1)),
+      array(make_pe_array(p.match.array, p.match.corr_window, p.match.search_window)),
+      ppe(p.match.corr_window, p.sqrt_stages) {
+  for (int b = 0; b < 2; ++b) {
+    corr[b].assign(static_cast<std::size_t>(p.match.corr_window * p.match.corr_window), 0);
+    search[b].assign(static_cast<std::size_t>(p.match.search_window * p.match.search_window), 0);
+  }
+}
+
+void Matcher::Lane::reset() {
+  array->reset();
+  ppe.reset();
+  best_found = false;
+  best_score = 0;
+}
+
 void Matcher::backdoor_load(const std::uint8_t* corr, const std::uint8_t* search) {
-  std::memcpy(corr_[load_bank_].data(), corr, corr_[load_bank_].size());
-  std::memcpy(search_[load_bank_].data(), search, search_[load_bank_].size());
+  Lane& lane = *lanes_[static_cast<std::size_t>(load_lane_)];
+  std::memcpy(lane.corr[lane.load_bank].data(), corr, lane.corr[lane.load_bank].size());
+  std::memcpy(lane.search[lane.load_bank].data(), search, lane.search[lane.load_bank].size());
 }
 
 void Matcher::reset_state() {
-  array_.reset();
-  ppe_.reset();
-  best_found_ = false;
-  best_score_ = 0;
+  for (auto& lane : lanes_) lane->reset();
+  load_lane_ = 0;
   fifo_.clear();
   in_flight_ = 0;
   ready_ = true;
@@ -77,71 +90,98 @@ bool Matcher::compute_ready() const {
   // ready_o rises two clocks before the array's last step, so that a driver that sees it
   // and pulses start_i at once starts the next point in the clock of that last step: the
   // array then runs points back to back, one per T_PE clocks.
-  return array_.remaining() <= 2 && static_cast<int>(fifo_.size()) + in_flight_ < params_.fifo_depth;
+  return lanes_[static_cast<std::size_t>(load_lane_)]->array->remaining() <= 2 &&
+         static_cast<int>(fifo_.size()) + in_flight_ < fifo_capacity_;
 }
 
-bool Matcher::advance() {
+bool Matcher::arrays_busy() const {
+  for (const auto& lane : lanes_)
+    if (lane->array->busy()) return true;
+  return false;
+}
+
+bool Matcher::Lane::advance(MatcherResult& result, int p, int a, std::int32_t min_score) {
   // Max block (from the PPE output register of the last edge). Strictly greater
   // replaces, flagged candidates never win: ties go to the first in scan order.
   bool done = false;
-  const PpeOutput& po = ppe_.out();
+  const PpeOutput& po = ppe.out();
   if (po.valid) {
-    if (po.tag.first) best_found_ = false;
-    if (!po.zero_variance && (!best_found_ || po.score > best_score_)) {
-      best_found_ = true;
-      best_score_ = po.score;
-      best_u_ = po.tag.u;
-      best_v_ = po.tag.v;
+    if (po.tag.first) best_found = false;
+    if (!po.zero_variance && (!best_found || po.score > best_score)) {
+      best_found = true;
+      best_score = po.score;
+      best_u = po.tag.u;
+      best_v = po.tag.v;
     }
     if (po.tag.last) {
-      MatcherResult r;
-      r.cx = po.tag.ctx.cx;
-      r.cy = po.tag.ctx.cy;
-      r.found = best_found_;
-      r.score = best_found_ ? best_score_ : 0;
-      r.rx = static_cast<std::uint16_t>(po.tag.ctx.sx - p_ + a_ + (best_found_ ? best_u_ : 0));
-      r.ry = static_cast<std::uint16_t>(po.tag.ctx.sy - p_ + a_ + (best_found_ ? best_v_ : 0));
-      r.kept = best_found_ && best_score_ >= params_.match.min_score_fixed;
-      if (static_cast<int>(fifo_.size()) >= params_.fifo_depth) SC_REPORT_ERROR(kMsg, "result FIFO overflow");
-      fifo_.push_back(r);
-      --in_flight_;
+      result.cx = po.tag.ctx.cx;
+      result.cy = po.tag.ctx.cy;
+      result.found = best_found;
+      result.score = best_found ? best_score : 0;
+      result.rx = static_cast<std::uint16_t>(po.tag.ctx.sx - p + a + (best_found ? best_u : 0));
+      result.ry = static_cast<std::uint16_t>(po.tag.ctx.sy - p + a + (best_found ? best_v : 0));
+      result.kept = best_found && best_score >= min_score;
       done = true;
     }
   }
   // PPE (from the array output register of the last edge).
   {
-    const ArrayResult& ar = array_.out();
+    const ArrayResult& ar = array->out();
     PpeTag tag;
     tag.u = ar.u;
     tag.v = ar.v;
     tag.first = ar.u == 0 && ar.v == 0;
-    tag.last = ar.u == k_ - 1 && ar.v == k_ - 1;
+    tag.last = ar.u == k - 1 && ar.v == k - 1;
     tag.ctx = ar.ctx;
-    ppe_.step(ar.valid, ar.sums, tag);
+    ppe.step(ar.valid, ar.sums, tag);
   }
   // PE array.
-  array_.step();
+  array->step();
   return done;
 }
 
-std::int64_t Matcher::steps_to_output_change() const {
-  // Edges after this one until the first at which a port or array_busy changes if the
-  // inputs stay quiet: a result entering the FIFO (done_o, result_*, busy_o) one step
-  // after its point's last candidate reaches the PPE output register; array_busy
-  // falling with the array's last step; ready_o rising two steps before it (if the FIFO
-  // has room: only a pop or a start changes the room).
-  const std::int64_t r = array_.remaining();
-  const std::int64_t ppe_in_to_out = ppe_.latency_cycles();  // array output register -> PPE output
+bool Matcher::advance() {
+  // Lanes finish in point order (same schedule, started in order at different edges),
+  // so at most one result enters the FIFO per edge.
+  bool done = false;
+  for (auto& lane : lanes_) {
+    MatcherResult r;
+    if (!lane->advance(r, p_, a_, params_.match.min_score_fixed)) continue;
+    if (done) SC_REPORT_ERROR(kMsg, "internal: two lanes finished at the same edge");
+    if (static_cast<int>(fifo_.size()) >= fifo_capacity_) SC_REPORT_ERROR(kMsg, "result FIFO overflow");
+    fifo_.push_back(r);
+    --in_flight_;
+    done = true;
+  }
+  return done;
+}
+
+std::int64_t Matcher::Lane::steps_to_output_change() const {
+  // A result entering the FIFO one step after the point's last candidate reaches the PPE
+  // output register; the array's last step (array_busy may fall).
+  const std::int64_t r = array->remaining();
+  const std::int64_t ppe_in_to_out = ppe.latency_cycles();  // array output register -> PPE output
   std::int64_t s = std::numeric_limits<std::int64_t>::max();
-  const ArrayResult& ar = array_.out();
-  if (const int d = ppe_.steps_to_last_out(); d >= 0)
+  const ArrayResult& ar = array->out();
+  if (const int d = ppe.steps_to_last_out(); d >= 0)
     s = d + 1;
-  else if (ar.valid && ar.u == k_ - 1 && ar.v == k_ - 1)
+  else if (ar.valid && ar.u == k - 1 && ar.v == k - 1)
     s = ppe_in_to_out + 1;
   else if (r > 0)
     s = r + ppe_in_to_out + 1;
   if (r > 0) s = std::min(s, r);
-  if (r > 2 && static_cast<int>(fifo_.size()) + in_flight_ < params_.fifo_depth) s = std::min(s, r - 2);
+  return s;
+}
+
+std::int64_t Matcher::steps_to_output_change() const {
+  // Edges after this one until the first at which a port or array_busy changes if the
+  // inputs stay quiet: a result entering the FIFO (done_o, result_*, busy_o), an array's
+  // last step (any lane), ready_o rising two steps before the next lane's last step (if
+  // the FIFO has room: only a pop or a start changes the room).
+  std::int64_t s = std::numeric_limits<std::int64_t>::max();
+  for (const auto& lane : lanes_) s = std::min(s, lane->steps_to_output_change());
+  const std::int64_t r = lanes_[static_cast<std::size_t>(load_lane_)]->array->remaining();
+  if (r > 2 && static_cast<int>(fifo_.size()) + in_flight_ < fifo_capacity_) s = std::min(s, r - 2);
   return s;
 }
 
@@ -149,14 +189,14 @@ void Matcher::catch_up() {
   if (bulk_left_ == 0) return;  // idle sleep: nothing moves on the skipped edges
   const std::int64_t edges = elapsed_edges();
   if (edges > bulk_left_) SC_REPORT_ERROR(kMsg, "internal: woken after the edge a bulk sleep was planned to end at");
-  const bool ready = ready_, busy = array_.busy();
+  const bool ready = ready_, busy = arrays_busy();
   for (std::int64_t e = 0; e < std::min(edges, bulk_left_); ++e) {
     ++active_cycles_;
     ++busy_cycles_;  // in_flight_ > 0 throughout a bulk sleep
     const bool done = advance();
     ready_ = compute_ready();
     // The plan guarantees these; checked because a wrong plan would move an output.
-    if (done || ready_ != ready || array_.busy() != busy)
+    if (done || ready_ != ready || arrays_busy() != busy)
       SC_REPORT_ERROR(kMsg, "internal: a bulk step changed an output");
   }
   last_edge_ += period_ * static_cast<double>(edges);
@@ -190,7 +230,8 @@ void Matcher::on_clock() {
   if (buf_we_i.read()) {
     const unsigned addr = buf_addr_i.read(), count = buf_count_i.read();
     const std::uint32_t data = buf_data_i.read();
-    std::vector<std::uint8_t>& buf = buf_sel_i.read() ? search_[load_bank_] : corr_[load_bank_];
+    Lane& lane = *lanes_[static_cast<std::size_t>(load_lane_)];
+    std::vector<std::uint8_t>& buf = buf_sel_i.read() ? lane.search[lane.load_bank] : lane.corr[lane.load_bank];
     if (count < 1 || count > 4)
       SC_REPORT_ERROR(kMsg, "buf_count_i outside 1..4");
     else if (addr + count > buf.size())
@@ -200,7 +241,8 @@ void Matcher::on_clock() {
   }
   // Start of a point: the bank just loaded goes to the array.
   if (start_i.read()) {
-    if (!ready_ || array_.busy()) {
+    Lane& lane = *lanes_[static_cast<std::size_t>(load_lane_)];
+    if (!ready_ || lane.array->busy()) {
       SC_REPORT_ERROR(kMsg, "start_i while ready_o is low (point dropped)");
     } else {
       PointContext ctx;
@@ -208,8 +250,9 @@ void Matcher::on_clock() {
       ctx.cy = point_cy_i.read();
       ctx.sx = search_cx_i.read();
       ctx.sy = search_cy_i.read();
-      array_.start(corr_[load_bank_].data(), search_[load_bank_].data(), ctx);
-      load_bank_ ^= 1;
+      lane.array->start(lane.corr[lane.load_bank].data(), lane.search[lane.load_bank].data(), ctx);
+      lane.load_bank ^= 1;
+      load_lane_ = (load_lane_ + 1) % static_cast<int>(lanes_.size());
       ++in_flight_;
     }
   }
@@ -241,7 +284,7 @@ void Matcher::write_outputs(bool done) {
   ready_o.write(ready_);
   busy_o.write(in_flight_ > 0);
   done_o.write(done);
-  array_busy.write(array_.busy());
+  array_busy.write(arrays_busy());
   result_valid_o.write(!fifo_.empty());
   if (!fifo_.empty()) {
     const MatcherResult& h = fifo_.front();
@@ -254,7 +297,8 @@ void Matcher::write_outputs(bool done) {
     result_kept_o.write(h.kept);
   }
   if (params_.probes) {
-    const ArrayResult& ar = array_.out();
+    const Lane& lane0 = *lanes_.front();
+    const ArrayResult& ar = lane0.array->out();
     array_valid.write(ar.valid);
     if (ar.valid) {
       array_u.write(ar.u);
@@ -265,7 +309,7 @@ void Matcher::write_outputs(bool done) {
       array_sum4.write(ar.sums.sum4);
       array_sum5.write(ar.sums.sum5);
     }
-    const PpeOutput& po = ppe_.out();
+    const PpeOutput& po = lane0.ppe.out();
     ppe_valid.write(po.valid);
     if (po.valid) {
       ppe_u.write(po.tag.u);
@@ -306,8 +350,8 @@ void Matcher::trace(sc_core::sc_trace_file* tf) const {
   t(result_found_o, "result_found_o");
   t(result_kept_o, "result_kept_o");
   t(array_busy, "array_busy");
-  t(best_score_, "max.best_score");
-  t(best_found_, "max.best_found");
+  t(lanes_.front()->best_score, "max.best_score");  // lane 0
+  t(lanes_.front()->best_found, "max.best_found");
   t(trace_fifo_count_, "fifo.count");
   t(trace_in_flight_, "in_flight");
   if (params_.probes) {

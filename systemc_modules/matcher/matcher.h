@@ -1,8 +1,15 @@
 #pragma once
 // Cycle-accurate RTL view of the matcher's compute part (thesis 6.2.2–6.2.5): on-chip
-// window buffers (double-buffered), the Yang linear PE array, the pipelined PPE, the max
-// block and a result FIFO, all in ONE clocked SC_METHOD over member state. See
-// docs/rtl_matcher.md for the schedule, the cycle counts and the port protocol.
+// window buffers (double-buffered), the linear PE array (Yang's, AB1 or AS1:
+// match.array), the pipelined PPE, the max block and a result FIFO, all in ONE clocked
+// SC_METHOD over member state. See docs/rtl_matcher.md for the schedule, the cycle
+// counts and the port protocol.
+//
+// Lanes (match.arrays = K): K copies of window buffers, PE array, PPE and max block.
+// Points go to the lanes in turn (point i to lane i mod K): the write port fills the
+// load bank of the lane the next start_i goes to, so the address generator's one SDRAM
+// port fetches for all lanes, one point after the other. All lanes run the same
+// schedule and start in point order, so results complete, and leave, in point order.
 //
 // Ports (clock fc = match.clock_mhz):
 //   rst_i            synchronous reset, active high (buffer contents are kept)
@@ -22,8 +29,8 @@
 //                    banks: the array takes the bank just loaded. Allowed only while
 //                    ready_o is high (a write sampled at the same edge still belongs to
 //                    the starting point).
-//   ready_o          a start_i pulse driven in reaction to it is accepted: the array is
-//                    free or in its last two steps (a point started in the clock of the
+//   ready_o          a start_i pulse driven in reaction to it is accepted: the next
+//                    lane's array is free or in its last two steps (a point started in the clock of the
 //                    previous point's last step follows it with no bubble), and the FIFO
 //                    has room for one more point
 //   busy_o           a point is in the array, PPE or max block
@@ -44,19 +51,20 @@
 // steps result_ready_i wakes the process only while the FIFO holds a result.
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <vector>
 
 #include "reference_model/mncc.h"
 #include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
 #include "systemc_modules/matcher/ppe.h"
-#include "systemc_modules/matcher/yang_array.h"
+#include "systemc_modules/matcher/pe_array.h"
 
 namespace uwme::rtl {
 
 struct MatcherParams {
   MatchParams match;      // corr_window n, search_window 2p+1, min_score_fixed
-  int fifo_depth = 4;     // result FIFO entries
+  int fifo_depth = 4;     // result FIFO entries (plus one per lane beyond the first)
   bool probes = false;    // drive the debug probe signals (array / PPE outputs)
   int sqrt_stages = 0;    // 0: b_SQRT(n) stages (table 6.6); 32: fixed 64-bit root unit
   // Advance in bulk between output changes (see above). Not with probes (their signals
@@ -103,10 +111,10 @@ class Matcher : public sc_core::sc_module {
   sc_core::sc_out<bool> result_kept_o{"result_kept_o"};            // found && C ≥ min_score_fixed
 
   // Internal signals (debug view; not ports). array_busy is high exactly during the
-  // array's schedule: from the edge after start_i was sampled to the edge that writes
-  // the last PE result into the array output register, inclusive.
+  // arrays' schedules: from the edge after start_i was sampled to the edge that writes
+  // the last PE result into the array output register, inclusive (any lane).
   sc_core::sc_signal<bool> array_busy{"array_busy"};
-  // Probes, driven only with params.probes: the array output register and the PPE
+  // Probes, driven only with params.probes: lane 0's array output register and PPE
   // output register.
   sc_core::sc_signal<bool> array_valid{"array_valid"};
   sc_core::sc_signal<std::uint8_t> array_u{"array_u"}, array_v{"array_v"};
@@ -121,10 +129,13 @@ class Matcher : public sc_core::sc_module {
   Matcher(const sc_core::sc_module_name& name, const MatcherParams& params);
 
   const MatcherParams& params() const { return params_; }
-  int pes() const { return array_.pes(); }
-  int ppe_latency_cycles() const { return ppe_.latency_cycles(); }
-  // Back door for test drivers: writes a whole point's windows into the load bank in
-  // zero time (same effect as port writes of all n² + (2p+1)² pixels).
+  int lanes() const { return static_cast<int>(lanes_.size()); }
+  int pes() const { return lanes_.front()->array->pes(); }  // per lane
+  ArrayKind array_kind() const { return lanes_.front()->array->kind(); }
+  std::int64_t array_schedule_cycles() const { return lanes_.front()->array->schedule_cycles(); }
+  int ppe_latency_cycles() const { return lanes_.front()->ppe.latency_cycles(); }
+  // Back door for test drivers: writes a whole point's windows into the next lane's
+  // load bank in zero time (same effect as port writes of all n² + (2p+1)² pixels).
   void backdoor_load(const std::uint8_t* corr, const std::uint8_t* search);
   // Edges the matcher processed: clocked, or stepped in bulk (while asleep in bulk: up to
   // now). Edges slept through with nothing in flight are not counted (speed metric).
@@ -141,8 +152,29 @@ class Matcher : public sc_core::sc_module {
   void start_of_simulation() override;
   void on_clock();
   void reset_state();
+  struct Lane {
+    explicit Lane(const MatcherParams& p);
+    // Two banks (double buffer) of each window buffer, in raster order. The hardware's
+    // four address-interleaved byte banks of each are this array split by address mod 4;
+    // the port writes up to 4 consecutive entries per clock.
+    std::vector<std::uint8_t> corr[2], search[2];
+    int load_bank = 0;
+    int k;  // candidates per line
+    std::unique_ptr<PeArray> array;
+    Ppe ppe;
+    // Max block.
+    bool best_found = false;
+    std::int32_t best_score = 0;
+    std::uint8_t best_u = 0, best_v = 0;
+    void reset();
+    // Max block, PPE, array: one edge; a point's result when it leaves the max block.
+    bool advance(MatcherResult& result, int p, int a, std::int32_t min_score);
+    std::int64_t steps_to_output_change() const;  // this lane's, see Matcher::steps_to_output_change
+  };
+
   void write_outputs(bool done);
-  bool advance();  // max block, PPE, array: one edge with no input; true = a result entered the FIFO
+  bool advance();  // every lane, one edge with no input; true = a result entered the FIFO
+  bool arrays_busy() const;
   bool compute_ready() const;
   std::int64_t steps_to_output_change() const;
   std::int64_t elapsed_edges() const;  // edges after last_edge_ up to now
@@ -151,18 +183,10 @@ class Matcher : public sc_core::sc_module {
 
   MatcherParams params_;
   int n_, p_, a_, k_, side_;
-  // Two banks (double buffer) of each window buffer, in raster order. The hardware's
-  // four address-interleaved byte banks of each are this array split by address mod 4;
-  // the port writes up to 4 consecutive entries per clock.
-  std::vector<std::uint8_t> corr_[2], search_[2];
-  int load_bank_ = 0;
-  YangArray array_;
-  Ppe ppe_;
-  // Max block.
-  bool best_found_ = false;
-  std::int32_t best_score_ = 0;
-  std::uint8_t best_u_ = 0, best_v_ = 0;
+  std::vector<std::unique_ptr<Lane>> lanes_;
+  int load_lane_ = 0;  // the lane the write port fills and the next start_i goes to
   // FIFO and flow control.
+  int fifo_capacity_;
   std::deque<MatcherResult> fifo_;
   int in_flight_ = 0;  // points started, result not yet in the FIFO
   bool ready_ = true;

@@ -18,7 +18,7 @@ MatchFrameLt MatcherLt::match(const cv::Mat& current, const cv::Mat& reference, 
   const MatchResult& first = out.results.front();
   out.fetch_cycles = window_words(first.cx - a, m.corr_window) + window_words(first.sx - p, m.search_window) +
                      kFetchOverheadCycles;
-  const auto t_pe = static_cast<std::uint64_t>(timing::pe_cycles_per_point(m.corr_window, m.search_window));
+  const auto t_pe = static_cast<std::uint64_t>(timing::array_cycles_per_point(m.array, m.corr_window, m.search_window));
   const auto points = static_cast<std::uint64_t>(corners.size());
   out.cycles_per_point = t_pe;
   out.array_cycles = (points - 1) * t_pe;

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "systemc_modules/matcher/li_sqrt_stage.h"
-#include "systemc_modules/matcher/yang_array.h"
+#include "systemc_modules/matcher/pe_array.h"
 
 namespace uwme::rtl {
 

@@ -1,12 +1,15 @@
 // The matcher's RTL view against the reference model, for the five window pairs of
 // table 6.13 side by side (plus the 3×3/5×5 example of appendix A and the 3×3/7×7 of
-// table 6.4), each matcher with its own driver/monitor. One simulation (Simulate), then
+// table 6.4) with Yang's array, three of them with the AB1 and AS1 arrays (fig. 6.6),
+// and two matchers of several lanes (match.arrays), each with its own driver/monitor. One simulation (Simulate), then
 // non-simulating checks of what it recorded:
 //   (2) every PE result (array output register) equals window_sums for its candidate;
 //   (3) every PPE score equals ppe_score, incl. flat / zero-variance windows;
 //   (4) every point's (rx, ry, score, found, kept) equals match_point;
-//   (5) the array cycles per point, counted from the array_busy signal, equal eq. 6.14,
-//       and the PPE latency is measured per candidate.
+//   (5) the array cycles per point, counted from the array_busy signal, equal eq. 6.14
+//       (Yang) and table 5.2 (AB1, AS1), and the PPE latency is measured per candidate;
+//   (6) lanes: every point takes a single lane's time, and lanes overlap.
+// (2), (3) read the probes, which show lane 0 only: not for the benches with lanes.
 // Stimuli: real pixels (stimuli/default frame_0001 as current, frame_0000 as reference,
 // at the corners the reference detector finds, search centred on the point and on a
 // shifted prediction) and synthetic windows (random, low-contrast with ties, periodic,
@@ -162,12 +165,36 @@ class Bench : public sc_core::sc_module, public uwme::test::MatcherWires {
   std::int64_t run_ = 0;
 };
 
+using uwme::ArrayKind;
 struct Pair {
   int n, side;
+  ArrayKind array = ArrayKind::Yang;
+  int lanes = 1;
 };
-// Table 6.13 (p = 2α), appendix A's 3×3 / 5×5, table 6.4's 3×3 / 7×7 (p ≠ 2α).
-const Pair kPairs[] = {{7, 13}, {9, 17}, {11, 21}, {13, 25}, {15, 29}, {3, 5}, {3, 7}};
+// Table 6.13 (p = 2α), appendix A's 3×3 / 5×5, table 6.4's 3×3 / 7×7 (p ≠ 2α); the
+// other arrays; lanes.
+const Pair kPairs[] = {{7, 13},
+                       {9, 17},
+                       {11, 21},
+                       {13, 25},
+                       {15, 29},
+                       {3, 5},
+                       {3, 7},
+                       {7, 13, ArrayKind::AB1},
+                       {15, 29, ArrayKind::AB1},
+                       {3, 7, ArrayKind::AB1},
+                       {7, 13, ArrayKind::AS1},
+                       {15, 29, ArrayKind::AS1},
+                       {3, 7, ArrayKind::AS1},
+                       {7, 13, ArrayKind::Yang, 3},
+                       {15, 29, ArrayKind::AB1, 2}};
 constexpr int kTable613 = 5;
+
+// Table 5.2 with the FSBMA displacement p' = p − α: n·(2p'+1)·(2p'+n), written out here.
+std::int64_t table_5_2(int n, int side) {
+  const std::int64_t a = (n - 1) / 2, pp = (side - 1) / 2 - a;
+  return n * (2 * pp + 1) * (2 * pp + n);
+}
 
 std::vector<std::unique_ptr<Bench>> g_benches;
 bool g_simulated = false;
@@ -253,11 +280,15 @@ TEST(MatcherRtl, Simulate) {
     uwme::rtl::MatcherParams mp;
     mp.match.corr_window = pr.n;
     mp.match.search_window = pr.side;
+    mp.match.array = pr.array;
+    mp.match.arrays = pr.lanes;
     mp.match.min_score_fixed = static_cast<std::int32_t>(0.6 * (1 << 20));
     mp.fifo_depth = 2;
     mp.probes = true;
     if (pr.n == 3 && pr.side == 7) mp.sqrt_stages = 32;  // the fixed 64-bit root unit, on one bench
-    const std::string name = "m" + std::to_string(pr.n) + "x" + std::to_string(pr.side);
+    std::string name = "m" + std::to_string(pr.n) + "x" + std::to_string(pr.side);
+    if (pr.array != ArrayKind::Yang) name += uwme::array_kind_name(pr.array);
+    if (pr.lanes > 1) name += "k" + std::to_string(pr.lanes);
     auto b = std::make_unique<Bench>(name.c_str(), mp);
     b->clk_i(clk);
     b->jobs = make_jobs(pr, cur, ref, corners);
@@ -271,7 +302,8 @@ TEST(MatcherRtl, Simulate) {
   std::int64_t budget = 0;
   for (const auto& b : g_benches) {
     std::int64_t c = 0;
-    for (std::size_t i = 0; i < b->jobs.size(); ++i) c += eq_6_14(b->dut.params().match.corr_window, b->dut.params().match.search_window) * 2 + 2000;
+    const auto& m = b->dut.params().match;
+    for (std::size_t i = 0; i < b->jobs.size(); ++i) c += table_5_2(m.corr_window, m.search_window) * 2 + 2000;
     budget = std::max(budget, c);
   }
   const auto t0 = std::chrono::steady_clock::now();
@@ -306,6 +338,7 @@ cv::Point candidate_centre(const Job& j, int n, int side, int u, int v) {
 TEST(MatcherRtl, ArraySumsEqualWindowSums) {
   ASSERT_TRUE(g_simulated);
   for (const auto& b : g_benches) {
+    if (b->dut.lanes() > 1) continue;  // the probes show lane 0 only
     const int n = b->dut.params().match.corr_window, side = b->dut.params().match.search_window;
     const int k = side - (n - 1), per_point = k * k;
     ASSERT_EQ(b->array_recs.size(), b->jobs.size() * static_cast<std::size_t>(per_point)) << b->name();
@@ -337,6 +370,7 @@ TEST(MatcherRtl, ArraySumsEqualWindowSums) {
 TEST(MatcherRtl, PpeScoresEqualPpeScore) {
   ASSERT_TRUE(g_simulated);
   for (const auto& b : g_benches) {
+    if (b->dut.lanes() > 1) continue;  // the probes show lane 0 only
     const int n = b->dut.params().match.corr_window, side = b->dut.params().match.search_window;
     const int k = side - (n - 1), per_point = k * k;
     ASSERT_EQ(b->ppe_recs.size(), b->jobs.size() * static_cast<std::size_t>(per_point)) << b->name();
@@ -389,13 +423,32 @@ TEST(MatcherRtl, ResultsEqualMatchPoint) {
   }
 }
 
-TEST(MatcherRtl, CyclesPerPointEqualEq614) {
+TEST(MatcherRtl, CyclesPerPointEqualEq614AndTable52) {
   ASSERT_TRUE(g_simulated);
   for (std::size_t bi = 0; bi < g_benches.size(); ++bi) {
     const auto& b = g_benches[bi];
     const int n = b->dut.params().match.corr_window, side = b->dut.params().match.search_window;
-    const int per_point = (side - n + 1) * (side - n + 1);
+    const ArrayKind kind = b->dut.array_kind();
+    const std::int64_t schedule = uwme::timing::array_cycles_per_point(kind, n, side);
     ASSERT_EQ(b->start_edges.size(), b->jobs.size()) << b->name();
+    ASSERT_EQ(b->done_edges.size(), b->jobs.size()) << b->name();
+    if (b->dut.lanes() > 1) {
+      // Every point takes one lane's time from its start to its result (schedule, PPE,
+      // max block), and the lanes overlap: the whole batch takes far less than one
+      // array would, and no less than the points per lane need.
+      const std::int64_t one = schedule + uwme::timing::ppe_latency_cycles(n) + 1;
+      for (std::size_t i = 0; i < b->jobs.size(); ++i)
+        EXPECT_EQ(b->done_edges[i] - b->start_edges[i], one) << b->name() << " point " << i;
+      const auto points = static_cast<std::int64_t>(b->jobs.size());
+      const std::int64_t lanes = b->dut.lanes(), total = b->done_edges.back() - b->start_edges.front();
+      EXPECT_LT(total, points * schedule * 2 / (lanes + 1)) << b->name();
+      EXPECT_GE(total, (points + lanes - 1) / lanes * schedule) << b->name();
+      std::printf("[ cycles   ] %-10s %d lanes: %lld points in %lld cycles (one array: %lld)\n", b->name(),
+                  b->dut.lanes(), static_cast<long long>(points), static_cast<long long>(total),
+                  static_cast<long long>(points * schedule));
+      continue;
+    }
+    const int per_point = (side - n + 1) * (side - n + 1);
     // Count 1: from the edge sampling start_i to the edge writing the point's last PE
     // result into the array output register.
     const std::int64_t measured = b->array_recs[per_point - 1].edge - b->start_edges[0];
@@ -415,15 +468,15 @@ TEST(MatcherRtl, CyclesPerPointEqualEq614) {
     if (load + 2 <= measured) {
       EXPECT_EQ(min_period, measured) << b->name() << ": back to back, no bubble";
     }
-    const std::int64_t formula = eq_6_14(n, side);
-    if (bi < kTable613 || (side - 1) / 2 == n - 1) {
+    EXPECT_EQ(measured, schedule) << b->name();
+    const std::int64_t formula = kind == ArrayKind::Yang ? eq_6_14(n, side) : table_5_2(n, side);
+    if (kind != ArrayKind::Yang || bi < kTable613 || (side - 1) / 2 == n - 1) {
       EXPECT_EQ(measured, formula) << b->name();
-      EXPECT_EQ(measured, uwme::timing::pe_cycles_per_point(n, side)) << b->name();
     }
-    const std::int64_t period = min_period;
-    std::printf("[ cycles   ] %-8s array cycles/point measured %5lld, eq. 6.14 %5lld%s; shortest start-to-start %lld\n",
-                b->name(), static_cast<long long>(measured), static_cast<long long>(formula),
-                measured == formula ? "" : " (p != 2α: see docs/rtl_matcher.md)", static_cast<long long>(period));
+    std::printf("[ cycles   ] %-10s array cycles/point measured %5lld, %s %5lld%s; shortest start-to-start %lld\n",
+                b->name(), static_cast<long long>(measured), kind == ArrayKind::Yang ? "eq. 6.14" : "table 5.2",
+                static_cast<long long>(formula), measured == formula ? "" : " (p != 2α: see docs/rtl_matcher.md)",
+                static_cast<long long>(min_period));
   }
 }
 
@@ -445,6 +498,7 @@ TEST(MatcherRtl, WritePortCoverage) {
 TEST(MatcherRtl, PpeLatency) {
   ASSERT_TRUE(g_simulated);
   for (const auto& b : g_benches) {
+    if (b->dut.lanes() > 1) continue;  // the probes show lane 0 only
     const int n = b->dut.params().match.corr_window;
     ASSERT_EQ(b->ppe_recs.size(), b->array_recs.size());
     const std::int64_t lat = b->ppe_recs.front().edge - b->array_recs.front().edge;

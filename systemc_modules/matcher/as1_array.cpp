@@ -1,0 +1,48 @@
+#include "systemc_modules/matcher/as1_array.h"
+
+#include <algorithm>
+
+namespace uwme::rtl {
+
+As1Array::As1Array(int corr_window, int search_window) : PeArray(corr_window, search_window) {
+  set_length(static_cast<std::int64_t>(n_) * k_ * side_);
+  c_.resize(static_cast<std::size_t>(k_));
+  pe_.resize(static_cast<std::size_t>(k_));
+}
+
+void As1Array::clear() {
+  v_ = i_ = t_ = 0;
+  std::fill(c_.begin(), c_.end(), CReg{});
+  std::fill(pe_.begin(), pe_.end(), PeSums{});
+}
+
+void As1Array::clock() {
+  CReg c_in;
+  if (t_ < n_) {
+    c_in.pix = corr_[i_ * n_ + t_];
+    c_in.valid = true;
+    c_in.last = (i_ == n_ - 1 && t_ == n_ - 1);
+  }
+  const std::uint32_t s = search_[(v_ + i_) * side_ + t_];
+  for (int u = k_ - 1; u >= 1; --u) c_[static_cast<std::size_t>(u)] = c_[static_cast<std::size_t>(u - 1)];
+  c_[0] = c_in;
+  for (int u = 0; u < k_; ++u) {
+    const CReg& c = c_[static_cast<std::size_t>(u)];
+    if (!c.valid) continue;
+    PeSums& acc = pe_[static_cast<std::size_t>(u)];
+    acc.add(c.pix, s);
+    if (c.last) {
+      emit(u, v_, acc);
+      acc = PeSums{};
+    }
+  }
+  if (++t_ == side_) {
+    t_ = 0;
+    if (++i_ == n_) {
+      i_ = 0;
+      ++v_;
+    }
+  }
+}
+
+}  // namespace uwme::rtl
