@@ -153,13 +153,16 @@ void ChipRun::simulate(const char* view, const std::string& bench_error) {
 nlohmann::json ChipRun::stages(const std::map<int, rtl::FrameMonitor>& monitors, std::uint64_t corner_latency_cycles,
                                const char* timing_source) const {
   // Stages measured in the simulation.
-  double per_point_sum = 0, fetch_sum = 0, ppe_sum = 0, stall_sum = 0;
+  // One array's cycles per point is the matcher's count; the starts' spacing is that
+  // with one lane, less with several; the last start to the last result is one point's
+  // array, PPE and hand-over.
+  double per_point_sum = 0, spacing_sum = 0, fetch_sum = 0, ppe_sum = 0, stall_sum = 0;
   int per_point_n = 0, fetch_n = 0;
   for (const auto& [k, m] : monitors) {
     if (m.corners > 1 && m.array_cycles > 0) {
-      const double per_point = static_cast<double>(m.array_cycles) / (m.corners - 1);
-      per_point_sum += per_point;
-      ppe_sum += static_cast<double>(m.match_cycles) - static_cast<double>(m.array_cycles) - per_point;
+      per_point_sum += m.array_schedule_cycles;
+      spacing_sum += static_cast<double>(m.array_cycles) / (m.corners - 1);
+      ppe_sum += static_cast<double>(m.match_cycles) - static_cast<double>(m.array_cycles) - m.array_schedule_cycles;
       ++per_point_n;
     }
     if (m.first_start_us > 0) {
@@ -175,6 +178,8 @@ nlohmann::json ChipRun::stages(const std::map<int, rtl::FrameMonitor>& monitors,
               {"us", static_cast<double>(corner_latency_cycles) / (chip_.clocks.pixel_hz / 1e6)}}},
             {"match",
              {{"cycles_per_point", per_point},
+              {"start_spacing_cycles", per_point_n ? spacing_sum / per_point_n : 0.0},
+              {"arrays", chip_.accelerator.algorithm.match.arrays},
               {"ppe_cycles", per_point_n ? ppe_sum / per_point_n : 0.0},
               {"fetch_cycles_per_frame", fetch_n ? fetch_sum / fetch_n : 0.0},
               {"stall_cycles_per_frame", fetch_n ? stall_sum / fetch_n : 0.0},

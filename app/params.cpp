@@ -66,6 +66,7 @@ timing::FrameTimingInputs timing_inputs(const Config& cfg) {
   t.pci_bytes_per_clock = cfg.get_double("pci.bytes_per_clock");
   t.pci_burst_bytes = cfg.get_i("pci.burst_bytes");
   t.array = *parse_array_kind(cfg.get_string("match.array"));
+  t.arrays = cfg.get_i("match.arrays");
   t.n_points = cfg.get_i("corner.n_points");
   return t;
 }

@@ -55,6 +55,10 @@ int run_reference(const Config& cfg, const RunOptions& options, FrameSource& sou
     }
     ti.has_reference = ref.has_reference;
     ti.matched_points = ref.has_reference ? acc.corners : 0;
+    ti.load_words.clear();
+    if (ti.arrays > 1 && ref.has_reference)
+      for (const MatchResult& m : af.matches)
+        ti.load_words.push_back(timing::point_load_words(m.cx, m.sx, ti.corr_window, ti.search_window));
     ti.pairs_sent = static_cast<int>(acc.pairs.size());
     const timing::FrameTiming ft = timing::frame_timing(ti);
     FrameTimingRow t{ft.corner_cycles, ft.match_cycles, ft.corner_us, ft.match_us, ft.pci_us, ft.frame_us};
@@ -96,6 +100,7 @@ nlohmann::json reference_stages(const Config& cfg) {
             {"spe_drain_cycles", ti.n_points}}},
           {"match",
            {{"cycles_per_point", per_point},
+            {"arrays", ti.arrays},
             {"ppe_cycles", timing::ppe_latency_cycles(ti.corr_window)},
             {"us_per_point", static_cast<double>(per_point) / ti.match_clock_mhz}}}};
 }

@@ -15,6 +15,22 @@ constexpr std::int64_t kPairBytes = 4 * 2 + 4;    // cx, cy, rx, ry (16 bit) + s
 constexpr std::int64_t kHeaderBytes = 4;          // pair count
 }  // namespace
 
+LaneSchedule lane_schedule(const std::vector<std::int64_t>& load_words, std::int64_t cycles_per_point, int lanes,
+                           int corr_window) {
+  LaneSchedule out;
+  if (load_words.empty()) return out;
+  const std::size_t k = static_cast<std::size_t>(std::max(lanes, 1));
+  std::vector<std::int64_t> start(load_words.size(), 0);
+  for (std::size_t i = 1; i < start.size(); ++i) {
+    start[i] = start[i - 1] + load_words[i] + kStartCommandCycles;
+    if (i >= k) start[i] = std::max(start[i], start[i - k] + cycles_per_point);
+  }
+  out.array_cycles = start.back();
+  // Lanes finish in start order: the last point's result is the last.
+  out.match_cycles = start.back() + cycles_per_point + ppe_latency_cycles(corr_window) + kPairHandOverCycles;
+  return out;
+}
+
 double pci_block_clocks(std::int64_t bytes, double bytes_per_clock, std::int64_t burst_bytes) {
   double clocks = static_cast<double>(kPciStartClocks);
   for (std::int64_t left = bytes; left > 0; left -= burst_bytes)
@@ -40,9 +56,13 @@ FrameTiming frame_timing(const FrameTimingInputs& in) {
   FrameTiming t;
   t.corner_cycles = corner_end_of_field_cycles(in.n_points);
   t.corner_us = static_cast<double>(t.corner_cycles) / in.pixel_clock_mhz;
-  if (in.has_reference && in.matched_points > 0)
-    t.match_cycles = in.matched_points * array_cycles_per_point(in.array, in.corr_window, in.search_window) +
-                     ppe_latency_cycles(in.corr_window) + kPairHandOverCycles;
+  if (in.has_reference && in.matched_points > 0) {
+    const std::int64_t per_point = array_cycles_per_point(in.array, in.corr_window, in.search_window);
+    if (in.arrays > 1)
+      t.match_cycles = lane_schedule(in.load_words, per_point, in.arrays, in.corr_window).match_cycles;
+    else
+      t.match_cycles = in.matched_points * per_point + ppe_latency_cycles(in.corr_window) + kPairHandOverCycles;
+  }
   t.match_us = static_cast<double>(t.match_cycles) / in.match_clock_mhz;
   const std::int64_t image = std::int64_t{in.width} * in.height;
   double clocks = pci_block_clocks(kHeaderBytes + kPairBytes * in.pairs_sent, in.pci_bytes_per_clock, in.pci_burst_bytes) +

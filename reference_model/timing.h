@@ -5,6 +5,7 @@
 // test_cli_rtl.cpp) and the RTL's anchors against the thesis' equations.
 #include <algorithm>
 #include <cstdint>
+#include <vector>
 
 #include "reference_model/array_kind.h"
 
@@ -37,6 +38,32 @@ constexpr std::int64_t array_cycles_per_point(ArrayKind array, int corr_window, 
 constexpr int array_pes(ArrayKind array, int corr_window, int search_window) {
   return array == ArrayKind::AB1 ? corr_window : search_window - (corr_window - 1);
 }
+
+// Words the matcher's 4-byte window-buffer port moves for a w × w window whose top-left
+// column is x ≥ 0: ⌈(x mod 4 + w) / 4⌉ SDRAM words per row, one fc clock each
+// (systemc_modules/address_generator/address_generator.h).
+constexpr std::int64_t window_words(int x, int w) { return std::int64_t{w} * ((x % 4 + w + 3) / 4); }
+// A point's two windows: the correlation window at cx and the search window at sx.
+constexpr std::int64_t point_load_words(int cx, int sx, int corr_window, int search_window) {
+  return window_words(cx - (corr_window - 1) / 2, corr_window) + window_words(sx - (search_window - 1) / 2, search_window);
+}
+
+// Lanes (match.arrays = K): point i goes to lane i mod K. The address generator loads
+// point i's windows (its window words, one per fc clock) after point i−1 started, then
+// starts it after kStartCommandCycles more, but not before its lane can take it: in the
+// clock of the last step of the point the lane ran before (i − K), as with one array.
+//   s_i = max(s_{i−1} + words_i + kStartCommandCycles, s_{i−K} + T)
+// so with one lane s_i = s_{i−1} + T (windows load while the array works), and with
+// many lanes the one write port (and SDRAM port) bounds the rate. Measured on the RTL:
+// the start command takes one clock after the last word.
+constexpr std::int64_t kStartCommandCycles = 1;
+struct LaneSchedule {
+  std::int64_t array_cycles = 0;  // first start -> last start
+  std::int64_t match_cycles = 0;  // first start -> last result (+ T_PPE + hand-over)
+};
+// load_words: per point, in order (the first point's are loaded before s_0, not counted).
+LaneSchedule lane_schedule(const std::vector<std::int64_t>& load_words, std::int64_t cycles_per_point, int lanes,
+                           int corr_window);
 
 // Table 6.13: T_PPE ≈ the square root's bits plus the multiplier, divider and max stages.
 constexpr int kPpeExtraStages = 3;
@@ -79,8 +106,10 @@ struct FrameTimingInputs {
   double pci_bytes_per_clock = 1.0;  // the thesis' 3.66 ms per image: one byte per PCI clock
   int pci_burst_bytes = static_cast<int>(kPciBurstBytes);
   ArrayKind array = ArrayKind::Yang;
+  int arrays = 1;                    // lanes
   int n_points = 100;                // SPE array size (drain cycles)
   int matched_points = 0;            // points actually searched this frame
+  std::vector<std::int64_t> load_words;  // with arrays > 1: window words of each searched point
   bool has_reference = true;
   int pairs_sent = 0;
 };

@@ -89,7 +89,7 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, const AcceleratorC
       memory_switch("memory_switch", kMasters, kSlaves, {true, true, false, false, false, false}),
       address_generator("address_generator", ag_params(c)),
       matcher("matcher", matcher_params(c)),
-      board("board", board_params(c), address_generator),
+      board("board", board_params(c), address_generator, matcher),
       pci("pci", pci_params(c, board.host_bytes())),
       config_(c) {
   check_rtl_config(c);

@@ -220,14 +220,17 @@ void AcceleratorLt::match_thread() {
       // as matching starts: then its bank is free.
       list_release_[static_cast<std::size_t>(p.list)] =
           sc_core::sc_time_stamp() + frame_memory0.clock_period() * static_cast<double>(r.results.size());
-      for (std::size_t i = 0; i < r.results.size(); ++i) {
-        qk.inc(t_fc_ * static_cast<double>(r.cycles_per_point));
+      // Point by point (the starts' mean spacing: T_PE with one lane), then the last
+      // point's array, PPE and hand-over.
+      const std::size_t points = r.results.size();
+      for (std::size_t i = 1; i < points; ++i) {
+        qk.inc(t_fc_ * static_cast<double>(r.array_cycles) / static_cast<double>(points - 1));
         if (qk.need_sync()) {
           qk.sync();
           ++syncs_;
         }
       }
-      qk.inc(t_fc_ * static_cast<double>(r.match_cycles - r.results.size() * r.cycles_per_point));  // PPE, hand-over
+      qk.inc(t_fc_ * static_cast<double>(r.match_cycles - r.array_cycles));
       qk.sync();
       ++syncs_;
       mon.last_result_us = us(sc_core::sc_time_stamp());
@@ -235,6 +238,7 @@ void AcceleratorLt::match_thread() {
       mon.stall_cycles = r.fetch_cycles - MatcherLt::kFetchOverheadCycles;  // the matcher waits for the first windows
       mon.match_cycles = r.match_cycles;
       mon.array_cycles = r.array_cycles;
+      mon.array_schedule_cycles = static_cast<double>(r.cycles_per_point);
       // The pair RAM's records (pair_record.h), little-endian, after the count.
       std::uint32_t count = 0;
       for (std::size_t i = 0; i < r.results.size(); ++i) {

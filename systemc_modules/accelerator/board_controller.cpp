@@ -8,8 +8,9 @@
 
 namespace uwme::rtl {
 
-BoardController::BoardController(const sc_core::sc_module_name& name, const BoardParams& params, AddressGenerator& ag)
-    : sc_core::sc_module(name), params_(params), ag_(ag), down_fifo_(params.fifo_depth), up_fifo_(params.fifo_depth) {
+BoardController::BoardController(const sc_core::sc_module_name& name, const BoardParams& params, AddressGenerator& ag,
+                                 const Matcher& matcher)
+    : sc_core::sc_module(name), params_(params), ag_(ag), matcher_(matcher), down_fifo_(params.fifo_depth), up_fifo_(params.fifo_depth) {
   if (params_.width < 8 || params_.height < 8 || params_.max_points < 1 || params_.max_points > 1024)
     throw std::invalid_argument("BoardController: image of at least 8x8, 1..1024 points (10-bit point index)");
   frame_bytes_ = static_cast<std::uint32_t>(params_.width) * static_cast<std::uint32_t>(params_.height);
@@ -261,6 +262,12 @@ void BoardController::on_memory() {
         // The address generator's counters are cumulative: this frame's share.
         mon.stall_cycles = ag_.stall_cycles() - ag_stall_seen_;
         ag_stall_seen_ = ag_.stall_cycles();
+        // Every point's schedule has run by its result (the counts are cumulative).
+        if (matcher_.points_started() > points_seen_)
+          mon.array_schedule_cycles = static_cast<double>(matcher_.array_steps() - array_steps_seen_) /
+                                      static_cast<double>(matcher_.points_started() - points_seen_);
+        array_steps_seen_ = matcher_.array_steps();
+        points_seen_ = matcher_.points_started();
         sel_o[kReferenceMemory].write(kLoader);
         finish_frame(fc_pairs_reg_);
       }

@@ -62,6 +62,7 @@
 #include "systemc_modules/address_generator/address_generator.h"
 #include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
+#include "systemc_modules/matcher/matcher.h"
 
 namespace uwme::rtl {
 
@@ -89,7 +90,8 @@ struct FrameMonitor {
   std::uint64_t corner_latency = 0;  // pixel clocks, eq. 6.13 as the detector measured it
   std::uint64_t fetch_cycles = 0;    // fc clocks, list release -> first point started
   std::uint64_t match_cycles = 0;    // fc clocks, first point started -> last result
-  std::uint64_t array_cycles = 0;    // fc clocks between the first and the last start (T_PE each)
+  std::uint64_t array_cycles = 0;    // fc clocks between the first and the last start (T_PE each with one lane)
+  double array_schedule_cycles = 0;  // one PE array's cycles per point (the matcher's count: eq. 6.14, table 5.2)
   std::uint64_t stall_cycles = 0;    // fc clocks the matcher waited for a window (from the AG)
   double capture_start_us = 0, capture_end_us = 0, corner_end_us = 0;
   double release_us = 0, first_start_us = 0, last_result_us = 0;
@@ -179,7 +181,9 @@ class BoardController : public sc_core::sc_module {
   sc_core::sc_signal<std::uint32_t> down_bursts_gray{"down_bursts_gray"}, up_bursts_gray{"up_bursts_gray"};
 
   UWME_SC_HAS_PROCESS(BoardController);
-  BoardController(const sc_core::sc_module_name& name, const BoardParams& params, AddressGenerator& ag);
+  // ag, matcher: read for the frame monitors only (instrumentation, not ports).
+  BoardController(const sc_core::sc_module_name& name, const BoardParams& params, AddressGenerator& ag,
+                  const Matcher& matcher);
 
   std::uint32_t prediction_addr() const { return kPredictionAddr; }
   std::uint32_t reference_addr() const { return 128; }
@@ -238,6 +242,7 @@ class BoardController : public sc_core::sc_module {
 
   BoardParams params_;
   AddressGenerator& ag_;
+  const Matcher& matcher_;
   std::uint32_t frame_bytes_ = 0, frame_words_ = 0;
 
   // Pixel domain.
@@ -272,6 +277,7 @@ class BoardController : public sc_core::sc_module {
   std::uint32_t stream_index_ = 0;
   std::uint32_t lists_released_ = 0;     // banks given back to the pixel side
   std::uint64_t ag_stall_seen_ = 0;
+  std::uint64_t array_steps_seen_ = 0, points_seen_ = 0;
   bool corner_valid_ = false;
   bool m_wake_only_ = false;
   // Loader (PCI down FIFO -> reference SDRAM).

@@ -145,6 +145,7 @@ bool Matcher::advance() {
   // so at most one result enters the FIFO per edge.
   bool done = false;
   for (auto& lane : lanes_) {
+    if (lane->array->busy()) ++array_steps_;
     MatcherResult r;
     if (!lane->advance(r, p_, a_, params_.match.min_score_fixed)) continue;
     if (done) SC_REPORT_ERROR(kMsg, "internal: two lanes finished at the same edge");
@@ -253,6 +254,7 @@ void Matcher::on_clock() {
       lane.array->start(lane.corr[lane.load_bank].data(), lane.search[lane.load_bank].data(), ctx);
       lane.load_bank ^= 1;
       load_lane_ = (load_lane_ + 1) % static_cast<int>(lanes_.size());
+      ++points_started_;
       ++in_flight_;
     }
   }

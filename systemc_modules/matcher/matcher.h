@@ -143,6 +143,10 @@ class Matcher : public sc_core::sc_module {
   // Edges at which a point was in flight (array, PPE or max block busy): the same with
   // and without bulk steps.
   std::uint64_t busy_cycles() const { return busy_cycles_ + pending_steps(); }
+  // Array steps of running points, summed over the lanes (stepped in bulk: up to the last
+  // catch-up), and points started: their ratio is one array's measured cycles per point.
+  std::uint64_t array_steps() const { return array_steps_; }
+  std::uint64_t points_started() const { return points_started_; }
   // Process activations (simulation cost): clocked edges plus wake-ups.
   std::uint64_t activations() const { return activations_; }
 
@@ -195,7 +199,7 @@ class Matcher : public sc_core::sc_module {
   // start_i | buf_we_i | rst_i (| result_ready_i), built once at the start of simulation (next_trigger(a | b) allocates a list per sleep)
   sc_core::sc_event_or_list wake_inputs_, wake_inputs_or_consumer_;
   bool done_pulse_ = false;
-  std::uint64_t active_cycles_ = 0, busy_cycles_ = 0, activations_ = 0;
+  std::uint64_t active_cycles_ = 0, busy_cycles_ = 0, activations_ = 0, array_steps_ = 0, points_started_ = 0;
   // Bulk steps.
   bool bulk_ = false;             // enabled (params, no probes, clk_i bound to a clock)
   sc_core::sc_time period_;       // of clk_i

@@ -21,9 +21,19 @@ MatchFrameLt MatcherLt::match(const cv::Mat& current, const cv::Mat& reference, 
   const auto t_pe = static_cast<std::uint64_t>(timing::array_cycles_per_point(m.array, m.corr_window, m.search_window));
   const auto points = static_cast<std::uint64_t>(corners.size());
   out.cycles_per_point = t_pe;
-  out.array_cycles = (points - 1) * t_pe;
-  out.match_cycles = points * t_pe + static_cast<std::uint64_t>(timing::ppe_latency_cycles(m.corr_window)) +
-                     static_cast<std::uint64_t>(timing::kPairHandOverCycles);
+  if (m.arrays > 1) {
+    std::vector<std::int64_t> words;
+    words.reserve(out.results.size());
+    for (const MatchResult& r : out.results)
+      words.push_back(timing::point_load_words(r.cx, r.sx, m.corr_window, m.search_window));
+    const timing::LaneSchedule ls = timing::lane_schedule(words, static_cast<std::int64_t>(t_pe), m.arrays, m.corr_window);
+    out.array_cycles = static_cast<std::uint64_t>(ls.array_cycles);
+    out.match_cycles = static_cast<std::uint64_t>(ls.match_cycles);
+  } else {
+    out.array_cycles = (points - 1) * t_pe;
+    out.match_cycles = points * t_pe + static_cast<std::uint64_t>(timing::ppe_latency_cycles(m.corr_window)) +
+                       static_cast<std::uint64_t>(timing::kPairHandOverCycles);
+  }
   return out;
 }
 

@@ -8,14 +8,17 @@
 //          4-byte window-buffer port, ⌈(x mod 4 + w) / 4⌉ words per row of width w
 //          starting at column x, one word per fc clock, plus kFetchOverheadCycles
 //          (request, SDRAM latency and the dual-clock FIFO; measured on the RTL);
-//   match  points · T_PE (eq. 6.14) + T_PPE + 2 (timing.h): later windows load while
-//          the PE array works on the previous point, so the array never waits.
+//   match  points · T_PE (the array's schedule: eq. 6.14 for Yang, table 5.2 for AB1 /
+//          AS1) + T_PPE + 2 (timing.h): later windows load while the PE array works on
+//          the previous point, so the array never waits; with K lanes the starts follow
+//          timing::lane_schedule (the one write port loads the lanes in turn).
 #include <cstdint>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
 #include "reference_model/accelerator.h"
+#include "reference_model/timing.h"
 
 namespace uwme::tlmv {
 
@@ -24,7 +27,7 @@ struct MatchFrameLt {
   std::uint64_t fetch_cycles = 0;    // fc clocks, list release -> first point started
   std::uint64_t match_cycles = 0;    // fc clocks, first point started -> last result
   std::uint64_t array_cycles = 0;    // fc clocks between the first and the last start
-  std::uint64_t cycles_per_point = 0;  // T_PE (eq. 6.14): the spacing of the starts
+  std::uint64_t cycles_per_point = 0;  // T_PE of one array (with one lane the spacing of the starts)
 };
 
 class MatcherLt {
@@ -37,7 +40,7 @@ class MatcherLt {
   MatchFrameLt match(const cv::Mat& current, const cv::Mat& reference, const std::vector<Corner>& corners,
                      const FixedHomography& prediction) const;
   // Words the window-buffer port moves for a w × w window whose top-left column is x.
-  static std::uint64_t window_words(int x, int w) { return static_cast<std::uint64_t>(w) * ((x % 4 + w + 3) / 4); }
+  static std::uint64_t window_words(int x, int w) { return static_cast<std::uint64_t>(timing::window_words(x, w)); }
 
  private:
   AcceleratorParams params_;

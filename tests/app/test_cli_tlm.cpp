@@ -3,7 +3,8 @@
 // column for column — corner_cycles, match_cycles and pci_us are closed forms of the
 // RTL's behaviour (exact), frame_us within 1 % (it holds the modelled first window fetch)
 // — on generated sequences, on every window configuration of table 6.13, on the small
-// video format of table 6.7, and with a host too slow for the board (dropped frames).
+// video format of table 6.7, with a host too slow for the board (dropped frames), and
+// with the AB1 / AS1 arrays and several lanes (match.array, match.arrays).
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -107,3 +108,68 @@ TEST(CliTlm, WhatOnlyThePinViewHasIsAConfigError) {
 }
 
 }  // namespace
+
+// The AB1 and AS1 arrays and several lanes (match.arrays) give the pairs of Yang's one
+// array in every view; the RTL's measured cycles per point are table 5.2's (or eq.
+// 6.14's), and all three views report the same match_cycles.
+std::int64_t column_sum(const fs::path& frames_csv, const std::string& name) {
+  const auto cells = uwme::test::read_csv_cells(frames_csv);
+  std::size_t c = 0;
+  while (c < cells[0].size() && cells[0][c] != name) ++c;
+  std::int64_t sum = 0;
+  for (std::size_t r = 1; r < cells.size(); ++r) sum += std::stoll(cells[r].at(c));
+  return sum;
+}
+
+TEST(CliTlm, ArraysAndLanesGiveYangsPairsInEveryViewWithTheirOwnCycles) {
+  struct Case {
+    const char* array;
+    int lanes, n, side;
+    const char* extra;
+  };
+  const Case cases[] = {{"ab1", 1, 15, 29, ""},
+                        {"as1", 1, 7, 13, ""},
+                        {"yang", 4, 15, 29, ""},
+                        {"ab1", 3, 7, 13, ""},
+                        {"as1", 8, 7, 13, " --set match.clock_mhz=30"}};
+  for (const Case& c : cases) {
+    const std::string windows =
+        "--frames 3 --set match.corr_window=" + std::to_string(c.n) + " --set match.search_window=" + std::to_string(c.side);
+    const std::string name = std::string(c.array) + "_k" + std::to_string(c.lanes) + "_" + std::to_string(c.n);
+    SCOPED_TRACE(name);
+    // Yang's single array, reference model: the pairs every other run must give.
+    const fs::path yang = uwme::test::fresh_dir("uwme_cli_arrays", name + "_yang");
+    const auto y = run_uwme_sim("run --quiet --model reference --input '" + kDefault.string() + "' --out '" +
+                                yang.string() + "' " + windows + c.extra);
+    ASSERT_EQ(y.status, 0) << y.err;
+    const std::string options = windows + c.extra + " --set match.array=" + c.array +
+                                " --set match.arrays=" + std::to_string(c.lanes);
+    const fs::path tlm = expect_tlm_equals_rtl(name, kDefault, options);
+    const fs::path rtl = tlm.parent_path() / (name + "_rtl");
+    const fs::path ref = uwme::test::fresh_dir("uwme_cli_arrays", name + "_ref");
+    const auto r = run_uwme_sim("run --quiet --model reference --input '" + kDefault.string() + "' --out '" +
+                                ref.string() + "' " + options);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(uwme::test::read_text(rtl / "pairs.csv"), uwme::test::read_text(yang / "pairs.csv"));
+    EXPECT_EQ(uwme::test::read_text(ref / "pairs.csv"), uwme::test::read_text(yang / "pairs.csv"));
+    EXPECT_EQ(uwme::test::csv_without_column(ref / "frames.csv", "frame_us"),
+              uwme::test::csv_without_column(rtl / "frames.csv", "frame_us"));
+    // Cycles per point of one array, counted in the RTL simulation, against the thesis'
+    // formulas written out here: eq. 6.14 (Yang, p = 2α) and table 5.2 with p' = p − α.
+    const auto report = nlohmann::json::parse(uwme::test::read_text(rtl / "report.json"));
+    const std::int64_t a = (c.n - 1) / 2, p = (c.side - 1) / 2, pp = p - a;
+    const std::int64_t expect = std::string(c.array) == "yang" ? (2 * a + 1) * (p + 1) * (2 * p + 1 - 2 * a) + 2 * a
+                                                               : c.n * (2 * pp + 1) * (2 * pp + c.n);
+    EXPECT_EQ(report["stages"]["match"]["cycles_per_point"].get<double>(), static_cast<double>(expect));
+    EXPECT_EQ(report["stages"]["match"]["arrays"].get<int>(), c.lanes);
+    // Lanes divide the matching time (down to what the window loads allow).
+    const std::int64_t lanes_cycles = column_sum(rtl / "frames.csv", "match_cycles");
+    const std::int64_t one_array = column_sum(yang / "frames.csv", "match_cycles") * expect /
+                                   ((2 * a + 1) * (p + 1) * (2 * p + 1 - 2 * a) + 2 * a);
+    if (c.lanes > 1) {
+      EXPECT_LT(lanes_cycles, one_array * 2 / (c.lanes + 1));
+    } else {
+      EXPECT_NEAR(static_cast<double>(lanes_cycles), static_cast<double>(one_array), 0.01 * one_array);
+    }
+  }
+}
