@@ -1,6 +1,7 @@
 # The uwme-sim program: configuration, frame input, the run loop and its outputs.
 add_library(uwme_app
   config.cpp
+  eval.cpp
   input.cpp
   outputs.cpp
   params.cpp
@@ -13,6 +14,8 @@ add_library(uwme_app
 target_include_directories(uwme_app PUBLIC ${PROJECT_SOURCE_DIR})
 # `uwme-sim sweep` draws its plots with this script (Debian's matplotlib).
 target_compile_definitions(uwme_app PRIVATE UWME_PLOT_SWEEP_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_sweep.py")
+# `uwme-sim eval` draws the chapter-4 experiments with this one.
+target_compile_definitions(uwme_app PRIVATE UWME_PLOT_EVAL_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_eval.py")
 target_link_libraries(uwme_app PUBLIC uwme_reference uwme_host uwme_stimuli
   opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_features2d opencv_calib3d
   yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)

@@ -5,6 +5,7 @@
 //   uwme-sim stimuli --out DIR [--frames N] [--seed S] [--scene NAME]...
 //   uwme-sim config [--config FILE.yaml] [--set key=value]... [--markdown]
 //   uwme-sim schedule --input DIR/schedule.csv --out FILE.png [--from-frame K] [--frames N]
+//   uwme-sim eval --input SEQ [--input SEQ]... --out DIR [--config FILE.yaml] [--set key=value]... [--frames N]
 //
 // Exit status: 0 success, 2 bad input or configuration (one line on stderr naming the
 // file, key or frame), 1 an internal error, 128 + signal when interrupted.
@@ -23,6 +24,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "app/config.h"
+#include "app/eval.h"
 #include "app/input.h"
 #include "app/run.h"
 #include "app/schedule.h"
@@ -224,6 +226,19 @@ int main(int argc, char** argv) {
   sched->add_option("--frames", sched_frames, "Number of frames drawn (default: to the last in the file)");
   sched->add_option("--period-us", sched_period_us, "Frame period in µs (1e6 / video.fps)")->capture_default_str();
 
+  // eval
+  auto* eval = app.add_subcommand("eval", "Reproduce the thesis' chapter-4 experiments (figs. 4.7, 4.8, 4.14, "
+                                          "table 4.3, texture vs RANSAC/LMedS) on sequences with gt.csv");
+  std::vector<std::string> eval_inputs, eval_sets;
+  std::string eval_out, eval_config;
+  long long eval_frames = -1;
+  eval->add_option("--input", eval_inputs, "Folder of frames with gt.csv (repeatable)")->required();
+  eval->add_option("--out", eval_out, "Output folder: criteria.csv, detectors.csv, texture.csv, texture_pairs.csv, "
+                                      "robust.csv, pairs.csv, eval.json, plots")->required();
+  eval->add_option("--config", eval_config, "YAML configuration (windows, λ, N, texture operator, ε, ...)");
+  eval->add_option("--set", eval_sets, "Override one key: key=value (repeatable)")->take_all();
+  eval->add_option("--frames", eval_frames, "Use at most N frames of each sequence (overrides sim.frames)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -255,6 +270,16 @@ int main(int argc, char** argv) {
       sweep_options.out = sweep_out;
       uwme::app::install_stop_handlers();
       return uwme::app::sweep_command(sweep_options);
+    }
+    if (*eval) {
+      Config cfg = resolve_config(eval_config, eval_sets);
+      if (eval_frames >= 0) cfg.set("sim.frames", std::to_string(eval_frames), "--frames");
+      cfg.validate();
+      uwme::app::EvalOptions options;
+      for (const auto& i : eval_inputs) options.inputs.emplace_back(i);
+      options.out = eval_out;
+      uwme::app::install_stop_handlers();
+      return uwme::app::eval_command(cfg, options);
     }
     if (*sched) return schedule_command(sched_input, sched_out, sched_from, sched_frames, sched_period_us);
     if (*stim) return stimuli_command(stim_out, stim_frames, stim_seed, scenes, stim_width, stim_height, stim_sets);

@@ -29,3 +29,8 @@ endif()
 uwme_add_gtest(test_sweep SOURCES test_sweep.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 300)
 target_compile_definitions(test_sweep PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
 add_dependencies(test_sweep uwme-sim)
+
+# `uwme-sim eval`: the thesis' chapter-4 experiments, recomputed with OpenCV directly.
+uwme_add_gtest(test_eval SOURCES test_eval.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 300)
+target_compile_definitions(test_eval PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
+add_dependencies(test_eval uwme-sim)
