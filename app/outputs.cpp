@@ -98,4 +98,34 @@ void RunOutputs::write_mosaic(const cv::Mat& mosaic) {
   if (ec) throw std::runtime_error(fmt::format("{}: cannot write ({})", path.string(), ec.message()));
 }
 
+nlohmann::json resources_json(const ResourceInputs& in, const ResourceEstimate& r) {
+  auto block = [](const BlockResources& b) {
+    return nlohmann::json{{"le", b.le}, {"dsp", b.dsp}, {"memory_bits", b.memory_bits}};
+  };
+  const DeviceCapacity& d = kEp1s25;
+  return {{"total", block(r.total)},
+          {"corner_detector", block(r.corner_detector)},
+          {"spe_array", block(r.spe_array)},
+          {"pe_array", block(r.pe_array)},
+          {"ppe", block(r.ppe)},
+          {"buffers", block(r.buffers)},
+          // Everything that is not a block, in one object.
+          {"model",
+           {{"datapath", "thesis, calibrated on tables 6.11, 6.12, 6.14, 6.15 (docs/resources.md)"},
+            {"dsp_unit", "Stratix 9-bit multiplier element (8 per DSP block)"},
+            {"pes_per_array", r.pes_per_array},
+            {"multipliers_in_le", r.multipliers_in_le},
+            {"device",
+             {{"name", d.name},
+              {"le", d.le},
+              {"dsp", d.dsp},
+              {"memory_bits", d.memory_bits},
+              {"dsp_available_to_the_model", in.dsp_elements_available},
+              {"fits", r.total.le <= d.le && r.total.dsp <= d.dsp && r.total.memory_bits <= d.memory_bits}}},
+            {"rtl_memory_bits",
+             {{"corner_line_fifos", r.rtl_memory_bits.corner_line_fifos},
+              {"window_buffers", r.rtl_memory_bits.window_buffers},
+              {"total", r.rtl_memory_bits.total}}}}}};
+}
+
 }  // namespace uwme::app

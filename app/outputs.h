@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 
 #include "host_model/homography.h"
+#include "reference_model/resources.h"
 
 namespace uwme::app {
 
@@ -36,6 +37,10 @@ struct PairRow {
   double texture_sim = 0;  // NaN when texture rejection is off
   bool kept = false;
 };
+
+// report.json "resources" (SPEC §9): per block and total LE / DSP / memory bits of the
+// calibrated model (the thesis' datapath), the device and what our RTL stores.
+nlohmann::json resources_json(const ResourceInputs& in, const ResourceEstimate& r);
 
 class RunOutputs {
  public:

@@ -71,4 +71,20 @@ timing::FrameTimingInputs timing_inputs(const Config& cfg) {
   return t;
 }
 
+ResourceInputs resource_inputs(const Config& cfg) {
+  const AcceleratorParams a = accelerator_params(cfg);
+  ResourceInputs r;
+  r.width = cfg.get_i("video.width");
+  r.height = cfg.get_i("video.height");
+  r.n_points = a.corner.n_points;
+  r.p_bits = a.corner.p_bits;
+  r.spe_mode = a.corner.spe_mode;
+  r.corr_window = a.match.corr_window;
+  r.search_window = a.match.search_window;
+  r.array = a.match.array;
+  r.arrays = a.match.arrays;
+  r.dsp_elements_available = static_cast<int>(kEp1s25.dsp);
+  return r;
+}
+
 }  // namespace uwme::app

@@ -3,6 +3,7 @@
 #include "app/config.h"
 #include "host_model/host_software.h"
 #include "reference_model/accelerator.h"
+#include "reference_model/resources.h"
 #include "reference_model/timing.h"
 
 namespace uwme::app {
@@ -11,5 +12,7 @@ AcceleratorParams accelerator_params(const Config& cfg);
 host::HostParams host_params(const Config& cfg);
 // Frame-independent part of the timing inputs (sizes, clocks, windows).
 timing::FrameTimingInputs timing_inputs(const Config& cfg);
+// The resource model's inputs (docs/resources.md), on the thesis' EP1S25.
+ResourceInputs resource_inputs(const Config& cfg);
 
 }  // namespace uwme::app

@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <stdexcept>
 
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
@@ -216,6 +217,12 @@ void RunSession::finish(const std::string& model, double wall_s, bool interrupte
     r["mosaic"] = {{"offset", {0, 0}}, {"size", {0, 0}}, {"pixels_written", 0}};
   }
   if (quality_.enabled()) r["quality"] = quality_.summary();
+  try {  // the resource model (docs/resources.md)
+    const ResourceInputs ri = resource_inputs(cfg_);
+    r["resources"] = resources_json(ri, estimate_resources(ri));
+  } catch (const std::invalid_argument& e) {
+    r["resources"] = {{"error", e.what()}};
+  }
   if (extra.is_object()) r.merge_patch(extra);
   if (!error.empty()) r["error"] = error;
   out_.write_report(r);

@@ -257,7 +257,7 @@ std::size_t write_sweep_csv(const SweepSpec& s, const fs::path& out, const std::
   if (!f) throw std::runtime_error(fmt::format("{}: cannot write", csv.string()));
   f << "point";
   for (const std::string& k : s.keys) f << "," << k;
-  f << ",status,frames,cycles_per_point,frame_us,frame_us_max,budget_met,fps_max,kept_pairs";
+  f << ",status,frames,cycles_per_point,frame_us,frame_us_max,budget_met,fps_max,kept_pairs,le,dsp,memory_bits";
   if (quality) f << ",precision,recall,drift_percent";
   f << "\n";
   std::size_t done = 0;
@@ -267,7 +267,7 @@ std::size_t write_sweep_csv(const SweepSpec& s, const fs::path& out, const std::
     const nlohmann::json& r = reports[i];
     if (r.is_null()) {
       const auto it = failed.find(i);
-      f << "," << (it == failed.end() ? "missing" : "failed") << ",,,,,,,";
+      f << "," << (it == failed.end() ? "missing" : "failed") << ",,,,,,,,,,";
       if (quality) f << ",,,";
       f << "\n";
       continue;
@@ -280,6 +280,13 @@ std::size_t write_sweep_csv(const SweepSpec& s, const fs::path& out, const std::
       << number(st["frame"].value("us_mean", 0.0)) << "," << number(us_max) << ","
       << (st["frame"].value("frames_within_budget", -1LL) == frames ? 1 : 0) << ","
       << (us_max > 0 ? number(1e6 / us_max) : "") << "," << r["results"].value("kept", 0LL);
+    // The resource model's totals (report.json "resources", docs/resources.md).
+    if (r.contains("resources") && r["resources"].contains("total")) {
+      const nlohmann::json& res = r["resources"]["total"];
+      f << "," << res.value("le", 0LL) << "," << res.value("dsp", 0LL) << "," << res.value("memory_bits", 0LL);
+    } else {
+      f << ",,,";
+    }
     if (quality) {
       if (r.contains("quality") && r["quality"].contains("ground_truth")) {
         const nlohmann::json& q = r["quality"]["ground_truth"];

@@ -9,6 +9,7 @@ add_library(uwme_reference
   mncc.cpp
   prediction.cpp
   prefilter.cpp
+  resources.cpp
   timing.cpp)
 target_include_directories(uwme_reference PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uwme_reference PUBLIC opencv_core opencv_imgproc PRIVATE fmt::fmt)

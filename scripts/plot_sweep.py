@@ -1,9 +1,14 @@
 #!/usr/bin/env python3
 """Plots of a `uwme-sim sweep` (called by it; also runnable by hand on a sweep.csv).
 
-frame_time.png: the accelerator's mean frame time (ms) against the first numeric swept
-key (and the keys zipped with it), one line per combination of the other swept keys,
-with the 40 ms frame period.
+frame_time.png: the accelerator's worst frame time (ms) against the window size (the
+first numeric swept key, match.corr_window / match.search_window first, and the keys
+zipped with it), one line per combination of the other swept keys (e.g. one per
+match.array), with the 40 ms frame period.
+resources.png: the resource model's LEs and DSP elements (with the EP1S25's capacity) and
+memory bits against the same axis, the same lines (docs/resources.md).
+pareto.png: frame time against LEs for every point, the non-dominated points (no other
+point is both faster and smaller) marked and joined.
 Needs Debian's python3-matplotlib; says so and exits 0 without it.
 """
 import csv
@@ -11,7 +16,9 @@ import os
 import sys
 
 FIXED = {"point", "status", "frames", "cycles_per_point", "frame_us", "frame_us_max", "budget_met", "fps_max",
-         "kept_pairs", "precision", "recall", "drift_percent"}
+         "kept_pairs", "le", "dsp", "memory_bits", "precision", "recall", "drift_percent"}
+WINDOW_KEYS = ["match.corr_window", "match.search_window"]
+DEVICE = {"le": 25660, "dsp": 80}  # EP1S25F672, thesis table 6.11
 
 
 def number(v):
@@ -39,7 +46,7 @@ def main(path):
     if not numeric:
         print("no numeric swept key to plot against")
         return 0
-    x_key = numeric[0]
+    x_key = next((k for k in WINDOW_KEYS if k in numeric), numeric[0])
     # Keys that go with x (zipped with it: one value per x value) label the axis, the
     # others make the series.
     def follows_x(k):
@@ -47,23 +54,84 @@ def main(path):
         return all(seen.setdefault(r[x_key], r[k]) == r[k] for r in rows)
     along = [k for k in keys if k != x_key and follows_x(k)]
     others = [k for k in keys if k != x_key and k not in along]
-    series = {}
-    for r in rows:
-        label = ", ".join(f"{k}={r[k]}" for k in others) or "frame time"
-        series.setdefault(label, []).append((number(r[x_key]), number(r["frame_us"]) / 1000.0))
+    def label_of(r):
+        return ", ".join(f"{k}={r[k]}" for k in others)
+
+    def series_of(column, scale=1.0):
+        series = {}
+        for r in rows:
+            y = number(r.get(column, ""))
+            if y is not None:
+                series.setdefault(label_of(r), []).append((number(r[x_key]), y * scale))
+        for pts in series.values():
+            pts.sort()
+        return series
+
+    # Series that coincide (e.g. AB1 and AS1 take the same cycles) stay visible.
+    styles = [("-", "o"), ("--", "s"), (":", "^"), ("-.", "D")]
+
+    def style(i):
+        return {"linestyle": styles[i % len(styles)][0], "marker": styles[i % len(styles)][1]}
+
+    x_label = " / ".join([x_key] + along)
+    folder = os.path.dirname(os.path.abspath(path))
+
     fig, ax = plt.subplots(figsize=(7, 4.5), dpi=110)
-    for label, pts in series.items():
-        pts.sort()
-        ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", label=label)
+    for i, (label, pts) in enumerate(series_of("frame_us_max", 1e-3).items()):
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], **style(i), label=label or "frame time")
     ax.axhline(40.0, color="red", linestyle="--", linewidth=1, label="40 ms (25 frames/s)")
-    ax.set_xlabel(" / ".join([x_key] + along))
-    ax.set_ylabel("frame time (ms, mean over the run)")
+    ax.set_xlabel(x_label)
+    ax.set_ylabel("frame time (ms, worst frame of the run)")
     ax.set_title("uwme-sim sweep: accelerator frame time")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    out = os.path.join(os.path.dirname(os.path.abspath(path)), "frame_time.png")
-    fig.savefig(out)
+    fig.savefig(os.path.join(folder, "frame_time.png"))
+    plt.close(fig)
+
+    if not any(number(r.get("le", "")) is not None for r in rows):
+        print("no resource columns in sweep.csv: no resources.png / pareto.png")
+        return 0
+
+    fig, axes = plt.subplots(3, 1, figsize=(7, 9), dpi=110, sharex=True)
+    for ax, column, title in zip(axes, ["le", "dsp", "memory_bits"],
+                                 ["logic elements (LE)", "DSP 9-bit elements", "memory bits"]):
+        for i, (label, pts) in enumerate(series_of(column).items()):
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], **style(i), label=label or column)
+        if column in DEVICE:
+            ax.axhline(DEVICE[column], color="red", linestyle="--", linewidth=1, label="EP1S25F672")
+        ax.set_ylabel(title)
+        ax.grid(True, alpha=0.3)
+    axes[0].set_title("uwme-sim sweep: resource model (docs/resources.md)")
+    axes[0].legend(fontsize=8)
+    axes[-1].set_xlabel(x_label)
+    fig.tight_layout()
+    fig.savefig(os.path.join(folder, "resources.png"))
+    plt.close(fig)
+
+    # Pareto: minimise both frame time (the worst frame: what the 40 ms budget is about)
+    # and LEs.
+    pts = [(number(r["le"]), number(r["frame_us_max"]) / 1000.0, r) for r in rows
+           if number(r.get("le", "")) is not None and number(r["frame_us_max"]) is not None]
+    front = [p for p in pts if not any(q[0] <= p[0] and q[1] <= p[1] and (q[0] < p[0] or q[1] < p[1]) for q in pts)]
+    front.sort(key=lambda p: p[0])
+    fig, ax = plt.subplots(figsize=(7, 4.5), dpi=110)
+    ax.scatter([p[0] for p in pts], [p[1] for p in pts], color="grey", s=20, label="sweep points")
+    ax.plot([p[0] for p in front], [p[1] for p in front], color="C0", marker="o", markersize=8,
+            drawstyle="steps-post", label="non-dominated")
+    for le, ms, r in front:
+        text = ", ".join(f"{k.split('.')[-1]}={r[k]}" for k in keys)
+        ax.annotate(text, (le, ms), textcoords="offset points", xytext=(4, 4), fontsize=6)
+    ax.axhline(40.0, color="red", linestyle="--", linewidth=1, label="40 ms (25 frames/s)")
+    ax.axvline(DEVICE["le"], color="red", linestyle=":", linewidth=1, label="EP1S25F672 LEs")
+    ax.set_xlabel("logic elements (LE, resource model)")
+    ax.set_ylabel("frame time (ms, worst frame of the run)")
+    ax.set_title("uwme-sim sweep: frame time vs logic")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(folder, "pareto.png"))
+    plt.close(fig)
     return 0
 
 

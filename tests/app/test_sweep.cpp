@@ -5,10 +5,12 @@
 #include <sys/stat.h>
 
 #include <filesystem>
+#include <cstdlib>
 #include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "reference_model/timing.h"
 #include "tests/app/cli_runner.h"
@@ -72,6 +74,33 @@ TEST(Sweep, ProductOfZippedListsOneRowPerPointAndResume) {
   EXPECT_LT(std::stod(rows[2][static_cast<std::size_t>(column(h, "frame_us"))]),
             std::stod(rows[1][static_cast<std::size_t>(column(h, "frame_us"))]));
 
+  // The resource model's totals: le, dsp, memory_bits are what each point's report.json
+  // says (resources.total); a larger correlation window costs more LEs and DSP elements,
+  // the clock costs nothing.
+  const int le = column(h, "le"), dsp = column(h, "dsp"), mem = column(h, "memory_bits");
+  ASSERT_GE(le, 0);
+  ASSERT_GE(dsp, 0);
+  ASSERT_GE(mem, 0);
+  for (int i = 0; i < 4; ++i) {
+    const auto& row = rows[static_cast<std::size_t>(i + 1)];
+    ASSERT_EQ(row.size(), h.size());
+    const nlohmann::json report = nlohmann::json::parse(
+        uwme::test::read_text(out / "points" / ("000" + std::to_string(i)) / "report.json"));
+    const nlohmann::json& total = report.at("resources").at("total");
+    EXPECT_EQ(std::stoll(row[static_cast<std::size_t>(le)]), total.at("le").get<long long>());
+    EXPECT_EQ(std::stoll(row[static_cast<std::size_t>(dsp)]), total.at("dsp").get<long long>());
+    EXPECT_EQ(std::stoll(row[static_cast<std::size_t>(mem)]), total.at("memory_bits").get<long long>());
+    EXPECT_GT(total.at("le").get<long long>(), 0);
+  }
+  EXPECT_LT(std::stoll(rows[1][static_cast<std::size_t>(le)]), std::stoll(rows[3][static_cast<std::size_t>(le)]));
+  EXPECT_LT(std::stoll(rows[1][static_cast<std::size_t>(dsp)]), std::stoll(rows[3][static_cast<std::size_t>(dsp)]));
+  EXPECT_EQ(rows[1][static_cast<std::size_t>(le)], rows[2][static_cast<std::size_t>(le)]);
+  // The plots, when Debian's matplotlib is there to draw them.
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0) {
+    for (const char* png : {"frame_time.png", "resources.png", "pareto.png"})
+      EXPECT_GT(fs::exists(out / png) ? fs::file_size(out / png) : 0u, 1000u) << png;
+  }
+
   // Resume: nothing runs again; a point without its report.json runs again.
   const auto again = run_uwme_sim("sweep --config '" + file.string() + "' --out '" + out.string() + "'");
   ASSERT_EQ(again.status, 0) << again.err;
@@ -103,6 +132,7 @@ TEST(Sweep, SinglePointsMergeAndTheSlurmScript) {
   ASSERT_EQ(rows.size(), 5u);
   const int status = column(rows[0], "status");
   EXPECT_EQ(rows[1][static_cast<std::size_t>(status)], "missing");
+  EXPECT_EQ(rows[1].size(), rows[0].size()) << "a missing point's row has every column";
   EXPECT_EQ(rows[2][static_cast<std::size_t>(status)], "ok");
   EXPECT_EQ(rows[3][static_cast<std::size_t>(status)], "missing");
   const auto bad = run_uwme_sim(base + " --point 4");

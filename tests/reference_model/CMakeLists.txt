@@ -37,3 +37,8 @@ uwme_add_gtest(test_ref_criteria_harris
 uwme_add_gtest(test_ref_accelerator
   SOURCES test_accelerator.cpp
   LIBS ${UWME_REF_TEST_LIBS})
+
+# The resource model against thesis tables 6.11, 6.12, 6.14, 6.15 (numbers typed in).
+uwme_add_gtest(test_resources
+  SOURCES test_resources.cpp
+  LIBS ${UWME_REF_TEST_LIBS})

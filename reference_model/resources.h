@@ -1,0 +1,75 @@
+#pragma once
+// Resource model of the accelerator on the thesis' device (Altera Stratix EP1S25F672):
+// logic elements (LEs), DSP 9-bit multiplier elements and on-chip memory bits per block,
+// from the bit widths (tables 6.1, 6.5, 6.6; eq. 6.9/6.10) and the counts (N, PEs,
+// arrays) of the modelled design, calibrated on thesis tables 6.11, 6.12, 6.14, 6.15.
+// docs/resources.md: the formulas, the calibration and the model beside every thesis row.
+//
+// Two views of the memory bits (the LE and DSP figures are the same for both):
+//   - the thesis' datapath, the calibrated estimate (`blocks`, `total`): the corner
+//     detector's pixel line FIFOs (fig. 6.3) scaled as table 6.11, no window RAM (the PE
+//     array reads its three streams from the frame memories, table 6.15: 0 bits);
+//   - what our RTL stores (`rtl_memory_bits`): three window generators of two line FIFOs
+//     each (pixels, products, P) and the double-buffered window buffers of every array.
+#include <cstdint>
+
+#include "reference_model/array_kind.h"
+#include "reference_model/corner_detector.h"
+
+namespace uwme {
+
+struct ResourceInputs {
+  int width = 420;            // W (video.width)
+  int height = 288;           // H (video.height)
+  int n_points = 100;         // N (corner.n_points)
+  int p_bits = 34;            // P register width (corner.p_bits; table 6.12)
+  SpeMode spe_mode = SpeMode::Full;  // corner.spe
+  int corr_window = 15;       // n = 2α+1 (match.corr_window)
+  int search_window = 29;     // 2p+1 (match.search_window)
+  ArrayKind array = ArrayKind::Yang;  // match.array
+  int arrays = 1;             // K PE arrays, each with its PPE and max block (match.arrays)
+  // DSP 9-bit elements the fitter may use; multipliers beyond them go into LEs, the PE
+  // array's first (the thesis' 15×15 fit, table 6.15: 42 of 45). 0 = unlimited.
+  int dsp_elements_available = 80;
+};
+
+struct BlockResources {
+  std::int64_t le = 0;
+  std::int64_t dsp = 0;  // DSP 9-bit multiplier elements (8 per Stratix DSP block)
+  std::int64_t memory_bits = 0;
+};
+
+struct ResourceEstimate {
+  // The thesis' datapath (calibrated); pe_array and ppe are for all `arrays` arrays.
+  BlockResources corner_detector;  // Prewitt, products, a/b/c, P, NMS, line FIFOs (table 6.11)
+  BlockResources spe_array;        // N SPEs (table 6.12)
+  BlockResources pe_array;         // PEs (+ the AB1 Acc block, + array control) (table 6.14)
+  BlockResources ppe;              // PPE + max block (table 6.14)
+  BlockResources buffers;          // on-chip window buffers: none in the thesis' datapath
+  BlockResources total;            // table 6.15 "Total"
+  int multipliers_in_le = 0;       // multipliers the DSP budget pushed into LEs
+  int pes_per_array = 0;           // n (AB1) or (2p+1)−2α (Yang, AS1)
+  // What our RTL stores where it differs (systemc_modules/corner_detector, matcher.h).
+  struct {
+    std::int64_t corner_line_fifos = 0;  // 2 lines × W × (8 + 61 + P) bits
+    std::int64_t window_buffers = 0;     // 2 banks × (n² + (2p+1)²) × 8 bits per array
+    std::int64_t total = 0;              // memory bits of the RTL's datapath
+  } rtl_memory_bits;
+};
+
+// The EP1S25F672 (table 6.11 / 6.15, "Total available").
+struct DeviceCapacity {
+  const char* name;
+  std::int64_t le, dsp, memory_bits;
+};
+constexpr DeviceCapacity kEp1s25{"EP1S25F672", 25660, 80, 1944576};
+
+// Throws std::invalid_argument for inputs outside the modelled design (e.g. a search
+// window smaller than the correlation window).
+ResourceEstimate estimate_resources(const ResourceInputs& in);
+
+// DSP 9-bit elements of one Stratix multiplier of `bits`-wide operands (signed widths):
+// 9×9 mode 1, 18×18 mode 2, 36×36 mode 8 (tiled by 36×36 beyond).
+int dsp_elements_for_multiplier(int bits);
+
+}  // namespace uwme
