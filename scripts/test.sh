@@ -5,7 +5,8 @@
 # Usage: scripts/test.sh [--sanitize]
 #   --sanitize   build into build-sanitize/ with -DUWME_SANITIZE=ON (ASan + UBSan)
 # Environment: SYSTEMC_HOME, SYSTEMC_SOURCE, UWME_SYSTEMC=debian, UWME_CACHE_DIR,
-#   UWME_JOBS, UWME_BUILD_DIR (see docs/building.md).
+#   UWME_JOBS, UWME_BUILD_DIR (see docs/building.md); UWME_SLURM=0: do not start the
+#   single-node Slurm (scripts/slurm_local.sh) that test_sweep_slurm submits to.
 set -euo pipefail
 
 UWME_SCRIPT_NAME="test.sh"
@@ -34,6 +35,30 @@ if ((sanitize)); then
   # (-fno-sanitize-recover) and should say where.
   export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1}"
 fi
+
+# A single-node Slurm for test_sweep_slurm (seconds to start; stopped on exit). When it
+# cannot start, or UWME_SLURM=0, or not root, that one test is skipped and says why.
+start_slurm() {
+  if [[ "${UWME_SLURM:-1}" == 0 ]]; then
+    uwme_info "Slurm: not started (UWME_SLURM=0); test_sweep_slurm skips unless a controller answers"
+  elif [[ -n "${SLURM_CONF:-}" ]] || timeout 10 sinfo -h >/dev/null 2>&1; then
+    uwme_info "Slurm: a controller is configured (SLURM_CONF=${SLURM_CONF:-default}); not starting one"
+  elif bash "$UWME_ROOT/scripts/slurm_local.sh" status >/dev/null 2>&1; then
+    uwme_info "Slurm: scripts/slurm_local.sh's is already running; leaving it running"
+    eval "$(bash "$UWME_ROOT/scripts/slurm_local.sh" env)"
+  elif [[ "$(id -u)" != 0 ]]; then
+    uwme_info "Slurm: not started (needs root); test_sweep_slurm will be skipped"
+  else
+    local conf
+    trap 'bash "$UWME_ROOT/scripts/slurm_local.sh" stop || true' EXIT
+    if conf="$(bash "$UWME_ROOT/scripts/slurm_local.sh" start | tail -n 1)" && [[ -n "$conf" ]]; then
+      export SLURM_CONF="$conf"
+    else
+      uwme_info "Slurm: could not start (above); test_sweep_slurm will be skipped"
+    fi
+  fi
+}
+start_slurm
 
 uwme_info "running the tests in $build_dir"
 if ctest --test-dir "$build_dir" --output-on-failure -j "$(uwme_jobs)"; then

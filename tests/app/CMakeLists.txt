@@ -30,6 +30,14 @@ uwme_add_gtest(test_sweep SOURCES test_sweep.cpp cli_runner.cpp LIBS uwme_app TI
 target_compile_definitions(test_sweep PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
 add_dependencies(test_sweep uwme-sim)
 
+# `uwme-sim sweep --emit slurm` submitted to a real Slurm controller (the job array, then
+# --merge, against the same sweep run locally). Skipped (exit 77) when no controller
+# answers: scripts/slurm_local.sh start runs a single-node one; scripts/test.sh does.
+add_test(NAME test_sweep_slurm
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_slurm.sh $<TARGET_FILE:uwme-sim>
+          ${CMAKE_CURRENT_BINARY_DIR}/test_sweep_slurm ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_sweep_slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS slurm)
+
 # `uwme-sim eval`: the thesis' chapter-4 experiments, recomputed with OpenCV directly.
 uwme_add_gtest(test_eval SOURCES test_eval.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 300)
 target_compile_definitions(test_eval PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
