@@ -38,6 +38,9 @@ tb::ChipTestbenchConfig chip_config(const Config& cfg) {
   c.clocks.memory_hz = a.sdram.clock_hz;
   c.clocks.compute_hz = cfg.get_double("match.clock_mhz") * 1e6;
   c.clocks.pci_hz = a.pci.clock_hz;
+  c.video.lines_per_frame = cfg.get_i("video.lines_per_frame");
+  c.video.line_us = 1e6 / (cfg.get_double("video.fps") * c.video.lines_per_frame);
+  c.video.active_window_lines = cfg.get_i("video.active_lines");
   c.video.fault = tb::pal_fault_from_string(cfg.get_string("testbench.fault"));
   c.video.fault_frame = cfg.get_i("testbench.fault_frame");
   return c;
@@ -51,6 +54,25 @@ void check_chip_config(const Config& cfg, const std::function<void(const tb::Chi
                                   bpc));
   if (std::fabs(cfg.get_double("video.fps") - 25.0) > 1e-9)
     throw ConfigError("config key 'video.fps': the testbench is a PAL camera (25 frames/s, one field each)");
+  // The camera (testbench/pal_source.h): the image in the field's active window, the
+  // window in the field, the active line in the line.
+  const int height = cfg.get_i("video.height"), active = cfg.get_i("video.active_lines");
+  const int field_lines = cfg.get_i("video.lines_per_frame") / 2;
+  if (height > active)
+    throw ConfigError(fmt::format("config key 'video.height': {} lines do not fit the camera's active window of "
+                                  "video.active_lines = {}",
+                                  height, active));
+  // The window starts on field line 23 (pal_source.h) and one line follows it (the
+  // extra_line fault) in the shorter field.
+  if (active + 24 > field_lines)
+    throw ConfigError(fmt::format("config key 'video.active_lines': {} active lines and 24 of vertical blanking do not "
+                                  "fit a field of {} lines (video.lines_per_frame / 2)",
+                                  active, field_lines));
+  try {
+    tb::pal_timing(tb::chip_video_params(chip_config(cfg)));
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(fmt::format("config key 'video.width': {}", e.what()));
+  }
   try {
     check_board(chip_config(cfg));
   } catch (const std::invalid_argument& e) {

@@ -45,6 +45,13 @@ std::vector<KeySpec> make_table() {
       real_key("video.pixel_clock_mhz", "8", "MHz", 0.1, 200,
                "Sampling (pixel) clock; 8 MHz gives 512 samples per 64 µs PAL line, 420 active (table 6.7)."),
       real_key("video.fps", "25", "frames/s", 1, 1000, "Frame rate; the frame period is the accelerator's time budget."),
+      int_key("video.lines_per_frame", "625", "lines", 100, 10000,
+              "Camera lines per frame of two fields (PAL: 625); the line period is 1 / (fps · lines), 64 µs for PAL. "
+              "The accelerator takes field 1 of every frame (RTL and TLM testbench)."),
+      int_key("video.active_lines", "288", "lines", 1, 5000,
+              "Lines of a field's active window (PAL: 288); video.height of them are taken, every k-th when height = "
+              "active_lines / k (table 6.7's 144). E.g. 640×480: lines_per_frame 1050, active_lines 480, pixel clock "
+              "21 MHz."),
       bool_key("video.resize", "false",
                "Resize input frames of another size to video.width × video.height instead of rejecting them."),
       // --- corner detector (thesis 6.2.1) -------------------------------------------

@@ -10,6 +10,8 @@ video:                  # one PAL field per frame (thesis 6.3.2, table 6.7)
   height: 288
   pixel_clock_mhz: 8
   fps: 25
+  lines_per_frame: 625  # two fields; line period 1 / (fps · lines) = 64 µs
+  active_lines: 288     # a field's active window
   resize: false
 
 corner:                 # modified Tomasi–Kanade detector and SPE array (6.2.1)

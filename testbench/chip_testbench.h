@@ -77,7 +77,8 @@ HostDriverParams chip_host_params(const ChipTestbenchConfig& c, const Board& boa
   p.map.width = c.accelerator.width;
   p.map.height = c.accelerator.height;
   const sc_core::sc_time frame_period =
-      sc_core::sc_time(1.0 / c.clocks.pixel_hz, sc_core::SC_SEC) * (2.0 * samples_per_line * 312.5);
+      sc_core::sc_time(1.0 / c.clocks.pixel_hz, sc_core::SC_SEC) *
+      (static_cast<double>(samples_per_line) * c.video.lines_per_frame);
   p.watchdog = frame_period * c.watchdog_frames;
   p.stop_when_done = c.stop_when_done;
   return p;

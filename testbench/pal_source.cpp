@@ -56,15 +56,16 @@ PalTiming pal_timing(const PalSourceParams& p) {
         << p.clock_hz * 1e-6 << " MHz (front porch " << t.front_porch << ", at least 2 samples of sync)";
     require(t.h_active_start >= 2, msg.str());
   }
-  t.lines_field1 = 313;
-  t.lines_field2 = 312;
+  require(p.lines_per_frame >= 4, "lines_per_frame must be >= 4");
+  t.lines_field1 = (p.lines_per_frame + 1) / 2;
+  t.lines_field2 = p.lines_per_frame / 2;
   require(p.active_window_lines >= 1 && p.height <= p.active_window_lines,
           "height must be <= active_window_lines (" + std::to_string(p.active_window_lines) + ")");
   t.line_step = p.active_window_lines / p.height;
   require(p.first_active_line >= 1, "first_active_line must be >= 1 (line 0 carries vsync)");
   // One spare line after the window for the extra_line fault, in the shorter field.
   require(p.first_active_line + p.active_window_lines < t.lines_field2,
-          "the active window must end before the last line of a 312-line field");
+          "the active window must end before the last line of the shorter field");
   require(p.fields_per_image == 1 || p.fields_per_image == 2, "fields_per_image must be 1 or 2");
   t.fault_row = p.fault_row < 0 ? p.height / 2 : p.fault_row;
   require(t.fault_row < p.height, "fault_row must be < height");

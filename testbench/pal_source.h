@@ -29,6 +29,8 @@
 // ---- Field timing -----------------------------------------------------------------
 //   625 lines per frame = two fields of 312.5 lines; digitally the fields alternate
 //   field 1 (field_o = 0, "odd"):  313 lines;  field 2 (field_o = 1, "even"): 312 lines
+//   (lines_per_frame L: ⌈L/2⌉ and ⌊L/2⌋, for cameras other than PAL, e.g. 1050 lines of
+//   38.1 µs for 640×480 with active_window_lines = 480)
 //   (BT.656 convention for field_o). Mean 312.5 lines; two fields = 625 * 64 us = 40 ms
 //   exactly. Line 0 of a field carries vsync_o = 1 (one clock, together with that
 //   line's hsync pulse) and field_o changes on that same edge.
@@ -106,6 +108,7 @@ struct PalSourceParams {
   int height = 288;               // H: active lines per field (288, or 288 / k)
   double clock_hz = 8.0e6;        // pixel (sampling) clock, table 6.7
   double line_us = 64.0;          // PAL line period
+  int lines_per_frame = 625;      // two fields: field 1 ⌈L/2⌉ lines, field 2 ⌊L/2⌋ (PAL 313 + 312)
   double front_porch_us = 1.65;   // end of active video to the next hsync
   int first_active_line = 23;     // field line (0 = vsync line) of the active window start
   int active_window_lines = 288;  // lines of the active window

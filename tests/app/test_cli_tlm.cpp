@@ -5,6 +5,7 @@
 // — on generated sequences, on every window configuration of table 6.13, on the small
 // video format of table 6.7, with a host too slow for the board (dropped frames), and
 // with the AB1 / AS1 arrays and several lanes (match.array, match.arrays).
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -171,5 +172,31 @@ TEST(CliTlm, ArraysAndLanesGiveYangsPairsInEveryViewWithTheirOwnCycles) {
     } else {
       EXPECT_NEAR(static_cast<double>(lanes_cycles), static_cast<double>(one_array), 0.01 * one_array);
     }
+  }
+}
+
+// A camera other than PAL (video.lines_per_frame, video.active_lines): 640×480 with 200
+// points on two lanes and a 16-bit PCI (2 bytes per clock) fits the 40 ms period (docs/rtl_matcher.md,
+// "Lanes"), in both SystemC views alike; a frame taller than the camera's active window
+// is a config error naming the key, in both.
+TEST(CliTlm, A640x480CameraAndAFrameTallerThanTheActiveWindow) {
+  const std::string camera =
+      "--frames 3 --set video.width=640 --set video.height=480 --set video.resize=true "
+      "--set video.pixel_clock_mhz=21 --set video.lines_per_frame=1050 --set video.active_lines=480 "
+      "--set corner.n_points=200 --set match.arrays=2 --set pci.bytes_per_clock=2";
+  const fs::path tlm = expect_tlm_equals_rtl("vga", kDefault, camera);
+  const auto cells = uwme::test::read_csv_cells(tlm / "frames.csv");
+  ASSERT_EQ(cells[0][28], "budget_met");
+  for (std::size_t k = 1; k < cells.size(); ++k) EXPECT_EQ(cells[k][28], "1") << "frame " << k - 1;
+  const auto report = nlohmann::json::parse(uwme::test::read_text(tlm / "report.json"));
+  EXPECT_FALSE(report["resources"]["model"]["device"]["fits"].get<bool>()) << "more than the EP1S25 holds";
+  for (const char* model : {"tlm", "rtl"}) {
+    const fs::path out = uwme::test::fresh_dir("uwme_cli_tlm", std::string("tall_") + model);
+    const auto r = run_uwme_sim(std::string("run --quiet --frames 1 --model ") + model + " --input '" +
+                                kDefault.string() + "' --out '" + out.string() +
+                                "' --set video.width=640 --set video.height=480 --set video.resize=true");
+    EXPECT_EQ(r.status, 2) << model;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("'video.height'"), std::string::npos) << r.err;
   }
 }
