@@ -5,6 +5,7 @@ add_library(uwme_app
   input.cpp
   outputs.cpp
   params.cpp
+  plot_script.cpp
   quality.cpp
   run.cpp
   session.cpp

@@ -21,6 +21,7 @@
 #include "app/input.h"
 #include "app/outputs.h"
 #include "app/params.h"
+#include "app/plot_script.h"
 #include "app/quality.h"
 #include "app/run.h"
 #include "host_model/homography.h"
@@ -579,19 +580,6 @@ nlohmann::json summary_of(const SequenceResult& s) {
   return j;
 }
 
-// The plots, by scripts/plot_eval.py with Debian's matplotlib; a missing matplotlib
-// is said once and is not an error (as `sweep` does).
-void plot(const fs::path& out) {
-  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string cmd = fmt::format("'{}' '{}' '{}' 2>&1", python, UWME_PLOT_EVAL_SCRIPT, out.string());
-  std::FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return;
-  char buf[512];
-  std::string said;
-  while (std::fgets(buf, sizeof buf, p)) said += buf;
-  const int rc = ::pclose(p);
-  if (rc != 0 || !said.empty()) std::fprintf(stderr, "uwme-sim eval: plots: %s", said.empty() ? "failed\n" : said.c_str());
-}
 
 void print_summary(const SequenceResult& all, const fs::path& out) {
   std::printf("uwme-sim eval: %d frames, %lld frame pairs (consecutive frames), %.1f s -> %s\n", all.frames,
@@ -668,7 +656,7 @@ int eval_command(const Config& cfg, const EvalOptions& options) {
   report["all"] = summary_of(all);
   report["config"] = cfg.to_json();
   write_file_atomically(options.out / "eval.json", report.dump(2) + "\n");
-  plot(options.out);
+  run_plot_script(UWME_PLOT_EVAL_SCRIPT, options.out, "eval");  // scripts/plot_eval.py
   print_summary(all, options.out);
   return 0;
 }

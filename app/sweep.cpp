@@ -1,6 +1,7 @@
 #include "app/sweep.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -19,6 +20,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "app/config.h"
+#include "app/plot_script.h"
 #include "app/run.h"
 
 extern char** environ;
@@ -303,19 +305,6 @@ std::size_t write_sweep_csv(const SweepSpec& s, const fs::path& out, const std::
   return done;
 }
 
-// The plots, by scripts/plot_sweep.py with Debian's matplotlib; a missing matplotlib
-// is said once and is not an error.
-void plot(const fs::path& out) {
-  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string cmd = fmt::format("'{}' '{}' '{}' 2>&1", python, UWME_PLOT_SWEEP_SCRIPT, (out / "sweep.csv").string());
-  std::FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return;
-  char buf[512];
-  std::string said;
-  while (std::fgets(buf, sizeof buf, p)) said += buf;
-  const int rc = ::pclose(p);
-  if (rc != 0 || !said.empty()) std::fprintf(stderr, "uwme-sim sweep: plots: %s", said.empty() ? "failed\n" : said.c_str());
-}
 
 void write_slurm(const SweepSpec& s, const SweepOptions& o) {
   const fs::path script = o.out / "sweep.slurm";
@@ -381,13 +370,24 @@ int sweep_command(const SweepOptions& o) {
     std::size_t next = 0, finished = 0;
     int stop = 0;
     while (next < todo.size() || !running.empty()) {
-      if (!stop) stop = g_stop_signal.load();
+      if (!stop && (stop = g_stop_signal.load()) != 0) {
+        // The points running get the signal too (a terminal's Ctrl-C already sent it to
+        // the process group; a kill of this process alone did not): each writes its
+        // report.json with "interrupted": true and runs again on resume.
+        for (const auto& [child, point] : running) ::kill(child, stop);
+      }
       while (!stop && next < todo.size() && static_cast<int>(running.size()) < o.jobs) {
         const std::size_t i = todo[next++];
         running[spawn_point(s, i, o.out / "points" / point_name(static_cast<int>(i)))] = i;
       }
       int status = 0;
-      const pid_t pid = ::waitpid(-1, &status, 0);
+      // Polled, not blocking: the signal handler restarts a blocking waitpid (SA_RESTART),
+      // so a stop would wait for the next point to end.
+      const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+      if (pid == 0) {
+        ::usleep(20000);
+        continue;
+      }
       if (pid < 0) {
         if (errno == EINTR) continue;
         break;
@@ -399,7 +399,10 @@ int sweep_command(const SweepOptions& o) {
       ++finished;
       const fs::path dir = o.out / "points" / point_name(static_cast<int>(i));
       const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 && point_done(dir);
-      if (!ok && !(stop && WIFEXITED(status) && WEXITSTATUS(status) >= 128)) {
+      // A point stopped by the signal (before or after its handler was installed) is not
+      // a failure: it runs again on resume.
+      const bool stopped = stop && ((WIFEXITED(status) && WEXITSTATUS(status) >= 128) || WIFSIGNALED(status));
+      if (!ok && !stopped) {
         failed[i] = last_line(dir / "log.txt");
         std::fprintf(stderr, "uwme-sim sweep: point %zu failed: %s\n", i, failed[i].c_str());
       }
@@ -413,7 +416,7 @@ int sweep_command(const SweepOptions& o) {
     if (o.point >= 0) return failed.empty() ? 0 : 1;  // a Slurm task: --merge collects
   }
   const std::size_t done = write_sweep_csv(s, o.out, failed);
-  plot(o.out);
+  run_plot_script(UWME_PLOT_SWEEP_SCRIPT, o.out / "sweep.csv", "sweep");  // scripts/plot_sweep.py
   std::printf("%s\n", (o.out / "sweep.csv").string().c_str());
   if (done < s.points.size())
     std::fprintf(stderr, "uwme-sim sweep: %zu of %zu points done\n", done, s.points.size());

@@ -12,23 +12,23 @@ Ab1Array::Ab1Array(int corr_window, int search_window) : PeArray(corr_window, se
 }
 
 void Ab1Array::clear() {
-  v_ = i_ = t_ = 0;
+  scan_ = RowScan{};
   std::fill(c_.begin(), c_.end(), std::uint8_t{0});
   std::fill(psum_.begin(), psum_.end(), PartialSum{});
   std::fill(acc_.begin(), acc_.end(), PeSums{});
 }
 
 void Ab1Array::clock() {
-  if (t_ < n_) c_[static_cast<std::size_t>(t_)] = corr_[i_ * n_ + t_];  // PE t latches its pixel of row i
-  const std::uint32_t s = search_[(v_ + i_) * side_ + t_];
+  if (scan_.t < n_) c_[static_cast<std::size_t>(scan_.t)] = corr_[scan_.i * n_ + scan_.t];  // PE t latches its pixel of row i
+  const std::uint32_t s = search_[(scan_.v + scan_.i) * side_ + scan_.t];
   // The partial sums move one PE to the right; PE j adds its terms (fig. 6.8 a).
   for (int j = n_ - 1; j >= 0; --j) {
     PartialSum& out = psum_[static_cast<std::size_t>(j)];
     if (j > 0) {
       out = psum_[static_cast<std::size_t>(j - 1)];
     } else {
-      out.valid = t_ < k_;  // a new candidate column enters PE 0
-      out.u = static_cast<std::uint8_t>(t_);
+      out.valid = scan_.t < k_;  // a new candidate column enters PE 0
+      out.u = static_cast<std::uint8_t>(scan_.t);
       out.sums = PeSums{};
     }
     if (out.valid) out.sums.add(c_[static_cast<std::size_t>(j)], s);
@@ -37,17 +37,11 @@ void Ab1Array::clock() {
   const PartialSum& last = psum_[static_cast<std::size_t>(n_ - 1)];
   if (last.valid) {
     PeSums& acc = acc_[last.u];
-    if (i_ == 0) acc = PeSums{};
+    if (scan_.i == 0) acc = PeSums{};
     acc.add(last.sums);
-    if (i_ == n_ - 1) emit(last.u, v_, acc);
+    if (scan_.i == n_ - 1) emit(last.u, scan_.v, acc);
   }
-  if (++t_ == side_) {
-    t_ = 0;
-    if (++i_ == n_) {
-      i_ = 0;
-      ++v_;
-    }
-  }
+  scan_.next(side_, n_);
 }
 
 }  // namespace uwme::rtl

@@ -41,7 +41,7 @@ class Ab1Array final : public PeArray {
   void clear() override;
   void clock() override;
 
-  int v_ = 0, i_ = 0, t_ = 0;     // address generator: candidate row, window row, slot in the row
+  RowScan scan_;     // address generator: candidate row, window row, slot in the row
   std::vector<std::uint8_t> c_;   // PE j's correlation pixel
   std::vector<PartialSum> psum_;  // PE j's output register
   std::vector<PeSums> acc_;       // Acc block: one accumulator per candidate column

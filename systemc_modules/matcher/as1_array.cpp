@@ -11,19 +11,19 @@ As1Array::As1Array(int corr_window, int search_window) : PeArray(corr_window, se
 }
 
 void As1Array::clear() {
-  v_ = i_ = t_ = 0;
+  scan_ = RowScan{};
   std::fill(c_.begin(), c_.end(), CReg{});
   std::fill(pe_.begin(), pe_.end(), PeSums{});
 }
 
 void As1Array::clock() {
   CReg c_in;
-  if (t_ < n_) {
-    c_in.pix = corr_[i_ * n_ + t_];
+  if (scan_.t < n_) {
+    c_in.pix = corr_[scan_.i * n_ + scan_.t];
     c_in.valid = true;
-    c_in.last = (i_ == n_ - 1 && t_ == n_ - 1);
+    c_in.last = (scan_.i == n_ - 1 && scan_.t == n_ - 1);
   }
-  const std::uint32_t s = search_[(v_ + i_) * side_ + t_];
+  const std::uint32_t s = search_[(scan_.v + scan_.i) * side_ + scan_.t];
   for (int u = k_ - 1; u >= 1; --u) c_[static_cast<std::size_t>(u)] = c_[static_cast<std::size_t>(u - 1)];
   c_[0] = c_in;
   for (int u = 0; u < k_; ++u) {
@@ -32,17 +32,11 @@ void As1Array::clock() {
     PeSums& acc = pe_[static_cast<std::size_t>(u)];
     acc.add(c.pix, s);
     if (c.last) {
-      emit(u, v_, acc);
+      emit(u, scan_.v, acc);
       acc = PeSums{};
     }
   }
-  if (++t_ == side_) {
-    t_ = 0;
-    if (++i_ == n_) {
-      i_ = 0;
-      ++v_;
-    }
-  }
+  scan_.next(side_, n_);
 }
 
 }  // namespace uwme::rtl

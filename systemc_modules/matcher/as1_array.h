@@ -37,7 +37,7 @@ class As1Array final : public PeArray {
   void clear() override;
   void clock() override;
 
-  int v_ = 0, i_ = 0, t_ = 0;  // address generator: candidate row, window row, slot in the row
+  RowScan scan_;  // address generator: candidate row, window row, slot in the row
   std::vector<CReg> c_;
   std::vector<PeSums> pe_;
 };

@@ -55,6 +55,21 @@ struct ArrayResult {
   PointContext ctx;
 };
 
+// The slot counters of the two-port arrays (AB1, AS1): slot t of window row i of
+// candidate row v, rows of 2p+1 slots (every search pixel of row v+i once).
+struct RowScan {
+  int v = 0, i = 0, t = 0;
+  void next(int side, int n) {
+    if (++t == side) {
+      t = 0;
+      if (++i == n) {
+        i = 0;
+        ++v;
+      }
+    }
+  }
+};
+
 class PeArray {
  public:
   virtual ~PeArray() = default;
