@@ -71,7 +71,7 @@ void check_chip_config(const Config& cfg, const std::function<void(const tb::Chi
   try {
     tb::pal_timing(tb::chip_video_params(chip_config(cfg)));
   } catch (const std::invalid_argument& e) {
-    throw ConfigError(fmt::format("config key 'video.width': {}", e.what()));
+    throw ConfigError(fmt::format("config key 'video.pixel_clock_mhz': {}", e.what()));
   }
   try {
     check_board(chip_config(cfg));

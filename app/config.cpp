@@ -1,5 +1,6 @@
 #include "app/config.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -43,7 +44,9 @@ std::vector<KeySpec> make_table() {
       int_key("video.width", "420", "px", 16, 4096, "Active pixels per line (table 6.7: 630, 524, 420, 210)."),
       int_key("video.height", "288", "lines", 16, 4096, "Active lines per field (table 6.7: 288 or 144)."),
       real_key("video.pixel_clock_mhz", "8", "MHz", 0.1, 200,
-               "Sampling (pixel) clock; 8 MHz gives 512 samples per 64 µs PAL line, 420 active (table 6.7)."),
+               "Sampling (pixel) clock; 8 MHz gives 512 samples per 64 µs PAL line, 420 active (table 6.7). "
+               "Every model rejects a clock too low for the pixel rate: video.width active pixels, the 1.65 µs "
+               "front porch and 2 samples of sync must fit the line of 1 / (video.fps · video.lines_per_frame)."),
       real_key("video.fps", "25", "frames/s", 1, 1000, "Frame rate; the frame period is the accelerator's time budget."),
       int_key("video.lines_per_frame", "625", "lines", 100, 10000,
               "Camera lines per frame of two fields (PAL: 625); the line period is 1 / (fps · lines), 64 µs for PAL. "
@@ -298,7 +301,12 @@ void Config::load_yaml_text(const std::string& text, const std::string& origin) 
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(fmt::format("{}:{}: malformed YAML: {}", origin, e.mark.line + 1, e.msg));
+    // yaml-cpp marks an unclosed list or map at the end of the text, one past the last
+    // line of a file ending in a newline: name the last line instead.
+    const int lines = static_cast<int>(std::count(text.begin(), text.end(), '\n')) +
+                      (!text.empty() && text.back() != '\n' ? 1 : 0);
+    throw ConfigError(fmt::format("{}:{}: malformed YAML: {}", origin, std::max(1, std::min(e.mark.line + 1, lines)),
+                                  e.msg));
   }
   if (root.IsNull()) return;  // empty file: nothing to override
   if (!root.IsMap()) throw ConfigError(fmt::format("{}: expects a map of configuration keys", origin));

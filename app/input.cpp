@@ -1,6 +1,9 @@
 #include "app/input.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdio>
 
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
@@ -10,17 +13,73 @@ namespace uwme::app {
 
 namespace fs = std::filesystem;
 
-std::vector<fs::path> list_image_files(const fs::path& dir) {
+std::string frame_note(const FrameNotes& n) {
+  std::string s;
+  auto add = [&s](const std::string& what) { s += (s.empty() ? "" : "; ") + what; };
+  if (n.scaled_depth)
+    add(n.source_depth == CV_16U || n.source_depth == CV_16S ? "converted from 16-bit"
+        : n.source_depth == CV_32F || n.source_depth == CV_64F ? "converted from floating point"
+                                                               : "converted to 8-bit");
+  if (n.converted_colour) add("colour converted to grey");
+  if (n.resized) add("resized");
+  return s;
+}
+
+namespace {
+
+// cv::imread with what the decoder libraries print on stderr (libpng's "Read Error",
+// libjpeg's "Premature end of JPEG file") caught instead of printed, so a bad file is
+// the run's one error line. `diagnostics` gets the decoder's text, one line.
+cv::Mat read_image(const fs::path& file, std::string& diagnostics) {
+  std::fflush(stderr);
+  std::FILE* capture = std::tmpfile();
+  const int saved = capture ? ::dup(STDERR_FILENO) : -1;
+  const bool redirected = saved >= 0 && ::dup2(::fileno(capture), STDERR_FILENO) >= 0;
+  cv::Mat raw;
+  try {
+    raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception&) {
+    raw.release();
+  }
+  if (redirected) {
+    std::fflush(stderr);
+    ::dup2(saved, STDERR_FILENO);
+  }
+  if (saved >= 0) ::close(saved);
+  if (capture) {
+    std::rewind(capture);
+    char buf[512];
+    std::size_t got;
+    while ((got = std::fread(buf, 1, sizeof buf, capture)) > 0 && diagnostics.size() < 400)
+      diagnostics.append(buf, got);
+    std::fclose(capture);
+  }
+  for (char& c : diagnostics)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!diagnostics.empty() && diagnostics.back() == ' ') diagnostics.pop_back();
+  return raw;
+}
+
+}  // namespace
+
+namespace {
+
+bool has_image_extension(const fs::path& file) {
   static const std::vector<std::string> kImageExtensions = {".png", ".jpg", ".jpeg", ".tif", ".tiff", ".bmp",
                                                             ".pgm", ".ppm", ".pbm", ".pnm", ".webp", ".exr",
                                                             ".jp2", ".hdr", ".pfm", ".sr",  ".ras", ".pxm"};
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return std::find(kImageExtensions.begin(), kImageExtensions.end(), ext) != kImageExtensions.end();
+}
+
+}  // namespace
+
+std::vector<fs::path> list_image_files(const fs::path& dir) {
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(dir)) {
     if (!entry.is_regular_file()) continue;
-    std::string ext = entry.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (std::find(kImageExtensions.begin(), kImageExtensions.end(), ext) != kImageExtensions.end())
-      files.push_back(entry.path());
+    if (has_image_extension(entry.path())) files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
   return files;
@@ -33,6 +92,13 @@ FrameSource::FrameSource(const fs::path& path, cv::Size size, bool resize) : siz
     files_ = list_image_files(path);
     if (files_.empty()) throw InputError(fmt::format("{}: folder holds no image files", path.string()));
     size_hint_ = static_cast<int>(files_.size());
+    return;
+  }
+  if (has_image_extension(path)) {
+    // A single image is a one-frame sequence, read (and its errors reported) like a
+    // folder's frames, not probed as a video (FFmpeg would print its own complaints).
+    files_.push_back(path);
+    size_hint_ = 1;
     return;
   }
   video_path_ = path.string();
@@ -63,6 +129,7 @@ cv::Mat FrameSource::to_grey(const cv::Mat& raw, const std::string& what, FrameN
     img.convertTo(converted, CV_8U, scale);
     img = converted;
     local.scaled_depth = true;
+    local.source_depth = raw.depth();
   }
   if (img.channels() == 3 || img.channels() == 4) {
     cv::Mat grey;
@@ -96,13 +163,14 @@ std::optional<cv::Mat> FrameSource::next(FrameNotes* notes) {
   if (next_file_ >= files_.size()) return std::nullopt;
   const fs::path& file = files_[next_file_++];
   name_ = file.filename().string();
-  cv::Mat raw;
-  try {
-    raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception&) {
-    raw.release();
-  }
-  if (raw.empty()) throw InputError(fmt::format("{}: cannot read the image (unreadable or truncated)", file.string()));
+  std::string diagnostics;
+  const cv::Mat raw = read_image(file, diagnostics);
+  if (raw.empty())
+    throw InputError(fmt::format("{}: cannot read the image (unreadable or truncated{})", file.string(),
+                                 diagnostics.empty() ? "" : ": " + diagnostics));
+  // libjpeg decodes a cut file with grey fill and only a warning: still a truncated image.
+  if (diagnostics.find("Premature end") != std::string::npos || diagnostics.find("Corrupt") != std::string::npos)
+    throw InputError(fmt::format("{}: cannot read the image (truncated: {})", file.string(), diagnostics));
   return to_grey(raw, file.string(), notes);
 }
 

@@ -25,7 +25,13 @@ struct FrameNotes {
   bool converted_colour = false;
   bool scaled_depth = false;
   bool resized = false;
+  int source_depth = CV_8U;  // the file's pixel depth (CV_16U, CV_32F, ...) when scaled_depth
 };
+
+// What was done to a frame to make it 8-bit grey of the configured size, for the
+// `status` column ("converted from 16-bit; colour to grey; resized"); "" if nothing.
+// Never holds a comma (frames.csv has no quoting).
+std::string frame_note(const FrameNotes& notes);
 
 class FrameSource {
  public:

@@ -116,6 +116,13 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
     totals_.match_points += acc.corners;
     ++totals_.matched_frames;
   }
+  // What the frame's status word does not say: the input's conversions and a frame
+  // without corners (flat or saturated), e.g. "ok (converted from 16-bit)",
+  // "few_pairs (no corners)". report.json counts the status words alone.
+  const std::string base_status = row.status;
+  std::string note = frame_note(notes);
+  if (!acc.dropped && acc.corners == 0) note += (note.empty() ? "" : "; ") + std::string("no corners");
+  if (!note.empty()) row.status += " (" + note + ")";
   row.corner_cycles = timing.corner_cycles;
   row.match_cycles = timing.match_cycles;
   row.pci_us = timing.pci_us;
@@ -139,7 +146,7 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
   totals_.pci_us += timing.pci_us;
   totals_.frame_us_sum += timing.frame_us;
   totals_.frame_us_max = std::max(totals_.frame_us_max, timing.frame_us);
-  totals_.status[row.status]++;
+  totals_.status[base_status]++;
 }
 
 void RunSession::write_viz(int k, const cv::Mat& image, const AcceleratorOutput& acc,

@@ -30,6 +30,15 @@ uwme_add_gtest(test_sweep SOURCES test_sweep.cpp cli_runner.cpp LIBS uwme_app TI
 target_compile_definitions(test_sweep PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
 add_dependencies(test_sweep uwme-sim)
 
+# Bad input, bad configuration and interruption, for every model the build has: exit
+# status 2 with one line naming the culprit, 130/143 with complete outputs, sweep resume.
+uwme_add_gtest(test_cli_errors SOURCES test_cli_errors.cpp cli_runner.cpp LIBS uwme_app uwme_stimuli TIMEOUT 900)
+target_compile_definitions(test_cli_errors PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
+if(UWME_WITH_SYSTEMC)
+  target_compile_definitions(test_cli_errors PRIVATE UWME_TEST_WITH_SYSTEMC=1)
+endif()
+add_dependencies(test_cli_errors uwme-sim)
+
 # `uwme-sim sweep --emit slurm` submitted to a real Slurm controller (the job array, then
 # --merge, against the same sweep run locally). Skipped (exit 77) when no controller
 # answers: scripts/slurm_local.sh start runs a single-node one; scripts/test.sh does.
