@@ -249,11 +249,8 @@ TEST(CliErrors, PixelClockTooLowForThePixelRate) {
       const fs::path out = dir_for(std::string("slow_clock_") + mhz + "_" + m);
       const CliResult r = run(m, sequence(), out, std::string("--frames 2 --set video.pixel_clock_mhz=") + mhz);
       EXPECT_EQ(r.status, 2) << m << " " << mhz;
-      // The reference model names the clock; the RTL/TLM testbench's camera the width
-      // that does not fit (app/chip_run.cpp).
-      const bool names_key = r.err.find("config key 'video.pixel_clock_mhz'") != std::string::npos ||
-                             r.err.find("config key 'video.width'") != std::string::npos;
-      EXPECT_TRUE(names_key) << m << ": " << r.err;
+      // Every model names the clock (the RTL/TLM testbench's camera: app/chip_run.cpp).
+      EXPECT_NE(r.err.find("config key 'video.pixel_clock_mhz'"), std::string::npos) << m << ": " << r.err;
       expect_one_line_naming(r, {"420", std::string(mhz) + " MHz"}, m);
       EXPECT_FALSE(fs::exists(out / "frames.csv")) << m;
     }
