@@ -130,6 +130,7 @@ tb::HostDriver::FrameDone ChipRun::frame_done() {
     AcceleratorOutput acc;
     acc.corners = static_cast<int>(m.corners);
     acc.dropped = f.dropped;
+    if (f.dropped) acc.drop_reason = m.drop_reason;
     for (const tb::ReceivedPair& p : f.pairs) acc.pairs.push_back({p.point, p.cx, p.cy, p.rx, p.ry, p.score});
     FrameTimingRow t;
     t.corner_cycles = static_cast<long long>(m.corner_cycles);

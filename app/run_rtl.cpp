@@ -88,6 +88,11 @@ void register_rtl_model() {
 
     const auto& monitors = bench.accelerator.board.monitors();
     stages = run.stages(monitors, bench.accelerator.board.corner_latency_cycles(), "simulation (RTL model)");
+    // Why each dropped frame was dropped (frames.csv's status says only "dropped").
+    nlohmann::json dropped = nlohmann::json::array();
+    for (const auto& [k, m] : monitors)
+      if (m.frame >= 0 && m.dropped) dropped.push_back({{"frame", k}, {"reason", m.drop_reason}});
+    extra["dropped"] = dropped;
     nlohmann::json memories = nlohmann::json::object();
     const rtl::Sdram* mems[] = {&bench.accelerator.frame_memory0, &bench.accelerator.frame_memory1,
                                 &bench.accelerator.reference_memory};

@@ -122,6 +122,7 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
   const std::string base_status = row.status;
   std::string note = frame_note(notes);
   if (!acc.dropped && acc.corners == 0) note += (note.empty() ? "" : "; ") + std::string("no corners");
+  if (acc.dropped && !acc.drop_reason.empty()) note = acc.drop_reason + (note.empty() ? "" : "; ") + note;
   if (!note.empty()) row.status += " (" + note + ")";
   row.corner_cycles = timing.corner_cycles;
   row.match_cycles = timing.match_cycles;

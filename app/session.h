@@ -36,6 +36,7 @@ struct AcceleratorOutput {
   int corners = 0;
   std::vector<host::AcceleratorPair> pairs;  // kept pairs, point order
   bool dropped = false;                      // no results: status dropped
+  std::string drop_reason;                   // why (the board's words, no comma): "video timing (…)"
 };
 
 // The reference for the next frame, as the host sends it.

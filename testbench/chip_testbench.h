@@ -88,6 +88,10 @@ HostDriverParams chip_host_params(const ChipTestbenchConfig& c, const Board& boa
 // the host is told so).
 bool take_frame(bool end_requested, HostDriver& host, const std::function<bool(cv::Mat&)>& next, cv::Mat& frame);
 
+// The block that holds frame k, from the board's monitors (the watchdog's message):
+// "tb.accelerator.matcher (points started, no last result)", ...
+std::string where_is_frame(const PalSource& video, rtl::Accelerator& accelerator, int k);
+
 class ChipTestbench : public sc_core::sc_module {
  public:
   using NextFrame = std::function<bool(cv::Mat& frame)>;          // false: end of the stream

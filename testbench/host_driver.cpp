@@ -78,9 +78,10 @@ void HostDriver::run() {
     if (done_frames_i.read() == static_cast<std::uint32_t>(frames_out_)) {
       if (stream_ended_ && frames_out_ >= frames_in_) break;
       if (sc_core::sc_time_stamp() - waited_from >= watchdog) {
-        error_ = fmt::format("simulation stalled: no frame finished in {:.0f} ms of simulated time (frame {} is in the "
-                             "board, {} entered)",
-                             watchdog.to_seconds() * 1e3, frames_out_, frames_in_);
+        const std::string where = stuck_probe_ ? stuck_probe_(frames_out_) : std::string("the board");
+        error_ = fmt::format("simulation stalled: frame {} stuck in {}: no frame finished in {:.0f} ms of simulated "
+                             "time ({} of {} entered frames done)",
+                             frames_out_, where, watchdog.to_seconds() * 1e3, frames_out_, frames_in_);
         break;
       }
       continue;  // the stream ended; frames are still in the board

@@ -89,6 +89,9 @@ class HostDriver : public sc_core::sc_module {
   int frames_out() const { return frames_out_; }
   const std::vector<HostInterval>& intervals() const { return intervals_; }
   const std::string& error() const { return error_; }  // watchdog / protocol error, empty if none
+  // Names the block that holds frame k (the watchdog's message), e.g.
+  // "tb.accelerator.matcher (points started, no last result)".
+  void set_stuck_probe(std::function<std::string(int frame)> probe) { stuck_probe_ = std::move(probe); }
   bool done() const { return done_; }
   const sc_core::sc_event& done_event() const { return done_event_; }
 
@@ -101,6 +104,7 @@ class HostDriver : public sc_core::sc_module {
   HostDriverParams params_;
   FrameDone frame_done_;
   MonitorProbe monitor_;
+  std::function<std::string(int)> stuck_probe_;
   int frames_in_ = 0, frames_out_ = 0;
   bool stream_ended_ = false, done_ = false;
   std::string error_;

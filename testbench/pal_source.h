@@ -81,6 +81,8 @@
 //                  the next line of the active grid (first_active_line + H * step, a
 //                  line of bottom blanking otherwise) repeats the last row. Field
 //                  length unchanged. Signature: H + 1 active lines, (H + 1) * W pixels.
+//   The accelerator finds each by its signature (the corner detector's and the frame
+//   grabber's timing checks, corner_detector.h) and drops that frame (docs/architecture.md).
 #pragma once
 
 #include <cstdint>

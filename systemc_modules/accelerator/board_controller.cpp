@@ -59,10 +59,12 @@ void BoardController::start_of_simulation() {
     wake_fc_ |= *e;
   wake_pci_idle_ |= cmd_toggle_i.value_changed_event();
   wake_pci_idle_ |= results_toggle.value_changed_event();
+  wake_pci_idle_ |= retract_toggle.value_changed_event();
   for (const sc_core::sc_event* e :
        {&down_valid_i.value_changed_event(), &up_ready_i.value_changed_event(), &dma_done_i.value_changed_event(),
         &down_rptr_gray.value_changed_event(), &up_wptr_gray.value_changed_event(),
-        &cmd_toggle_i.value_changed_event(), &results_toggle.value_changed_event()})
+        &cmd_toggle_i.value_changed_event(), &results_toggle.value_changed_event(),
+        &retract_toggle.value_changed_event()})
     wake_pci_word_ |= *e;
 }
 
@@ -74,7 +76,15 @@ void BoardController::on_pixel() {
     pixel_wake_only_ = false;
     return;
   }
-  const bool vs = vsync_i.read(), valid = corner_valid_i.read(), done = field_done_i.read();
+  const bool vs = vsync_i.read(), valid = corner_valid_i.read();
+  // A late status word is for the field whose list has gone: no list of its own.
+  const bool late = field_done_i.read() && field_late(corner_count_i.read());
+  const bool done = field_done_i.read() && !late;
+  if (late) {
+    retract_reg_frame_ = fields_ - 1;
+    retract_reg_status_ = corner_count_i.read();
+    retract_toggle.write(!retract_toggle.read());
+  }
   const bool active = active_i.read();
   const double t_pix = pclk_period_us_;
   if (vs) vsync_us_ = now_us();
@@ -96,10 +106,13 @@ void BoardController::on_pixel() {
       SC_REPORT_ERROR("uwme/rtl/board", "corner list longer than the corner-list RAM (board max_points)");
   }
   if (done) {
-    list_reg_lost_ = list_lost_;
+    // A broken field (the detector's timing checks) comes as a status word, no list.
+    const std::uint32_t count = corner_count_i.read();
+    list_reg_status_ = field_broken(count) ? count : 0;
+    list_reg_lost_ = list_lost_ || list_reg_status_ != 0;
     list_open_ = false;
     list_reg_bank_ = list_bank_;
-    list_reg_count_ = corner_count_i.read();
+    list_reg_count_ = list_reg_status_ != 0 ? 0 : count;
     list_reg_frame_ = fields_++;
     FrameMonitor& mon = monitors_[list_reg_frame_];
     mon.frame = list_reg_frame_;
@@ -112,7 +125,7 @@ void BoardController::on_pixel() {
     // Pixel clocks from the edge that took the field's last pixel to the one that saw field_done.
     if (t_pix > 0) mon.corner_cycles = static_cast<std::uint64_t>(std::llround((mon.corner_end_us - last_pixel_us_) / t_pix));
     list_toggle.write(!list_toggle.read());
-    if (!list_reg_lost_) {
+    if (!list_reg_lost_) {  // (a broken field's partial list is discarded: no bank used)
       ++lists_written_;
       list_bank_ ^= 1;
     }
@@ -168,6 +181,8 @@ void BoardController::on_memory() {
     info.bank = list_reg_bank_;
     info.count = list_reg_count_;
     info.list_lost = list_reg_lost_;
+    // grabbed_ holds at most this field's entry: the grabber's frame_ready comes within
+    // a microsecond of the field's last pixel, before the list, and a field before the next.
     if (!grabbed_.empty()) {
       info.memory = grabbed_.front().memory;
       info.grabbed = grabbed_.front().ok;
@@ -178,7 +193,10 @@ void BoardController::on_memory() {
       info.grabbed = false;
       info.drop_reason = "field not completely stored (video timing)";
     }
-    if (info.list_lost && info.grabbed) {  // (a frame memory still in use is the first reason)
+    if (list_reg_status_ != 0) {  // the detector found the field broken: the first reason
+      info.grabbed = false;  // (a stored field's memory goes back to the grabber unmatched)
+      info.drop_reason = "video timing (" + describe_field_status(list_reg_status_) + ")";
+    } else if (info.list_lost && info.grabbed) {  // (a frame memory still in use is the first reason)
       info.grabbed = false;
       info.drop_reason = "corner-list RAM full (accelerator behind)";
     }
@@ -443,6 +461,12 @@ void BoardController::on_pci() {
     return;
   }
   results_sync_.clock(results_toggle.read());
+  retract_sync_.clock(retract_toggle.read());
+  if (retract_sync_.value() != retract_seen_) {  // reported dropped at its interrupt
+    retract_seen_ = retract_sync_.value();
+    retracted_frame_ = retract_reg_frame_;
+    retracted_status_ = retract_reg_status_;
+  }
   down_rptr_sync_.clock(down_rptr_gray.read());
   up_wptr_sync_.clock(up_wptr_gray.read());
   if (dma_start_) {  // start_o is a one-clock pulse
@@ -525,8 +549,16 @@ void BoardController::on_pci() {
         mon.pci_clocks += static_cast<std::uint64_t>(std::llround((t1 - dma_t0_) / pci_period_us_));
         mon.image_up_start_us = dma_t0_;
         mon.image_up_end_us = t1;
-        done_dropped_o.write(false);
-        done_pairs_o.write(pci_pairs_);
+        // A frame found broken after its list went (an extra line) was processed all the
+        // same (its memory and list are freed as usual) but is reported dropped.
+        const bool late_drop = pci_frame_ == retracted_frame_;
+        if (late_drop) {
+          mon.dropped = true;
+          mon.drop_reason = "video timing (" + describe_field_status(retracted_status_) + ")";
+          mon.pairs = 0;
+        }
+        done_dropped_o.write(late_drop);
+        done_pairs_o.write(late_drop ? 0 : pci_pairs_);
         done_frames_o.write(++done_frames_);
         break;
       }
@@ -583,7 +615,8 @@ void BoardController::on_pci() {
   up_rptr_gray.write(to_gray(up_fifo_.rptr()));
   up_bursts_gray.write(to_gray(up_popped_ / static_cast<std::uint32_t>(params_.burst_words)));
 
-  const bool settled = results_sync_.settled(results_toggle.read()) && down_rptr_sync_.settled(down_rptr_gray.read()) &&
+  const bool settled = results_sync_.settled(results_toggle.read()) && retract_sync_.settled(retract_toggle.read()) &&
+                       down_rptr_sync_.settled(down_rptr_gray.read()) &&
                        up_wptr_sync_.settled(up_wptr_gray.read());
   if (settled && job_ == PciJob::None && jobs_.empty() && !dma_running_ && !dma_start_) {
     p_wake_only_ = true;

@@ -29,8 +29,12 @@
 // writes into it) until its image is up, and its corner-list bank until the list has been
 // streamed (the memory side counts released banks back to the pixel side, Gray-coded).
 // A frame whose frame memory or corner-list bank was still in use when its field came
-// (the accelerator is behind), or whose field the grabber did not complete, is dropped:
-// status registers say why, no matching, no image.
+// (the accelerator is behind), whose field the grabber did not complete, or whose field
+// the corner detector found broken (video timing: its status word instead of a list,
+// one per field the source started) is dropped: status registers say why, no matching,
+// no image; a stored broken field's memory goes straight back to the grabber. A late
+// status word (an extra line after the list was out) reaches the PCI side, which reports
+// that frame dropped at its interrupt although it was matched and uploaded.
 //
 // Sleeping: each of the four processes sleeps while nothing can happen in its domain
 // and releases its gated clock; the memory side is woken by the PCI side once per
@@ -62,6 +66,7 @@
 #include "systemc_modules/address_generator/address_generator.h"
 #include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
+#include "systemc_modules/corner_detector/corner_detector.h"
 #include "systemc_modules/matcher/matcher.h"
 
 namespace uwme::rtl {
@@ -172,6 +177,7 @@ class BoardController : public sc_core::sc_module {
   sc_core::sc_signal<bool> match_toggle{"match_toggle"};      // fc -> memory
   sc_core::sc_signal<bool> ref_toggle{"ref_toggle"};          // PCI -> memory: reference k complete on PCI
   sc_core::sc_signal<bool> results_toggle{"results_toggle"};  // memory -> PCI
+  sc_core::sc_signal<bool> retract_toggle{"retract_toggle"};  // pixel -> PCI: a late broken-field status
   sc_core::sc_signal<bool> image_toggle{"image_toggle"};      // PCI -> memory: upload the image
   sc_core::sc_signal<std::uint32_t> down_wptr_gray{"down_wptr_gray"}, down_rptr_gray{"down_rptr_gray"};
   sc_core::sc_signal<std::uint32_t> up_wptr_gray{"up_wptr_gray"}, up_rptr_gray{"up_rptr_gray"};
@@ -255,6 +261,9 @@ class BoardController : public sc_core::sc_module {
   int list_reg_bank_ = 0, list_reg_frame_ = 0;
   std::uint32_t list_reg_count_ = 0;
   bool list_reg_lost_ = false;
+  std::uint32_t list_reg_status_ = 0;    // broken-field status word (corner_detector.h), 0: a list
+  int retract_reg_frame_ = -1;           // quasi-static, with retract_toggle
+  std::uint32_t retract_reg_status_ = 0;
   std::uint32_t lists_written_ = 0;      // lists stored in a bank (pixel side)
   Synchroniser<std::uint32_t> released_sync_;
   bool list_open_ = false, list_lost_ = false;
@@ -303,7 +312,10 @@ class BoardController : public sc_core::sc_module {
 
   // PCI domain.
   CdcFifo down_fifo_, up_fifo_;
-  Synchroniser<bool> cmd_sync_, results_sync_;
+  Synchroniser<bool> cmd_sync_, results_sync_, retract_sync_;
+  bool retract_seen_ = false;
+  int retracted_frame_ = -1;             // reported dropped at its interrupt (late status word)
+  std::uint32_t retracted_status_ = 0;
   Synchroniser<std::uint32_t> down_rptr_sync_, up_wptr_sync_;
   bool cmd_seen_ = false, results_seen_ = false;
   std::deque<PciJob> jobs_;

@@ -94,7 +94,8 @@ void CornerDetector::start_field() {
   in_x_ = 0;
   in_y_ = 0;
   pixels_ = 0;
-  line_warned_ = false;
+  hsyncs_since_row_ = 0;
+  row_gap_ = 0;
   for (auto& e : hi_) e = SpeEntry{};
   for (auto& e : lo_) e = SpeEntry{};
   for (auto& e : link_) e = SpeEntry{};
@@ -108,6 +109,12 @@ void CornerDetector::start_field() {
   state_ = State::Active;
 }
 
+void CornerDetector::break_field(FieldFault fault, std::uint32_t row) {
+  // The first fault names the field; the rest of it is ignored until the next vsync.
+  if (broken_ == 0) broken_ = field_status(fault, row);
+  state_ = State::WaitField;
+}
+
 void CornerDetector::on_clock() {
   ++activations_;
   if (wake_only_) {  // an input changed at edge t (registered source): edge t + 1 samples it
@@ -119,18 +126,42 @@ void CornerDetector::on_clock() {
   const bool hsync = hsync_i.read();
   const bool active = active_i.read();
 
-  if (vsync) {
+  bool emitting = false;
+  // A real vsync comes with its line's hsync (pal_source.h); a lone one is a glitch.
+  if (vsync && hsync) {
     if (state_ == State::Drain || state_ == State::Readout)
       SC_REPORT_ERROR(kMsgType, "vsync before the previous field's corners were emitted; field dropped");
     else if (state_ == State::Active && pixels_ != 0)
-      SC_REPORT_WARNING(kMsgType, "vsync in the middle of a field; field dropped");
+      break_field(FieldFault::short_field, in_y_);
+    if (broken_ != 0) {  // the abandoned field's one field_done_o, with its status word
+      set_outputs(false, 0, 0, false, true, broken_);
+      emitting = true;
+      broken_ = 0;
+      ++fields_broken_;
+    }
+    list_out_ = false;
     start_field();
-  } else if (hsync && state_ == State::Active && in_x_ != 0 && !line_warned_) {
-    SC_REPORT_WARNING(kMsgType, "hsync in the middle of a line: active pixels per line differ from W");
-    line_warned_ = true;
+  } else if (state_ == State::Active && pixels_ != 0) {
+    if (vsync) break_field(FieldFault::vsync_glitch, in_y_);
+    else if (hsync && in_x_ != 0) break_field(FieldFault::short_line, in_y_);
+  } else if ((state_ == State::Drain || state_ == State::Readout) && active) {
+    break_field(FieldFault::extra_line, static_cast<std::uint32_t>(h_));
+  } else if (state_ == State::WaitField && list_out_ && active) {  // too late to hold the list back
+    set_outputs(false, 0, 0, false, true, field_status(FieldFault::extra_line, static_cast<std::uint32_t>(h_)) | kFieldLate);
+    emitting = true;
+    list_out_ = false;
+    ++fields_broken_;
+  }
+  if (state_ == State::Active) {
+    if (hsync && hsyncs_since_row_ < 0xFFFFu) ++hsyncs_since_row_;
+    if (active && in_x_ == 0 && in_y_ > 0) {  // a row starts: as many hsyncs before it as before row 1
+      if (hsyncs_since_row_ == 0 || (row_gap_ != 0 && hsyncs_since_row_ < row_gap_))
+        break_field(FieldFault::missing_hsync, in_y_);
+      else if (row_gap_ == 0)
+        row_gap_ = hsyncs_since_row_;
+    }
   }
 
-  bool emitting = false;
   switch (state_) {
     case State::WaitField:
       break;
@@ -146,6 +177,7 @@ void CornerDetector::on_clock() {
         if (++in_x_ == w_) {
           in_x_ = 0;
           ++in_y_;
+          hsyncs_since_row_ = 0;
         }
         if (++pixels_ == static_cast<std::uint32_t>(w_) * static_cast<std::uint32_t>(h_)) {
           state_ = State::Drain;
@@ -207,6 +239,7 @@ void CornerDetector::on_clock() {
         latency_min_ = cur_lat_min_;
         latency_max_ = cur_lat_max_;
         state_ = State::WaitField;
+        list_out_ = true;
       }
       break;
     }
@@ -223,13 +256,15 @@ void CornerDetector::sleep_if_idle(bool vsync, bool hsync, bool active) {
   // Drain and Readout step on every clock.
   if (out_valid_ || out_last_ || out_done_ || vsync) return;
   if (state_ != State::WaitField && !(state_ == State::Active && !active)) return;
-  // Mid-line an hsync raises the line-length warning (once per field).
-  const bool hsync_matters = state_ == State::Active && in_x_ != 0 && !line_warned_;
+  // In a field every hsync matters to the line checks.
+  const bool hsync_matters = state_ == State::Active;
   if (hsync_matters && hsync) return;
   wake_only_ = true;
   clk_demand_.set(false);
-  if (state_ == State::WaitField)  // active_i is ignored until a field starts
+  if (state_ == State::WaitField && !list_out_)  // active_i is ignored until a field starts
     next_trigger(vsync_i.value_changed_event());
+  else if (state_ == State::WaitField)  // after the list, active video is an extra line
+    next_trigger(wake_field_);
   else if (!hsync_matters)
     next_trigger(wake_field_);
   else
@@ -262,7 +297,10 @@ void CornerDetector::step_pipeline(const Pix& in) {
   {
     const auto& win = wg3_.win;
     const Tag& c = win[1][1].t;
-    const bool valid = c.x >= 3 && c.x <= w - 4 && c.y >= 3 && c.y <= h - 4 && c.field == win[2][2].t.field;
+    // c.field == field_: an abandoned (broken) field leaves its elements in the pipeline
+    // (no drain); they must not become candidates of the next one.
+    const bool valid = c.x >= 3 && c.x <= w - 4 && c.y >= 3 && c.y <= h - 4 && c.field == win[2][2].t.field &&
+                       c.field == field_;
     compare_r_.t = c;
     compare_r_.t.valid = valid;
     compare_r_.t.birth = win[0][0].t.birth;

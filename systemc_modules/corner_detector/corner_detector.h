@@ -26,12 +26,29 @@
 // starts a field; a vsync before the read-out of the previous field is complete is an
 // error (SC_REPORT_ERROR): that field's list is dropped and the new field starts.
 //
+// Video timing checks (SPEC §9 testbench.fault, pal_source.h): only a vsync together
+// with its line's hsync starts a field. A field is broken when, in it,
+//   an hsync comes in the middle of a row (short line: fewer than W pixels),
+//   a row's first pixel comes after fewer hsyncs since the previous row than row 1 did
+//   after row 0 (missing hsync; the rows are every line_step-th line),
+//   a vsync without hsync comes during active video (vsync glitch),
+//   the next field's vsync comes before W·H pixels (short field), or
+//   active video comes in the drain / read-out, after W·H pixels (extra line).
+// The first fault found abandons the field (its list is not read out, or no further;
+// the detector waits for the next field), and the vsync that starts the next field
+// pulses field_done_o with no entries and corner_count_o = a broken-field status word
+// (kFieldBroken | kind << 24 | row, describe_field_status()): every field started
+// gets exactly one field_done_o, so the board counts frames as the source sent them.
+// An extra line that comes after the list is out (a short list, or rows every other
+// line) gets a late status word (| kFieldLate) at its first pixel, a second
+// field_done_o for that field: the board then reports the frame dropped.
+//
 // Sleeping (params.sleep_when_idle): the pipeline steps only on clock enables (active_i)
 // and in the drain / read-out, so on an edge that samples no active pixel, no vsync, and
 // (mid-line only) no hsync, with the outputs already low, the next edge does nothing
 // unless one of those inputs changes. The process then stops listening to the clock
 // (releasing its demand on a GatedClock, docs/clocks.md) and waits for vsync_i, for
-// active_i in a field, for hsync_i in the middle of a line (its warning). The sources
+// active_i in a field, for hsync_i in a field (the line checks). The sources
 // are registered: a change at edge t wakes the process in a later delta of t, and it
 // resumes with edge t + 1, the edge that samples the change, as if clocked throughout.
 // In WaitField (vertical blanking, fields without an image) it waits for vsync_i alone.
@@ -46,6 +63,32 @@
 #include "systemc_modules/common/sc_compat.h"
 
 namespace uwme::rtl {
+
+// Broken-field status word on corner_count_o (with field_done_o, no entries).
+enum class FieldFault : std::uint8_t { none, short_line, missing_hsync, vsync_glitch, short_field, extra_line };
+constexpr std::uint32_t kFieldBroken = 0x80000000u;
+// With kFieldBroken: the field whose list has already gone out (an extra line after it).
+constexpr std::uint32_t kFieldLate = 0x40000000u;
+constexpr std::uint32_t field_status(FieldFault fault, std::uint32_t row) {
+  return kFieldBroken | (static_cast<std::uint32_t>(fault) << 24) | (row & 0xFFFFu);
+}
+constexpr bool field_broken(std::uint32_t count) { return (count & kFieldBroken) != 0; }
+constexpr FieldFault field_fault(std::uint32_t status) { return static_cast<FieldFault>((status >> 24) & 0x3Fu); }
+constexpr bool field_late(std::uint32_t count) { return field_broken(count) && (count & kFieldLate) != 0; }
+constexpr std::uint32_t field_fault_row(std::uint32_t status) { return status & 0xFFFFu; }
+// "short line at row 144", ... (the board's drop reason).
+inline std::string describe_field_status(std::uint32_t status) {
+  const std::string row = std::to_string(field_fault_row(status));
+  switch (field_fault(status)) {
+    case FieldFault::short_line: return "short line at row " + row;
+    case FieldFault::missing_hsync: return "missing hsync before row " + row;
+    case FieldFault::vsync_glitch: return "vsync glitch at row " + row;
+    case FieldFault::short_field: return "short field, vsync at row " + row;
+    case FieldFault::extra_line: return "extra line after row " + std::to_string(field_fault_row(status) - 1);
+    case FieldFault::none: break;
+  }
+  return "broken field";
+}
 
 struct CornerDetectorParams {
   int width = 420;   // W, active pixels per line (8 ≤ W ≤ 65535)
@@ -103,6 +146,8 @@ class CornerDetector : public sc_core::sc_module {
   // Clocks from the last COMPARE write to the field_done_o pulse (SPE settle + read-out).
   std::uint32_t readout_cycles() const { return readout_cycles_; }
   std::uint64_t fields_done() const { return fields_done_; }
+  // Fields found broken by the timing checks (reported with a status word).
+  std::uint64_t fields_broken() const { return fields_broken_; }
   std::uint64_t pipeline_enables() const { return enable_count_; }
   // Process activations (simulation cost): clocked edges plus wake-ups.
   std::uint64_t activations() const { return activations_; }
@@ -167,6 +212,7 @@ class CornerDetector : public sc_core::sc_module {
   void on_clock();
   void sleep_if_idle(bool vsync, bool hsync, bool active);
   void start_field();
+  void break_field(FieldFault fault, std::uint32_t row);
   void step_pipeline(const Pix& in);
   void spe_step(SpeEntry in);  // one clock of the SPE array, `in` enters element 0
   SpeEntry spe_element(std::size_t k, const SpeEntry& x);
@@ -185,7 +231,10 @@ class CornerDetector : public sc_core::sc_module {
   std::uint16_t in_x_ = 0, in_y_ = 0;  // position of the next element entering IN
   std::uint32_t pixels_ = 0;           // active pixels of the field so far
   std::uint32_t enable_count_ = 0;     // clock enables of the pipeline (sideband clock)
-  bool line_warned_ = false;
+  std::uint16_t hsyncs_since_row_ = 0; // hsyncs since the last row's last pixel
+  std::uint16_t row_gap_ = 0;          // hsyncs between row 0 and row 1 (0: not yet seen)
+  std::uint32_t broken_ = 0;           // status word of the abandoned field, 0: none
+  bool list_out_ = false;              // the field's list is out, its next vsync not yet seen
 
   // Datapath registers.
   Pix in_r_;
@@ -210,7 +259,7 @@ class CornerDetector : public sc_core::sc_module {
   std::uint32_t latency_first_ = 0, latency_min_ = 0, latency_max_ = 0;
   std::uint32_t cur_lat_first_ = 0, cur_lat_min_ = 0, cur_lat_max_ = 0;
   std::uint32_t last_pixel_enable_ = 0, drain_cycles_ = 0, readout_cycles_ = 0, readout_clocks_ = 0;
-  std::uint64_t fields_done_ = 0;
+  std::uint64_t fields_done_ = 0, fields_broken_ = 0;
 
   // Output shadow (written only on change).
   bool out_valid_ = false, out_last_ = false, out_done_ = false;

@@ -38,6 +38,7 @@ void FrameGrabber::start_of_simulation() {
   mclk_demand_.attach(mclk_i);
   wake_blanking_ |= active_i.value_changed_event();
   wake_blanking_ |= vsync_i.value_changed_event();
+  wake_blanking_ |= hsync_i.value_changed_event();
 }
 
 std::uint32_t FrameGrabber::from_gray(std::uint32_t g) const {
@@ -105,26 +106,54 @@ void FrameGrabber::on_pclk() {
   }
   const bool vs = vsync_i.read();
   const bool act = active_i.read();
-  if (vs) {
+  const bool hs = hsync_i.read();
+  if (vs && hs) {  // a real vsync comes with its line's hsync (pal_source.h)
     if (in_field_ && pix_count_ != field_pixels_) ++short_fields_;
     in_field_ = true;
     first_pending_ = true;
     parity_ = field_i.read();
     pix_count_ = 0;
+    line_x_ = 0;
+    hsyncs_since_row_ = 0;
+    row_gap_ = 0;
+    field_broken_ = false;
     pack_ = 0;
     lanes_ = 0;
     ++fields_started_;
+  } else if (in_field_ && pix_count_ != 0 && pix_count_ < field_pixels_) {
+    // Timing checks in the field's video (the corner detector's, before the last pixel).
+    bool broken = vs;                               // vsync glitch
+    if (hs) {
+      broken = broken || line_x_ != 0;              // short line
+      ++hsyncs_since_row_;
+    }
+    if (act && line_x_ == 0) {  // a row starts: as many hsyncs before it as before row 1
+      if (hsyncs_since_row_ == 0 || (row_gap_ != 0 && hsyncs_since_row_ < row_gap_)) broken = true;  // missing hsync
+      else if (row_gap_ == 0) row_gap_ = hsyncs_since_row_;
+    }
+    if (broken && !field_broken_) {
+      field_broken_ = true;
+      ++broken_fields_;
+    }
   }
   if (act && in_field_) {
     if (pix_count_ >= field_pixels_) {
       ++dropped_pixels_;
+      if (!field_broken_) {  // an extra line: broken, but the field has been signalled ready
+        field_broken_ = true;
+        ++broken_fields_;
+      }
     } else {
       pack_ |= static_cast<std::uint32_t>(pixel_i.read()) << (8 * lanes_);
       ++lanes_;
       ++pix_count_;
+      if (++line_x_ == static_cast<std::uint32_t>(params_.width)) {
+        line_x_ = 0;
+        hsyncs_since_row_ = 0;
+      }
       if (lanes_ == 4 || pix_count_ == field_pixels_) {
         const bool first = first_pending_;
-        push(Entry{pack_, first, parity_});
+        push(Entry{pack_, first, parity_, field_broken_});
         first_pending_ = false;
         // Wake the sleeping writer only when it may have something to do: a new field,
         // a whole aligned burst of this field, or the field's last word.
@@ -165,13 +194,14 @@ void FrameGrabber::on_mclk() {
   if (busy_) {
     if (mem_ack_i[mem_].read()) {  // transfer of word rptr_ at this edge
       wait_run_ = 0;
+      last_broken_ = ram_[rptr_ & depth_mask].broken;
       rptr_ = (rptr_ + 1u) & ptr_mask_;
       rptr_gray_.write(to_gray(rptr_));
       head_opened_ = false;
       ++write_words_[mem_];
       ++index_;
       --left_;
-      if (index_ == field_words_) {  // every word of the field acknowledged
+      if (index_ == field_words_ && !last_broken_) {  // every word of the field acknowledged
         pulse_ = true;
         frame_ready_o.write(true);
         current_buffer_o.write(mem_ != 0);
@@ -193,8 +223,10 @@ void FrameGrabber::on_mclk() {
     if (avail > 0) {
       const Entry& head = ram_[rptr_ & depth_mask];
       if (head.first && !head_opened_) {  // a new field: the other memory
-        if (any_field_ && index_ != field_words_) ++incomplete_fields_;
-        prev_complete_ = any_field_ && index_ == field_words_;
+        const bool complete = index_ == field_words_ && !last_broken_;
+        if (any_field_ && !complete) ++incomplete_fields_;
+        prev_complete_ = any_field_ && complete;
+        last_broken_ = false;
         mem_ ^= 1;
         any_field_ = true;
         index_ = 0;

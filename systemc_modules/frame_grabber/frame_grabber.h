@@ -16,8 +16,16 @@
 // after a vsync: pixels beyond W*H are dropped (counted, dropped_pixels()); a vsync
 // before W*H pixels ends the field short (counted, short_fields(); nothing is flushed,
 // the writer never signals that field as ready). Active samples before the first vsync
-// are ignored. hsync_i is not needed (eq. 6.11: a frame is one contiguous pixel range,
-// y*W + x, so the packer runs across line ends); it is traced only.
+// are ignored. The packer needs no hsync_i (eq. 6.11: a frame is one contiguous pixel
+// range, y*W + x, so it runs across line ends); hsync_i serves the timing checks, the
+// corner detector's (corner_detector.h) for the faults seen before a field's last pixel:
+// only a vsync together with its line's hsync starts a field; a lone vsync in the
+// field's video (vsync glitch), an hsync in the middle of a row (short line) or a row
+// after fewer hsyncs than row 1 came after row 0 (missing hsync) make the field broken
+// (broken_fields()):
+// its words are still written (it takes its turn) but it is never signalled ready. An
+// extra line comes after the ready: its pixels are dropped and the field counted broken,
+// and the board drops that frame on the corner detector's verdict.
 //
 // ---- Dual-clock FIFO ----------------------------------------------------------------
 // A D-word dual-port RAM (D = fifo_depth, a power of 2) with (log2 D + 1)-bit pointers;
@@ -63,12 +71,13 @@
 //                       field's first word is written into it),
 //   current_valid_o   = 1 from the first completed field on,
 //   previous_valid_o  = 1 when the field before it was complete too (0 after the first
-//                       field and after a short one: the previous memory holds no image),
+//                       field and after a short or broken one: the previous memory holds
+//                       no image),
 //   ready_field_o     = parity (field_i at its vsync) of the completed field;
 // writing_buffer_o is the memory being written (or last written).
 //
 // Idle: the pixel side sleeps while active_i and vsync_i stay low (blanking), woken by
-// their change (the PAL source's outputs change at its clock edges) and working again
+// their change or hsync_i's (the line checks) (the PAL source's outputs change at its clock edges) and working again
 // from the next edge; the synchroniser of the read pointer resumes from the current
 // pointer (exact: the first push comes >= 3 edges after the wake, by which the stages
 // have been clocked through). The writer sleeps while it has no burst in flight, no
@@ -141,6 +150,7 @@ class FrameGrabber : public sc_core::sc_module {
   // Pixel side.
   std::uint64_t fields_started() const { return fields_started_; }
   std::uint64_t short_fields() const { return short_fields_; }
+  std::uint64_t broken_fields() const { return broken_fields_; }  // timing checks (no ready, but an extra line)
   std::uint64_t dropped_pixels() const { return dropped_pixels_; }
   std::uint64_t words_pushed() const { return words_pushed_; }
   std::uint64_t overflows() const { return overflows_; }
@@ -164,6 +174,7 @@ class FrameGrabber : public sc_core::sc_module {
     std::uint32_t data = 0;
     bool first = false;
     bool parity = false;
+    bool broken = false;  // the field was broken by this word (the last word's counts)
   };
 
   void start_of_simulation() override;
@@ -191,11 +202,15 @@ class FrameGrabber : public sc_core::sc_module {
   // Pixel side state.
   bool p_wake_only_ = false;
   ClockDemand pclk_demand_;           // on while the pixel side is awake (GatedClock only)
-  sc_core::sc_event_or_list wake_blanking_;  // active_i | vsync_i, built once at the start of simulation (next_trigger(a | b) allocates a list per sleep)
+  sc_core::sc_event_or_list wake_blanking_;  // active_i | vsync_i | hsync_i, built once at the start of simulation (next_trigger(a | b) allocates a list per sleep)
   bool in_field_ = false;
   bool first_pending_ = false;
   bool parity_ = false;
   std::uint32_t pix_count_ = 0;
+  std::uint32_t line_x_ = 0;          // pixel of the row (the line checks)
+  std::uint32_t hsyncs_since_row_ = 0;  // hsyncs since the last row's last pixel
+  std::uint32_t row_gap_ = 0;         // hsyncs between row 0 and row 1 (0: not yet seen)
+  bool field_broken_ = false;         // the field being packed failed a timing check
   std::uint32_t pack_ = 0;
   int lanes_ = 0;
   std::uint32_t wptr_ = 0;
@@ -214,10 +229,12 @@ class FrameGrabber : public sc_core::sc_module {
   bool field_parity_ = false;
   bool pulse_ = false;
   bool head_opened_ = false;
+  bool last_broken_ = false;          // the field being written was broken (no ready)
   bool prev_complete_ = false;       // the field before the one being written was complete        // the head word's field has been opened
   bool req_[kMemories] = {false, false};
   std::uint32_t wait_run_ = 0;
 
+  std::uint64_t broken_fields_ = 0;
   std::uint64_t fields_started_ = 0, short_fields_ = 0, dropped_pixels_ = 0, words_pushed_ = 0, overflows_ = 0;
   std::uint32_t max_fill_ = 0, max_fill_seen_ = 0;
   std::uint64_t pixel_activations_ = 0, memory_activations_ = 0;

@@ -18,6 +18,13 @@ if(UWME_WITH_SYSTEMC)
   add_dependencies(test_cli_rtl uwme-sim)
 endif()
 
+# Video-timing faults through `uwme-sim run --model rtl` (testbench.fault).
+if(UWME_WITH_SYSTEMC)
+  uwme_add_gtest(test_cli_faults SOURCES test_cli_faults.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 600)
+  target_compile_definitions(test_cli_faults PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
+  add_dependencies(test_cli_faults uwme-sim)
+endif()
+
 # `uwme-sim run --model tlm` against --model rtl (both need the SystemC views).
 if(UWME_WITH_SYSTEMC)
   uwme_add_gtest(test_cli_tlm SOURCES test_cli_tlm.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 900)

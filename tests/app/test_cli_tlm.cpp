@@ -89,7 +89,7 @@ TEST(CliTlm, DropsTheSameFramesAsTheRtlWhenTheHostIsTooSlow) {
   const fs::path tlm = expect_tlm_equals_rtl("slow_host", kDefault, "--frames 20 --set host.cpu_speedup=10");
   int dropped = 0, ok_after_drop = 0;
   for (const auto& row : uwme::test::read_csv_cells(tlm / "frames.csv")) {
-    if (row.back() == "dropped") ++dropped;
+    if (row.back().rfind("dropped (", 0) == 0) ++dropped;  // with the reason: "(frame memory still in use …)"
     else if (row.back() == "ok" && dropped > 0) ++ok_after_drop;
   }
   EXPECT_GE(dropped, 3);

@@ -27,3 +27,10 @@ uwme_add_systemc_test(test_rtl_corner_detector_sleep
   SOURCES test_rtl_corner_detector_sleep.cpp
   LIBS ${UWME_CD_TEST_LIBS} uwme_testbench
   TIMEOUT 120)
+
+# Video-timing faults from the PAL source: one status word per broken field, the other
+# fields' lists unchanged.
+uwme_add_systemc_test(test_rtl_corner_detector_faults
+  SOURCES test_rtl_corner_detector_faults.cpp
+  LIBS ${UWME_CD_TEST_LIBS} uwme_testbench
+  TIMEOUT 120)

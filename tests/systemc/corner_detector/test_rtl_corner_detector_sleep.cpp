@@ -8,8 +8,8 @@
 // Lanes: the harness' video source (cd_testbench.h) on an sc_clock shared by both DUTs —
 // 420×288 time-shared with gaps in the active video, 210×144 (N = 1, and time-shared
 // with gaps), the vsync-inside-the-read-out error case, and a source whose lines are
-// shorter than W (hsync in the middle of a line: warnings; fields never complete, so
-// each vsync drops one: warnings) — and the chip's PAL source (testbench/pal_source.h)
+// shorter than W (hsync in the middle of a line: each field broken, reported at the next
+// vsync with a status word) — and the chip's PAL source (testbench/pal_source.h)
 // on GatedClocks, one source and clock per DUT: the PAL source sleeps in blanking, so the
 // sleeping DUT's pixel clock stops, the clocked one's runs (420×288 @ 8 MHz, and 210×144
 // @ 4 MHz with one image per frame and a short-line fault).
@@ -182,6 +182,7 @@ void expect_same(const Copy& s, const Copy& c, std::size_t want_fields, const st
   const CornerDetector& a = s.dut;
   const CornerDetector& b = c.dut;
   EXPECT_EQ(a.fields_done(), b.fields_done());
+  EXPECT_EQ(a.fields_broken(), b.fields_broken());
   if (want_fields > 0) {
     EXPECT_EQ(b.fields_done(), want_fields);
   }
@@ -312,7 +313,9 @@ TEST(RtlCornerDetectorSleep, SameOutputsAtTheSameEdgesAsClockedOnEveryEdge) {
   }
   // The error and warning paths were exercised (in both DUTs: compared above).
   EXPECT_EQ(g_errors[shared[4]->clocked.process()], 4) << "tight: one error per field cut short";
-  EXPECT_GT(g_warnings[shared[5]->clocked.process()], 0) << "short lines: warnings";
+  // Short lines: 3 broken fields, the harness sends no vsync after the last one.
+  EXPECT_EQ(shared[5]->clocked.dut.fields_broken(), 2u) << "short lines: broken fields";
+  EXPECT_EQ(pal_lanes[1]->clocked.copy.dut.fields_broken(), 1u) << "PAL short_line fault: one broken field";
   // The lists of complete lanes are the reference model's (first lane's first field).
   EXPECT_EQ(shared[1]->clocked.dut.latency_cycles(), 3u * (2 * 420 + 3) + 5);
 }
