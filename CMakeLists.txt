@@ -17,10 +17,21 @@ option(UWME_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(UWME_BUILD_BENCH "Build the Google Benchmark binaries" ON)
 option(UWME_WITH_SYSTEMC "Build the SystemC views (RTL/TLM)" ON)
 option(UWME_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(UWME_FUZZ "Build the libFuzzer targets of fuzz/ (clang; scripts/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(UWME_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(UWME_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "UWME_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+  endif()
+  # Coverage for the fuzzer in every library, ASan + UBSan to turn bugs into reports.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -52,6 +63,9 @@ if(UWME_WITH_SYSTEMC)
 endif()
 add_subdirectory(app)
 
+if(UWME_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 if(UWME_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
