@@ -305,7 +305,6 @@ std::size_t write_sweep_csv(const SweepSpec& s, const fs::path& out, const std::
   return done;
 }
 
-
 void write_slurm(const SweepSpec& s, const SweepOptions& o) {
   const fs::path script = o.out / "sweep.slurm";
   std::ofstream f(script);
