@@ -247,6 +247,10 @@ void flatten(const YAML::Node& node, const std::string& prefix, std::vector<std:
              const std::string& origin) {
   if (node.IsMap()) {
     for (const auto& kv : node) {
+      // A key that is a list or a map (`? [a, b] : 1`) names no configuration key.
+      if (!kv.first.IsScalar())
+        fail(fmt::format("{}:{}", origin, kv.first.Mark().line + 1), prefix.empty() ? "(top level)" : prefix,
+             "has a key that is not a name (a list or a map)");
       const std::string k = kv.first.as<std::string>();
       flatten(kv.second, prefix.empty() ? k : prefix + "." + k, out, origin);
     }

@@ -197,3 +197,16 @@ TEST(Config, ResolvedConfigIsNestedJson) {
   back.load_yaml_text(c.to_yaml(), "dump");
   EXPECT_EQ(back.to_json(), j);
 }
+
+// Found by fuzz/fuzz_config (a map key that is itself a list): was an uncaught
+// YAML::TypedBadConversion, i.e. "internal error" instead of a config error.
+TEST(Config, AKeyThatIsNotANameIsAConfigErrorWithItsLine) {
+  for (const char* text : {"video:\n  ? [420]\n  : 1\n", "? {a: 1}\n: 2\n"}) {
+    const std::string e = config_error([&] {
+      Config c;
+      c.load_yaml_text(text, "k.yaml");
+    });
+    EXPECT_NE(e.find("k.yaml:"), std::string::npos) << e;
+    EXPECT_NE(e.find("not a name"), std::string::npos) << e;
+  }
+}
