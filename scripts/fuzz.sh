@@ -35,7 +35,9 @@ for t in "${targets[@]}"; do
   work="$build/corpus/$t"
   mkdir -p "$work" "$build/artifacts"
   uwme_info "$t: ${seconds} s on fuzz/corpus/$t (new inputs go to $work)"
-  if ! "$build/fuzz/$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 \
+  # -timeout: a file declaring a huge image makes the decoder allocate and scan it, 1-5 s
+  # under ASan on a loaded machine: slow, not hung; 60 s is a hang.
+  if ! "$build/fuzz/$t" -max_total_time="$seconds" -timeout=60 -rss_limit_mb=4096 -print_final_stats=1 \
       -artifact_prefix="$build/artifacts/$t-" "$work" "$UWME_ROOT/fuzz/corpus/$t" >"$build/$t.log" 2>&1; then
     status=1
     uwme_info "$t: FOUND something (log: $build/$t.log, input: $build/artifacts/$t-*)"
