@@ -76,18 +76,22 @@ def main(path):
     x_label = " / ".join([x_key] + along)
     folder = os.path.dirname(os.path.abspath(path))
 
+    def finish_frame_time_plot(fig, ax, xlabel, title, name):
+        # The 40 ms period and the frame-time axis of both frame-time plots.
+        ax.axhline(40.0, color="red", linestyle="--", linewidth=1, label="40 ms (25 frames/s)")
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel("frame time (ms, worst frame of the run)")
+        ax.set_title(title)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(os.path.join(folder, name))
+        plt.close(fig)
+
     fig, ax = plt.subplots(figsize=(7, 4.5), dpi=110)
     for i, (label, pts) in enumerate(series_of("frame_us_max", 1e-3).items()):
         ax.plot([p[0] for p in pts], [p[1] for p in pts], **style(i), label=label or "frame time")
-    ax.axhline(40.0, color="red", linestyle="--", linewidth=1, label="40 ms (25 frames/s)")
-    ax.set_xlabel(x_label)
-    ax.set_ylabel("frame time (ms, worst frame of the run)")
-    ax.set_title("uwme-sim sweep: accelerator frame time")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(folder, "frame_time.png"))
-    plt.close(fig)
+    finish_frame_time_plot(fig, ax, x_label, "uwme-sim sweep: accelerator frame time", "frame_time.png")
 
     if not any(number(r.get("le", "")) is not None for r in rows):
         print("no resource columns in sweep.csv: no resources.png / pareto.png")
@@ -122,16 +126,9 @@ def main(path):
     for le, ms, r in front:
         text = ", ".join(f"{k.split('.')[-1]}={r[k]}" for k in keys)
         ax.annotate(text, (le, ms), textcoords="offset points", xytext=(4, 4), fontsize=6)
-    ax.axhline(40.0, color="red", linestyle="--", linewidth=1, label="40 ms (25 frames/s)")
     ax.axvline(DEVICE["le"], color="red", linestyle=":", linewidth=1, label="EP1S25F672 LEs")
-    ax.set_xlabel("logic elements (LE, resource model)")
-    ax.set_ylabel("frame time (ms, worst frame of the run)")
-    ax.set_title("uwme-sim sweep: frame time vs logic")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(folder, "pareto.png"))
-    plt.close(fig)
+    finish_frame_time_plot(fig, ax, "logic elements (LE, resource model)", "uwme-sim sweep: frame time vs logic",
+                           "pareto.png")
     return 0
 
 

@@ -20,12 +20,14 @@ using namespace uwme;
 using namespace uwme::rtl;
 using namespace uwme::rtl::test;
 
-struct Field {
-  std::vector<std::uint32_t> addrs;
-  std::uint32_t count = 0;
-};
+// The frame-buffer addresses of a field's list.
+std::vector<std::uint32_t> addrs(const FieldResult& f) {
+  std::vector<std::uint32_t> a;
+  for (const Corner& c : f.corners) a.push_back(c.address);
+  return a;
+}
 
-// A PAL source into a detector; the fields' lists as the outputs give them.
+// A PAL source into a detector; the fields' lists as the outputs give them (CornerSink).
 class Lane : public sc_core::sc_module {
  public:
   sc_core::sc_clock clk;
@@ -35,12 +37,16 @@ class Lane : public sc_core::sc_module {
   sc_core::sc_signal<std::uint64_t> pval;
   tb::PalSource source;
   CornerDetector dut;
-  std::vector<Field> fields;
-  Field open;
+  CornerSink sink;
+  const std::vector<FieldResult>& fields;
 
-  UWME_SC_HAS_PROCESS(Lane);
   Lane(const sc_core::sc_module_name& name, const tb::PalSourceParams& sp, const CornerDetectorParams& p)
-      : sc_core::sc_module(name), clk("clk", sc_core::sc_time(125, sc_core::SC_NS)), source("pal", sp), dut("dut", p) {
+      : sc_core::sc_module(name),
+        clk("clk", sc_core::sc_time(125, sc_core::SC_NS)),
+        source("pal", sp),
+        dut("dut", p),
+        sink("sink", p.width, 0),
+        fields(sink.fields) {
     source.clk_i(clk);
     source.pixel_o(pixel);
     source.hsync_o(hsync);
@@ -58,19 +64,14 @@ class Lane : public sc_core::sc_module {
     dut.corner_last_o(last);
     dut.field_done_o(done);
     dut.corner_count_o(count);
-    SC_METHOD(sample);
-    sensitive << clk.posedge_event();
-    dont_initialize();
-  }
-
- private:
-  void sample() {
-    if (valid.read()) open.addrs.push_back(addr.read());
-    if (done.read()) {
-      open.count = count.read();
-      fields.push_back(open);
-      open = Field{};
-    }
+    sink.clk_i(clk);
+    sink.active_i(active);
+    sink.corner_valid_i(valid);
+    sink.corner_addr_i(addr);
+    sink.corner_p_i(pval);
+    sink.corner_last_i(last);
+    sink.field_done_i(done);
+    sink.corner_count_i(count);
   }
 };
 
@@ -105,9 +106,9 @@ TEST(RtlCornerDetectorFaults, ABrokenFieldGetsOneStatusWordTheOthersTheirLists) 
 
   const Lane& ref = *lanes[0];
   ASSERT_EQ(ref.fields.size(), 3u);
-  for (const Field& f : ref.fields) {
+  for (const FieldResult& f : ref.fields) {
     EXPECT_FALSE(field_broken(f.count));
-    EXPECT_EQ(f.count, f.addrs.size());
+    EXPECT_EQ(f.count, f.corners.size());
     EXPECT_GT(f.count, 10u);
   }
   const std::uint32_t row = 144, after_last = 288;
@@ -122,18 +123,18 @@ TEST(RtlCornerDetectorFaults, ABrokenFieldGetsOneStatusWordTheOthersTheirLists) 
     EXPECT_EQ(l.fields[1].count, want[i]) << describe_field_status(l.fields[1].count);
     EXPECT_EQ(l.dut.fields_broken(), 1u);
     EXPECT_EQ(l.dut.fields_done(), 2u);  // complete lists
-    EXPECT_EQ(l.fields[0].addrs, ref.fields[0].addrs);
-    EXPECT_EQ(l.fields[2].addrs, ref.fields[2].addrs);
+    EXPECT_EQ(addrs(l.fields[0]), addrs(ref.fields[0]));
+    EXPECT_EQ(addrs(l.fields[2]), addrs(ref.fields[2]));
     EXPECT_EQ(l.fields[2].count, ref.fields[2].count);
   }
   {
     SCOPED_TRACE("extra_line after the list");
     ASSERT_EQ(late.fields.size(), 4u);
     EXPECT_FALSE(field_broken(late.fields[1].count));
-    EXPECT_EQ(late.fields[1].count, late.fields[1].addrs.size());
+    EXPECT_EQ(late.fields[1].count, late.fields[1].corners.size());
     EXPECT_EQ(late.fields[2].count, field_status(FieldFault::extra_line, after_last) | kFieldLate);
     EXPECT_TRUE(field_late(late.fields[2].count));
-    EXPECT_TRUE(late.fields[2].addrs.empty());
+    EXPECT_TRUE(late.fields[2].corners.empty());
     EXPECT_FALSE(field_broken(late.fields[3].count));
     EXPECT_EQ(late.dut.fields_broken(), 1u);
   }
