@@ -43,6 +43,7 @@ tb::ChipTestbenchConfig chip_config(const Config& cfg) {
   c.video.active_window_lines = cfg.get_i("video.active_lines");
   c.video.fault = tb::pal_fault_from_string(cfg.get_string("testbench.fault"));
   c.video.fault_frame = cfg.get_i("testbench.fault_frame");
+  c.watchdog_frames = cfg.get_double("testbench.watchdog_frames");
   return c;
 }
 

@@ -105,6 +105,9 @@ std::vector<KeySpec> make_table() {
       choice_key("testbench.fault", "none", {"none", "missing_hsync", "short_line", "vsync_glitch", "extra_line"},
                  "Video-timing fault the PAL source injects into frame testbench.fault_frame (RTL model)."),
       int_key("testbench.fault_frame", "0", "frame", 0, 1e9, "Frame whose field carries testbench.fault."),
+      real_key("testbench.watchdog_frames", "8", "frames", 1, 1e6,
+               "RTL and TLM: the host's watchdog. No frame finishing for this many frame periods is a hang: the run "
+               "ends with an error naming the block that holds the frame (exit status 2)."),
       int_key("trace.start_frame", "0", "frame", 0, 1e9, "With --vcd: the first frame whose signals are recorded."),
       int_key("trace.frames", "1", "frames", 1, 1e6, "With --vcd: how many frames are recorded."),
       {"trace.scopes", KeyType::String, "*", "", 1, kUnbounded, {},

@@ -70,20 +70,20 @@ int run_reference(const Config& cfg, const RunOptions& options, FrameSource& sou
 }
 
 // A pixel clock too low for the pixel rate: the active line must fit the camera's line
-// (1 / (video.fps · video.lines_per_frame), 64 µs for PAL) with its front porch (1.65 µs)
-// and 2 samples of sync: the rule of the RTL/TLM testbench's camera
-// (testbench/pal_source.cpp, pal_timing), applied to the reference model too, whose
-// corner-detector timing runs at the same clock.
+// (1 / (video.fps · video.lines_per_frame), 64 µs for PAL) with its front porch and sync,
+// the rule of the RTL/TLM testbench's camera (timing::camera_line), applied to the
+// reference model too, whose corner-detector timing runs at the same clock.
 void check_pixel_clock(const Config& cfg) {
   const double mhz = cfg.get_double("video.pixel_clock_mhz");
   const double line_us = 1e6 / (cfg.get_double("video.fps") * static_cast<double>(cfg.get_int("video.lines_per_frame")));
-  const auto samples = [](double x) { return static_cast<int>(std::floor(x + 0.5 + 1e-9)); };
-  const int line = samples(line_us * mhz), porch = samples(1.65 * mhz), width = cfg.get_i("video.width");
-  if (line - width - porch < 2)
+  const int width = cfg.get_i("video.width");
+  const timing::CameraLine line = timing::camera_line(mhz * 1e6, line_us, timing::kFrontPorchUs, width);
+  if (!line.fits())
     throw ConfigError(fmt::format("config key 'video.pixel_clock_mhz': {} MHz is too low for the pixel rate: a line "
                                   "of {:.3g} µs has {} samples, fewer than video.width = {} active pixels, a front "
-                                  "porch of {} and 2 samples of sync",
-                                  mhz, line_us, line, width, porch));
+                                  "porch of {} and {} samples of sync",
+                                  mhz, line_us, line.samples_per_line, width, line.front_porch,
+                                  timing::kMinSyncSamples));
 }
 
 }  // namespace

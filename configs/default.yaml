@@ -47,9 +47,10 @@ memory:                 # PC133 SDR SDRAM frame/reference memories (6.2.6), in m
   refresh: true
   burst: 8
 
-testbench:              # RTL testbench: video-timing fault injection
+testbench:              # RTL testbench: video-timing fault injection; RTL and TLM: the watchdog
   fault: none           # none | missing_hsync | short_line | vsync_glitch | extra_line
   fault_frame: 0
+  watchdog_frames: 8    # no frame finishing for this many frame periods = a hang (error naming the block)
 
 trace:                  # with --vcd: which frames and blocks are recorded
   start_frame: 0

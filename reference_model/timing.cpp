@@ -15,6 +15,16 @@ constexpr std::int64_t kPairBytes = 4 * 2 + 4;    // cx, cy, rx, ry (16 bit) + s
 constexpr std::int64_t kHeaderBytes = 4;          // pair count
 }  // namespace
 
+int samples_at(double us, double clock_hz) { return static_cast<int>(std::floor(us * (clock_hz * 1e-6) + 0.5 + 1e-9)); }
+
+CameraLine camera_line(double clock_hz, double line_us, double front_porch_us, int width) {
+  CameraLine line;
+  line.samples_per_line = samples_at(line_us, clock_hz);
+  line.front_porch = samples_at(front_porch_us, clock_hz);
+  line.active_start = line.samples_per_line - width - line.front_porch;
+  return line;
+}
+
 LaneSchedule lane_schedule(const std::vector<std::int64_t>& load_words, std::int64_t cycles_per_point, int lanes,
                            int corr_window) {
   LaneSchedule out;

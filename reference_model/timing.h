@@ -83,6 +83,24 @@ constexpr std::int64_t corner_end_of_field_cycles(int n_points) {
 // T_PPE does not count (docs/timing.md, "PPE").
 constexpr std::int64_t kPairHandOverCycles = 2;
 
+// The camera's line in pixel-clock samples (the testbench's PAL source,
+// testbench/pal_source.h): N = round(line · f) samples, a front porch of
+// F = round(1.65 µs · f) after the active line, the W active samples before it, and what
+// is left, N − W − F, for the sync, which needs at least 2 samples. The reference model
+// applies the same rule to video.pixel_clock_mhz as the SystemC views' camera.
+constexpr double kFrontPorchUs = 1.65;
+constexpr int kMinSyncSamples = 2;
+struct CameraLine {
+  int samples_per_line = 0;  // N
+  int front_porch = 0;       // F
+  int active_start = 0;      // N − W − F: the first active sample of a line
+  bool fits() const { return active_start >= kMinSyncSamples; }
+};
+// Samples in x µs at f: rounded to the nearest, halves up, robust to binary fractions
+// such as 1.65 µs · 10 MHz = 16.499999… (→ 17).
+int samples_at(double us, double clock_hz);
+CameraLine camera_line(double clock_hz, double line_us, double front_porch_us, int width);
+
 // One PCI DMA block (systemc_modules/pci/pci_dma.h): bursts of at most 256 bytes, each
 // with 2 clocks of arbitration, 1 of address and 1 of turnaround around its data phases.
 // The board controller writes a block's start at a PCI edge and the DMA samples it at

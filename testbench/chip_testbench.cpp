@@ -36,29 +36,28 @@ bool take_frame(bool end_requested, HostDriver& host, const std::function<bool(c
   return true;
 }
 
-std::string where_is_frame(const PalSource& video, rtl::Accelerator& accelerator, int k) {
+std::string where_is_frame(const BoardProbe& probe, int k) {
   // The per-frame monitors fill in stage by stage (board_controller.h); the first stage
   // without its time stamp is where the frame is.
-  const auto& monitors = accelerator.board.monitors();
+  const auto& monitors = *probe.monitors;
   const auto it = monitors.find(k);
-  auto at = [](const sc_core::sc_object& block, const char* what) { return std::string(block.name()) + " (" + what + ")"; };
+  auto at = [](const std::string& block, const std::string& what) { return block + " (" + what + ")"; };
   if (it == monitors.end() || it->second.frame < 0) {
-    if (video.frames_sent() <= k) return at(video, "its field has not been sent");
-    return at(accelerator.corner_detector, "no corner list for its field");
+    if (probe.frames_sent <= k) return at(probe.video, "its field has not been sent");
+    return at(probe.corner_detector, "no corner list for its field");
   }
   const rtl::FrameMonitor& m = it->second;
-  if (m.dropped) return at(accelerator.board, "dropped, status not sent to the host");
-  if (m.release_us <= 0) return at(accelerator.board, "corner list ready, waiting for the host's reference");
+  if (m.dropped) return at(probe.board, "dropped, status not sent to the host");
+  if (m.release_us <= 0) return at(probe.board, "corner list ready, waiting for the host's reference");
   if (m.last_result_us <= 0) {  // matching: the points started so far, past the earlier frames'
     std::uint64_t before = 0;
     for (const auto& [j, mj] : monitors)
       if (j < k && !mj.dropped && mj.has_reference) before += mj.corners;
-    const std::uint64_t started = accelerator.matcher.points_started() - std::min(before, accelerator.matcher.points_started());
-    if (started == 0) return at(accelerator.address_generator, "corner list streamed, no point started");
-    const std::string progress = fmt::format("{} of {} points started, no last result", started, m.corners);
-    return at(accelerator.matcher, progress.c_str());
+    const std::uint64_t started = probe.points_started - std::min(before, probe.points_started);
+    if (started == 0) return at(probe.address_generator, "corner list streamed, no point started");
+    return at(probe.matcher, fmt::format("{} of {} points started, no last result", started, m.corners));
   }
-  return at(accelerator.pci, "results ready, upload not finished");
+  return at(probe.pci, "results ready, upload not finished");
 }
 
 ChipTestbench::ChipTestbench(const sc_core::sc_module_name& name, const ChipTestbenchConfig& config,
@@ -93,7 +92,12 @@ ChipTestbench::ChipTestbench(const sc_core::sc_module_name& name, const ChipTest
   accelerator.field_i(field);
   accelerator.active_i(active);
   host_signals_.connect(accelerator, host);
-  host.set_stuck_probe([this](int k) { return where_is_frame(video, accelerator, k); });
+  host.set_stuck_probe([this](int k) {
+    return where_is_frame({&accelerator.board.monitors(), video.frames_sent(), accelerator.matcher.points_started(),
+                           video.name(), accelerator.corner_detector.name(), accelerator.board.name(),
+                           accelerator.address_generator.name(), accelerator.matcher.name(), accelerator.pci.name()},
+                          k);
+  });
 }
 
 }  // namespace uwme::tb

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -88,9 +89,18 @@ HostDriverParams chip_host_params(const ChipTestbenchConfig& c, const Board& boa
 // the host is told so).
 bool take_frame(bool end_requested, HostDriver& host, const std::function<bool(cv::Mat&)>& next, cv::Mat& frame);
 
-// The block that holds frame k, from the board's monitors (the watchdog's message):
-// "tb.accelerator.matcher (points started, no last result)", ...
-std::string where_is_frame(const PalSource& video, rtl::Accelerator& accelerator, int k);
+// What the watchdog's message needs of either view's board: its per-frame monitors
+// (board_controller.h), the camera's progress, the matcher's points started in all, and
+// the hierarchical names of the blocks a frame passes through.
+struct BoardProbe {
+  const std::map<int, rtl::FrameMonitor>* monitors = nullptr;
+  int frames_sent = 0;
+  std::uint64_t points_started = 0;
+  std::string video, corner_detector, board, address_generator, matcher, pci;
+};
+// The block that holds frame k (the watchdog's message), e.g.
+// "tb.accelerator.matcher (21 of 100 points started, no last result)".
+std::string where_is_frame(const BoardProbe& probe, int k);
 
 class ChipTestbench : public sc_core::sc_module {
  public:

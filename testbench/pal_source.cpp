@@ -6,13 +6,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "reference_model/timing.h"
+
 namespace uwme::tb {
 
 namespace {
-
-// Round to the nearest integer, halves up, robust to binary fractions such as
-// 1.65 us * 10 MHz = 16.499999... (-> 17).
-int round_samples(double x) { return static_cast<int>(std::floor(x + 0.5 + 1e-9)); }
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("PalSource: " + what);
@@ -46,15 +44,16 @@ PalTiming pal_timing(const PalSourceParams& p) {
   require(p.width >= 1 && p.height >= 1, "width and height must be >= 1");
   PalTiming t;
   const double samples_per_us = p.clock_hz * 1e-6;
-  t.samples_per_line = round_samples(p.line_us * samples_per_us);
-  t.front_porch = round_samples(p.front_porch_us * samples_per_us);
-  t.hsync_tip_samples = round_samples(4.7 * samples_per_us);
-  t.h_active_start = t.samples_per_line - p.width - t.front_porch;
+  const timing::CameraLine line = timing::camera_line(p.clock_hz, p.line_us, p.front_porch_us, p.width);
+  t.samples_per_line = line.samples_per_line;
+  t.front_porch = line.front_porch;
+  t.hsync_tip_samples = timing::samples_at(4.7, p.clock_hz);
+  t.h_active_start = line.active_start;
   {
     std::ostringstream msg;
     msg << "width " << p.width << " does not fit a line of " << t.samples_per_line << " samples at "
         << p.clock_hz * 1e-6 << " MHz (front porch " << t.front_porch << ", at least 2 samples of sync)";
-    require(t.h_active_start >= 2, msg.str());
+    require(line.fits(), msg.str());
   }
   require(p.lines_per_frame >= 4, "lines_per_frame must be >= 4");
   t.lines_field1 = (p.lines_per_frame + 1) / 2;

@@ -93,6 +93,7 @@
 #include <opencv2/core.hpp>
 #include <systemc>
 
+#include "reference_model/timing.h"
 #include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
 
@@ -111,7 +112,7 @@ struct PalSourceParams {
   double clock_hz = 8.0e6;        // pixel (sampling) clock, table 6.7
   double line_us = 64.0;          // PAL line period
   int lines_per_frame = 625;      // two fields: field 1 ⌈L/2⌉ lines, field 2 ⌊L/2⌋ (PAL 313 + 312)
-  double front_porch_us = 1.65;   // end of active video to the next hsync
+  double front_porch_us = timing::kFrontPorchUs;  // end of active video to the next hsync (1.65 µs)
   int first_active_line = 23;     // field line (0 = vsync line) of the active window start
   int active_window_lines = 288;  // lines of the active window
   int fields_per_image = 1;       // 1: every field an image; 2: field 1 only (25 images/s)

@@ -223,8 +223,10 @@ void AcceleratorLt::match_thread() {
       // Point by point (the starts' mean spacing: T_PE with one lane), then the last
       // point's array, PPE and hand-over.
       const std::size_t points = r.results.size();
+      ++points_started_;
       for (std::size_t i = 1; i < points; ++i) {
         qk.inc(t_fc_ * static_cast<double>(r.array_cycles) / static_cast<double>(points - 1));
+        ++points_started_;
         if (qk.need_sync()) {
           qk.sync();
           ++syncs_;

@@ -89,6 +89,9 @@ class AcceleratorLt : public sc_core::sc_module {
   const std::map<int, rtl::FrameMonitor>& monitors() const { return monitors_; }
   std::uint64_t corner_latency_cycles() const { return corner_latency_; }
   std::uint64_t syncs() const { return syncs_; }  // quantum-keeper synchronisations (simulation effort)
+  // Points whose matching has started in all frames, as the RTL matcher counts them (the
+  // watchdog's message); advances point by point with the matcher's local time.
+  std::uint64_t points_started() const { return points_started_; }
 
  private:
   enum class Job { DownPrediction, DownImage, UpPairs, UpImage, DoneDropped };
@@ -153,7 +156,7 @@ class AcceleratorLt : public sc_core::sc_module {
   std::uint32_t done_frames_ = 0;
 
   std::map<int, rtl::FrameMonitor> monitors_;
-  std::uint64_t corner_latency_ = 0, syncs_ = 0;
+  std::uint64_t corner_latency_ = 0, syncs_ = 0, points_started_ = 0;
 };
 
 // What the TLM view cannot do (same limits as the RTL's, check_rtl_config).

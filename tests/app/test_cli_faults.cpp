@@ -140,4 +140,31 @@ TEST_F(CliFaults, SmallFormatMissingHsyncAndExtraLine) {
   expect_dropped_and_rest_exact("extra_line", "extra line after row 143", "small", small);
 }
 
+// The host's watchdog (testbench.watchdog_frames) in either view: a controlled hang,
+// matching at fc = 3 MHz, where 100 points take 100 × 3389 clocks (eq. 6.14) = 113 ms,
+// longer than 1.5 frame periods (60 ms). Frame 0 has no reference and finishes; frame 1
+// is still in the matcher when the watchdog ends the run: one line naming the block,
+// exit status 2, frame 0's rows and report.json on disk.
+TEST(CliWatchdog, AHangEndsTheRunWithTheBlockThatHoldsTheFrameInEitherView) {
+  for (const std::string model : {"rtl", "tlm"}) {
+    SCOPED_TRACE(model);
+    const fs::path out = uwme::test::fresh_dir("uwme_cli_faults", "watchdog_" + model);
+    const auto r = run_uwme_sim("run --model " + model + " --quiet --frames 3 --input '" + kDefault.string() +
+                                "' --out '" + out.string() +
+                                "' --set match.clock_mhz=3 --set testbench.watchdog_frames=1.5");
+    EXPECT_EQ(r.status, 2) << r.err;
+    ASSERT_FALSE(r.err.empty());
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;  // one line
+    EXPECT_NE(r.err.find("frame 1 stuck in tb.accelerator.matcher ("), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(" of 100 points started, no last result"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("no frame finished in 60 ms"), std::string::npos) << r.err;
+    const auto cells = uwme::test::read_csv_cells(out / "frames.csv");
+    ASSERT_EQ(cells.size(), 2u);  // the header and frame 0
+    EXPECT_EQ(cells[1][0], "0");
+    const nlohmann::json report = nlohmann::json::parse(uwme::test::read_text(out / "report.json"));
+    ASSERT_TRUE(report.contains("error")) << report.dump();
+    EXPECT_NE(report["error"].get<std::string>().find("tb.accelerator.matcher"), std::string::npos);
+  }
+}
+
 }  // namespace
