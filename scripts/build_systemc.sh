@@ -14,6 +14,13 @@
 #                            private apt configuration derived from the machine's apt
 #                            sources, and checked against the SHA256 in the .dsc.
 #
+# UWME_SYSTEMC_PROCESSES=pthreads builds a second install, <cache>/systemc-<v>-cxx17-pthreads,
+# whose SC_THREADs are POSIX threads (Accellera's ENABLE_PTHREADS) instead of QuickThreads
+# coroutines: the sanitizer build (scripts/test.sh --sanitize) links it, because
+# AddressSanitizer cannot follow 2.3.4's coroutine switches (a thread that ends switches
+# without telling it; it then scans a freed stack at exit and reports stale stack poison
+# when an exception is thrown; docs/building.md).
+#
 # Static: the kernel's calls into itself and the models' calls into the kernel are then
 # direct calls, not PLT calls open to interposition; measured 8 % less CPU time for the
 # default RTL run than the shared library (docs/performance.md).
@@ -35,6 +42,12 @@ source "$(dirname "${BASH_SOURCE[0]}")/lib/common.sh"
 
 readonly CXX_STD=17
 readonly LIBRARY_KIND=static
+readonly PROCESSES="${UWME_SYSTEMC_PROCESSES:-quickthreads}"
+case "$PROCESSES" in
+  quickthreads) suffix="" pthreads_flag=OFF ;;
+  pthreads) suffix="-pthreads" pthreads_flag=ON ;;
+  *) uwme_die "UWME_SYSTEMC_PROCESSES='$PROCESSES' is not understood (use quickthreads or pthreads)" ;;
+esac
 readonly DEBIAN_SOURCE_PACKAGE="${UWME_SYSTEMC_DEBIAN_PACKAGE:-systemc}"
 
 die() { uwme_die "$@"; }
@@ -54,8 +67,14 @@ esac
 # The install prefix whose stamp records this source identity and compiler, if any.
 find_stamped_prefix() {
   local identity="$1" d
-  for d in "$cache"/systemc-*-cxx"$CXX_STD"; do
+  for d in "$cache"/systemc-*-cxx"$CXX_STD$suffix"; do
     [[ -f "$d/.uwme-stamp" ]] || continue
+    # Installs stamped before the variant existed are QuickThreads ones.
+    if [[ "$PROCESSES" == pthreads ]]; then
+      grep -qxF "processes=pthreads" "$d/.uwme-stamp" || continue
+    else
+      ! grep -qxF "processes=pthreads" "$d/.uwme-stamp" || continue
+    fi
     grep -qxF "source=$identity" "$d/.uwme-stamp" || continue
     grep -qxF "compiler=$compiler_id" "$d/.uwme-stamp" || continue
     grep -qxF "libraries=$LIBRARY_KIND" "$d/.uwme-stamp" || continue
@@ -331,9 +350,9 @@ if [[ -n "$tarball" ]]; then
   fi
 fi
 
-prefix="$cache/systemc-$version-cxx$CXX_STD"
-log="$cache/logs/systemc-$version-cxx$CXX_STD.log"
-info "building SystemC $version (C++$CXX_STD, Release, $LIBRARY_KIND) from $origin"
+prefix="$cache/systemc-$version-cxx$CXX_STD$suffix"
+log="$cache/logs/systemc-$version-cxx$CXX_STD$suffix.log"
+info "building SystemC $version (C++$CXX_STD, Release, $LIBRARY_KIND, $PROCESSES) from $origin"
 info "log: $log"
 start=$SECONDS
 rm -rf "$prefix"
@@ -346,6 +365,7 @@ rm -rf "$prefix"
     -DCMAKE_CXX_STANDARD_REQUIRED=ON \
     -DBUILD_SHARED_LIBS=OFF \
     -DBUILD_SOURCE_DOCUMENTATION=OFF \
+    -DENABLE_PTHREADS="$pthreads_flag" \
     -DCMAKE_INSTALL_PREFIX="$prefix" \
     -DCMAKE_INSTALL_LIBDIR=lib \
     -DCMAKE_INSTALL_MESSAGE=LAZY &&
@@ -362,6 +382,7 @@ config="$prefix/lib/cmake/SystemCLanguage/SystemCLanguageConfig.cmake"
   printf 'cxx_standard=%s\n' "$CXX_STD"
   printf 'compiler=%s\n' "$compiler_id"
   printf 'libraries=%s\n' "$LIBRARY_KIND"
+  printf 'processes=%s\n' "$PROCESSES"
   printf 'built=%s\n' "$(date -u +%Y-%m-%dT%H:%M:%SZ)"
 } >"$prefix/.uwme-stamp"
 rm -rf "$work"

@@ -4,11 +4,26 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# uwme_add_gtest(NAME SOURCES src... LIBS lib... [TIMEOUT s])
+# Labels (ctest -L): `unit` a library or block on its own, `chip` a whole-chip
+# simulation, `program` the uwme-sim executable run as a user runs it, `smoke` the short
+# whole-chip runs (a chip simulation and the program in every view), `long` the
+# exhaustive checks. scripts/test.sh --quick runs `unit|smoke` and builds only their
+# executables (the target uwme_quick_tests; CI's sanitizer run).
+# uwme_register_quick_target(TARGET LABELS...): TARGET is needed by the quick tests.
+function(uwme_register_quick_target target)
+  if(ARGN MATCHES "(^|;)(unit|smoke)(;|$)")
+    set_property(GLOBAL APPEND PROPERTY UWME_QUICK_TARGETS ${target})
+  endif()
+endfunction()
+
+# uwme_add_gtest(NAME SOURCES src... LIBS lib... [TIMEOUT s] [LABELS l...])  (default unit)
 function(uwme_add_gtest name)
-  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
+  endif()
+  if(NOT T_LABELS)
+    set(T_LABELS unit)
   endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
@@ -17,7 +32,9 @@ function(uwme_add_gtest name)
     UWME_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     UWME_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
     UWME_OPENCV_SAMPLES_DIR="/usr/share/doc/opencv-doc/examples/data")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${T_TIMEOUT})
+  # Discovery runs the executable: under the sanitizers it starts slower.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}")
+  uwme_register_quick_target(${name} ${T_LABELS})
 endfunction()
 
 add_subdirectory(reference_model)
@@ -27,3 +44,8 @@ add_subdirectory(app)
 if(UWME_WITH_SYSTEMC)
   add_subdirectory(systemc)
 endif()
+
+# Everything `ctest -L "unit|smoke"` runs (scripts/test.sh --quick).
+get_property(uwme_quick_targets GLOBAL PROPERTY UWME_QUICK_TARGETS)
+add_custom_target(uwme_quick_tests)
+add_dependencies(uwme_quick_tests ${uwme_quick_targets})

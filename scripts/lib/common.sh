@@ -69,7 +69,9 @@ uwme_build_dir() { printf '%s\n' "${UWME_BUILD_DIR:-$1}"; }
 
 # uwme_configure_and_build BUILD_DIR [extra cmake args...]
 # Configures a Release build of the whole project into BUILD_DIR and builds it
-# with all cores. Needs uwme_setup_systemc to have run first.
+# with all cores (only the targets of the array UWME_BUILD_TARGETS when it is set).
+# Needs uwme_setup_systemc to have run first.
+UWME_BUILD_TARGETS=()
 uwme_configure_and_build() {
   local build_dir="$1" dir; shift
   dir="$build_dir"
@@ -78,7 +80,9 @@ uwme_configure_and_build() {
   cmake -S "$UWME_ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=Release \
     "${UWME_SYSTEMC_CMAKE_ARGS[@]}" "$@" \
     || uwme_die "CMake configure of $build_dir failed (messages above)"
-  uwme_info "building $build_dir with $(uwme_jobs) jobs"
-  cmake --build "$dir" -j "$(uwme_jobs)" \
+  local targets=()
+  ((${#UWME_BUILD_TARGETS[@]})) && targets=(--target "${UWME_BUILD_TARGETS[@]}")
+  uwme_info "building $build_dir with $(uwme_jobs) jobs${targets[*]:+ (${UWME_BUILD_TARGETS[*]})}"
+  cmake --build "$dir" -j "$(uwme_jobs)" ${targets[@]+"${targets[@]}"} \
     || uwme_die "build of $build_dir failed (messages above)"
 }

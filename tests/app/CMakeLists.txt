@@ -2,44 +2,44 @@
 # user runs it (exit status, one-line errors, output files, end-to-end accuracy).
 uwme_add_gtest(test_config SOURCES test_config.cpp LIBS uwme_app)
 
-uwme_add_gtest(test_cli SOURCES test_cli.cpp cli_runner.cpp LIBS uwme_app uwme_stimuli uwme_host TIMEOUT 600)
+uwme_add_gtest(test_cli SOURCES test_cli.cpp cli_runner.cpp LIBS uwme_app uwme_stimuli uwme_host TIMEOUT 600 LABELS program)
 target_compile_definitions(test_cli PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
 add_dependencies(test_cli uwme-sim)
 
 # The frame schedule: schedule.csv, the Gantt chart's pixels, `uwme-sim schedule`.
-uwme_add_gtest(test_schedule SOURCES test_schedule.cpp cli_runner.cpp LIBS uwme_app)
+uwme_add_gtest(test_schedule SOURCES test_schedule.cpp cli_runner.cpp LIBS uwme_app LABELS program)
 target_compile_definitions(test_schedule PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
 add_dependencies(test_schedule uwme-sim)
 
 # `uwme-sim run --model rtl` (needs the SystemC views in the program).
 if(UWME_WITH_SYSTEMC)
-  uwme_add_gtest(test_cli_rtl SOURCES test_cli_rtl.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 600)
+  uwme_add_gtest(test_cli_rtl SOURCES test_cli_rtl.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 600 LABELS program)
   target_compile_definitions(test_cli_rtl PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
   add_dependencies(test_cli_rtl uwme-sim)
 endif()
 
 # Video-timing faults through `uwme-sim run --model rtl` (testbench.fault).
 if(UWME_WITH_SYSTEMC)
-  uwme_add_gtest(test_cli_faults SOURCES test_cli_faults.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 600)
+  uwme_add_gtest(test_cli_faults SOURCES test_cli_faults.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 600 LABELS program)
   target_compile_definitions(test_cli_faults PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
   add_dependencies(test_cli_faults uwme-sim)
 endif()
 
 # `uwme-sim run --model tlm` against --model rtl (both need the SystemC views).
 if(UWME_WITH_SYSTEMC)
-  uwme_add_gtest(test_cli_tlm SOURCES test_cli_tlm.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 900)
+  uwme_add_gtest(test_cli_tlm SOURCES test_cli_tlm.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 900 LABELS program)
   target_compile_definitions(test_cli_tlm PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
   add_dependencies(test_cli_tlm uwme-sim)
 endif()
 
 # `uwme-sim sweep` (reference model points: no SystemC needed).
-uwme_add_gtest(test_sweep SOURCES test_sweep.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 300)
+uwme_add_gtest(test_sweep SOURCES test_sweep.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 300 LABELS program)
 target_compile_definitions(test_sweep PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
 add_dependencies(test_sweep uwme-sim)
 
 # Bad input, bad configuration and interruption, for every model the build has: exit
 # status 2 with one line naming the culprit, 130/143 with complete outputs, sweep resume.
-uwme_add_gtest(test_cli_errors SOURCES test_cli_errors.cpp cli_runner.cpp LIBS uwme_app uwme_stimuli TIMEOUT 900)
+uwme_add_gtest(test_cli_errors SOURCES test_cli_errors.cpp cli_runner.cpp LIBS uwme_app uwme_stimuli TIMEOUT 900 LABELS program)
 target_compile_definitions(test_cli_errors PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
 if(UWME_WITH_SYSTEMC)
   target_compile_definitions(test_cli_errors PRIVATE UWME_TEST_WITH_SYSTEMC=1)
@@ -52,9 +52,18 @@ add_dependencies(test_cli_errors uwme-sim)
 add_test(NAME test_sweep_slurm
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_slurm.sh $<TARGET_FILE:uwme-sim>
           ${CMAKE_CURRENT_BINARY_DIR}/test_sweep_slurm ${PROJECT_SOURCE_DIR})
-set_tests_properties(test_sweep_slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS slurm)
+set_tests_properties(test_sweep_slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "program;slurm")
 
 # `uwme-sim eval`: the thesis' chapter-4 experiments, recomputed with OpenCV directly.
-uwme_add_gtest(test_eval SOURCES test_eval.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 300)
+uwme_add_gtest(test_eval SOURCES test_eval.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 300 LABELS program)
 target_compile_definitions(test_eval PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
 add_dependencies(test_eval uwme-sim)
+
+# The short whole-chip run through the real executable, in every view the build has: a
+# few frames of the shipped sequence, pairs.csv of RTL and TLM equal to the reference
+# model's (CI runs it under the sanitizers, label smoke).
+add_test(NAME smoke_three_views
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/smoke_three_views.sh $<TARGET_FILE:uwme-sim>
+          ${CMAKE_CURRENT_BINARY_DIR}/smoke_three_views ${PROJECT_SOURCE_DIR} $<BOOL:${UWME_WITH_SYSTEMC}>)
+set_tests_properties(smoke_three_views PROPERTIES TIMEOUT 600 LABELS "program;smoke")
+uwme_register_quick_target(uwme-sim smoke)

@@ -16,7 +16,8 @@ uwme_add_gtest(test_ref_isqrt
 uwme_add_gtest(test_ref_isqrt_exhaustive
   SOURCES test_isqrt_exhaustive.cpp
   LIBS ${UWME_REF_TEST_LIBS}
-  TIMEOUT 900)
+  TIMEOUT 900
+  LABELS long)
 
 uwme_add_gtest(test_ref_mncc
   SOURCES test_mncc.cpp

@@ -8,11 +8,15 @@
 add_library(uwme_sc_gtest_main STATIC sc_gtest_main.cpp)
 target_link_libraries(uwme_sc_gtest_main PUBLIC uwme_systemc_common GTest::gtest)
 
-# uwme_add_systemc_test(NAME SOURCES src... [LIBS lib...] [TIMEOUT s])
+# uwme_add_systemc_test(NAME SOURCES src... [LIBS lib...] [TIMEOUT s] [LABELS l...])
+# (labels: systemc and, by default, unit; see tests/CMakeLists.txt)
 function(uwme_add_systemc_test name)
-  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)
+  endif()
+  if(NOT T_LABELS)
+    set(T_LABELS unit)
   endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE uwme_sc_gtest_main ${T_LIBS})
@@ -20,9 +24,10 @@ function(uwme_add_systemc_test name)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES
     TIMEOUT ${T_TIMEOUT}
-    LABELS systemc
+    LABELS "systemc;${T_LABELS}"
     # Keep the kernel's copyright banner out of the test logs.
     ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=DISABLE")
+  uwme_register_quick_target(${name} ${T_LABELS})
 endfunction()
 
 uwme_add_systemc_test(test_systemc_kernel SOURCES test_systemc_kernel.cpp TIMEOUT 60)
