@@ -3,7 +3,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
+#include <fstream>
+#include <string_view>
 
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
@@ -27,19 +30,47 @@ std::string frame_note(const FrameNotes& n) {
 
 namespace {
 
-// cv::imread with what the decoder libraries print on stderr (libpng's "Read Error",
-// libjpeg's "Premature end of JPEG file") caught instead of printed, so a bad file is
-// the run's one error line. `diagnostics` gets the decoder's text, one line.
-cv::Mat read_image(const fs::path& file, std::string& diagnostics) {
+// The formats a frame may be in, known by their first bytes (the signatures OpenCV's
+// decoders check). OpenCV picks a decoder by a file's content, not its name, and not
+// every decoder Debian's OpenCV links fails cleanly on a malformed file: GDCM's DICOM
+// reader asserts and aborts the process (found by fuzz_image_loader). So a file reaches
+// cv::imread only when it starts like one of these; the name of the format, or nullptr.
+const char* frame_format(const fs::path& file) {
+  std::array<char, 12> head{};
+  std::ifstream in(file, std::ios::binary);
+  in.read(head.data(), head.size());
+  const std::string_view h(head.data(), static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0)));
+  const auto starts = [&h](std::string_view magic) { return h.substr(0, magic.size()) == magic; };
+  using namespace std::string_view_literals;
+  if (starts("\x89PNG\r\n\x1a\n"sv)) return "PNG";
+  if (starts("\xff\xd8\xff"sv)) return "JPEG";
+  if (starts("II*\0"sv) || starts("MM\0*"sv) || starts("II+\0"sv) || starts("MM\0+"sv)) return "TIFF";
+  if (starts("BM"sv)) return "BMP";
+  if (h.size() >= 2 && h[0] == 'P' && ((h[1] >= '1' && h[1] <= '7') || h[1] == 'F' || h[1] == 'f'))
+    return h[1] == 'F' || h[1] == 'f' ? "PFM" : "PNM";
+  if (starts("RIFF"sv) && h.size() >= 12 && h.substr(8, 4) == "WEBP"sv) return "WebP";
+  if (starts("\x76\x2f\x31\x01"sv)) return "OpenEXR";
+  if (starts("\0\0\0\x0cjP  \r\n\x87\n"sv) || starts("\xff\x4f\xff\x51"sv)) return "JPEG 2000";
+  if (starts("#?RGBE"sv) || starts("#?RADIANCE"sv)) return "Radiance HDR";
+  if (starts("\x59\xa6\x6a\x95"sv)) return "Sun raster";
+  return nullptr;
+}
+constexpr const char* kFrameFormats = "PNG, JPEG, TIFF, BMP, PNM, PFM, WebP, OpenEXR, JPEG 2000, Radiance HDR or Sun raster";
+
+// Runs `decode` with what the decoder libraries print on stderr (libpng's "Read Error",
+// libjpeg's "Premature end of JPEG file", FFmpeg's and GStreamer's complaints) caught
+// instead of printed, so a bad file is the run's one error line. `diagnostics` gets the
+// text, one line.
+template <class Decode>
+void with_stderr_captured(std::string& diagnostics, Decode&& decode) {
   std::fflush(stderr);
   std::FILE* capture = std::tmpfile();
   const int saved = capture ? ::dup(STDERR_FILENO) : -1;
   const bool redirected = saved >= 0 && ::dup2(::fileno(capture), STDERR_FILENO) >= 0;
-  cv::Mat raw;
   try {
-    raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+    decode();
   } catch (const cv::Exception&) {
-    raw.release();
+    // the decoder's failure: the caller finds nothing decoded
   }
   if (redirected) {
     std::fflush(stderr);
@@ -57,6 +88,16 @@ cv::Mat read_image(const fs::path& file, std::string& diagnostics) {
   for (char& c : diagnostics)
     if (c == '\n' || c == '\r') c = ' ';
   while (!diagnostics.empty() && diagnostics.back() == ' ') diagnostics.pop_back();
+}
+
+// cv::imread of a file in one of the frame formats (else empty, and diagnostics says so).
+cv::Mat read_image(const fs::path& file, std::string& diagnostics) {
+  if (!frame_format(file)) {
+    diagnostics = fmt::format("not {}", kFrameFormats);
+    return {};
+  }
+  cv::Mat raw;
+  with_stderr_captured(diagnostics, [&] { raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED); });
   return raw;
 }
 
@@ -94,24 +135,22 @@ FrameSource::FrameSource(const fs::path& path, cv::Size size, bool resize) : siz
     size_hint_ = static_cast<int>(files_.size());
     return;
   }
-  if (has_image_extension(path)) {
+  if (has_image_extension(path) || frame_format(path)) {
     // A single image is a one-frame sequence, read (and its errors reported) like a
     // folder's frames, not probed as a video (FFmpeg would print its own complaints).
     files_.push_back(path);
     size_hint_ = 1;
     return;
   }
+  // Anything else is a video, for FFmpeg only: OpenCV's other backends include one that
+  // reads a numbered file name as an image sequence with cv::imread, which would hand
+  // the file to whichever decoder its content names (see frame_format).
   video_path_ = path.string();
-  video_ = std::make_unique<cv::VideoCapture>(video_path_);
-  if (!video_->isOpened()) {
-    // A single image is also a (one-frame) sequence.
-    cv::Mat probe = cv::imread(video_path_, cv::IMREAD_UNCHANGED);
-    video_.reset();
-    if (probe.empty()) throw InputError(fmt::format("{}: neither an image folder nor a readable video", video_path_));
-    files_.push_back(path);
-    size_hint_ = 1;
-    return;
-  }
+  std::string diagnostics;
+  with_stderr_captured(diagnostics, [&] { video_ = std::make_unique<cv::VideoCapture>(video_path_, cv::CAP_FFMPEG); });
+  if (!video_ || !video_->isOpened())
+    throw InputError(fmt::format("{}: neither an image folder, an image ({}) nor a video FFmpeg reads", video_path_,
+                                 kFrameFormats));
   const double count = video_->get(cv::CAP_PROP_FRAME_COUNT);
   size_hint_ = count > 0 ? static_cast<int>(count) : -1;
 }
@@ -164,6 +203,8 @@ std::optional<cv::Mat> FrameSource::next(FrameNotes* notes) {
   const fs::path& file = files_[next_file_++];
   name_ = file.filename().string();
   std::string diagnostics;
+  if (!frame_format(file))
+    throw InputError(fmt::format("{}: cannot read the image (not {})", file.string(), kFrameFormats));
   const cv::Mat raw = read_image(file, diagnostics);
   if (raw.empty())
     throw InputError(fmt::format("{}: cannot read the image (unreadable or truncated{})", file.string(),
