@@ -21,7 +21,10 @@ option(UWME_FUZZ "Build the libFuzzer targets of fuzz/ (clang; scripts/fuzz.sh)"
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(UWME_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC 12's -Wmaybe-uninitialized misfires on instrumented code (std::regex's NFA states
+  # in libstdc++); the Release build keeps the warning.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+                      $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
