@@ -90,12 +90,8 @@ void with_stderr_captured(std::string& diagnostics, Decode&& decode) {
   while (!diagnostics.empty() && diagnostics.back() == ' ') diagnostics.pop_back();
 }
 
-// cv::imread of a file in one of the frame formats (else empty, and diagnostics says so).
+// cv::imread of a file that frame_format has let through (empty if it cannot be decoded).
 cv::Mat read_image(const fs::path& file, std::string& diagnostics) {
-  if (!frame_format(file)) {
-    diagnostics = fmt::format("not {}", kFrameFormats);
-    return {};
-  }
   cv::Mat raw;
   with_stderr_captured(diagnostics, [&] { raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED); });
   return raw;
