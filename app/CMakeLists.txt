@@ -1,4 +1,18 @@
 # The uwme-sim program: configuration, frame input, the run loop and its outputs.
+
+# Frames are decoded in a process of their own, uwme-frame-decoder (frame_decoder.h): a
+# decoder that aborts or hangs on a malformed file cannot end uwme-sim. The client and
+# the helper's loop are one library; the path this build puts the helper at is for the
+# programs that do not run beside it (tests, fuzz targets).
+add_library(uwme_frame_decoding frame_decoder.cpp)
+target_include_directories(uwme_frame_decoding PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(uwme_frame_decoding PRIVATE
+  UWME_FRAME_DECODER_BUILT="${CMAKE_BINARY_DIR}/uwme-frame-decoder")
+target_link_libraries(uwme_frame_decoding PUBLIC opencv_core opencv_imgcodecs opencv_videoio fmt::fmt)
+add_executable(uwme-frame-decoder frame_decoder_main.cpp)
+target_link_libraries(uwme-frame-decoder PRIVATE uwme_frame_decoding)
+set_target_properties(uwme-frame-decoder PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
 add_library(uwme_app
   config.cpp
   eval.cpp
@@ -17,7 +31,7 @@ target_include_directories(uwme_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(uwme_app PRIVATE UWME_PLOT_SWEEP_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_sweep.py")
 # `uwme-sim eval` draws the chapter-4 experiments with this one.
 target_compile_definitions(uwme_app PRIVATE UWME_PLOT_EVAL_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_eval.py")
-target_link_libraries(uwme_app PUBLIC uwme_reference uwme_host uwme_stimuli
+target_link_libraries(uwme_app PUBLIC uwme_frame_decoding uwme_reference uwme_host uwme_stimuli
   opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_features2d opencv_calib3d
   yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 
@@ -27,6 +41,9 @@ if(UWME_WITH_SYSTEMC)
   add_library(uwme_app_rtl STATIC chip_run.cpp run_rtl.cpp run_tlm.cpp)
   target_link_libraries(uwme_app_rtl PUBLIC uwme_app uwme_chip_testbench uwme_chip_testbench_lt uwme_sc_tracing)
 endif()
+
+# Whatever links uwme_app reads frames through the helper: build it with them.
+add_dependencies(uwme_app uwme-frame-decoder)
 
 add_executable(uwme-sim main.cpp)
 target_link_libraries(uwme-sim PRIVATE uwme_app CLI11::CLI11)

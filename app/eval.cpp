@@ -17,7 +17,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
+#include "app/frame_decoder.h"
 #include "app/input.h"
 #include "app/outputs.h"
 #include "app/params.h"
@@ -81,7 +83,18 @@ Sequence load_sequence(const fs::path& dir, const Config& cfg, long long max_fra
   for (std::size_t k = 0; k < s.frames.size(); ++k) {
     const fs::path mask = dir / "objects" / fmt::format("objects_{:04d}.png", k);
     cv::Mat m;
-    if (fs::exists(mask, ec)) m = cv::imread(mask.string(), cv::IMREAD_GRAYSCALE);
+    if (fs::exists(mask, ec)) {
+      // Input like the frames, decoded in uwme-frame-decoder like them.
+      try {
+        m = FrameDecoder::shared().read_image(mask).image;
+      } catch (const DecoderError& e) {
+        throw InputError(fmt::format("{}: cannot read the object mask ({})", mask.string(), e.what()));
+      }
+      // The generator writes 8-bit grey masks; a colour one is made grey, another depth ignored.
+      if (m.type() == CV_8UC3 || m.type() == CV_8UC4)
+        cv::cvtColor(m, m, m.channels() == 3 ? cv::COLOR_BGR2GRAY : cv::COLOR_BGRA2GRAY);
+      if (m.type() != CV_8UC1) m.release();
+    }
     s.objects.push_back(m.size() == s.frames[k].size() ? m : cv::Mat());
   }
   return s;

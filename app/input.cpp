@@ -1,16 +1,14 @@
 #include "app/input.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
-#include <cstdio>
 #include <fstream>
 #include <string_view>
 
 #include <fmt/format.h>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "app/frame_decoder.h"
 
 namespace uwme::app {
 
@@ -31,10 +29,11 @@ std::string frame_note(const FrameNotes& n) {
 namespace {
 
 // The formats a frame may be in, known by their first bytes (the signatures OpenCV's
-// decoders check). OpenCV picks a decoder by a file's content, not its name, and not
-// every decoder Debian's OpenCV links fails cleanly on a malformed file: GDCM's DICOM
-// reader asserts and aborts the process (found by fuzz_image_loader). So a file reaches
-// cv::imread only when it starts like one of these; the name of the format, or nullptr.
+// decoders check); the name of the format, or nullptr. A file that starts like none of
+// them is refused with that said. This is for the message, not for safety: OpenCV picks a
+// decoder by content and a file can look like two formats at once (a JPEG 2000 signature
+// with DICOM's "DICM" at byte 128 goes to GDCM, which aborts on it); what keeps such a
+// file from ending uwme-sim is that every decoder runs in uwme-frame-decoder.
 const char* frame_format(const fs::path& file) {
   std::array<char, 12> head{};
   std::ifstream in(file, std::ios::binary);
@@ -57,50 +56,6 @@ const char* frame_format(const fs::path& file) {
 }
 constexpr const char* kFrameFormats = "PNG, JPEG, TIFF, BMP, PNM, PFM, WebP, OpenEXR, JPEG 2000, Radiance HDR or Sun raster";
 
-// Runs `decode` with what the decoder libraries print on stderr (libpng's "Read Error",
-// libjpeg's "Premature end of JPEG file", FFmpeg's and GStreamer's complaints) caught
-// instead of printed, so a bad file is the run's one error line. `diagnostics` gets the
-// text, one line.
-template <class Decode>
-void with_stderr_captured(std::string& diagnostics, Decode&& decode) {
-  std::fflush(stderr);
-  std::FILE* capture = std::tmpfile();
-  const int saved = capture ? ::dup(STDERR_FILENO) : -1;
-  const bool redirected = saved >= 0 && ::dup2(::fileno(capture), STDERR_FILENO) >= 0;
-  try {
-    decode();
-  } catch (const cv::Exception&) {
-    // the decoder's failure: the caller finds nothing decoded
-  }
-  if (redirected) {
-    std::fflush(stderr);
-    ::dup2(saved, STDERR_FILENO);
-  }
-  if (saved >= 0) ::close(saved);
-  if (capture) {
-    std::rewind(capture);
-    char buf[512];
-    std::size_t got;
-    while ((got = std::fread(buf, 1, sizeof buf, capture)) > 0 && diagnostics.size() < 400)
-      diagnostics.append(buf, got);
-    std::fclose(capture);
-  }
-  for (char& c : diagnostics)
-    if (c == '\n' || c == '\r') c = ' ';
-  while (!diagnostics.empty() && diagnostics.back() == ' ') diagnostics.pop_back();
-}
-
-// cv::imread of a file that frame_format has let through (empty if it cannot be decoded).
-cv::Mat read_image(const fs::path& file, std::string& diagnostics) {
-  cv::Mat raw;
-  with_stderr_captured(diagnostics, [&] { raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED); });
-  return raw;
-}
-
-}  // namespace
-
-namespace {
-
 bool has_image_extension(const fs::path& file) {
   static const std::vector<std::string> kImageExtensions = {".png", ".jpg", ".jpeg", ".tif", ".tiff", ".bmp",
                                                             ".pgm", ".ppm", ".pbm", ".pnm", ".webp", ".exr",
@@ -122,13 +77,29 @@ std::vector<fs::path> list_image_files(const fs::path& dir) {
   return files;
 }
 
+FrameDecoder& FrameSource::decoder() { return FrameDecoder::shared(); }
+
+// The next frame decodes in the helper while this one is simulated (the first while the
+// run is set up, the helper starting meanwhile).
+void FrameSource::prefetch_next() {
+  if (next_file_ < files_.size() && frame_format(files_[next_file_])) decoder().prefetch_image(files_[next_file_]);
+}
+
 FrameSource::FrameSource(const fs::path& path, cv::Size size, bool resize) : size_(size), resize_(resize) {
+  // The decoder process starts now, from the thread that sets the run up (the helper lives
+  // as long as that thread: PR_SET_PDEATHSIG), not from whichever thread reads a frame.
+  try {
+    decoder().start();
+  } catch (const DecoderError& e) {
+    throw InputError(fmt::format("{}: {}", path.string(), e.what()));
+  }
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(fmt::format("{}: no such file or folder", path.string()));
   if (fs::is_directory(path, ec)) {
     files_ = list_image_files(path);
     if (files_.empty()) throw InputError(fmt::format("{}: folder holds no image files", path.string()));
     size_hint_ = static_cast<int>(files_.size());
+    prefetch_next();
     return;
   }
   if (has_image_extension(path) || frame_format(path)) {
@@ -136,19 +107,23 @@ FrameSource::FrameSource(const fs::path& path, cv::Size size, bool resize) : siz
     // folder's frames, not probed as a video (FFmpeg would print its own complaints).
     files_.push_back(path);
     size_hint_ = 1;
+    prefetch_next();
     return;
   }
-  // Anything else is a video, for FFmpeg only: OpenCV's other backends include one that
-  // reads a numbered file name as an image sequence with cv::imread, which would hand
-  // the file to whichever decoder its content names (see frame_format).
+  // Anything else is a video, for FFmpeg (in the decoder process too).
   video_path_ = path.string();
-  std::string diagnostics;
-  with_stderr_captured(diagnostics, [&] { video_ = std::make_unique<cv::VideoCapture>(video_path_, cv::CAP_FFMPEG); });
-  if (!video_ || !video_->isOpened())
+  bool opened = false;
+  int count = -1;
+  try {
+    opened = decoder().open_video(path, &count);
+  } catch (const DecoderError& e) {
+    throw InputError(fmt::format("{}: cannot read the video ({})", video_path_, e.what()));
+  }
+  if (!opened)
     throw InputError(fmt::format("{}: neither an image folder, an image ({}) nor a video FFmpeg reads", video_path_,
                                  kFrameFormats));
-  const double count = video_->get(cv::CAP_PROP_FRAME_COUNT);
-  size_hint_ = count > 0 ? static_cast<int>(count) : -1;
+  video_ = true;
+  size_hint_ = count;
 }
 
 cv::Mat FrameSource::to_grey(const cv::Mat& raw, const std::string& what, FrameNotes* notes) const {
@@ -190,25 +165,35 @@ cv::Mat FrameSource::to_grey(const cv::Mat& raw, const std::string& what, FrameN
 
 std::optional<cv::Mat> FrameSource::next(FrameNotes* notes) {
   if (video_) {
-    cv::Mat raw;
-    if (!video_->read(raw) || raw.empty()) return std::nullopt;
+    std::optional<Decoded> frame;
+    try {
+      frame = decoder().next_video_frame();
+    } catch (const DecoderError& e) {
+      throw InputError(fmt::format("{} frame {}: cannot read the frame ({})", video_path_, video_index_, e.what()));
+    }
+    if (!frame) return std::nullopt;
     name_ = fmt::format("{} frame {}", video_path_, video_index_++);
-    return to_grey(raw, name_, notes);
+    return to_grey(frame->image, name_, notes);
   }
   if (next_file_ >= files_.size()) return std::nullopt;
   const fs::path& file = files_[next_file_++];
   name_ = file.filename().string();
-  std::string diagnostics;
   if (!frame_format(file))
     throw InputError(fmt::format("{}: cannot read the image (not {})", file.string(), kFrameFormats));
-  const cv::Mat raw = read_image(file, diagnostics);
-  if (raw.empty())
+  Decoded d;
+  try {
+    d = decoder().read_image(file);
+  } catch (const DecoderError& e) {
+    throw InputError(fmt::format("{}: cannot read the image ({})", file.string(), e.what()));
+  }
+  prefetch_next();
+  if (d.image.empty())
     throw InputError(fmt::format("{}: cannot read the image (unreadable or truncated{})", file.string(),
-                                 diagnostics.empty() ? "" : ": " + diagnostics));
+                                 d.diagnostics.empty() ? "" : ": " + d.diagnostics));
   // libjpeg decodes a cut file with grey fill and only a warning: still a truncated image.
-  if (diagnostics.find("Premature end") != std::string::npos || diagnostics.find("Corrupt") != std::string::npos)
-    throw InputError(fmt::format("{}: cannot read the image (truncated: {})", file.string(), diagnostics));
-  return to_grey(raw, file.string(), notes);
+  if (d.diagnostics.find("Premature end") != std::string::npos || d.diagnostics.find("Corrupt") != std::string::npos)
+    throw InputError(fmt::format("{}: cannot read the image (truncated: {})", file.string(), d.diagnostics));
+  return to_grey(d.image, file.string(), notes);
 }
 
 }  // namespace uwme::app

@@ -2,18 +2,20 @@
 // Frame sources for `uwme-sim run --input PATH`: a folder of images read in name order
 // (any format OpenCV reads) or a video file. Frames are delivered one at a time as
 // 8-bit grey images of the configured size: colour is converted, 16-bit is scaled to
-// 8 bits, and a frame of another size is an error unless resizing was asked for.
+// 8 bits, and a frame of another size is an error unless resizing was asked for. Every
+// file is decoded in the decoder process (frame_decoder.h): whatever bytes it holds, a
+// bad frame is an InputError naming it.
 #include <filesystem>
-#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
-#include <opencv2/videoio.hpp>
 
 namespace uwme::app {
+
+class FrameDecoder;
 
 // Bad input: the message names the file (or frame) and why.
 class InputError : public std::runtime_error {
@@ -45,13 +47,15 @@ class FrameSource {
   const std::string& current_name() const { return name_; }
   // Frame count if known in advance (folders; videos report what the container says).
   int size_hint() const { return size_hint_; }
-  bool is_video() const { return static_cast<bool>(video_); }
+  bool is_video() const { return video_; }
 
  private:
   cv::Mat to_grey(const cv::Mat& raw, const std::string& what, FrameNotes* notes) const;
   std::vector<std::filesystem::path> files_;
   std::size_t next_file_ = 0;
-  std::unique_ptr<cv::VideoCapture> video_;
+  static FrameDecoder& decoder();
+  void prefetch_next();
+  bool video_ = false;
   std::string video_path_;
   int video_index_ = 0;
   cv::Size size_;

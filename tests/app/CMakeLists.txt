@@ -67,3 +67,13 @@ add_test(NAME smoke_three_views
           ${CMAKE_CURRENT_BINARY_DIR}/smoke_three_views ${PROJECT_SOURCE_DIR} $<BOOL:${UWME_WITH_SYSTEMC}>)
 set_tests_properties(smoke_three_views PROPERTIES TIMEOUT 600 LABELS "program;smoke")
 uwme_register_quick_target(uwme-sim smoke)
+
+# The frame decoder process: decodes as cv::imread does here; every way a decoder can
+# fail (abort, crash, exit, hang, garbage) is an error, not the end of the program. The
+# fake helper misbehaves on request.
+add_executable(fake_frame_decoder fake_frame_decoder.cpp)
+target_link_libraries(fake_frame_decoder PRIVATE uwme_frame_decoding)
+uwme_add_gtest(test_frame_decoder SOURCES test_frame_decoder.cpp cli_runner.cpp LIBS uwme_app opencv_videoio)
+target_compile_definitions(test_frame_decoder PRIVATE UWME_FAKE_FRAME_DECODER="$<TARGET_FILE:fake_frame_decoder>"
+  UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")  # cli_runner.cpp is here for fresh_dir
+add_dependencies(test_frame_decoder fake_frame_decoder)

@@ -1,5 +1,5 @@
-// Bad input and interruption through the real uwme-sim executable, for every model
-// (SPEC §9, issue 7): exit status 2 with one line on stderr naming the file, key or
+// Bad input and interruption through the real uwme-sim executable, for every model:
+// exit status 2 with one line on stderr naming the file, key or
 // frame and why; the frames before a bad one written completely; inputs that are not
 // errors (16-bit, colour, flat, saturated) running with a note in `status`; SIGINT and
 // SIGTERM giving 130 / 143 with complete CSV rows and report.json "interrupted": true;
@@ -24,6 +24,7 @@
 
 #include "stimuli/generator.h"
 #include "tests/app/cli_runner.h"
+#include "tests/app/polyglots.h"
 
 namespace fs = std::filesystem;
 using uwme::test::CliResult;
@@ -186,9 +187,10 @@ TEST(CliErrors, UnreadableOrTruncatedImageInTheMiddleOfAFolder) {
 // A malformed DICOM file (preamble, "DICM" at byte 128, broken elements): OpenCV picks
 // its decoder by content, and Debian's GDCM reader asserted on this one, aborting
 // uwme-sim with its message swallowed (found by fuzz_image_loader; the bytes are its
-// input). Now only files that start like a frame format reach a decoder: named .png in
-// a folder it is a bad frame like any other; as a numbered file of another name
-// (OpenCV's image-sequence video backend would cv::imread it) it is no video either.
+// input). A file that starts like no frame format is refused as such before any decoder
+// sees it: named .png in a folder it is a bad frame like any other; as a numbered file of
+// another name (OpenCV's image-sequence video backend would cv::imread it) it is no video
+// either, FFmpeg being the only video backend.
 TEST(CliErrors, AFileInAnotherFormatIsABadFrameNotACrash) {
   static const unsigned char kDicom[] = {
         0x4f, 0x44, 0x4c, 0x5f, 0x56, 0x45, 0x52, 0x53, 0x49, 0x4f, 0x4e, 0x5f,
@@ -215,6 +217,51 @@ TEST(CliErrors, AFileInAnotherFormatIsABadFrameNotACrash) {
     const CliResult r = run(m, single, dir_for("dicom_single_out_" + m));
     EXPECT_EQ(r.status, 2) << m << ": " << r.err;
     expect_one_line_naming(r, {single.string(), "nor a video FFmpeg reads"}, m + " " + single.string());
+  }
+}
+
+// A file that looks like JPEG 2000 and DICOM at once (fuzz_image_loader's find): OpenCV
+// hands it to GDCM, which aborts. The decoder runs in uwme-frame-decoder, so under every
+// name the loader reads as a frame it is a bad frame: exit 2, one line naming it and the
+// decoder's end, frame 0 written completely.
+TEST(CliErrors, APolyglotThatAbortsItsDecoderIsABadFrameUnderEveryFrameExtension) {
+  const std::string polyglot = uwme::test::jp2_dicom_polyglot();
+  for (const auto& m : models()) {
+    for (const std::string& ext : uwme::test::frame_extensions()) {
+      const std::string name = "frame_0001" + ext;
+      const fs::path dir = copy_frames("polyglot_" + m + ext, 1);
+      std::ofstream(dir / name, std::ios::binary) << polyglot;
+      expect_stops_at(m, dir, dir_for("polyglot_out_" + m + ext), name, "cannot read the image", 1);
+      // Given alone to --input, the same one line.
+      const CliResult r = run(m, dir / name, dir_for("polyglot_single_out_" + m + ext));
+      EXPECT_EQ(r.status, 2) << m << " " << name << ": " << r.err;
+      expect_one_line_naming(r, {(dir / name).string(), "cannot read the image"}, m + " single " + name);
+    }
+    // Alone and named like no image, it starts like JPEG 2000: read as one, the same line.
+    const fs::path bare = dir_for("polyglot_bare_" + m) / "frame_0001";
+    std::ofstream(bare, std::ios::binary) << polyglot;
+    const CliResult b = run(m, bare, dir_for("polyglot_bare_out_" + m));
+    EXPECT_EQ(b.status, 2) << m << ": " << b.err;
+    expect_one_line_naming(b, {bare.string(), "cannot read the image"}, m + " bare");
+    // The decoder's own words come through: GDCM's assertion, and how the decoder ended.
+    const fs::path dir = copy_frames("polyglot_words_" + m, 1);
+    std::ofstream(dir / "frame_0001.jp2", std::ios::binary) << polyglot;
+    const CliResult r = run(m, dir, dir_for("polyglot_words_out_" + m));
+    EXPECT_EQ(r.status, 2) << m;
+    expect_one_line_naming(r, {"frame_0001.jp2", "the decoder died of SIGABRT", "is.good()"}, m);
+  }
+}
+
+// Every frame format's signature with DICOM's mark at byte 128: whichever decoder takes
+// it, a bad frame and never a crash, in every model.
+TEST(CliErrors, EveryFormatMadeAPolyglotWithDicomIsABadFrame) {
+  for (const auto& m : models()) {
+    for (const auto& [format, bytes] : uwme::test::dicom_polyglots()) {
+      SCOPED_TRACE(m + ": " + format);
+      const fs::path dir = copy_frames("dicom_polyglot_" + m, 1);
+      std::ofstream(dir / "frame_0001.png", std::ios::binary) << bytes;
+      expect_stops_at(m, dir, dir_for("dicom_polyglot_out_" + m), "frame_0001.png", "cannot read the image", 1);
+    }
   }
 }
 
