@@ -1,12 +1,13 @@
 // Fuzz target: the sequence loader (app/input.h) on one file of any bytes. The first
 // byte picks the extension OpenCV decodes it by (png, jpg, tif, bmp, pgm) and whether
 // frames are resized; the rest is the file, the second frame of a two-frame folder
-// whose first frame is valid. Every frame is read as uwme-sim run does; only
-// InputError may come out.
+// whose first frame is valid. Every frame is read as uwme-sim run does, decoded in
+// uwme-frame-decoder; only InputError may come out (a decoder that aborts is one).
 #include <unistd.h>
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -19,9 +20,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// UWME_FUZZ_WORK_DIR (scripts/fuzz.sh's reproducible runs: the paths, and so the
+// coverage of the code that handles them, the same in every run), else a folder of this
+// process's own.
 const fs::path& folder() {
   static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / ("uwme_fuzz_loader_" + std::to_string(::getpid()));
+    const char* work = std::getenv("UWME_FUZZ_WORK_DIR");
+    const fs::path d = work && *work ? fs::path(work)
+                                     : fs::temp_directory_path() / ("uwme_fuzz_loader_" + std::to_string(::getpid()));
     fs::create_directories(d);
     cv::imwrite((d / "frame_0000.png").string(), cv::Mat(24, 32, CV_8UC1, cv::Scalar(90)));
     return d;
