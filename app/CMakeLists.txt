@@ -4,14 +4,19 @@
 # decoder that aborts or hangs on a malformed file cannot end uwme-sim. The client and
 # the helper's loop are one library; the path this build puts the helper at is for the
 # programs that do not run beside it (tests, fuzz targets).
+# Two helpers: images with OpenCV's image codecs only (it starts in half the time of one
+# that also loads the video I/O with FFmpeg and GStreamer), videos with those.
 add_library(uwme_frame_decoding frame_decoder.cpp)
 target_include_directories(uwme_frame_decoding PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(uwme_frame_decoding PRIVATE
-  UWME_FRAME_DECODER_BUILT="${CMAKE_BINARY_DIR}/uwme-frame-decoder")
-target_link_libraries(uwme_frame_decoding PUBLIC opencv_core opencv_imgcodecs opencv_videoio fmt::fmt)
+  UWME_FRAME_DECODER_BUILT="${CMAKE_BINARY_DIR}/uwme-frame-decoder"
+  UWME_VIDEO_DECODER_BUILT="${CMAKE_BINARY_DIR}/uwme-video-decoder")
+target_link_libraries(uwme_frame_decoding PUBLIC opencv_core opencv_imgcodecs fmt::fmt)
 add_executable(uwme-frame-decoder frame_decoder_main.cpp)
 target_link_libraries(uwme-frame-decoder PRIVATE uwme_frame_decoding)
-set_target_properties(uwme-frame-decoder PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+add_executable(uwme-video-decoder video_decoder_main.cpp)
+target_link_libraries(uwme-video-decoder PRIVATE uwme_frame_decoding opencv_videoio)
+set_target_properties(uwme-frame-decoder uwme-video-decoder PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 add_library(uwme_app
   config.cpp
@@ -32,7 +37,7 @@ target_compile_definitions(uwme_app PRIVATE UWME_PLOT_SWEEP_SCRIPT="${PROJECT_SO
 # `uwme-sim eval` draws the chapter-4 experiments with this one.
 target_compile_definitions(uwme_app PRIVATE UWME_PLOT_EVAL_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_eval.py")
 target_link_libraries(uwme_app PUBLIC uwme_frame_decoding uwme_reference uwme_host uwme_stimuli
-  opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_features2d opencv_calib3d
+  opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_calib3d
   yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 
 # The SystemC views of the accelerator (--model rtl), in their own library so that the
@@ -43,7 +48,7 @@ if(UWME_WITH_SYSTEMC)
 endif()
 
 # Whatever links uwme_app reads frames through the helper: build it with them.
-add_dependencies(uwme_app uwme-frame-decoder)
+add_dependencies(uwme_app uwme-frame-decoder uwme-video-decoder)
 
 add_executable(uwme-sim main.cpp)
 target_link_libraries(uwme-sim PRIVATE uwme_app CLI11::CLI11)

@@ -5,6 +5,7 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/syscall.h>
@@ -13,6 +14,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -21,7 +23,6 @@
 
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
 
 extern char** environ;
 
@@ -154,14 +155,30 @@ FrameDecoder& FrameDecoder::shared() {
   return decoder;
 }
 
-fs::path FrameDecoder::default_helper() {
+FrameDecoder& FrameDecoder::shared_video() {
+  static FrameDecoder decoder(default_video_helper());
+  return decoder;
+}
+
+namespace {
+
+// `name` beside the running executable, else where this build put it.
+fs::path helper_named(const char* name, const char* built) {
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    const fs::path beside = self.parent_path() / "uwme-frame-decoder";
+    const fs::path beside = self.parent_path() / name;
     if (::access(beside.c_str(), X_OK) == 0) return beside;
   }
-  return UWME_FRAME_DECODER_BUILT;
+  return built;
+}
+
+}  // namespace
+
+fs::path FrameDecoder::default_helper() { return helper_named("uwme-frame-decoder", UWME_FRAME_DECODER_BUILT); }
+
+fs::path FrameDecoder::default_video_helper() {
+  return helper_named("uwme-video-decoder", UWME_VIDEO_DECODER_BUILT);
 }
 
 UWME_TRANSPORT void FrameDecoder::start() {
@@ -414,8 +431,8 @@ bool reply(int fd, int pixels, Status status, const cv::Mat& image = cv::Mat(), 
 
 }  // namespace
 
-int serve_frame_decoding(int fd, int pixels) {
-  std::unique_ptr<cv::VideoCapture> video;
+int serve_frame_decoding(int fd, int pixels, VideoOpener open_video) {
+  std::unique_ptr<VideoReader> video;
   for (;;) {
     RequestHeader rq;
     if (recv_all(fd, &rq, sizeof rq) != Received::kAll) return 0;  // uwme-sim closed: done
@@ -433,23 +450,14 @@ int serve_frame_decoding(int fd, int pixels) {
         }
         sent = reply(fd, pixels, image.empty() ? kNoImage : kImage, image);
         break;
-      case kOpenVideo: {
-        // FFmpeg only: OpenCV's other video backends include one that reads a numbered
-        // file name as an image sequence with cv::imread.
-        int count = -1;
+      case kOpenVideo:
         try {
-          video = std::make_unique<cv::VideoCapture>(argument, cv::CAP_FFMPEG);
-          if (!video->isOpened()) video.reset();
-          if (video) {
-            const double n = video->get(cv::CAP_PROP_FRAME_COUNT);
-            count = n > 0 ? static_cast<int>(n) : -1;
-          }
+          video = open_video ? open_video(argument) : nullptr;
         } catch (const cv::Exception&) {
           video.reset();
         }
-        sent = reply(fd, pixels, video ? kVideoOpened : kNoImage, cv::Mat(), count);
+        sent = reply(fd, pixels, video ? kVideoOpened : kNoImage, cv::Mat(), video ? video->frame_count() : -1);
         break;
-      }
       case kNextVideoFrame:
         try {
           if (!video || !video->read(image)) image.release();
@@ -463,6 +471,27 @@ int serve_frame_decoding(int fd, int pixels) {
     }
     if (!sent) return 0;
   }
+}
+
+int decoder_helper_main(int argc, char** argv, VideoOpener open_video) {
+  if (argc != 3 || std::strcmp(argv[1], "--parent") != 0) {
+    std::fprintf(stderr, "%s: started by uwme-sim, not by hand\n", argc > 0 ? argv[0] : "uwme-frame-decoder");
+    return 2;
+  }
+  // Ends with uwme-sim, also when uwme-sim is killed while a decoder hangs here.
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != static_cast<pid_t>(std::atol(argv[2]))) return 0;  // it ended already
+  // Ctrl-C and SIGTERM are for uwme-sim, which finishes its outputs and then closes our
+  // socket; a frame half decoded here must not turn that into a decoder error.
+  ::signal(SIGINT, SIG_IGN);
+  ::signal(SIGTERM, SIG_IGN);
+  // The socket moves off stdin and stdout: a library that prints on stdout writes to our
+  // stderr, not into an answer.
+  const int socket = ::dup(STDIN_FILENO);
+  const int null = ::open("/dev/null", O_RDONLY);
+  if (socket < 0 || null < 0 || ::dup2(null, STDIN_FILENO) < 0 || ::dup2(STDERR_FILENO, STDOUT_FILENO) < 0) return 3;
+  ::close(null);
+  return serve_frame_decoding(socket, kPixelsFd, open_video);
 }
 
 }  // namespace uwme::app

@@ -1,6 +1,6 @@
 #pragma once
-// Frame decoding in a process of its own (uwme-frame-decoder), so that no decoder can
-// end uwme-sim.
+// Frame decoding in processes of their own (uwme-frame-decoder, uwme-video-decoder), so
+// that no decoder can end uwme-sim.
 //
 // OpenCV picks a decoder by a file's content and Debian's OpenCV links a dozen codec
 // libraries (libpng, libjpeg, libtiff, OpenJPEG, OpenEXR, GDCM, FFmpeg, ...). Not all of
@@ -10,14 +10,16 @@
 // cv::VideoCapture of the frame input runs in a helper process: an abort, a crash or a
 // hang there becomes a DecoderError here, with what the decoder printed on its stderr.
 //
-// One helper serves the whole process (shared()), started once and started again after
-// it failed. Requests and answers cross a socket, the decoded pixels a memory file that
-// both processes hold (docs/performance.md: what it costs per frame).
+// One helper serves the whole process for images (shared(): uwme-frame-decoder), one for
+// a video input (shared_video(): uwme-video-decoder), each started once and started again
+// after it failed. Requests and answers cross a socket, the decoded pixels a memory file
+// that both processes hold (docs/performance.md: what it costs per frame).
 #include <sys/types.h>
 
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -64,8 +66,9 @@ class FrameDecoder {
   // happens to the helper meanwhile is said by that read_image. Any other request first
   // collects the prefetched answer and drops it.
   void prefetch_image(const std::filesystem::path& file);
-  // cv::VideoCapture(file, CAP_FFMPEG) in the helper: false if FFmpeg cannot open it;
-  // `frame_count` gets what the container says (or -1). Throws DecoderError.
+  // Opens a video in the helper (uwme-video-decoder: FFmpeg): false if it cannot (the
+  // image helper opens none); `frame_count` gets what the container says (or -1).
+  // Throws DecoderError.
   bool open_video(const std::filesystem::path& file, int* frame_count, std::string* diagnostics = nullptr);
   // The next frame of the open video, nullopt at its end. Throws DecoderError.
   std::optional<Decoded> next_video_frame();
@@ -75,10 +78,14 @@ class FrameDecoder {
   // The helper's process id while it runs, else -1.
   pid_t helper_pid() const { return pid_; }
 
-  // The decoder the frame input of this process uses.
+  // The decoders the frame input of this process uses: for images (uwme-frame-decoder,
+  // OpenCV's image codecs only: it starts in half the time) and for videos
+  // (uwme-video-decoder, with OpenCV's video I/O and FFmpeg).
   static FrameDecoder& shared();
-  // uwme-frame-decoder beside the running executable, else the one this build made.
+  static FrameDecoder& shared_video();
+  // The helpers beside the running executable, else the ones this build made.
   static std::filesystem::path default_helper();
+  static std::filesystem::path default_video_helper();
 
  private:
   struct Reply;
@@ -105,8 +112,20 @@ class FrameDecoder {
 // Where the helper finds the pixel file.
 inline constexpr int kPixelsFd = 3;
 
+// A video as the helper reads it; the video helper opens them with FFmpeg.
+class VideoReader {
+ public:
+  virtual ~VideoReader() = default;
+  virtual bool read(cv::Mat& frame) = 0;
+  virtual int frame_count() const = 0;  // what the container says, or -1
+};
+using VideoOpener = std::unique_ptr<VideoReader> (*)(const std::string& path);  // nullptr: cannot
+
 // The helper's side: answers requests on `fd` until it closes, writing decoded pixels
-// into `pixels` (uwme-frame-decoder's main).
-int serve_frame_decoding(int fd, int pixels = kPixelsFd);
+// into `pixels`; videos through `open_video` (none if nullptr).
+int serve_frame_decoding(int fd, int pixels = kPixelsFd, VideoOpener open_video = nullptr);
+// A helper's main: checks it was started by FrameDecoder, sets its signals and
+// descriptors up, serves.
+int decoder_helper_main(int argc, char** argv, VideoOpener open_video);
 
 }  // namespace uwme::app

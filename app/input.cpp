@@ -88,17 +88,20 @@ void FrameSource::prefetch_next() {
 FrameSource::FrameSource(const fs::path& path, cv::Size size, bool resize) : size_(size), resize_(resize) {
   // The decoder process starts now, from the thread that sets the run up (the helper lives
   // as long as that thread: PR_SET_PDEATHSIG), not from whichever thread reads a frame.
-  try {
-    decoder().start();
-  } catch (const DecoderError& e) {
-    throw InputError(fmt::format("{}: {}", path.string(), e.what()));
-  }
+  const auto start = [&path](FrameDecoder& d) {
+    try {
+      d.start();
+    } catch (const DecoderError& e) {
+      throw InputError(fmt::format("{}: {}", path.string(), e.what()));
+    }
+  };
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(fmt::format("{}: no such file or folder", path.string()));
   if (fs::is_directory(path, ec)) {
     files_ = list_image_files(path);
     if (files_.empty()) throw InputError(fmt::format("{}: folder holds no image files", path.string()));
     size_hint_ = static_cast<int>(files_.size());
+    start(decoder());
     prefetch_next();
     return;
   }
@@ -107,6 +110,7 @@ FrameSource::FrameSource(const fs::path& path, cv::Size size, bool resize) : siz
     // folder's frames, not probed as a video (FFmpeg would print its own complaints).
     files_.push_back(path);
     size_hint_ = 1;
+    start(decoder());
     prefetch_next();
     return;
   }
@@ -114,8 +118,9 @@ FrameSource::FrameSource(const fs::path& path, cv::Size size, bool resize) : siz
   video_path_ = path.string();
   bool opened = false;
   int count = -1;
+  start(FrameDecoder::shared_video());
   try {
-    opened = decoder().open_video(path, &count);
+    opened = FrameDecoder::shared_video().open_video(path, &count);
   } catch (const DecoderError& e) {
     throw InputError(fmt::format("{}: cannot read the video ({})", video_path_, e.what()));
   }
@@ -167,7 +172,7 @@ std::optional<cv::Mat> FrameSource::next(FrameNotes* notes) {
   if (video_) {
     std::optional<Decoded> frame;
     try {
-      frame = decoder().next_video_frame();
+      frame = FrameDecoder::shared_video().next_video_frame();
     } catch (const DecoderError& e) {
       throw InputError(fmt::format("{} frame {}: cannot read the frame ({})", video_path_, video_index_, e.what()));
     }

@@ -181,7 +181,7 @@ TEST(FrameDecoder, AHelperThatCannotStartIsAnError) {
   EXPECT_NE(why.find("cannot start the frame decoder /nonexistent/uwme-frame-decoder"), std::string::npos) << why;
 }
 
-TEST(FrameDecoder, VideosAreReadThroughTheHelperToo) {
+TEST(FrameDecoder, VideosAreReadThroughTheVideoHelper) {
   const fs::path dir = dir_for("video");
   const fs::path file = dir / "clip.avi";
   {
@@ -191,8 +191,10 @@ TEST(FrameDecoder, VideosAreReadThroughTheHelperToo) {
     for (int k = 0; k < 3; ++k) w.write(pattern(CV_8UC1));
   }
   cv::VideoCapture in_process(file.string(), cv::CAP_FFMPEG);
-  FrameDecoder decoder;
   int count = 0;
+  // The image helper has no video I/O: it opens none.
+  EXPECT_FALSE(FrameDecoder().open_video(file, &count));
+  FrameDecoder decoder(FrameDecoder::default_video_helper());
   ASSERT_TRUE(decoder.open_video(file, &count));
   EXPECT_EQ(count, 3);
   for (int k = 0; k < 3; ++k) {
