@@ -189,7 +189,7 @@ UWME_TRANSPORT void FrameDecoder::start() {
   // The helper's stderr is a memory file we read back after each request: what a
   // decoder printed before it crashed survives the crash.
   // The decoded pixels come through another: one copy in, one copy out (through the
-  // socket, a frame took a dozen wake-ups of the reader and twice the time of decoding).
+  // socket, a frame took two to three times as long as decoding it).
   const int err = ::memfd_create("uwme-frame-decoder-stderr", MFD_CLOEXEC);
   const int pixels = ::memfd_create("uwme-frame-decoder-pixels", MFD_CLOEXEC);
   if (err < 0 || pixels < 0 || ::fcntl(err, F_SETFL, O_APPEND) != 0) {
