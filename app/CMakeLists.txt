@@ -1,11 +1,11 @@
 # The uwme-sim program: configuration, frame input, the run loop and its outputs.
 
-# Frames are decoded in a process of their own, uwme-frame-decoder (frame_decoder.h): a
-# decoder that aborts or hangs on a malformed file cannot end uwme-sim. The client and
-# the helper's loop are one library; the path this build puts the helper at is for the
-# programs that do not run beside it (tests, fuzz targets).
-# Two helpers: images with OpenCV's image codecs only (it starts in half the time of one
-# that also loads the video I/O with FFmpeg and GStreamer), videos with those.
+# Frames are decoded in processes of their own (frame_decoder.h): a decoder that aborts or
+# hangs on a malformed file cannot end uwme-sim. Images go to uwme-frame-decoder, with
+# OpenCV's image codecs only (it starts in half the time of one that also loads the video
+# I/O with FFmpeg and GStreamer), a video to uwme-video-decoder. The client and the
+# helpers' loop are one library; the paths this build puts the helpers at are for the
+# programs that do not run beside them (tests, fuzz targets).
 add_library(uwme_frame_decoding frame_decoder.cpp)
 target_include_directories(uwme_frame_decoding PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(uwme_frame_decoding PRIVATE

@@ -373,10 +373,9 @@ void FrameDecoder::drop_prefetched() {
   }
 }
 
-bool FrameDecoder::open_video(const fs::path& file, int* frame_count, std::string* diagnostics) {
+bool FrameDecoder::open_video(const fs::path& file, int* frame_count) {
   const Reply r = request(kOpenVideo, file.string());
   if (frame_count) *frame_count = r.header.frame_count;
-  if (diagnostics) *diagnostics = r.diagnostics;
   return r.header.status == kVideoOpened;
 }
 

@@ -69,7 +69,7 @@ class FrameDecoder {
   // Opens a video in the helper (uwme-video-decoder: FFmpeg): false if it cannot (the
   // image helper opens none); `frame_count` gets what the container says (or -1).
   // Throws DecoderError.
-  bool open_video(const std::filesystem::path& file, int* frame_count, std::string* diagnostics = nullptr);
+  bool open_video(const std::filesystem::path& file, int* frame_count);
   // The next frame of the open video, nullopt at its end. Throws DecoderError.
   std::optional<Decoded> next_video_frame();
 

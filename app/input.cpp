@@ -77,12 +77,10 @@ std::vector<fs::path> list_image_files(const fs::path& dir) {
   return files;
 }
 
-FrameDecoder& FrameSource::decoder() { return FrameDecoder::shared(); }
-
 // The next frame decodes in the helper while this one is simulated (the first while the
 // run is set up, the helper starting meanwhile).
 void FrameSource::prefetch_next() {
-  if (next_file_ < files_.size() && frame_format(files_[next_file_])) decoder().prefetch_image(files_[next_file_]);
+  if (next_file_ < files_.size() && frame_format(files_[next_file_])) FrameDecoder::shared().prefetch_image(files_[next_file_]);
 }
 
 FrameSource::FrameSource(const fs::path& path, cv::Size size, bool resize) : size_(size), resize_(resize) {
@@ -101,7 +99,7 @@ FrameSource::FrameSource(const fs::path& path, cv::Size size, bool resize) : siz
     files_ = list_image_files(path);
     if (files_.empty()) throw InputError(fmt::format("{}: folder holds no image files", path.string()));
     size_hint_ = static_cast<int>(files_.size());
-    start(decoder());
+    start(FrameDecoder::shared());
     prefetch_next();
     return;
   }
@@ -110,7 +108,7 @@ FrameSource::FrameSource(const fs::path& path, cv::Size size, bool resize) : siz
     // folder's frames, not probed as a video (FFmpeg would print its own complaints).
     files_.push_back(path);
     size_hint_ = 1;
-    start(decoder());
+    start(FrameDecoder::shared());
     prefetch_next();
     return;
   }
@@ -187,7 +185,7 @@ std::optional<cv::Mat> FrameSource::next(FrameNotes* notes) {
     throw InputError(fmt::format("{}: cannot read the image (not {})", file.string(), kFrameFormats));
   Decoded d;
   try {
-    d = decoder().read_image(file);
+    d = FrameDecoder::shared().read_image(file);
   } catch (const DecoderError& e) {
     throw InputError(fmt::format("{}: cannot read the image ({})", file.string(), e.what()));
   }

@@ -15,8 +15,6 @@
 
 namespace uwme::app {
 
-class FrameDecoder;
-
 // Bad input: the message names the file (or frame) and why.
 class InputError : public std::runtime_error {
  public:
@@ -53,7 +51,6 @@ class FrameSource {
   cv::Mat to_grey(const cv::Mat& raw, const std::string& what, FrameNotes* notes) const;
   std::vector<std::filesystem::path> files_;
   std::size_t next_file_ = 0;
-  static FrameDecoder& decoder();
   void prefetch_next();
   bool video_ = false;
   std::string video_path_;
