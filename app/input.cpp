@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <fstream>
+#include <map>
 #include <string_view>
 
 #include <fmt/format.h>
@@ -67,14 +69,102 @@ bool has_image_extension(const fs::path& file) {
 
 }  // namespace
 
+namespace {
+
+// A name cut into runs of digits and of other characters: "f_12.png" → "f_", 12, ".png".
+struct NameRun {
+  bool digits;
+  std::string text;
+};
+std::vector<NameRun> name_runs(const std::string& name) {
+  std::vector<NameRun> runs;
+  for (const char c : name) {
+    const bool d = std::isdigit(static_cast<unsigned char>(c)) != 0;
+    if (runs.empty() || runs.back().digits != d) runs.push_back({d, ""});
+    runs.back().text += c;
+  }
+  return runs;
+}
+
+// Numbers of any length compared by value ("007" = "7" < "10").
+int compare_numbers(const std::string& a, const std::string& b) {
+  const auto first = [](const std::string& s) { return std::min(s.find_first_not_of('0'), s.size()); };
+  const std::string_view x = std::string_view(a).substr(first(a)), y = std::string_view(b).substr(first(b));
+  if (x.size() != y.size()) return x.size() < y.size() ? -1 : 1;
+  return x.compare(y) < 0 ? -1 : x.compare(y) > 0 ? 1 : 0;
+}
+
+// Natural order: the digit runs by value, the rest as text; 0 when the names differ only
+// in zero padding ("f_1" and "f_01").
+int compare_natural(const std::string& a, const std::string& b) {
+  const std::vector<NameRun> x = name_runs(a), y = name_runs(b);
+  for (std::size_t i = 0; i < std::min(x.size(), y.size()); ++i) {
+    const int c = x[i].digits && y[i].digits ? compare_numbers(x[i].text, y[i].text) : x[i].text.compare(y[i].text);
+    if (c != 0) return c < 0 ? -1 : 1;
+  }
+  return x.size() == y.size() ? 0 : x.size() < y.size() ? -1 : 1;
+}
+
+// A frame's numbering scheme: its name without the extension, every number replaced by
+// '#' ("frame_0012.png" → "frame_#"); "" for a name without a number.
+std::string numbering_scheme(const fs::path& file) {
+  std::string scheme;
+  bool numbered = false;
+  for (const NameRun& r : name_runs(file.stem().string())) {
+    scheme += r.digits ? "#" : r.text;
+    numbered = numbered || r.digits;
+  }
+  return numbered ? scheme : "";
+}
+
+}  // namespace
+
 std::vector<fs::path> list_image_files(const fs::path& dir) {
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(dir)) {
     if (!entry.is_regular_file()) continue;
     if (has_image_extension(entry.path())) files.push_back(entry.path());
   }
-  std::sort(files.begin(), files.end());
+  // Natural order, so that f_2 comes before f_10; names equal in it (f_1.png, f_01.png,
+  // f_1.jpg) side by side, for check_frame_numbering to refuse.
+  std::sort(files.begin(), files.end(), [](const fs::path& a, const fs::path& b) {
+    if (const int c = compare_natural(a.stem().string(), b.stem().string())) return c < 0;
+    if (const int c = compare_natural(a.filename().string(), b.filename().string())) return c < 0;
+    return a.filename() < b.filename();
+  });
   return files;
+}
+
+void check_frame_numbering(const fs::path& dir, const std::vector<fs::path>& files) {
+  // Frames numbered in one scheme (every name the same but for its numbers) have one
+  // order; two schemes in one folder (left_#, right_#, or frame_# beside mosaic.png) or
+  // two files of one number (f_1.png and f_01.png) have none a program could know.
+  std::map<std::string, std::vector<std::string>> schemes;  // scheme → its files' names
+  bool numbered = false;
+  for (const fs::path& f : files) {
+    const std::string s = numbering_scheme(f);
+    numbered = numbered || !s.empty();
+    schemes[s.empty() ? f.stem().string() : s].push_back(f.filename().string());
+  }
+  if (numbered && schemes.size() > 1) {
+    std::vector<std::pair<std::string, std::vector<std::string>>> by_size(schemes.begin(), schemes.end());
+    std::stable_sort(by_size.begin(), by_size.end(), [](const auto& a, const auto& b) { return a.second.size() > b.second.size(); });
+    std::string list;
+    for (std::size_t i = 0; i < std::min<std::size_t>(by_size.size(), 3); ++i) {
+      const auto& [scheme, names] = by_size[i];
+      list += fmt::format("{}{} ({} file{}, e.g. {})", i ? ", " : "", scheme, names.size(), names.size() == 1 ? "" : "s",
+                          names.front());
+    }
+    if (by_size.size() > 3) list += fmt::format(" and {} more", by_size.size() - 3);
+    throw InputError(fmt::format("{}: the frames' names follow {} numbering schemes, {}: no clear frame order (keep "
+                                 "one sequence per folder)",
+                                 dir.string(), by_size.size(), list));
+  }
+  for (std::size_t i = 1; i < files.size(); ++i)
+    if (compare_natural(files[i - 1].stem().string(), files[i].stem().string()) == 0)
+      throw InputError(fmt::format("{}: {} and {} carry the same frame number: no clear frame order (keep one file "
+                                   "per frame)",
+                                   dir.string(), files[i - 1].filename().string(), files[i].filename().string()));
 }
 
 // The next frame decodes in the helper while this one is simulated (the first while the
@@ -83,7 +173,7 @@ void FrameSource::prefetch_next() {
   if (next_file_ < files_.size() && frame_format(files_[next_file_])) FrameDecoder::shared().prefetch_image(files_[next_file_]);
 }
 
-FrameSource::FrameSource(const fs::path& path, cv::Size size, bool resize) : size_(size), resize_(resize) {
+FrameSource::FrameSource(const fs::path& path, cv::Size size, bool resize) : path_(path), size_(size), resize_(resize) {
   // The decoder process starts now, from the thread that sets the run up (the helper lives
   // as long as that thread: PR_SET_PDEATHSIG), not from whichever thread reads a frame.
   const auto start = [&path](FrameDecoder& d) {
@@ -98,6 +188,8 @@ FrameSource::FrameSource(const fs::path& path, cv::Size size, bool resize) : siz
   if (fs::is_directory(path, ec)) {
     files_ = list_image_files(path);
     if (files_.empty()) throw InputError(fmt::format("{}: folder holds no image files", path.string()));
+    check_frame_numbering(path, files_);
+    folder_ = true;
     size_hint_ = static_cast<int>(files_.size());
     start(FrameDecoder::shared());
     prefetch_next();
@@ -175,8 +267,11 @@ std::optional<cv::Mat> FrameSource::next(FrameNotes* notes) {
       throw InputError(fmt::format("{} frame {}: cannot read the frame ({})", video_path_, video_index_, e.what()));
     }
     if (!frame) return std::nullopt;
-    name_ = fmt::format("{} frame {}", video_path_, video_index_++);
-    return to_grey(frame->image, name_, notes);
+    name_ = fmt::format("{} frame {}", video_path_, video_index_);
+    cv::Mat grey = to_grey(frame->image, name_, notes);
+    if (notes) notes->source = fmt::format("{} frame {}", fs::path(video_path_).filename().string(), video_index_);
+    ++video_index_;
+    return grey;
   }
   if (next_file_ >= files_.size()) return std::nullopt;
   const fs::path& file = files_[next_file_++];
@@ -196,7 +291,9 @@ std::optional<cv::Mat> FrameSource::next(FrameNotes* notes) {
   // libjpeg decodes a cut file with grey fill and only a warning: still a truncated image.
   if (d.diagnostics.find("Premature end") != std::string::npos || d.diagnostics.find("Corrupt") != std::string::npos)
     throw InputError(fmt::format("{}: cannot read the image (truncated: {})", file.string(), d.diagnostics));
-  return to_grey(d.image, file.string(), notes);
+  cv::Mat grey = to_grey(d.image, file.string(), notes);
+  if (notes) notes->source = file.filename().string();
+  return grey;
 }
 
 }  // namespace uwme::app
