@@ -25,6 +25,7 @@ add_library(uwme_app
   outputs.cpp
   params.cpp
   plot_script.cpp
+  provenance.cpp
   quality.cpp
   run.cpp
   session.cpp
@@ -38,7 +39,7 @@ target_compile_definitions(uwme_app PRIVATE UWME_PLOT_SWEEP_SCRIPT="${PROJECT_SO
 target_compile_definitions(uwme_app PRIVATE UWME_PLOT_EVAL_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_eval.py")
 target_link_libraries(uwme_app PUBLIC uwme_frame_decoding uwme_reference uwme_host uwme_stimuli
   opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_calib3d
-  yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
+  yaml-cpp fmt::fmt nlohmann_json::nlohmann_json OpenSSL::Crypto)
 
 # The SystemC views of the accelerator (--model rtl), in their own library so that the
 # rest of the program and its tests do not need SystemC.

@@ -20,7 +20,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include "app/config.h"
+#include "app/input.h"
 #include "app/plot_script.h"
+#include "app/provenance.h"
 #include "app/run.h"
 
 extern char** environ;
@@ -55,11 +57,55 @@ std::vector<std::string> scalars(const fs::path& file, const std::string& key, c
 
 std::string point_name(int i) { return fmt::format("{:04d}", i); }
 
-// point.yaml: the point's values, one `key: value` line each.
-std::string point_yaml(const SweepSpec& s, std::size_t i) {
-  std::string y;
-  for (std::size_t k = 0; k < s.keys.size(); ++k) y += s.keys[k] + ": " + s.points[i][k] + "\n";
-  return y;
+// Point i's configuration as its `uwme-sim run` (run_arguments) resolves it: defaults,
+// --config base, --set (set, then the swept values), --model, --frames. The origins name
+// the sweep file for read_sweep's messages.
+Config resolve_point(const SweepSpec& s, std::size_t i) {
+  Config cfg;
+  if (!s.base.empty()) cfg.load_yaml_file(s.base.string());
+  for (const auto& [k, v] : s.set) cfg.set(k, v, s.file.string() + ": set");
+  for (std::size_t k = 0; k < s.keys.size(); ++k) cfg.set(s.keys[k], s.points[i][k], s.file.string() + ": sweep");
+  cfg.set("sim.model", s.model, s.file.string() + ": model");
+  if (s.frames > 0) cfg.set("sim.frames", std::to_string(s.frames), s.file.string() + ": frames");
+  return cfg;
+}
+
+// A key's value as point.yaml holds it (and a message shows it).
+std::string value_text(const Config& cfg, const KeySpec& k) {
+  switch (k.type) {
+    case KeyType::Int: return std::to_string(cfg.get_int(k.key));
+    case KeyType::Double: return fmt::format("{}", cfg.get_double(k.key));
+    case KeyType::Bool: return cfg.get_bool(k.key) ? "true" : "false";
+    case KeyType::Choice:
+    case KeyType::String: return cfg.get_string(k.key);
+  }
+  return "";
+}
+
+// point.yaml: what the point runs with, so that a re-run into the folder can tell
+// whether its results are still the sweep's. `swept` is for the reader; `config` (every
+// key, in the table's order) and `input` are what check_point_folder compares.
+std::string point_yaml(const SweepSpec& s, std::size_t i, const Config& cfg, const InputIdentity& in) {
+  YAML::Emitter y;
+  y << YAML::BeginMap << YAML::Key << "swept" << YAML::Value << YAML::BeginMap;
+  for (std::size_t k = 0; k < s.keys.size(); ++k) y << YAML::Key << s.keys[k] << YAML::Value << s.points[i][k];
+  y << YAML::EndMap << YAML::Key << "config" << YAML::Value << YAML::BeginMap;
+  for (const KeySpec& k : config_keys()) y << YAML::Key << k.key << YAML::Value << value_text(cfg, k);
+  y << YAML::EndMap << YAML::Key << "input" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "path" << YAML::Value << in.path.string();
+  y << YAML::Key << "kind" << YAML::Value << in.kind;
+  y << YAML::Key << "count" << YAML::Value << std::to_string(in.files.size());
+  y << YAML::Key << "bytes" << YAML::Value << std::to_string(in.bytes);
+  y << YAML::Key << "ground_truth" << YAML::Value << (in.ground_truth ? "true" : "false");
+  y << YAML::Key << "sha256" << YAML::Value << in.sha256;
+  y << YAML::Key << "files" << YAML::Value << YAML::BeginSeq;
+  for (const std::string& f : in.files) y << f;
+  y << YAML::EndSeq << YAML::EndMap << YAML::EndMap;
+  return fmt::format("# What point {} of {} runs with: every configuration key as its `uwme-sim run` resolves\n"
+                     "# them and the identity of its input. A re-run of the sweep into this folder compares them\n"
+                     "# with what the sweep gives then (docs/sweep.md).\n",
+                     i, fs::absolute(s.file).lexically_normal().string()) +
+         y.c_str() + "\n";
 }
 
 std::string read_text(const fs::path& p) {
@@ -225,12 +271,7 @@ SweepSpec read_sweep(const fs::path& file) {
   // Every point's configuration must be valid before anything runs.
   for (std::size_t i = 0; i < s.points.size(); ++i) {
     try {
-      Config cfg;
-      if (!s.base.empty()) cfg.load_yaml_file(s.base.string());
-      for (const auto& [k, v] : s.set) cfg.set(k, v, file.string() + ": set");
-      for (std::size_t k = 0; k < s.keys.size(); ++k) cfg.set(s.keys[k], s.points[i][k], file.string() + ": sweep");
-      cfg.set("sim.model", s.model, file.string() + ": model");
-      cfg.validate();
+      resolve_point(s, i).validate();
     } catch (const ConfigError& e) {
       std::string values;
       for (std::size_t k = 0; k < s.keys.size(); ++k) values += (k ? ", " : "") + s.keys[k] + "=" + s.points[i][k];
@@ -241,6 +282,103 @@ SweepSpec read_sweep(const fs::path& file) {
 }
 
 namespace {
+
+// Why point folder `dir` cannot be taken as one of this sweep's, as "ran with KEY = OLD,
+// the sweep file now gives NEW" for the first key that differs (the configuration in the
+// table's order, then the input: kind, count, files, bytes, ground truth, content, path);
+// "" when it ran (or began to run) with just `cfg` on `in`, or never began.
+std::string point_difference(const fs::path& dir, const Config& cfg, const InputIdentity& in) {
+  const fs::path marker = dir / "point.yaml";
+  std::error_code ec;
+  if (!fs::exists(marker, ec)) {
+    // Without its record a finished point could have run with anything.
+    if (fs::exists(dir / "report.json", ec))
+      return "holds a report.json but no point.yaml, so what it ran with is not known";
+    return "";
+  }
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(marker.string());
+  } catch (const YAML::Exception& e) {
+    return fmt::format("point.yaml cannot be read (line {}: {}), so what it ran with is not known", e.mark.line + 1,
+                       e.msg);
+  }
+  // Const lookups: a missing key gives an undefined node (which must not be asked for its
+  // type) instead of being inserted.
+  const YAML::Node& const_root = root;
+  const auto is = [](const YAML::Node& n, YAML::NodeType::value t) { return n.IsDefined() && n.Type() == t; };
+  if (!is(const_root, YAML::NodeType::Map) || !is(const_root["config"], YAML::NodeType::Map) ||
+      !is(const_root["input"], YAML::NodeType::Map))
+    return "point.yaml is of the older format (only the swept keys), so what else it ran with is not known";
+  const auto text = [&is](const YAML::Node& v) -> std::string {
+    return !v.IsDefined() ? "(not recorded)" : is(v, YAML::NodeType::Scalar) ? v.Scalar() : "(not a value)";
+  };
+  const YAML::Node config = const_root["config"];
+  for (const KeySpec& k : config_keys()) {
+    const std::string old = text(config[k.key]), now = value_text(cfg, k);
+    if (old != now) return fmt::format("ran with {} = {}, the sweep file now gives {}", k.key, old, now);
+  }
+  for (const auto& kv : config) {
+    const std::string k = kv.first.as<std::string>();
+    if (!find_key(k)) return fmt::format("ran with {} = {}, a key this uwme-sim does not have", k, text(kv.second));
+  }
+  const YAML::Node input = const_root["input"];
+  struct Field {
+    const char* name;
+    std::string now;
+    const char* source;
+  };
+  const auto first_field = [&](std::initializer_list<Field> fields) -> std::string {
+    for (const Field& f : fields) {
+      const std::string old = text(input[f.name]);
+      if (old != f.now) return fmt::format("ran with input.{} = {}, {} {}", f.name, old, f.source, f.now);
+    }
+    return "";
+  };
+  if (std::string d = first_field({{"kind", in.kind, "the input now is"},
+                                   {"count", std::to_string(in.files.size()), "the input now has"}});
+      !d.empty())
+    return d;
+  const YAML::Node files = input["files"];
+  const bool listed = is(files, YAML::NodeType::Sequence);
+  if (!listed || files.size() != in.files.size())
+    return fmt::format("ran with input.files = {}, the input now has {} files",
+                       listed ? fmt::format("{} files", files.size()) : std::string("(not recorded)"), in.files.size());
+  for (std::size_t j = 0; j < in.files.size(); ++j) {
+    const std::string old = text(files[j]);
+    if (old != in.files[j])
+      return fmt::format("ran with input.files[{}] = {}, the input now has {}", j, old, in.files[j]);
+  }
+  return first_field({{"bytes", std::to_string(in.bytes), "the input now has"},
+                      {"ground_truth", in.ground_truth ? "true" : "false", "the input now has"},
+                      {"sha256", in.sha256, "the input now has"},
+                      {"path", in.path.string(), "the sweep file now gives"}});
+}
+
+// A point folder that ran with other settings than the sweep now gives is refused, never
+// counted as done and never overwritten.
+void check_point_folder(const fs::path& dir, const Config& cfg, const InputIdentity& in) {
+  std::string d;
+  try {
+    d = point_difference(dir, cfg, in);
+  } catch (const YAML::Exception& e) {  // a key that is a list, ...
+    d = fmt::format("point.yaml cannot be read ({}), so what it ran with is not known", e.msg);
+  }
+  if (!d.empty()) throw ConfigError(fmt::format("{}: {}; use another --out or remove the folder", dir.string(), d));
+}
+
+// Whole or not at all: --merge may read it while a Slurm task writes it.
+void write_point_yaml(const fs::path& dir, const std::string& text) {
+  const fs::path tmp = dir / "point.yaml.tmp";
+  {
+    std::ofstream f(tmp);
+    f << text;
+    if (!f.flush()) throw std::runtime_error(fmt::format("{}: cannot write", (dir / "point.yaml").string()));
+  }
+  std::error_code ec;
+  fs::rename(tmp, dir / "point.yaml", ec);
+  if (ec) throw std::runtime_error(fmt::format("{}: cannot write ({})", (dir / "point.yaml").string(), ec.message()));
+}
 
 // OUT/sweep.csv from the points' report.json files; returns the number of points done.
 std::size_t write_sweep_csv(const SweepSpec& s, const fs::path& out, const std::map<std::size_t, std::string>& failed) {
@@ -253,52 +391,70 @@ std::size_t write_sweep_csv(const SweepSpec& s, const fs::path& out, const std::
     reports[i] = std::move(*r);
     quality = quality || (reports[i].contains("quality") && reports[i]["quality"].contains("ground_truth"));
   }
+  std::vector<std::string> header = {"point"};
+  header.insert(header.end(), s.keys.begin(), s.keys.end());
+  for (const char* c : {"status", "frames", "dropped", "cycles_per_point", "frame_us", "frame_us_max", "budget_met",
+                        "fps_max", "kept_pairs", "le", "dsp", "memory_bits", "fits_device"})
+    header.emplace_back(c);
+  if (quality) header.insert(header.end(), {"precision", "recall", "drift_percent"});
+  const auto at = [](const nlohmann::json& j, std::initializer_list<const char*> path) {
+    const nlohmann::json* n = &j;
+    for (const char* p : path) {
+      if (!n->is_object() || !n->contains(p)) return nlohmann::json();
+      n = &(*n)[p];
+    }
+    return *n;
+  };
   const fs::path csv = out / "sweep.csv";
   const fs::path tmp = out / "sweep.csv.tmp";
   std::ofstream f(tmp);
   if (!f) throw std::runtime_error(fmt::format("{}: cannot write", csv.string()));
-  f << "point";
-  for (const std::string& k : s.keys) f << "," << k;
-  f << ",status,frames,cycles_per_point,frame_us,frame_us_max,budget_met,fps_max,kept_pairs,le,dsp,memory_bits";
-  if (quality) f << ",precision,recall,drift_percent";
-  f << "\n";
+  const auto write_row = [&f, &header](std::vector<std::string> cells) {
+    cells.resize(header.size());  // a point without results has every column, empty
+    for (std::size_t c = 0; c < cells.size(); ++c) f << (c ? "," : "") << csv_cell(cells[c]);
+    f << "\n";
+  };
+  write_row(header);
   std::size_t done = 0;
   for (std::size_t i = 0; i < s.points.size(); ++i) {
-    f << i;
-    for (const std::string& v : s.points[i]) f << "," << csv_cell(v);
+    std::vector<std::string> row = {std::to_string(i)};
+    row.insert(row.end(), s.points[i].begin(), s.points[i].end());
     const nlohmann::json& r = reports[i];
     if (r.is_null()) {
-      const auto it = failed.find(i);
-      f << "," << (it == failed.end() ? "missing" : "failed") << ",,,,,,,,,,";
-      if (quality) f << ",,,";
-      f << "\n";
+      row.push_back(failed.count(i) ? "failed" : "missing");
+      write_row(std::move(row));
       continue;
     }
     ++done;
     const nlohmann::json& st = r["stages"];
     const double us_max = st["frame"].value("us_max", 0.0);
     const long long frames = r["sim"].value("frames", 0LL);
-    f << ",ok," << frames << "," << number(st["match"].value("cycles_per_point", 0.0)) << ","
-      << number(st["frame"].value("us_mean", 0.0)) << "," << number(us_max) << ","
-      << (st["frame"].value("frames_within_budget", -1LL) == frames ? 1 : 0) << ","
-      << (us_max > 0 ? number(1e6 / us_max) : "") << "," << r["results"].value("kept", 0LL);
-    // The resource model's totals (report.json "resources", docs/resources.md).
+    // Frames the point dropped, and whether its datapath fits the device: without them a
+    // point that drops frames reads as one that keeps fewer pairs.
+    const nlohmann::json dropped = at(r, {"results", "status", "dropped"});
+    const nlohmann::json fits = at(r, {"resources", "model", "device", "fits"});
+    const long long dropped_frames = dropped.is_number() ? dropped.get<long long>() : 0;
+    row.insert(row.end(), {"ok", std::to_string(frames), std::to_string(dropped_frames),
+                           number(st["match"].value("cycles_per_point", 0.0)),
+                           number(st["frame"].value("us_mean", 0.0)), number(us_max),
+                           st["frame"].value("frames_within_budget", -1LL) == frames ? "1" : "0",
+                           us_max > 0 ? number(1e6 / us_max) : "", std::to_string(r["results"].value("kept", 0LL))});
+    // The resource model's totals (report.json "resources", docs/resources.md) and
+    // whether they fit the device.
     if (r.contains("resources") && r["resources"].contains("total")) {
       const nlohmann::json& res = r["resources"]["total"];
-      f << "," << res.value("le", 0LL) << "," << res.value("dsp", 0LL) << "," << res.value("memory_bits", 0LL);
+      row.insert(row.end(), {std::to_string(res.value("le", 0LL)), std::to_string(res.value("dsp", 0LL)),
+                             std::to_string(res.value("memory_bits", 0LL))});
     } else {
-      f << ",,,";
+      row.insert(row.end(), {"", "", ""});
     }
-    if (quality) {
-      if (r.contains("quality") && r["quality"].contains("ground_truth")) {
-        const nlohmann::json& q = r["quality"]["ground_truth"];
-        f << "," << number(q.value("precision", 0.0)) << "," << number(q.value("recall", 0.0)) << ","
-          << number(q.value("drift_percent_of_path", 0.0));
-      } else {
-        f << ",,,";
-      }
+    row.push_back(fits.is_boolean() ? (fits.get<bool>() ? "1" : "0") : "");
+    if (quality && r.contains("quality") && r["quality"].contains("ground_truth")) {
+      const nlohmann::json& q = r["quality"]["ground_truth"];
+      row.insert(row.end(), {number(q.value("precision", 0.0)), number(q.value("recall", 0.0)),
+                             number(q.value("drift_percent_of_path", 0.0))});
     }
-    f << "\n";
+    write_row(std::move(row));
   }
   f.close();
   fs::rename(tmp, csv);
@@ -347,20 +503,30 @@ int sweep_command(const SweepOptions& o) {
   }
   if (!o.emit.empty()) throw ConfigError(fmt::format("--emit {}: only 'slurm' is known", o.emit));
 
+  // What every point runs with, and every point folder checked against it before any
+  // point runs or sweep.csv is written. A Slurm task (--point K) checks its own point
+  // only: the other tasks' folders are being written meanwhile.
+  InputIdentity input;
+  try {
+    input = identify_input(s.input);
+  } catch (const InputError& e) {
+    throw ConfigError(fmt::format("{}: input: {}", o.config.string(), e.what()));
+  }
+  std::vector<Config> configs;
+  for (std::size_t i = 0; i < s.points.size(); ++i) configs.push_back(resolve_point(s, i));
+  const auto selected = [&o](std::size_t i) { return o.merge || o.point < 0 || static_cast<int>(i) == o.point; };
+  for (std::size_t i = 0; i < s.points.size(); ++i)
+    if (selected(i)) check_point_folder(o.out / "points" / point_name(static_cast<int>(i)), configs[i], input);
+
   std::map<std::size_t, std::string> failed;
   if (!o.merge) {
     std::vector<std::size_t> todo;
     for (std::size_t i = 0; i < s.points.size(); ++i) {
-      if (o.point >= 0 && static_cast<int>(i) != o.point) continue;
+      if (!selected(i)) continue;
       const fs::path dir = o.out / "points" / point_name(static_cast<int>(i));
-      const fs::path marker = dir / "point.yaml";
-      if (fs::exists(marker) && read_text(marker) != point_yaml(s, i))
-        throw ConfigError(fmt::format("{}: holds another point than {} of {} (the sweep changed since it ran; use "
-                                      "another --out)",
-                                      dir.string(), i, o.config.string()));
-      if (point_done(dir)) continue;  // resume
+      if (point_done(dir)) continue;  // resume: it ran with just this (checked above)
       fs::create_directories(dir, ec);
-      std::ofstream(marker) << point_yaml(s, i);
+      write_point_yaml(dir, point_yaml(s, i, configs[i], input));
       todo.push_back(i);
     }
     std::fprintf(stderr, "uwme-sim sweep: %zu points, %zu to run, %d at a time\n", s.points.size(), todo.size(),

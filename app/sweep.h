@@ -1,5 +1,5 @@
 #pragma once
-// `uwme-sim sweep`: design-space exploration over configuration keys (issue 6).
+// `uwme-sim sweep`: design-space exploration over configuration keys.
 //
 // A sweep file (YAML) names the run every point shares and the keys that vary:
 //   input: stimuli/default        # folder or video, relative to the sweep file
@@ -11,8 +11,11 @@
 //     - zip: {match.corr_window: [7, 11, 15], match.search_window: [13, 21, 29]}
 //     - match.clock_mhz: [15, 30]
 // Every point runs `uwme-sim run` as its own process (N at a time) into
-// OUT/points/NNNN (its overrides in point.yaml, its output and log there); a point whose
-// report.json is complete is not run again (resume). OUT/sweep.csv has one row per
+// OUT/points/NNNN: point.yaml records what it runs with (every key of its resolved
+// configuration and the input's identity, app/provenance.h), its output and log go
+// there. A point whose report.json is complete is not run again (resume), but only when
+// its point.yaml equals what the sweep gives now: a point folder that ran with anything
+// else is refused (exit status 2) before any point runs. OUT/sweep.csv has one row per
 // point: the swept keys, then what the point's report.json measured (docs/sweep.md).
 // `--emit slurm` writes OUT/sweep.slurm (a job array, one task per point, each running
 // `uwme-sim sweep --point K`) instead of running; `--merge` (re)builds sweep.csv and the
@@ -49,8 +52,9 @@ struct SweepOptions {
   int point = -1;                // run only this point (a Slurm array task)
 };
 
-// Exit status: 0 all points done, 1 some point failed (its row says so), 2 bad input,
-// 130/143 interrupted (finished points stay, a re-run resumes).
+// Exit status: 0 all points done, 1 some point failed (its row says so), 2 bad input or a
+// point folder that ran with other settings, 130/143 interrupted (finished points stay,
+// a re-run resumes).
 int sweep_command(const SweepOptions& options);
 
 }  // namespace uwme::app

@@ -11,8 +11,9 @@ set -euo pipefail
 UWME_DEBIAN_PACKAGES=(
   # toolchain and build system
   build-essential cmake pkg-config git ca-certificates
-  # libraries: vision, linear algebra, configuration, command line, formatting, JSON
-  libopencv-dev libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
+  # libraries: vision, linear algebra, configuration, command line, formatting, JSON,
+  # SHA-256 (OpenSSL's libcrypto: the identity of a run's inputs)
+  libopencv-dev libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev libssl-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   # real test images (/usr/share/doc/opencv-doc/examples/data)

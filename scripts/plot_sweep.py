@@ -7,16 +7,18 @@ zipped with it), one line per combination of the other swept keys (e.g. one per
 match.array), with the 40 ms frame period.
 resources.png: the resource model's LEs and DSP elements (with the EP1S25's capacity) and
 memory bits against the same axis, the same lines (docs/resources.md).
-pareto.png: frame time against LEs for every point, the non-dominated points (no other
-point is both faster and smaller) marked and joined.
+pareto.png: frame time against LEs for every point, the non-dominated points among those
+that fit the device and drop no frame (no other such point is both faster and smaller)
+marked and joined; the others crossed out.
 Needs Debian's python3-matplotlib; says so and exits 0 without it.
 """
 import csv
 import os
 import sys
 
-FIXED = {"point", "status", "frames", "cycles_per_point", "frame_us", "frame_us_max", "budget_met", "fps_max",
-         "kept_pairs", "le", "dsp", "memory_bits", "precision", "recall", "drift_percent"}
+# sweep.csv's measured columns (by name; every other column is a swept key).
+FIXED = {"point", "status", "frames", "dropped", "cycles_per_point", "frame_us", "frame_us_max", "budget_met",
+         "fps_max", "kept_pairs", "le", "dsp", "memory_bits", "fits_device", "precision", "recall", "drift_percent"}
 WINDOW_KEYS = ["match.corr_window", "match.search_window"]
 DEVICE = {"le": 25660, "dsp": 80}  # EP1S25F672, thesis table 6.11
 
@@ -115,12 +117,20 @@ def main(path):
 
     # Pareto: minimise both frame time (the worst frame: what the 40 ms budget is about)
     # and LEs.
+    # A point that does not fit the device or drops frames is no design choice: drawn,
+    # but never on the front.
     pts = [(number(r["le"]), number(r["frame_us_max"]) / 1000.0, r) for r in rows
            if number(r.get("le", "")) is not None and number(r["frame_us_max"]) is not None]
-    front = [p for p in pts if not any(q[0] <= p[0] and q[1] <= p[1] and (q[0] < p[0] or q[1] < p[1]) for q in pts)]
+    feasible = [p for p in pts if number(p[2].get("fits_device", "")) != 0 and not number(p[2].get("dropped", ""))]
+    infeasible = [p for p in pts if p not in feasible]
+    front = [p for p in feasible
+             if not any(q[0] <= p[0] and q[1] <= p[1] and (q[0] < p[0] or q[1] < p[1]) for q in feasible)]
     front.sort(key=lambda p: p[0])
     fig, ax = plt.subplots(figsize=(7, 4.5), dpi=110)
-    ax.scatter([p[0] for p in pts], [p[1] for p in pts], color="grey", s=20, label="sweep points")
+    ax.scatter([p[0] for p in feasible], [p[1] for p in feasible], color="grey", s=20, label="sweep points")
+    if infeasible:
+        ax.scatter([p[0] for p in infeasible], [p[1] for p in infeasible], color="red", marker="x", s=24,
+                   label="does not fit the device or drops frames")
     ax.plot([p[0] for p in front], [p[1] for p in front], color="C0", marker="o", markersize=8,
             drawstyle="steps-post", label="non-dominated")
     for le, ms, r in front:
