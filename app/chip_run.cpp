@@ -92,7 +92,7 @@ ChipRun::ChipRun(const Config& cfg, const RunOptions& options, FrameSource& sour
       session_(session),
       error_(error),
       chip_(chip_config(cfg)),
-      progress_(options.quiet || options.verbose, source.size_hint()),
+      progress_(options.quiet || options.verbose, options.frames_to_run),
       max_frames_(cfg.get_int("sim.frames")) {
   // Kernel messages: no banner line for "stopped by user"; errors and fatals of the
   // blocks end the run as an error (exit status 2, outputs of finished frames kept).
@@ -146,7 +146,7 @@ tb::HostDriver::FrameDone ChipRun::frame_done() {
     const FrameNotes notes = pending_notes_.empty() ? FrameNotes{} : pending_notes_.front();
     if (!pending_notes_.empty()) pending_notes_.pop_front();
     session_.record_frame(f.frame, f.image, acc, t, notes);
-    progress_.update(session_.frames());
+    progress_.update(f.frame, session_.frames());
     const NextReference next = session_.next_reference();
     tb::HostReply reply;
     reply.has_reference = next.has_reference;
@@ -158,6 +158,8 @@ tb::HostDriver::FrameDone ChipRun::frame_done() {
 }
 
 void ChipRun::simulate(const char* view, const std::string& bench_error) {
+  // Every check is done (the view's elaboration too): the run takes its output folder.
+  session_.begin(options_.vcd ? std::vector<std::filesystem::path>{*options_.vcd} : std::vector<std::filesystem::path>{});
   try {
     sc_core::sc_start();
   } catch (const sc_core::sc_report& e) {

@@ -164,16 +164,16 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "Run a model of the accelerator and the host on an image sequence");
   std::string input, out, config_file, model, vcd;
   std::vector<std::string> sets;
-  long long frames = -1;
+  long long frames = 0;
   bool quiet = false, verbose = false, viz = false;
-  run->add_option("--input", input, "Folder of images (name order) or a video file")->required();
+  run->add_option("--input", input, "Folder of images (natural order: f_2 before f_10) or a video file")->required();
   run->add_option("--out", out, "Output folder")->required();
   run->add_option("--config", config_file, "YAML configuration (defaults: configs/default.yaml)");
   run->add_option("--set", sets, "Override one key: key=value (repeatable)")->take_all();
   run->add_option("--model", model, "reference | rtl | tlm (overrides sim.model)");
   run->add_option("--frames", frames, "Process at most N frames (overrides sim.frames)");
   run->add_option("--vcd", vcd, "Write a VCD waveform (RTL model)");
-  run->add_flag("--quiet", quiet, "No progress output");
+  run->add_flag("--quiet", quiet, "No progress line, notes or closing summary on stderr (errors still)");
   run->add_flag("--verbose", verbose, "One line per frame on stderr (corners, pairs, kept, status, frame time)");
   run->add_flag("--viz", viz, "Per-frame pictures in OUT/viz: match vectors (kept green, rejected red) and the "
                               "stage timeline against the frame period");
@@ -231,7 +231,7 @@ int main(int argc, char** argv) {
                                           "table 4.3, texture vs RANSAC/LMedS) on sequences with gt.csv");
   std::vector<std::string> eval_inputs, eval_sets;
   std::string eval_out, eval_config;
-  long long eval_frames = -1;
+  long long eval_frames = 0;
   eval->add_option("--input", eval_inputs, "Folder of frames with gt.csv (repeatable)")->required();
   eval->add_option("--out", eval_out, "Output folder: criteria.csv, detectors.csv, texture.csv, texture_pairs.csv, "
                                       "robust.csv, pairs.csv, eval.json, plots")->required();
@@ -253,11 +253,13 @@ int main(int argc, char** argv) {
     if (*run) {
       Config cfg = resolve_config(config_file, sets);
       if (!model.empty()) cfg.set("sim.model", model, "--model");
-      if (frames >= 0) cfg.set("sim.frames", std::to_string(frames), "--frames");
+      // Given, --frames is sim.frames with its range (0 = all), negative values included.
+      if (run->count("--frames") > 0) cfg.set("sim.frames", std::to_string(frames), "--frames");
       cfg.validate();
       uwme::app::RunOptions options;
       options.input = input;
       options.out = out;
+      options.config_file = config_file;
       if (!vcd.empty()) options.vcd = vcd;
       options.quiet = quiet;
       options.verbose = verbose;
@@ -273,7 +275,7 @@ int main(int argc, char** argv) {
     }
     if (*eval) {
       Config cfg = resolve_config(eval_config, eval_sets);
-      if (eval_frames >= 0) cfg.set("sim.frames", std::to_string(eval_frames), "--frames");
+      if (eval->count("--frames") > 0) cfg.set("sim.frames", std::to_string(eval_frames), "--frames");
       cfg.validate();
       uwme::app::EvalOptions options;
       for (const auto& i : eval_inputs) options.inputs.emplace_back(i);

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -26,6 +27,7 @@ struct FrameRow {
   double pci_us = 0, frame_us = 0;
   bool budget_met = true;
   std::string status = "ok";
+  std::string source;  // the frame's file (or "clip.mp4 frame K"), frames.csv's last column
 };
 
 struct PairRow {
@@ -42,11 +44,26 @@ struct PairRow {
 // calibrated model (the thesis' datapath), the device and what our RTL stores.
 nlohmann::json resources_json(const ResourceInputs& in, const ResourceEstimate& r);
 
+// The files a run may write into its output folder, by name relative to it (the output
+// contract, docs/outputs.md), and the per-frame pictures of --viz; a VCD and its GTKWave
+// save file go where --vcd says, so an earlier run's are known from its report.json.
+const std::vector<std::string>& run_output_names();
+bool is_viz_output(const std::filesystem::path& relative);
+
 class RunOutputs {
  public:
-  // Creates the folder and the two CSV files with their headers. Throws
-  // std::runtime_error naming the path if it cannot.
+  // Nothing is written until open().
   explicit RunOutputs(const std::filesystem::path& dir);
+  // Claims the folder for this run: creates it, removes the outputs an earlier run left
+  // there (run_output_names(), viz/, and whatever its report.json's "outputs" lists inside
+  // the folder, except `keep`: files this run already started, its VCD), then creates the
+  // two CSV files with their headers. Throws std::runtime_error naming the path if it
+  // cannot.
+  void open(const std::vector<std::filesystem::path>& keep = {});
+  bool is_open() const { return frames_ != nullptr; }
+  // What the run wrote into the folder (names relative to it) and `extra` files it wrote
+  // elsewhere or under other names (relative when inside): report.json's "outputs".
+  std::vector<std::string> written(const std::vector<std::filesystem::path>& extra) const;
   ~RunOutputs();
   RunOutputs(const RunOutputs&) = delete;
   RunOutputs& operator=(const RunOutputs&) = delete;

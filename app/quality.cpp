@@ -63,10 +63,11 @@ std::vector<cv::Matx33d> QualityMeter::ground_truth_of(const std::filesystem::pa
   return stimuli::read_gt_csv(gt);
 }
 
-QualityMeter::QualityMeter(const QualityParams& params, std::vector<cv::Matx33d> gt,
-                           const std::filesystem::path& out_dir, cv::Size frame_size)
-    : params_(params), gt_(std::move(gt)), size_(frame_size) {
-  if (!enabled()) return;
+QualityMeter::QualityMeter(const QualityParams& params, std::vector<cv::Matx33d> gt, cv::Size frame_size)
+    : params_(params), gt_(std::move(gt)), size_(frame_size) {}
+
+void QualityMeter::open(const std::filesystem::path& out_dir) {
+  if (!enabled() || csv_ != nullptr) return;
   const std::filesystem::path path = out_dir / "quality.csv";
   csv_ = std::fopen(path.string().c_str(), "wb");
   if (csv_ == nullptr) throw std::runtime_error(path.string() + ": cannot create");

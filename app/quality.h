@@ -37,10 +37,13 @@ struct QualityParams {
 
 class QualityMeter {
  public:
-  // gt: H_k per frame (empty: no ground truth). Writes quality.csv in out_dir only when
-  // there is something to measure (enabled()).
-  QualityMeter(const QualityParams& params, std::vector<cv::Matx33d> gt, const std::filesystem::path& out_dir,
-               cv::Size frame_size);
+  // gt: H_k per frame (empty: no ground truth). Nothing is written until open().
+  QualityMeter(const QualityParams& params, std::vector<cv::Matx33d> gt, cv::Size frame_size);
+  // Creates out_dir/quality.csv with its header, only when there is something to measure
+  // (enabled()). Throws std::runtime_error naming the file if it cannot.
+  void open(const std::filesystem::path& out_dir);
+  // Frames of ground truth (gt.csv's rows; 0 without).
+  std::size_t ground_truth_frames() const { return gt_.size(); }
   ~QualityMeter();
   QualityMeter(const QualityMeter&) = delete;
   QualityMeter& operator=(const QualityMeter&) = delete;

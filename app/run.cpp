@@ -30,10 +30,10 @@ std::map<std::string, ModelRunner>& model_registry() {
 // The reference model: the thesis' equations give its timing columns.
 int run_reference(const Config& cfg, const RunOptions& options, FrameSource& source, RunSession& session,
                   std::string& error) {
-  if (options.vcd) throw ConfigError("--vcd: waveforms come from the RTL model (--model rtl), not the reference model");
   const long long max_frames = cfg.get_int("sim.frames");
   timing::FrameTimingInputs ti = timing_inputs(cfg);
-  const ProgressLine progress(options.quiet || options.verbose, source.size_hint());
+  const ProgressLine progress(options.quiet || options.verbose, options.frames_to_run);
+  session.begin();
   for (int k = 0; max_frames == 0 || k < max_frames; ++k) {
     if (const int sig = g_stop_signal.load()) return 128 + sig;
     std::optional<cv::Mat> frame;
@@ -64,7 +64,7 @@ int run_reference(const Config& cfg, const RunOptions& options, FrameSource& sou
     const timing::FrameTiming ft = timing::frame_timing(ti);
     FrameTimingRow t{ft.corner_cycles, ft.match_cycles, ft.corner_us, ft.match_us, ft.pci_us, ft.frame_us};
     session.record_frame(k, *frame, acc, t, notes);
-    progress.update(session.frames());
+    progress.update(k, session.frames());
   }
   return 0;
 }
@@ -86,6 +86,20 @@ void check_pixel_clock(const Config& cfg) {
                                   timing::kMinSyncSamples));
 }
 
+// What only some models can do is an error in every model that cannot, before anything
+// is written (each model's own limits are its ModelRunner::check).
+void check_model_can(const Config& cfg, const RunOptions& options, const std::string& model) {
+  if (options.vcd && model != "rtl")
+    throw ConfigError(fmt::format("--vcd: the {} model has no signals to trace (waveforms come from --model rtl)", model));
+  const std::string fault = cfg.get_string("testbench.fault");
+  if (fault != "none" && model != "rtl")
+    throw ConfigError(fmt::format("config key 'testbench.fault': {} is a pin-level video-timing fault, which only "
+                                  "--model rtl injects (the {} model has no camera pins)",
+                                  fault, model));
+}
+
+std::string seconds(double s) { return s < 10 ? fmt::format("{:.2f} s", s) : fmt::format("{:.0f} s", s); }
+
 }  // namespace
 
 ProgressLine::ProgressLine(bool quiet, long long total)
@@ -93,15 +107,16 @@ ProgressLine::ProgressLine(bool quiet, long long total)
 ProgressLine::~ProgressLine() {
   if (enabled_ && shown_) std::fputc('\n', stderr);
 }
-void ProgressLine::update(int frames) const {
+void ProgressLine::update(int frame, int done) const {
   if (!enabled_) return;
   shown_ = true;
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  const double fps = s > 0 ? frames / s : 0.0;
-  std::string line = fmt::format("\ruwme-sim: frame {}", frames);
-  if (total_ > 0) line += fmt::format("/{}", total_);
-  line += fmt::format(", {:.1f} frames/s", fps);
-  if (total_ > 0 && fps > 0) line += fmt::format(", ETA {:.0f} s", std::max(0.0, (total_ - frames) / fps));
+  const double fps = s > 0 ? done / s : 0.0;
+  // The frame as frames.csv numbers it, and how many of the frames this run will do.
+  std::string line = fmt::format("\ruwme-sim: frame {}, {}", frame, done);
+  if (total_ > 0) line += fmt::format(" of {}", total_);
+  line += fmt::format(" done, {:.1f} frames/s", fps);
+  if (total_ > 0 && fps > 0) line += fmt::format(", ETA {:.0f} s", std::max(0.0, (total_ - done) / fps));
   std::fprintf(stderr, "%s   ", line.c_str());
 }
 
@@ -128,7 +143,7 @@ void install_stop_handlers() {
   std::signal(SIGTERM, on_stop_signal);
 }
 
-int run_command(const Config& cfg, const RunOptions& options) {
+int run_command(const Config& cfg, const RunOptions& given) {
   const std::string model = cfg.get_string("sim.model");
   const bool reference = model == "reference";
   const auto registered = model_registry().find(model);
@@ -136,14 +151,31 @@ int run_command(const Config& cfg, const RunOptions& options) {
     throw ConfigError(fmt::format("config key 'sim.model': model '{}' is not part of this build; use --model "
                                   "reference",
                                   model));
-  if (!reference) registered->second.check(cfg, options);  // config errors before any output is written
+  // Every check before anything is written: options some models cannot honour, then the
+  // model's own limits, the input, the ground truth.
+  check_model_can(cfg, given, model);
+  if (!reference) registered->second.check(cfg, given);
   if (reference) check_pixel_clock(cfg);
+  std::error_code ec;
+  if (std::filesystem::is_directory(given.input, ec) && std::filesystem::equivalent(given.input, given.out, ec))
+    throw ConfigError(fmt::format("--out {}: is the input folder (the outputs would be read as frames next time)",
+                                  given.out.string()));
 
   const cv::Size size(cfg.get_i("video.width"), cfg.get_i("video.height"));
-  FrameSource source(options.input, size, cfg.get_bool("video.resize"));
-  RunSession session(cfg, options.out, size, options.input);
+  FrameSource source(given.input, size, cfg.get_bool("video.resize"));
+  RunOptions options = given;
+  const long long max_frames = cfg.get_int("sim.frames");
+  const long long available = source.size_hint();
+  options.frames_to_run = available > 0 ? (max_frames > 0 ? std::min(max_frames, available) : available)
+                                        : (max_frames > 0 ? max_frames : -1);
+  const bool counted = !source.is_video();  // a video's count is what its container says
+  RunSession session(cfg, options.out, size, options.input, counted ? options.frames_to_run : -1);
+  session.describe_inputs(source, options.config_file);
   if (options.viz) session.enable_viz();
   if (options.verbose) session.enable_verbose();
+  if (!options.quiet && counted && max_frames > available)
+    std::fprintf(stderr, "uwme-sim: note: sim.frames = %lld, but %s has %lld frames: running %lld\n", max_frames,
+                 options.input.string().c_str(), available, available);
 
   const auto t0 = std::chrono::steady_clock::now();
   std::string error;
@@ -153,8 +185,19 @@ int run_command(const Config& cfg, const RunOptions& options) {
   if (reference) stages = reference_stages(cfg);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   session.finish(model, wall_s, status > 128, error, stages, extra);
+  const bool no_frames = status == 0 && session.frames() == 0;
+  if (!options.quiet && !no_frames) {
+    // One line whatever stderr is (a terminal, a log, a pipe): what was done, where it is.
+    std::string what = fmt::format("{} frame{}, {} dropped", session.frames(), session.frames() == 1 ? "" : "s",
+                                   session.dropped());
+    if (status > 128) what += ", interrupted";
+    else if (status != 0) what += ", stopped by an error";
+    else if (max_frames > session.frames()) what += fmt::format(" (the input ended before sim.frames = {})", max_frames);
+    std::fprintf(stderr, "uwme-sim: %s model: %s in %s; outputs in %s\n", model.c_str(), what.c_str(),
+                 seconds(wall_s).c_str(), options.out.string().c_str());
+  }
   if (!error.empty()) std::fprintf(stderr, "uwme-sim: error: %s\n", error.c_str());
-  if (status == 0 && session.frames() == 0) {
+  if (no_frames) {
     std::fprintf(stderr, "uwme-sim: error: %s: no frames to process\n", options.input.string().c_str());
     return 2;
   }

@@ -22,6 +22,8 @@ struct RunOptions {
   bool quiet = false;
   bool verbose = false;  // one line per frame on stderr
   bool viz = false;      // per-frame pictures in OUT/viz
+  std::string config_file;       // --config, for report.json's "inputs" ("" for the defaults)
+  long long frames_to_run = -1;  // set by run_command: the frames the run will do (-1: not known)
 };
 
 // Set by SIGINT/SIGTERM: the run finishes the current frame, writes its outputs with
@@ -35,9 +37,11 @@ class RunSession;
 // A progress line on stderr for a person watching (a terminal), quiet otherwise.
 class ProgressLine {
  public:
+  // total: the frames the run will do (-1: not known).
   ProgressLine(bool quiet, long long total);
   ~ProgressLine();
-  void update(int frames) const;
+  // After frame `frame` (frames.csv's number), `done` frames in all.
+  void update(int frame, int done) const;
 
  private:
   bool enabled_;

@@ -40,13 +40,7 @@ void register_rtl_model() {
     rtl::tracing::TraceIndex trace_index;
     sc_core::sc_time window_start, window_end;
     if (options.vcd) {
-      std::filesystem::path vcd_path = *options.vcd;
-      if (vcd_path.extension() != ".vcd") vcd_path += ".vcd";
-      try {
-        vcd = rtl::tracing::WindowedVcd::open(vcd_path);
-      } catch (const std::exception& e) {
-        throw ConfigError(fmt::format("--vcd {}: {}", vcd_path.string(), e.what()));
-      }
+      // The selection first, so that a trace.scopes naming no block leaves every file as it was.
       std::vector<std::string> globs;
       std::stringstream list(cfg.get_string("trace.scopes"));
       for (std::string g; std::getline(list, g, ',');) {
@@ -54,11 +48,28 @@ void register_rtl_model() {
         g.erase(g.find_last_not_of(' ') + 1);
         if (!g.empty()) globs.push_back(g);
       }
-      const std::size_t traced = rtl::tracing::trace_hierarchy(vcd, bench, rtl::tracing::ScopeFilter(globs), &trace_index);
-      if (traced == 0)
+      const rtl::tracing::ScopeFilter scopes(globs);
+      if (rtl::tracing::count_selected_modules(bench, scopes) == 0)
         throw ConfigError(fmt::format("config key 'trace.scopes': '{}' selects no block (names start with 'tb.', e.g. "
                                       "tb.accelerator.matcher)",
                                       cfg.get_string("trace.scopes")));
+      std::filesystem::path vcd_path = *options.vcd;
+      if (vcd_path.extension() != ".vcd") vcd_path += ".vcd";
+      if (vcd_path.has_parent_path()) {  // e.g. inside the output folder, which the run makes later
+        std::error_code ec;
+        std::filesystem::create_directories(vcd_path.parent_path(), ec);
+      }
+      try {
+        vcd = rtl::tracing::WindowedVcd::open(vcd_path);
+      } catch (const std::exception& e) {
+        throw ConfigError(fmt::format("--vcd {}: {}", vcd_path.string(), e.what()));
+      }
+      rtl::tracing::trace_hierarchy(vcd, bench, scopes, &trace_index);
+      std::filesystem::path gtkw = vcd_path;
+      gtkw.replace_extension(".gtkw");
+      session.begin({vcd_path, gtkw});  // the new VCD stays when the folder is cleared
+      session.add_output(vcd_path);
+      session.add_output(gtkw);
       const sc_core::sc_time period(1.0 / cfg.get_double("video.fps"), sc_core::SC_SEC);
       window_start = period * static_cast<double>(cfg.get_int("trace.start_frame"));
       window_end = window_start + period * static_cast<double>(cfg.get_int("trace.frames"));

@@ -9,10 +9,7 @@ namespace uwme::app {
 
 namespace {
 
-void check_tlm(const Config& cfg, const RunOptions& options) {
-  if (options.vcd) throw ConfigError("--vcd: the TLM view has no signals to trace (waveforms come from --model rtl)");
-  if (cfg.get_string("testbench.fault") != "none")
-    throw ConfigError("config key 'testbench.fault': video-timing faults are pin-level (--model rtl)");
+void check_tlm(const Config& cfg, const RunOptions&) {
   check_chip_config(cfg, [](const tb::ChipTestbenchConfig& chip) {
     tlmv::check_tlm_config(tb::accelerator_lt_config(chip, sc_core::SC_ZERO_TIME));
   });

@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "app/params.h"
+#include "app/provenance.h"
 #include "reference_model/bit_widths.h"
 
 namespace uwme::app {
@@ -32,7 +33,7 @@ std::array<double, 9> row_major(const host::Homography& h) {
 }  // namespace
 
 RunSession::RunSession(const Config& cfg, const std::filesystem::path& out_dir, cv::Size size,
-                       const std::filesystem::path& input)
+                       const std::filesystem::path& input, long long frames_to_run)
     : cfg_(cfg),
       out_(out_dir),
       acc_(accelerator_params(cfg)),
@@ -40,10 +41,34 @@ RunSession::RunSession(const Config& cfg, const std::filesystem::path& out_dir, 
       period_us_(1e6 / cfg.get_double("video.fps")),
       predict_(cfg.get_bool("host.predict")),
       quality_({cfg.get_double("quality.tolerance_px"), cfg.get_bool("quality.sift")},
-               input.empty() ? std::vector<cv::Matx33d>{} : QualityMeter::ground_truth_of(input), out_dir, size),
+               input.empty() ? std::vector<cv::Matx33d>{} : QualityMeter::ground_truth_of(input), size),
       cpu_frame_(host::HostCpuModel{cfg.get_double("host.cpu_speedup")}.frame_time(size)),
       cpu_speedup_(cfg.get_double("host.cpu_speedup")),
-      out_dir_(out_dir) {}
+      out_dir_(out_dir) {
+  // Ground truth for only the first frames would rate those and say nothing of the rest.
+  const std::size_t gt = quality_.ground_truth_frames();
+  if (gt > 0 && frames_to_run > 0 && gt < static_cast<std::size_t>(frames_to_run))
+    throw InputError(fmt::format("{}: ground truth for {} frames, the run has {} (give --frames {} to rate only "
+                                 "those)",
+                                 (input / "gt.csv").string(), gt, frames_to_run, gt));
+}
+
+void RunSession::begin(const std::vector<std::filesystem::path>& keep) {
+  if (out_.is_open()) return;
+  begin_keep_ = keep;
+  out_.open(keep);
+  quality_.open(out_dir_);
+}
+
+void RunSession::describe_inputs(const FrameSource& source, const std::string& config_file) {
+  inputs_ = {{"path", source.path().string()},
+             {"kind", source.kind()},
+             {"config_file", config_file.empty() ? nlohmann::json() : nlohmann::json(config_file)},
+             {"ground_truth", nullptr}};
+  if (quality_.ground_truth_frames() > 0)
+    inputs_["ground_truth"] = {{"file", (source.path() / "gt.csv").string()},
+                               {"frames", quality_.ground_truth_frames()}};
+}
 
 NextReference RunSession::next_reference() const {
   NextReference r;
@@ -58,6 +83,7 @@ NextReference RunSession::next_reference() const {
 
 void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutput& acc, const FrameTimingRow& timing,
                               const FrameNotes& notes) {
+  begin();
   totals_.converted_colour += notes.converted_colour;
   totals_.scaled_depth += notes.scaled_depth;
   totals_.resized += notes.resized;
@@ -129,6 +155,8 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
   row.pci_us = timing.pci_us;
   row.frame_us = timing.frame_us;
   row.budget_met = timing.frame_us <= period_us_;
+  row.source = notes.source;
+  sources_.push_back(notes.source);
   out_.write_frame(row);
   out_.flush();
   if (viz_) write_viz(k, image, acc, hr_fates, timing, row.status);
@@ -174,10 +202,12 @@ void RunSession::write_viz(int k, const cv::Mat& image, const AcceleratorOutput&
 
 void RunSession::finish(const std::string& model, double wall_s, bool interrupted, const std::string& error,
                         const nlohmann::json& stages, const nlohmann::json& extra) {
+  begin(begin_keep_);
   const Totals& t = totals_;
   if (t.frames > 0 && host_started_) out_.write_mosaic(host_.controller().mosaic().image());
   nlohmann::json r;
   r["config"] = cfg_.to_json();
+
   const int matched = std::max(1, t.matched_frames);
   nlohmann::json st = {
       {"corner", {{"us_per_frame", t.frames ? t.corner_us / t.frames : 0.0}}},
@@ -212,9 +242,17 @@ void RunSession::finish(const std::string& model, double wall_s, bool interrupte
                   {"outside_window", t.outside_window},  // dropped by host.window_margin
                   {"kept", t.kept},
                   {"status", t.status}};
-  r["input"] = {{"colour_converted_frames", t.converted_colour},
-                {"depth_scaled_frames", t.scaled_depth},
-                {"resized_frames", t.resized}};
+  // What the run read: the frames (each one's file is also frames.csv's `source`), the
+  // ground truth, the config file and a checksum of the resolved configuration; what
+  // the frames needed to become 8-bit grey of the configured size.
+  nlohmann::json input = inputs_;
+  input["frames"] = sources_.size();
+  input["files"] = sources_;
+  input["config_sha256"] = config_sha256(cfg_);
+  input["colour_converted_frames"] = t.converted_colour;
+  input["depth_scaled_frames"] = t.scaled_depth;
+  input["resized_frames"] = t.resized;
+  r["input"] = input;
   if (host_started_ && !host_.controller().mosaic().empty()) {
     const cv::Point off = host_.controller().mosaic().offset();
     const cv::Mat& img = host_.controller().mosaic().image();
@@ -233,6 +271,10 @@ void RunSession::finish(const std::string& model, double wall_s, bool interrupte
   }
   if (extra.is_object()) r.merge_patch(extra);
   if (!error.empty()) r["error"] = error;
+  std::vector<std::string> outputs = out_.written(extra_outputs_);
+  outputs.push_back("report.json");
+  std::sort(outputs.begin(), outputs.end());
+  r["outputs"] = outputs;
   out_.write_report(r);
 }
 

@@ -48,9 +48,19 @@ struct NextReference {
 
 class RunSession {
  public:
-  // input: the frames' folder or video (its gt.csv, if any, is the ground truth of quality.csv).
+  // input: the frames' folder or video (its gt.csv, if any, is the ground truth of
+  // quality.csv). Nothing is written until begin(). Throws InputError when gt.csv has
+  // fewer rows than the `frames_to_run` (known in advance for a folder; -1: not known).
   RunSession(const Config& cfg, const std::filesystem::path& out_dir, cv::Size size,
-             const std::filesystem::path& input = {});
+             const std::filesystem::path& input = {}, long long frames_to_run = -1);
+
+  // Claims the output folder once every check of the run is done (RunOutputs::open):
+  // an earlier run's outputs are removed, the CSV files created. `keep`: files of this
+  // run that already exist (the VCD). record_frame() and finish() begin if not yet done.
+  void begin(const std::vector<std::filesystem::path>& keep = {});
+  // For report.json's "input": the frames' path and kind, the config file.
+  void describe_inputs(const FrameSource& source, const std::string& config_file);
+  void add_output(const std::filesystem::path& file) { extra_outputs_.push_back(file); }
 
   // The reference and prediction frame k (k ≥ 1) is matched against (frame 0: none).
   NextReference next_reference() const;
@@ -58,6 +68,10 @@ class RunSession {
   void record_frame(int k, const cv::Mat& image, const AcceleratorOutput& acc, const FrameTimingRow& timing,
                     const FrameNotes& notes);
   int frames() const { return totals_.frames; }
+  int dropped() const {
+    const auto it = totals_.status.find("dropped");
+    return it == totals_.status.end() ? 0 : it->second;
+  }
   // --viz: per-frame pictures in OUT/viz (app/viz.h).
   void enable_viz() { viz_ = true; }
   // --verbose: one line per frame on stderr.
@@ -105,6 +119,9 @@ class RunSession {
   double last_host_cpu_us_ = 0;
   bool viz_ = false, verbose_ = false;
   std::filesystem::path out_dir_;
+  std::vector<std::filesystem::path> begin_keep_, extra_outputs_;
+  nlohmann::json inputs_ = nlohmann::json::object();
+  std::vector<std::string> sources_;  // every frame's source, in order (report.json "inputs")
 };
 
 }  // namespace uwme::app

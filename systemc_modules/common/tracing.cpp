@@ -374,6 +374,12 @@ std::size_t trace_hierarchy(sc_core::sc_trace_file* tf, const sc_core::sc_object
   return trace_tree(tf, root, filter, index);
 }
 
+std::size_t count_selected_modules(const sc_core::sc_object& root, const ScopeFilter& filter) {
+  std::size_t n = filter.accepts(root.name()) ? 1 : 0;
+  for (const sc_core::sc_object* child : members_of(root).modules) n += count_selected_modules(*child, filter);
+  return n;
+}
+
 // ---------------------------------------------------------------------------------
 // GTKWave save file
 

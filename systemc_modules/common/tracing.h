@@ -171,6 +171,10 @@ std::size_t trace_module(sc_core::sc_trace_file* tf, const sc_core::sc_object& m
 std::size_t trace_hierarchy(sc_core::sc_trace_file* tf, const sc_core::sc_object& root, const ScopeFilter& filter,
                             TraceIndex* index = nullptr);
 
+// The modules at or below root that the filter accepts, without tracing anything (a
+// selection checked before a trace file is opened).
+std::size_t count_selected_modules(const sc_core::sc_object& root, const ScopeFilter& filter);
+
 // ---------------------------------------------------------------------------------
 // GTKWave save file (.gtkw).
 struct GtkwOptions {

@@ -12,6 +12,16 @@ struct CliResult {
   std::string err;     // stderr
 };
 
+// The models of the accelerator this test's build has: the SystemC views only when the
+// test target is compiled with UWME_TEST_WITH_SYSTEMC.
+inline std::vector<std::string> built_models() {
+#ifdef UWME_TEST_WITH_SYSTEMC
+  return {"reference", "rtl", "tlm"};
+#else
+  return {"reference"};
+#endif
+}
+
 // `args` is appended to the executable's path and run by /bin/sh.
 CliResult run_uwme_sim(const std::string& args);
 

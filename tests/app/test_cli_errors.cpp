@@ -32,13 +32,7 @@ using uwme::test::run_uwme_sim;
 
 namespace {
 
-std::vector<std::string> models() {
-#ifdef UWME_TEST_WITH_SYSTEMC
-  return {"reference", "rtl", "tlm"};
-#else
-  return {"reference"};
-#endif
-}
+std::vector<std::string> models() { return uwme::test::built_models(); }
 
 fs::path dir_for(const std::string& name) { return uwme::test::fresh_dir("uwme_cli_errors", name); }
 

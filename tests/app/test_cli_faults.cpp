@@ -73,7 +73,7 @@ class CliFaults : public ::testing::Test {
     const fs::path in = uwme::test::fresh_dir("uwme_cli_faults", "removed_in");
     if (fs::is_empty(in))
       for (int k = 0; k < kFrames; ++k)
-        if (k != kFaultFrame) fs::copy_file(kDefault / frame_name(k), in / frame_name(k < kFaultFrame ? k : k - 1));
+        if (k != kFaultFrame) fs::copy_file(kDefault / frame_name(k), in / frame_name(k));  // a gap in the numbers
     const fs::path out = uwme::test::fresh_dir("uwme_cli_faults", "removed_" + name);
     const auto r = run_uwme_sim("run --model rtl --quiet --input '" + in.string() + "' --out '" + out.string() + "'" +
                                 args);

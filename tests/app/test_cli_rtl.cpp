@@ -52,8 +52,8 @@ TEST(CliRtl, PairsEqualTheReferenceModelAndAnchorsAreMeasured) {
   const auto rc = cells_of(rtl / "frames.csv"), qc = cells_of(ref / "frames.csv");
   ASSERT_EQ(rc.size(), qc.size());
   for (std::size_t k = 1; k < rc.size(); ++k) {
-    ASSERT_EQ(rc[k].size(), 30u);
-    ASSERT_EQ(qc[k].size(), 30u);
+    ASSERT_EQ(rc[k].size(), 31u);
+    ASSERT_EQ(qc[k].size(), 31u);
     const double frame_r = std::stod(rc[k][27]), frame_q = std::stod(qc[k][27]);
     EXPECT_GE(frame_r, frame_q) << "frame " << k - 1;
     EXPECT_LE(frame_r - frame_q, 0.001 * frame_q) << "frame " << k - 1;

@@ -88,9 +88,13 @@ TEST(CliTlm, DropsTheSameFramesAsTheRtlWhenTheHostIsTooSlow) {
   // and later ones processed again — the same frames in both views.
   const fs::path tlm = expect_tlm_equals_rtl("slow_host", kDefault, "--frames 20 --set host.cpu_speedup=10");
   int dropped = 0, ok_after_drop = 0;
-  for (const auto& row : uwme::test::read_csv_cells(tlm / "frames.csv")) {
-    if (row.back().rfind("dropped (", 0) == 0) ++dropped;  // with the reason: "(frame memory still in use …)"
-    else if (row.back() == "ok" && dropped > 0) ++ok_after_drop;
+  const auto rows = uwme::test::read_csv_cells(tlm / "frames.csv");
+  ASSERT_FALSE(rows.empty());
+  const auto status = static_cast<std::size_t>(std::find(rows[0].begin(), rows[0].end(), "status") - rows[0].begin());
+  ASSERT_LT(status, rows[0].size());
+  for (const auto& row : rows) {
+    if (row[status].rfind("dropped (", 0) == 0) ++dropped;  // with the reason: "(frame memory still in use …)"
+    else if (row[status] == "ok" && dropped > 0) ++ok_after_drop;
   }
   EXPECT_GE(dropped, 3);
   EXPECT_GE(ok_after_drop, 2) << "the board catches up after dropping";
