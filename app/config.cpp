@@ -88,7 +88,7 @@ std::vector<KeySpec> make_table() {
                "Sustained PCI throughput per clock; the thesis' 3.66 ms per 420×288 image is one byte per clock."),
       int_key("pci.burst_bytes", "256", "bytes", 4, 4096,
               "Longest PCI burst (a multiple of 4; what the host bridge grants): 4 clocks of arbitration, address "
-              "and turnaround per burst (RTL model)."),
+              "and turnaround per burst (counted by the RTL's DMA, computed alike by the TLM and reference models)."),
       // --- external SDRAM frame and reference memories (thesis 6.2.6; RTL model) ------
       real_key("memory.clock_mhz", "133.333333", "MHz", 50, 200, "SDRAM clock (PC133: 7.5 ns)."),
       int_key("memory.cas_latency", "3", "clocks", 1, 8, "CL: READ command to data."),
@@ -161,8 +161,8 @@ std::vector<KeySpec> make_table() {
                  "controller), the raw image of the frame last added (same rule), or always the previous frame."),
       real_key("host.cpu_speedup", "60", "×", 1, 1e6,
                "Host CPU model: how much faster the host is than the thesis' AMD K7 1300 MHz of table 6.9 (0.34 s "
-               "outlier rejection, 0.06 s motion estimation, 0.21 s mosaic per 420×288 frame). In the RTL model the "
-               "host's reply goes down that modelled time after the frame's results."),
+               "outlier rejection, 0.06 s motion estimation, 0.21 s mosaic per 420×288 frame). In the RTL and TLM "
+               "models the host's reply goes down that modelled time after the frame's image is up."),
       real_key("host.overlap_threshold", "0.4", "", 0, 1,
                "A new reference is taken when the current image's overlap with the reference falls below this "
                "fraction of the image."),
@@ -432,7 +432,9 @@ std::string config_markdown() {
                       range, s.description);
   }
   md += "\nCross-key rules: `match.corr_window` and `match.search_window` are odd and the search window is larger "
-        "than the correlation window; the image must be at least the search window plus 6 pixels in each direction; "
+        "than the correlation window; `video.width` and `video.height` are each at least `match.search_window` + 6 "
+        "(35 pixels for the default 29; the matcher itself needs only the search window inside the image, into "
+        "which it clamps every search centre); "
         "`host.outlier.neighbourhood` and `host.outlier.energy_window` are odd; `host.outlier.subsample` is at most "
         "m − 1.\n";
   return md;

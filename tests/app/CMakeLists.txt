@@ -46,6 +46,15 @@ if(UWME_WITH_SYSTEMC)
 endif()
 add_dependencies(test_cli_errors uwme-sim)
 
+# Every result belongs to its run: a re-used output folder, natural frame order and each
+# frame's file, the summary line, options refused by every model that cannot honour them.
+uwme_add_gtest(test_cli_results SOURCES test_cli_results.cpp cli_runner.cpp LIBS uwme_app opencv_videoio TIMEOUT 600 LABELS program)
+target_compile_definitions(test_cli_results PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
+if(UWME_WITH_SYSTEMC)
+  target_compile_definitions(test_cli_results PRIVATE UWME_TEST_WITH_SYSTEMC=1)
+endif()
+add_dependencies(test_cli_results uwme-sim)
+
 # `uwme-sim sweep --emit slurm` submitted to a real Slurm controller (the job array, then
 # --merge, against the same sweep run locally). Skipped (exit 77) when no controller
 # answers: scripts/slurm_local.sh start runs a single-node one; scripts/test.sh does.
@@ -67,6 +76,21 @@ add_test(NAME smoke_three_views
           ${CMAKE_CURRENT_BINARY_DIR}/smoke_three_views ${PROJECT_SOURCE_DIR} $<BOOL:${UWME_WITH_SYSTEMC}>)
 set_tests_properties(smoke_three_views PROPERTIES TIMEOUT 600 LABELS "program;smoke")
 uwme_register_quick_target(uwme-sim smoke)
+
+# README.md's "A five-minute tour" run as printed: its ```sh blocks, extracted from the
+# README, from the root of a scratch tree whose build/ is this build (scripts/demo.sh
+# replaced by the demo's own uwme-sim command); any non-zero exit fails.
+add_test(NAME readme_tour
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_tour.sh $<TARGET_FILE_DIR:uwme-sim>
+          ${CMAKE_CURRENT_BINARY_DIR}/readme_tour ${PROJECT_SOURCE_DIR} $<BOOL:${UWME_WITH_SYSTEMC}>)
+set_tests_properties(readme_tour PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS program)
+
+# docs/schedule.md's example rows and the figures of docs/schedule.md, timing.md and tlm.md
+# that come from runs, checked against TLM and RTL runs of the shipped sequence.
+add_test(NAME docs_figures
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs_figures.sh $<TARGET_FILE:uwme-sim>
+          ${CMAKE_CURRENT_BINARY_DIR}/docs_figures ${PROJECT_SOURCE_DIR} $<BOOL:${UWME_WITH_SYSTEMC}>)
+set_tests_properties(docs_figures PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS program)
 
 # The frame decoder process: decodes as cv::imread does here; every way a decoder can
 # fail (abort, crash, exit, hang, garbage) is an error, not the end of the program. The
