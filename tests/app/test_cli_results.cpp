@@ -336,19 +336,63 @@ TEST(CliResults, OptionsAModelCannotHonourAreRefusedByEveryModelBeforeWriting) {
   }
 }
 
-TEST(CliResults, TheContractsHeadersAreTheProgramsHeaders) {
-  // docs/outputs.md gives each CSV's header as one code span; it must be what a run writes.
-  const fs::path out = dir_for("contract") / "out";
-  const CliResult r = run("reference", kDefault, out, "--quiet --frames 2");
-  ASSERT_EQ(r.status, 0) << r.err;
-  const std::string doc = uwme::test::read_text(fs::path(UWME_SOURCE_DIR) / "docs" / "outputs.md");
-  for (const char* csv : {"frames.csv", "pairs.csv", "quality.csv"}) {
-    const std::vector<std::string> lines = uwme::test::read_lines(out / csv);
-    ASSERT_FALSE(lines.empty()) << csv;
-    EXPECT_NE(doc.find("`" + lines[0] + "`"), std::string::npos) << "docs/outputs.md lacks " << csv << "'s header "
-                                                                   << lines[0];
+namespace {
+
+// report.json's key paths as docs/outputs.md names them: "stages.match.us",
+// "results.status.<status>", "memory.<memory>.row_hits", "dropped[].frame".
+void key_paths(const nlohmann::json& j, const std::string& path, std::set<std::string>& out) {
+  const auto named = [&path](const std::string& key) {
+    static const std::vector<std::pair<std::string, std::string>> kVarying = {
+        {"results.status", "<status>"}, {"memory", "<memory>"}, {"sim.activations", "<block>"},
+        {"sim.clock_edges", "<domain>"}};
+    for (const auto& [parent, placeholder] : kVarying)
+      if (path == parent) return parent + "." + placeholder;
+    if (path == "resources" && key != "model" && key != "error") return std::string("resources.<block>");
+    return path.empty() ? key : path + "." + key;
+  };
+  if (j.is_object() && !j.empty()) {
+    for (const auto& [key, value] : j.items()) key_paths(value, named(key), out);
+  } else if (j.is_array() && !j.empty() && j.front().is_object()) {
+    for (const auto& e : j) key_paths(e, path + "[]", out);
+  } else {
+    out.insert(path);
   }
-  // And every top-level block of report.json is described.
-  for (const auto& [block, value] : report(out).items())
-    EXPECT_NE(doc.find("- `" + block + "`"), std::string::npos) << "docs/outputs.md lacks report.json's " << block;
+}
+
+}  // namespace
+
+TEST(CliResults, TheContractIsWhatTheProgramWrites) {
+  // docs/outputs.md gives each CSV's header as one code span, and every report.json key
+  // in its table: both must be what runs of every model write.
+  const fs::path dir = dir_for("contract");
+  struct Run {
+    std::string model, args;
+  };
+  std::vector<Run> runs = {{"reference", "--set quality.sift=true"}};
+#ifdef UWME_TEST_WITH_SYSTEMC
+  runs.push_back({"tlm", ""});
+  runs.push_back({"rtl", "--vcd " + q(dir / "rtl" / "w.vcd") +
+                             " --set trace.scopes=tb.accelerator.matcher --set testbench.fault=short_line "
+                             "--set testbench.fault_frame=1"});
+#endif
+  const std::string doc = uwme::test::read_text(fs::path(UWME_SOURCE_DIR) / "docs" / "outputs.md");
+  for (const Run& r : runs) {
+    const fs::path out = dir / r.model;
+    const CliResult c = run(r.model, kDefault, out, "--quiet --frames 3 " + r.args);
+    ASSERT_EQ(c.status, 0) << r.model << ": " << c.err;
+    for (const char* csv : {"frames.csv", "pairs.csv", "quality.csv", "schedule.csv"}) {
+      if (!fs::exists(out / csv)) continue;
+      const std::vector<std::string> lines = uwme::test::read_lines(out / csv);
+      ASSERT_FALSE(lines.empty()) << csv;
+      EXPECT_NE(doc.find("`" + lines[0] + "`"), std::string::npos)
+          << "docs/outputs.md lacks " << csv << "'s header " << lines[0];
+    }
+    std::set<std::string> keys;
+    nlohmann::json rep = report(out);
+    rep.erase("config");  // docs/config.md's keys
+    key_paths(rep, "", keys);
+    EXPECT_GT(keys.size(), 60u);
+    for (const std::string& k : keys)
+      EXPECT_NE(doc.find("`" + k + "`"), std::string::npos) << r.model << ": docs/outputs.md lacks report.json's " << k;
+  }
 }
