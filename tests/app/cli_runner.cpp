@@ -43,6 +43,12 @@ std::vector<std::vector<std::string>> read_csv_cells(const std::filesystem::path
   return rows;
 }
 
+int csv_column(const std::vector<std::string>& header, const std::string& name) {
+  for (std::size_t i = 0; i < header.size(); ++i)
+    if (header[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
 std::vector<std::string> csv_without_column(const std::filesystem::path& p, const std::string& column) {
   const auto rows = read_csv_cells(p);
   if (rows.empty()) return {};

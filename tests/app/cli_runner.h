@@ -31,6 +31,8 @@ std::string read_text(const std::filesystem::path& p);
 std::vector<std::string> read_lines(const std::filesystem::path& p);
 // Comma-separated cells of every line (a trailing comma gives an empty last cell).
 std::vector<std::vector<std::string>> read_csv_cells(const std::filesystem::path& p);
+// The index of the column named `name` in a CSV header row; -1 if it has none.
+int csv_column(const std::vector<std::string>& header, const std::string& name);
 // The lines of a CSV file without the column named `column` (empty if it has none).
 std::vector<std::string> csv_without_column(const std::filesystem::path& p, const std::string& column);
 

@@ -1,5 +1,6 @@
 // uwme-sim as its users run it: exit status, one-line errors naming the culprit, the
-// output files of SPEC §9, and end-to-end accuracy against the generator's ground truth.
+// output files of docs/outputs.md, and end-to-end accuracy against the generator's
+// ground truth.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -85,7 +86,7 @@ double median_pose_error(const fs::path& sequence, const fs::path& out) {
   const int m11 = column(frames[0], "m11");
   std::vector<double> errors;
   for (std::size_t i = 2; i < frames.size(); ++i) {  // frame 0 is the identity by definition
-    const int k = std::stoi(frames[i][0]);
+    const int k = std::stoi(frames[i][static_cast<std::size_t>(column(frames[0], "frame"))]);
     uwme::host::Homography est, truth;
     for (int e = 0; e < 9; ++e) {
       est(e / 3, e % 3) = std::stod(frames[i][m11 + e]);
@@ -176,19 +177,24 @@ TEST(Cli, ReferenceRunWritesTheContractFiles) {
   EXPECT_GT(pairs.size(), 15u * 20u);  // a textured seabed gives many pairs per frame
   // Each frame row's pair and kept counts agree with pairs.csv.
   const int c_pairs = column(frame_header, "pairs"), c_kept = column(frame_header, "kept");
+  const auto p_frame = static_cast<std::size_t>(column(pair_header, "frame")),
+             p_kept = static_cast<std::size_t>(column(pair_header, "kept")),
+             p_score = static_cast<std::size_t>(column(pair_header, "score")),
+             p_score_fixed = static_cast<std::size_t>(column(pair_header, "score_fixed")),
+             f_frame = static_cast<std::size_t>(column(frame_header, "frame"));
   std::map<int, int> n_pairs, n_kept;
   for (std::size_t i = 1; i < pairs.size(); ++i) {
-    n_pairs[std::stoi(pairs[i][0])]++;
-    n_kept[std::stoi(pairs[i][0])] += std::stoi(pairs[i][11]);
+    n_pairs[std::stoi(pairs[i][p_frame])]++;
+    n_kept[std::stoi(pairs[i][p_frame])] += std::stoi(pairs[i][p_kept]);
   }
   for (std::size_t i = 1; i < frames.size(); ++i) {
-    const int k = std::stoi(frames[i][0]);
+    const int k = std::stoi(frames[i][f_frame]);
     EXPECT_EQ(std::stoi(frames[i][c_pairs]), n_pairs[k]) << "frame " << k;
     EXPECT_EQ(std::stoi(frames[i][c_kept]), n_kept[k]) << "frame " << k;
   }
   // Scores are the PPE integer over 2^20.
   for (std::size_t i = 1; i < pairs.size(); i += 37)
-    EXPECT_NEAR(std::stod(pairs[i][8]), std::stod(pairs[i][9]) / 1048576.0, 1e-9);
+    EXPECT_NEAR(std::stod(pairs[i][p_score]), std::stod(pairs[i][p_score_fixed]) / 1048576.0, 1e-9);
 
   std::ifstream rin(out / "report.json");
   const nlohmann::json report = nlohmann::json::parse(rin);

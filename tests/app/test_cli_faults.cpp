@@ -1,5 +1,5 @@
-// Video-timing faults (testbench.fault, SPEC §9; pal_source.h) through `uwme-sim run
-// --model rtl`: the faulted field is dropped with the fault named in report.json, the
+// Video-timing faults (testbench.fault, docs/design.md#video-timing-faults;
+// pal_source.h) through `uwme-sim run --model rtl`: the faulted field is dropped with the fault named in report.json, the
 // run goes on, and every other frame is what the same sequence gives without the
 // broken frame. The independent check: a run without fault of the input folder with
 // that frame removed (frames after it renumbered one lower). The host never uses a
@@ -160,7 +160,7 @@ TEST(CliWatchdog, AHangEndsTheRunWithTheBlockThatHoldsTheFrameInEitherView) {
     EXPECT_NE(r.err.find("no frame finished in 60 ms"), std::string::npos) << r.err;
     const auto cells = uwme::test::read_csv_cells(out / "frames.csv");
     ASSERT_EQ(cells.size(), 2u);  // the header and frame 0
-    EXPECT_EQ(cells[1][0], "0");
+    EXPECT_EQ(cells[1].at(static_cast<std::size_t>(column(cells[0], "frame"))), "0");
     const nlohmann::json report = nlohmann::json::parse(uwme::test::read_text(out / "report.json"));
     ASSERT_TRUE(report.contains("error")) << report.dump();
     EXPECT_NE(report["error"].get<std::string>().find("tb.accelerator.matcher"), std::string::npos);

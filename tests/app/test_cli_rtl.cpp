@@ -51,10 +51,15 @@ TEST(CliRtl, PairsEqualTheReferenceModelAndAnchorsAreMeasured) {
   // model leaves out.
   const auto rc = cells_of(rtl / "frames.csv"), qc = cells_of(ref / "frames.csv");
   ASSERT_EQ(rc.size(), qc.size());
+  ASSERT_FALSE(rc.empty());
+  const int us = uwme::test::csv_column(rc[0], "frame_us");
+  ASSERT_GE(us, 0);
+  ASSERT_EQ(rc[0], qc[0]);
   for (std::size_t k = 1; k < rc.size(); ++k) {
-    ASSERT_EQ(rc[k].size(), 31u);
-    ASSERT_EQ(qc[k].size(), 31u);
-    const double frame_r = std::stod(rc[k][27]), frame_q = std::stod(qc[k][27]);
+    ASSERT_EQ(rc[k].size(), rc[0].size());
+    ASSERT_EQ(qc[k].size(), qc[0].size());
+    const double frame_r = std::stod(rc[k][static_cast<std::size_t>(us)]),
+                 frame_q = std::stod(qc[k][static_cast<std::size_t>(us)]);
     EXPECT_GE(frame_r, frame_q) << "frame " << k - 1;
     EXPECT_LE(frame_r - frame_q, 0.001 * frame_q) << "frame " << k - 1;
   }

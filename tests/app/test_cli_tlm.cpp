@@ -31,9 +31,10 @@ void compare(const fs::path& tlm, const fs::path& rtl) {
   EXPECT_EQ(tf, uwme::test::csv_without_column(rtl / "frames.csv", "frame_us"));
   const auto tc = uwme::test::read_csv_cells(tlm / "frames.csv"), rc = uwme::test::read_csv_cells(rtl / "frames.csv");
   ASSERT_EQ(tc.size(), rc.size());
-  ASSERT_EQ(tc[0][27], "frame_us");
+  const int us = uwme::test::csv_column(tc[0], "frame_us");
+  ASSERT_GE(us, 0);
   for (std::size_t k = 1; k < tc.size(); ++k) {
-    const double a = std::stod(tc[k][27]), b = std::stod(rc[k][27]);
+    const double a = std::stod(tc[k][static_cast<std::size_t>(us)]), b = std::stod(rc[k][static_cast<std::size_t>(us)]);
     EXPECT_LE(std::fabs(a - b), 0.01 * b) << "frame " << k - 1 << ": TLM " << a << " µs, RTL " << b << " µs";
   }
   const auto report = nlohmann::json::parse(uwme::test::read_text(tlm / "report.json"));
@@ -90,8 +91,9 @@ TEST(CliTlm, DropsTheSameFramesAsTheRtlWhenTheHostIsTooSlow) {
   int dropped = 0, ok_after_drop = 0;
   const auto rows = uwme::test::read_csv_cells(tlm / "frames.csv");
   ASSERT_FALSE(rows.empty());
-  const auto status = static_cast<std::size_t>(std::find(rows[0].begin(), rows[0].end(), "status") - rows[0].begin());
-  ASSERT_LT(status, rows[0].size());
+  const int status_column = uwme::test::csv_column(rows[0], "status");
+  ASSERT_GE(status_column, 0);
+  const auto status = static_cast<std::size_t>(status_column);
   for (const auto& row : rows) {
     if (row[status].rfind("dropped (", 0) == 0) ++dropped;  // with the reason: "(frame memory still in use …)"
     else if (row[status] == "ok" && dropped > 0) ++ok_after_drop;
@@ -190,8 +192,10 @@ TEST(CliTlm, A640x480CameraAndAFrameTallerThanTheActiveWindow) {
       "--set corner.n_points=200 --set match.arrays=2 --set pci.bytes_per_clock=2";
   const fs::path tlm = expect_tlm_equals_rtl("vga", kDefault, camera);
   const auto cells = uwme::test::read_csv_cells(tlm / "frames.csv");
-  ASSERT_EQ(cells[0][28], "budget_met");
-  for (std::size_t k = 1; k < cells.size(); ++k) EXPECT_EQ(cells[k][28], "1") << "frame " << k - 1;
+  const int budget_met = uwme::test::csv_column(cells[0], "budget_met");
+  ASSERT_GE(budget_met, 0);
+  for (std::size_t k = 1; k < cells.size(); ++k)
+    EXPECT_EQ(cells[k][static_cast<std::size_t>(budget_met)], "1") << "frame " << k - 1;
   const auto report = nlohmann::json::parse(uwme::test::read_text(tlm / "report.json"));
   EXPECT_FALSE(report["resources"]["model"]["device"]["fits"].get<bool>()) << "more than the EP1S25 holds";
   for (const char* model : {"tlm", "rtl"}) {

@@ -70,7 +70,8 @@ TEST(Config, QualityYamlChangesOnlyTheDocumentedKeys) {
 }
 
 TEST(Config, DefaultsAreTheThesisDesignPoint) {
-  // SPEC §9 / table 6.15: 420×288, N = 100, 15×15 in 29×29, fc = 15 MHz, model rtl.
+  // docs/design.md#configuration / table 6.15: 420×288, N = 100, 15×15 in 29×29,
+  // fc = 15 MHz, model rtl.
   const Config c;
   EXPECT_EQ(c.get_int("video.width"), 420);
   EXPECT_EQ(c.get_int("video.height"), 288);
