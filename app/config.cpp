@@ -118,7 +118,7 @@ std::vector<KeySpec> make_table() {
                "Pairs whose predicted position (eq. 4.3) lies less than this inside the part of the reference where "
                "a correlation window fits are dropped before texture rejection (their search window was clamped "
                "into the image, or the point is not in the reference); −1 keeps every pair."),
-      // --- host: texture outlier rejection (thesis 4.4, SPEC §6) ----------------------
+      // --- host: texture outlier rejection (thesis 4.4, docs/design.md#texture-rejection)
       bool_key("host.outlier.enabled", "true", "Reject pairs by texture similarity before estimating the homography."),
       choice_key("host.outlier.operator", "L5S5", {"L3L3", "E3E3", "L5S5", "E5S5", "E5L5"},
                  "Laws mask of eq. 4.24 (L3L3 and E3E3 are the 1×5 vectors as printed)."),

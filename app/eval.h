@@ -1,6 +1,6 @@
 #pragma once
 // `uwme-sim eval`: the thesis' chapter-4 experiments on sequences with ground truth
-// (issue 6, docs/experiments.md).
+// (docs/experiments.md).
 //
 //   uwme-sim eval --input SEQ [--input SEQ]... --out DIR [--config F] [--set k=v]... [--frames N]
 //

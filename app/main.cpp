@@ -1,4 +1,4 @@
-// uwme-sim: the virtual prototype's one program (SPEC §9).
+// uwme-sim: the virtual prototype's one program (docs/outputs.md).
 //
 //   uwme-sim run --input PATH --out DIR [--config FILE.yaml] [--set key=value]...
 //                [--model reference|rtl|tlm] [--frames N] [--vcd FILE]

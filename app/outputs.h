@@ -1,7 +1,7 @@
 #pragma once
-// The run's output files (SPEC §9). CSV rows are written and flushed frame by frame,
-// so an interrupted or failed run leaves complete rows; report.json is written to a
-// temporary file and renamed, so it is either the old one or the new one, never half.
+// The run's output files (docs/outputs.md). CSV rows are written and flushed frame by
+// frame, so an interrupted or failed run leaves complete rows; report.json is written to
+// a temporary file and renamed, so it is either the old one or the new one, never half.
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -40,8 +40,8 @@ struct PairRow {
   bool kept = false;
 };
 
-// report.json "resources" (SPEC §9): per block and total LE / DSP / memory bits of the
-// calibrated model (the thesis' datapath), the device and what our RTL stores.
+// report.json "resources" (docs/resources.md): per block and total LE / DSP / memory
+// bits of the calibrated model (the thesis' datapath), the device and what our RTL stores.
 nlohmann::json resources_json(const ResourceInputs& in, const ResourceEstimate& r);
 
 // The files a run may write into its output folder, by name relative to it (the output

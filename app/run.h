@@ -1,6 +1,6 @@
 #pragma once
 // `uwme-sim run`: camera → accelerator view → host → next reference, frame by frame,
-// with the outputs of SPEC §9.
+// with the outputs of docs/outputs.md.
 #include <atomic>
 #include <chrono>
 #include <filesystem>

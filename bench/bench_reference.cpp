@@ -1,6 +1,6 @@
 // The reference model against the same work done with OpenCV primitives, on the same
-// 420×288 frames, one thread (issue 2): the corner detector of thesis 6.2.1 plus 100
-// MNCC matches (15×15 correlation window in a 29×29 search window).
+// 420×288 frames, one thread (docs/performance.md): the corner detector of thesis 6.2.1
+// plus 100 MNCC matches (15×15 correlation window in a 29×29 search window).
 //
 //   reference: reference_model/ (integer, bit-accurate)
 //   OpenCV:    filter2D Prewitt, products, boxFilter sums, P, dilate for the 3×3

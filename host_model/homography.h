@@ -1,9 +1,10 @@
 #pragma once
-// Planar homography estimation for the host (thesis 4.2.2, eq. 4.4–4.5; SPEC §6).
+// Planar homography estimation for the host (thesis 4.2.2, eq. 4.4–4.5;
+// docs/design.md#homography).
 //
-// Conventions (SPEC §9): pixel coordinates, x to the right, y down, (0,0) the centre of
-// the top-left pixel. A homography maps current-image points to reference-image points
-// (rHc) and is normalised so that h33 = 1.
+// Conventions (docs/design.md#coordinates-and-homographies): pixel coordinates, x to the
+// right, y down, (0,0) the centre of the top-left pixel. A homography maps current-image
+// points to reference-image points (rHc) and is normalised so that h33 = 1.
 #include <optional>
 #include <vector>
 

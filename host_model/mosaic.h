@@ -1,8 +1,9 @@
 #pragma once
 // The grey-level photo-mosaic of the host (thesis 4.2.2, eq. 4.1, "use first").
 //
-// The mosaic lives in frame-0 pixel coordinates (SPEC §9). Its canvas grows as frames
-// are added; mosaic pixel (u, v) holds frame-0 coordinates (u − offset.x, v − offset.y).
+// The mosaic lives in frame-0 pixel coordinates
+// (docs/design.md#coordinates-and-homographies). Its canvas grows as frames are added;
+// mosaic pixel (u, v) holds frame-0 coordinates (u − offset.x, v − offset.y).
 #include <cstdint>
 
 #include <opencv2/core.hpp>

@@ -1,5 +1,6 @@
 #pragma once
-// The mosaic controller of the thesis (4.2.2, fig. 4.5; SPEC §6, §9 `host.reference`):
+// The mosaic controller of the thesis (4.2.2, fig. 4.5; `host.reference`,
+// docs/design.md#mosaic-controller-and-reference-modes):
 // keeps the mosaic and the poses, chains the estimated motion into mosaic coordinates
 // (eq. 4.1), gives the a-priori motion for the next frame (eq. 4.3) and chooses the
 // reference image the accelerator matches the next frame against.

@@ -1,5 +1,6 @@
 #pragma once
-// Texture-based outlier rejection (thesis 4.4, eq. 4.19–4.24, tables 4.2/4.3; SPEC §6).
+// Texture-based outlier rejection (thesis 4.4, eq. 4.19–4.24, tables 4.2/4.3;
+// docs/design.md#texture-rejection).
 //
 // Every point pair (current point, reference point) is characterised by a vector of
 // Laws texture energies sampled over an m×m neighbourhood of each point; the pair is

@@ -12,7 +12,8 @@
 // P is defined (non-zero) only where every window fits inside the image: the 3×3
 // Prewitt window and the 3×3 sum window leave a 2-pixel frame with P = 0, and the
 // non-maximum suppression needs one more. Corners must also keep `margin` pixels from
-// each border so that their search window fits (SPEC §5).
+// each border so that their search window fits
+// (docs/design.md#corner-detector-and-spe-array).
 #include <cstdint>
 #include <vector>
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The speed of the three views side by side, in one run on the same 420×288 frames
-# (docs/performance.md, issue 5): the reference model's kernels against OpenCV doing the
+# (docs/performance.md): the reference model's kernels against OpenCV doing the
 # same work (bench/bench_reference, Google Benchmark), and the whole loop of each model
 # (`uwme-sim run`, accelerator + host) in simulated frames per wall second, with the
 # ratios. Prints a Markdown table; --update-docs also writes it into docs/performance.md
@@ -28,7 +28,8 @@ bench="build/bench/bench_reference"
 [[ -x "$sim" ]] || uwme_die "$sim is not built (run scripts/demo.sh first)"
 [[ -x "$bench" ]] || uwme_die "$bench is not built (run scripts/test.sh first)"
 mkdir -p "$out"
-# One core, as issue 5 asks (OpenCV would otherwise spread the host's filters over all).
+# One core, as the performance goals ask (docs/design.md#performance-goals; OpenCV would
+# otherwise spread the host's filters over all).
 pin=()
 if command -v taskset >/dev/null 2>&1; then pin=(taskset -c 0); fi
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Measures the quality figures of issue 4 (docs/quality.md) with the reference model:
+# Measures the quality figures of docs/quality.md with the reference model:
 # on generated sequences of every scene (ground truth from gt.csv) with keyframe and
 # mosaic references, and, when the real Sparus II frames are there, against SIFT +
 # RANSAC. Prints a Markdown table per part; the runs stay in the output folder.

@@ -1,4 +1,4 @@
-# Synthetic underwater image sequences with exact ground truth (SPEC §8, docs/stimuli.md).
+# Synthetic underwater image sequences with exact ground truth (docs/stimuli.md).
 add_library(uwme_stimuli
   generator.cpp
   io.cpp

@@ -1,4 +1,4 @@
-// Synthetic underwater image sequences with exact ground truth (SPEC §8).
+// Synthetic underwater image sequences with exact ground truth (docs/stimuli.md).
 //
 // A procedural seabed (rocks, sand ripples, seagrass, turf algae, gravel) is rendered as
 // a world texture; a down-looking camera flies over it along a smooth trajectory and
@@ -10,7 +10,8 @@
 // 8-bit quantisation. A few independently moving fish provide true outliers.
 //
 // Coordinates: pixels, x to the right, y down, (0,0) the centre of the top-left pixel
-// (SPEC §9). frame_to_frame0[k] maps pixel coordinates of frame k to frame 0.
+// (docs/design.md#coordinates-and-homographies). frame_to_frame0[k] maps pixel
+// coordinates of frame k to frame 0.
 #pragma once
 
 #include <cstdint>

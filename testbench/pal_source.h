@@ -1,5 +1,5 @@
 // PAL video source of the RTL testbench (thesis 6.3.2, fig. 6.12, tables 6.7/6.8;
-// SPEC §4, §9 testbench.fault).
+// docs/design.md#video-input-and-timing; faults: docs/design.md#video-timing-faults).
 //
 // The digitised output of a PAL camera + A/D converter, one sample per rising edge
 // of the pixel clock clk_i. Each 8-bit grey cv::Mat given to the source (a queue
@@ -63,7 +63,7 @@
 //   asleep (and after the end of the stream) it releases its demand on a GatedClock
 //   (systemc_modules/clock/gated_clock.h), so a gated pixel clock can stop in blanking.
 //
-// ---- Fault injection (SPEC §9), applied to the image of index fault_frame only ---
+// ---- Fault injection (testbench.fault), applied to the image of index fault_frame only ---
 //   (indices count images from 0; R = fault_row, default H / 2; the "line of row R" is
 //   the field line that carries active row R)
 //   missing_hsync: the hsync pulse of the line of row R is not emitted (its video is

@@ -1,4 +1,5 @@
-// Clock-domain crossing primitives of the board (explicit crossings, SPEC §5 / issue 3):
+// Clock-domain crossing primitives of the board (explicit crossings,
+// docs/design.md#clock-domains-and-crossings):
 //   Synchroniser  — the two flip-flops a signal from another clock domain passes through
 //                   before it is used (modelled as two registers clocked by the receiver);
 //   CdcFifo       — a dual-clock FIFO of 32-bit words: dual-port RAM plus binary pointers

@@ -26,8 +26,9 @@
 // starts a field; a vsync before the read-out of the previous field is complete is an
 // error (SC_REPORT_ERROR): that field's list is dropped and the new field starts.
 //
-// Video timing checks (SPEC §9 testbench.fault, pal_source.h): only a vsync together
-// with its line's hsync starts a field. A field is broken when, in it,
+// Video timing checks (testbench.fault, docs/design.md#video-timing-faults,
+// pal_source.h): only a vsync together with its line's hsync starts a field. A field is
+// broken when, in it,
 //   an hsync comes in the middle of a row (short line: fewer than W pixels),
 //   a row's first pixel comes after fewer hsyncs since the previous row than row 1 did
 //   after row 0 (missing hsync; the rows are every line_step-th line),

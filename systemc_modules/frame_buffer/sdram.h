@@ -1,5 +1,5 @@
 // Frame buffer: one SDR SDRAM channel behind a simple memory controller (thesis 6.2.6,
-// fig. 6.10; SPEC §5: "SDRAM behind a channel with real timing").
+// fig. 6.10; docs/design.md#memories: an SDRAM behind a channel with real timing).
 //
 // ---- Memory and default timing -----------------------------------------------------
 // A 32-bit SDR SDRAM of the PC133 class at a 133.33 MHz memory clock (7.5 ns), the

@@ -1,5 +1,5 @@
 // Frame grabber + double-buffered frame memories (thesis 6.2.6: "two external memories
-// alternate as current/previous frame"; SPEC §5).
+// alternate as current/previous frame"; docs/design.md#frame-grabber).
 //
 //   pixel clock domain (pclk_i, 8..12 MHz)        |  memory clock domain (mclk_i, 133.33 MHz)
 //   pixel_i/active_i/hsync_i/vsync_i/field_i      |

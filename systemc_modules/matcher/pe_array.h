@@ -1,8 +1,9 @@
 #pragma once
 // The matcher's linear PE array (thesis 6.2.3, fig. 6.6/6.7, table 5.2) as plain C++
 // register state advanced one clock at a time by the matcher's clocked process (one
-// process for all PEs, ANCHORS "simulation speed"). Three arrays share this interface:
-// Yang's (yang_array.h, the thesis' choice), AB1 (ab1_array.h) and AS1 (as1_array.h).
+// process for all PEs: docs/design.md#simulation-cost). Three arrays share this
+// interface: Yang's (yang_array.h, the thesis' choice), AB1 (ab1_array.h) and AS1
+// (as1_array.h).
 // All emit one candidate result per clock in scan order (row v, then column u), the
 // last one in the array's last step, so the PPE and max block behind them need no
 // other control; they differ in PEs, memory ports and cycles per point

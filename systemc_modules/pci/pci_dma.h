@@ -1,5 +1,5 @@
-// PCI bus-master DMA of the accelerator board (thesis 6.3.4, fig. 6.15; SPEC §5): a
-// 33 MHz, 32-bit PCI interface that moves blocks between host memory (a byte buffer
+// PCI bus-master DMA of the accelerator board (thesis 6.3.4, fig. 6.15;
+// docs/design.md#pci): a 33 MHz, 32-bit PCI interface that moves blocks between host memory (a byte buffer
 // inside the model, the host side) and the accelerator (a 32-bit word stream, the
 // device side), in bursts.
 //

@@ -85,6 +85,13 @@ add_test(NAME readme_tour
           ${CMAKE_CURRENT_BINARY_DIR}/readme_tour ${PROJECT_SOURCE_DIR} $<BOOL:${UWME_WITH_SYSTEMC}>)
 set_tests_properties(readme_tour PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS program)
 
+# No file of the repository cites a document outside it (the starting brief, its list of
+# examples, the tracker's numbers): the design is docs/design.md, the contract
+# docs/outputs.md. Needs no build.
+add_test(NAME no_outside_citations
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/no_outside_citations.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(no_outside_citations PROPERTIES TIMEOUT 60 LABELS unit)
+
 # docs/schedule.md's example rows and the figures of docs/schedule.md, timing.md and tlm.md
 # that come from runs, checked against TLM and RTL runs of the shipped sequence.
 add_test(NAME docs_figures

@@ -70,7 +70,8 @@ inline cv::Mat random_smooth_image(int w, int h, std::uint32_t seed) {
 }
 
 // ---------------------------------------------------------------------------
-// Corner detector, computed independently with OpenCV (SPEC §5, eq. 6.1–6.4).
+// Corner detector, computed independently with OpenCV (docs/reference_model.md,
+// eq. 6.1–6.4).
 
 struct CvCornerness {
   int w = 0, h = 0;

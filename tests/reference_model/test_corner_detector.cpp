@@ -1,4 +1,5 @@
-// Corner detector (thesis 6.2.1, eq. 6.1–6.4, SPEC §5) against OpenCV and brute force.
+// Corner detector (thesis 6.2.1, eq. 6.1–6.4, docs/reference_model.md) against OpenCV
+// and brute force.
 #include "reference_model/corner_detector.h"
 
 #include <gtest/gtest.h>

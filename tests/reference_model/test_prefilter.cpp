@@ -1,4 +1,5 @@
-// Optional 3×3 Gaussian prefilter (thesis 4.2.2, SPEC §5) against cv::filter2D.
+// Optional 3×3 Gaussian prefilter (thesis 4.2.2, docs/design.md#prefilter) against
+// cv::filter2D.
 #include "reference_model/prefilter.h"
 
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
-// The thesis' timing anchors (SPEC §7): eq. 6.13 / table 6.10, eq. 6.14 / table 6.13,
-// table 6.15 and the PCI figure of 6.3.4.
+// The thesis' timing anchors (docs/design.md#what-is-reproduced-from-the-thesis):
+// eq. 6.13 / table 6.10, eq. 6.14 / table 6.13, table 6.15 and the PCI figure of 6.3.4.
 #include "reference_model/timing.h"
 
 #include <gtest/gtest.h>

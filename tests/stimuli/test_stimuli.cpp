@@ -234,8 +234,8 @@ TEST(Stimuli, FeatureHomographyAgreesWithGroundTruth) {
   }
 }
 
-// What the accelerator does (SPEC §5), written independently here: Prewitt gradients,
-// modified Tomasi-Kanade corners with lambda = 1000 and 3x3 non-maximum suppression, the
+// What the accelerator does (docs/reference_model.md), written independently here:
+// Prewitt gradients, modified Tomasi-Kanade corners with lambda = 1000 and 3x3 non-maximum suppression, the
 // 100 best, MNCC 15x15 in a 29x29 search window of the previous frame. Most matches land
 // where the ground truth says.
 TEST(Stimuli, TextureSuitsCornerDetectorAndMncc) {

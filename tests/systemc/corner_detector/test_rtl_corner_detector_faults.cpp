@@ -1,4 +1,4 @@
-// Video-timing faults (SPEC §9 testbench.fault, pal_source.h) into the corner detector:
+// Video-timing faults (testbench.fault, pal_source.h) into the corner detector:
 // six lanes side by side, the chip's PAL source at 420×288 @ 8 MHz, 3 fields each, no
 // fault and each fault in field 1 (row R = H / 2 = 144). A faulted field gets exactly one
 // field_done_o, with the broken-field status word naming the fault (corner_detector.h)

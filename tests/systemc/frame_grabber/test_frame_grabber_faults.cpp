@@ -1,5 +1,5 @@
-// Frame grabber on faulty video (SPEC §9 testbench.fault), four rigs side by side at
-// 420x288 @ 8 MHz:
+// Frame grabber on faulty video (testbench.fault, docs/design.md#video-timing-faults),
+// four rigs side by side at 420x288 @ 8 MHz:
 //  - "short": frame 1 of 4 has a short line (row H/2 ends after W/2 samples). That
 //    field is counted short (pixel side) and incomplete (writer), its words are written
 //    but no frame_ready_o is given for it; it still takes its turn in the alternation,

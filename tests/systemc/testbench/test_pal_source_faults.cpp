@@ -1,4 +1,4 @@
-// PAL source fault injection (SPEC §9, definitions in testbench/pal_source.h): five
+// PAL source fault injection (testbench.fault, definitions in testbench/pal_source.h): five
 // sources side by side on one 8 MHz clock, 420x288, three images each, the fault
 // (none, missing_hsync, short_line, vsync_glitch, extra_line) at image 1. Each faulty
 // stream must show its signature in field 1 only and equal the clean stream in

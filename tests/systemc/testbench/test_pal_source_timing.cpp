@@ -1,8 +1,8 @@
 // PAL source, every row of thesis table 6.7 side by side (one simulation): line and
 // field timing measured from the signals by a monitor, and the pixels received in
 // raster order against the images sent. Expected values from the PAL standard and
-// thesis 6.3.2 / SPEC §4: 64 us lines, W active samples, 288 (144) active lines,
-// fields of 313 and 312 lines, two fields = 40 ms.
+// thesis 6.3.2 / docs/design.md#video-input-and-timing: 64 us lines, W active samples,
+// 288 (144) active lines, fields of 313 and 312 lines, two fields = 40 ms.
 #include <gtest/gtest.h>
 
 #include <algorithm>
