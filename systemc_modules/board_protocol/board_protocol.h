@@ -1,0 +1,100 @@
+#pragma once
+// The board's protocol with the host PC, written once for every view that speaks it: the
+// RTL board controller (accelerator/board_controller.h), the TLM board
+// (accelerator/accelerator_lt.h) and the host driver (testbench/host_driver.h). No SystemC:
+// only the layout of host RAM the board's bus-master DMA reads and writes (thesis 6.3.4,
+// fig. 6.15), the encoding of the prediction in it, and the reasons a frame is reported
+// dropped.
+//
+// ---- Host memory (the PciDma's host buffer) -----------------------------------------
+//   prediction (0):   9 × int64 little endian, the prediction rHc(k−1) in Q39.24 (eq. 4.3)
+//   reference (128):  W·H bytes, the reference image, after a 128-byte header
+//   pairs:            4-byte count, then N_max records of 12 bytes (pair_record.h)
+//   image:            W·H bytes, the current image
+// The thesis fixes no layout; this one starts every block after the header on a 64-byte
+// boundary (a host cache line), so no two blocks share a line.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <tuple>
+
+#include "reference_model/prediction.h"
+#include "systemc_modules/accelerator/pair_record.h"
+
+namespace uwme::board {
+
+// ---- Host-memory map ----------------------------------------------------------------
+
+constexpr std::uint32_t kAlignment = 64;         // every block after the header
+constexpr std::uint32_t kPredictionAddr = 0;
+constexpr std::uint32_t kPredictionWords = 9;    // h11..h33, row-major
+constexpr std::uint32_t kPredictionBytes = 8 * kPredictionWords;  // int64 each
+constexpr std::uint32_t kHeaderBytes = 128;      // the prediction's block (room to spare)
+constexpr std::uint32_t kPairCountBytes = 4;     // the pair list's header word: the count
+constexpr std::uint32_t kPairRecordBytes = 4 * static_cast<std::uint32_t>(std::tuple_size_v<decltype(rtl::PairRecord::w)>);
+static_assert(kPredictionAddr + kPredictionBytes <= kHeaderBytes, "the prediction fits in the header");
+
+constexpr std::uint32_t align(std::uint32_t addr) { return (addr + kAlignment - 1) & ~(kAlignment - 1); }
+// The pair list of `pairs` pairs: the count and the records (what the DMA sends up).
+constexpr std::uint32_t pair_list_bytes(std::uint32_t pairs) { return kPairCountBytes + kPairRecordBytes * pairs; }
+
+// Where each block lies, for a W×H frame and a pair RAM of max_points records.
+struct HostMemoryMap {
+  std::uint32_t frame_bytes = 0;  // W·H, one byte per pixel
+  std::uint32_t prediction = kPredictionAddr;
+  std::uint32_t reference = kHeaderBytes;
+  std::uint32_t pairs = 0;
+  std::uint32_t image = 0;
+  std::uint32_t total = 0;        // the host buffer's size in bytes
+
+  constexpr HostMemoryMap() = default;
+  constexpr HostMemoryMap(int width, int height, int max_points)
+      : frame_bytes(static_cast<std::uint32_t>(width) * static_cast<std::uint32_t>(height)),
+        pairs(align(kHeaderBytes + frame_bytes)),
+        image(align(pairs + pair_list_bytes(static_cast<std::uint32_t>(max_points)))),
+        total(align(image + frame_bytes)) {}
+
+  // The i-th pair record (0-based) of the list at `pairs`.
+  constexpr std::uint32_t pair_record(std::uint32_t i) const { return pairs + kPairCountBytes + kPairRecordBytes * i; }
+};
+
+// ---- Little-endian words in host RAM (the PC is little endian, PCI is too) ------------
+
+inline std::uint32_t load_word(const std::uint8_t* p) {
+  return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
+         (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
+}
+inline void store_word(std::uint8_t* p, std::uint32_t w) {
+  for (int b = 0; b < 4; ++b) p[b] = static_cast<std::uint8_t>(w >> (8 * b));
+}
+
+// ---- Prediction codec -----------------------------------------------------------------
+// The host writes nine int64 (two's complement, little endian); the board's DMA brings
+// them down as 18 32-bit words, low word first, into its prediction registers.
+
+using PredictionBytes = std::array<std::uint8_t, kPredictionBytes>;
+using PredictionWords = std::array<std::uint32_t, 2 * kPredictionWords>;
+
+PredictionBytes encode_prediction(const FixedHomography& h);
+FixedHomography decode_prediction(const PredictionWords& words);
+// The same from the bytes as they lie in host RAM (kPredictionBytes from `bytes`).
+FixedHomography decode_prediction(const std::uint8_t* bytes);
+
+// ---- Dropped frames ---------------------------------------------------------------------
+// Why the board reports a frame dropped (done_dropped_o): it drops a field rather than
+// stall the camera (thesis fig. 6.15: one frame after another through the blocks).
+enum class DropReason {
+  none,
+  frame_memory_busy,  // the field's frame memory still held by frame k − 2 (accelerator behind)
+  corner_list_full,   // no free corner-list RAM bank when the list was read out
+  field_incomplete,   // the grabber did not complete the field (video timing)
+  video_timing,       // the corner detector found the field broken (detail: what and where)
+};
+
+// The reason's words as the status reports them (frames.csv, report.json): no comma.
+// `detail` is the video-timing fault, e.g. "short line at row 144" (describe_field_status
+// in corner_detector.h); the other reasons take none. none is "".
+std::string drop_reason_text(DropReason reason, const std::string& detail = {});
+
+}  // namespace uwme::board
