@@ -5,7 +5,7 @@ add_library(uwme_testbench STATIC pal_source.cpp)
 target_link_libraries(uwme_testbench PUBLIC uwme_systemc_common uwme_rtl_clock uwme_reference opencv_core)
 
 add_library(uwme_chip_testbench STATIC chip_testbench.cpp host_driver.cpp)
-target_link_libraries(uwme_chip_testbench PUBLIC uwme_testbench uwme_rtl_accelerator fmt::fmt)
+target_link_libraries(uwme_chip_testbench PUBLIC uwme_testbench uwme_rtl_accelerator uwme_board_protocol fmt::fmt)
 
 # The same testbench for the loosely-timed view: camera (TLM), board (TLM), HostDriver.
 add_library(uwme_chip_testbench_lt STATIC chip_testbench_lt.cpp video_source_lt.cpp)

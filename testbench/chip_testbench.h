@@ -66,17 +66,14 @@ struct HostSignals {
 // one image field per PAL frame, the board's size and pixel clock.
 PalSourceParams chip_video_params(const ChipTestbenchConfig& c);
 
-// The host driver's parameters: the board's host-RAM layout (either view's board has
-// the same *_addr()), the watchdog in frame periods.
+// The host driver's parameters: the board's host-RAM layout (either view's host_map(),
+// board_protocol.h), the watchdog in frame periods.
 template <class Board>
 HostDriverParams chip_host_params(const ChipTestbenchConfig& c, const Board& board, int samples_per_line) {
   HostDriverParams p;
-  p.map.prediction = board.prediction_addr();
-  p.map.reference = board.reference_addr();
-  p.map.pairs = board.pairs_addr();
-  p.map.image = board.image_addr();
-  p.map.width = c.accelerator.width;
-  p.map.height = c.accelerator.height;
+  p.map = board.host_map();
+  p.width = c.accelerator.width;
+  p.height = c.accelerator.height;
   const sc_core::sc_time frame_period =
       sc_core::sc_time(1.0 / c.clocks.pixel_hz, sc_core::SC_SEC) *
       (static_cast<double>(samples_per_line) * c.video.lines_per_frame);

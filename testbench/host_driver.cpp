@@ -22,15 +22,12 @@ void HostDriver::stream_ended() {
 }
 
 void HostDriver::send_command(const HostReply& reply) {
-  const HostMemoryMap& m = params_.map;
+  const board::HostMemoryMap& m = params_.map;
   if (reply.has_reference) {
-    for (int i = 0; i < 9; ++i) {
-      const auto v = static_cast<std::uint64_t>(reply.prediction.q[static_cast<std::size_t>(i)]);
-      for (int byte = 0; byte < 8; ++byte)
-        ram_[m.prediction + 8 * i + byte] = static_cast<std::uint8_t>(v >> (8 * byte));
-    }
+    const board::PredictionBytes prediction = board::encode_prediction(reply.prediction);
+    std::memcpy(&ram_[m.prediction], prediction.data(), prediction.size());
     const cv::Mat& ref = reply.reference;
-    if (ref.type() != CV_8UC1 || ref.cols != m.width || ref.rows != m.height)
+    if (ref.type() != CV_8UC1 || ref.cols != params_.width || ref.rows != params_.height)
       SC_REPORT_FATAL("uwme/tb/host", "host reference image of the wrong size or type");
     for (int y = 0; y < ref.rows; ++y)
       std::memcpy(&ram_[m.reference + static_cast<std::size_t>(y) * ref.cols], ref.ptr(y),
@@ -41,11 +38,8 @@ void HostDriver::send_command(const HostReply& reply) {
 }
 
 ChipFrame HostDriver::read_frame(int k) {
-  const HostMemoryMap& m = params_.map;
-  auto word = [&](std::uint32_t addr) {
-    return static_cast<std::uint32_t>(ram_[addr]) | (static_cast<std::uint32_t>(ram_[addr + 1]) << 8) |
-           (static_cast<std::uint32_t>(ram_[addr + 2]) << 16) | (static_cast<std::uint32_t>(ram_[addr + 3]) << 24);
-  };
+  const board::HostMemoryMap& m = params_.map;
+  auto word = [&](std::uint32_t addr) { return board::load_word(&ram_[addr]); };
   ChipFrame f;
   f.frame = k;
   f.dropped = done_dropped_i.read();
@@ -55,15 +49,15 @@ ChipFrame HostDriver::read_frame(int k) {
   if (count != done_pairs_i.read())
     SC_REPORT_ERROR("uwme/tb/host", "pair count in host memory differs from the status register");
   for (std::uint32_t i = 0; i < count; ++i) {
-    const std::uint32_t a = m.pairs + 4 + 12 * i;
+    const std::uint32_t a = m.pair_record(i);
     rtl::PairRecord rec;
     rec.w = {word(a), word(a + 4), word(a + 8)};
     f.pairs.push_back({rec.point(), rec.cx(), rec.cy(), rec.rx(), rec.ry(), rec.score()});
   }
-  f.image.create(m.height, m.width, CV_8UC1);
-  for (int y = 0; y < m.height; ++y)
-    std::memcpy(f.image.ptr(y), &ram_[m.image + static_cast<std::size_t>(y) * m.width],
-                static_cast<std::size_t>(m.width));
+  f.image.create(params_.height, params_.width, CV_8UC1);
+  for (int y = 0; y < params_.height; ++y)
+    std::memcpy(f.image.ptr(y), &ram_[m.image + static_cast<std::size_t>(y) * params_.width],
+                static_cast<std::size_t>(params_.width));
   return f;
 }
 

@@ -2,7 +2,8 @@
 // module that sees the board only as a PCI device: its status registers and interrupt
 // (done_frames_i counts finished frames; done_dropped_i, done_pairs_i describe the last
 // one), its command register (cmd_toggle_o, cmd_has_ref_o) and the host RAM the board's
-// bus-master DMA reads and writes (the PciDma's host buffer, laid out as HostMemoryMap).
+// bus-master DMA reads and writes (the PciDma's host buffer, laid out as
+// board::HostMemoryMap, board_protocol.h).
 // Per finished frame it reads the pairs and the current image from RAM, hands them to
 // the host software (a callback: the code every model's run shares), lets the host's
 // modelled CPU time pass (HostReply::host_time), writes the next reference image and
@@ -21,6 +22,7 @@
 
 #include "reference_model/prediction.h"
 #include "systemc_modules/accelerator/board_controller.h"
+#include "systemc_modules/board_protocol/board_protocol.h"
 #include "systemc_modules/common/sc_compat.h"
 
 namespace uwme::tb {
@@ -55,14 +57,9 @@ struct HostInterval {
   double start_us = 0, end_us = 0;
 };
 
-// Where the board's DMA puts and takes things in host RAM (BoardController's layout).
-struct HostMemoryMap {
-  std::uint32_t prediction = 0, reference = 0, pairs = 0, image = 0;
-  int width = 0, height = 0;
-};
-
 struct HostDriverParams {
-  HostMemoryMap map;
+  board::HostMemoryMap map;     // where the board's DMA puts and takes things in host RAM
+  int width = 0, height = 0;    // the images'
   sc_core::sc_time watchdog;    // no frame finishing for this long = a hang
   bool stop_when_done = true;   // sc_stop() at the end
 };

@@ -6,7 +6,7 @@ add_library(uwme_rtl_accelerator STATIC
   memory_switch.cpp)
 target_link_libraries(uwme_rtl_accelerator PUBLIC
   uwme_rtl_corner_detector uwme_rtl_frame_grabber uwme_rtl_frame_buffer uwme_rtl_address_generator
-  uwme_rtl_matcher uwme_rtl_pci)
+  uwme_rtl_matcher uwme_rtl_pci uwme_board_protocol)
 
 # The accelerator board, loosely-timed TLM-2.0 view (accelerator_lt.h).
 add_library(uwme_tlm_accelerator STATIC accelerator_lt.cpp)

@@ -90,7 +90,7 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, const AcceleratorC
       address_generator("address_generator", ag_params(c)),
       matcher("matcher", matcher_params(c)),
       board("board", board_params(c), address_generator, matcher),
-      pci("pci", pci_params(c, board.host_bytes())),
+      pci("pci", pci_params(c, board.host_map().total)),
       config_(c) {
   check_rtl_config(c);
   const std::uint32_t initial_sel[kSlaves] = {kGrabber0, kGrabber1, kLoader};

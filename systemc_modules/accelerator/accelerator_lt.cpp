@@ -13,12 +13,9 @@ sc_core::sc_time period_of(double hz) { return sc_core::sc_time(1.0 / hz, sc_cor
 
 rtl::PciParams pci_params(const AcceleratorLtConfig& c) {
   rtl::PciParams p = c.board.pci;
-  // Host RAM as the RTL board controller lays it out (host_bytes()).
-  const std::uint32_t frame = static_cast<std::uint32_t>(c.board.width * c.board.height);
-  const auto align = [](std::uint32_t a) { return (a + 63u) & ~63u; };
-  const std::uint32_t pairs = align(128 + frame);
-  const std::uint32_t image = align(pairs + 4 + 12 * static_cast<std::uint32_t>(c.board.max_points));
-  p.host_bytes = std::max<std::size_t>(p.host_bytes, align(image + frame));
+  // Room for the host RAM layout (board_protocol.h).
+  p.host_bytes =
+      std::max<std::size_t>(p.host_bytes, board::HostMemoryMap(c.board.width, c.board.height, c.board.max_points).total);
   return p;
 }
 }  // namespace
@@ -38,6 +35,7 @@ AcceleratorLt::AcceleratorLt(const sc_core::sc_module_name& name, const Accelera
       matcher(config.board.algorithm),
       config_(config),
       frame_bytes_(static_cast<std::uint32_t>(config.board.width * config.board.height)),
+      host_map_(config.board.width, config.board.height, config.board.max_points),
       t_pix_(period_of(config.pixel_hz)),
       t_fc_(period_of(config.compute_hz)) {
   check_tlm_config(config);
@@ -208,7 +206,7 @@ void AcceleratorLt::match_thread() {
       continue;
     }
     mon.release_us = us(sc_core::sc_time_stamp());
-    std::vector<std::uint8_t> records(4, 0);
+    std::vector<std::uint8_t> records(board::kPairCountBytes, 0);
     if (matching) {
       const MatchFrameLt r = matcher.match(memory_view(p.memory), memory_view(2), p.corners, predictions_[p.frame]);
       // The matcher's local time runs ahead of the kernel's by whole points and is
@@ -241,7 +239,7 @@ void AcceleratorLt::match_thread() {
       mon.match_cycles = r.match_cycles;
       mon.array_cycles = r.array_cycles;
       mon.array_schedule_cycles = static_cast<double>(r.cycles_per_point);
-      // The pair RAM's records (pair_record.h), little-endian, after the count.
+      // The pair RAM's records (pair_record.h) after the count, as the DMA lays them out.
       std::uint32_t count = 0;
       for (std::size_t i = 0; i < r.results.size(); ++i) {
         const MatchResult& res = r.results[i];
@@ -249,10 +247,12 @@ void AcceleratorLt::match_thread() {
         ++count;
         const rtl::PairRecord rec =
             rtl::PairRecord::encode(res.cx, res.cy, res.rx, res.ry, res.score, static_cast<std::uint32_t>(i));
-        for (std::uint32_t w : rec.w)
-          for (int b = 0; b < 4; ++b) records.push_back(static_cast<std::uint8_t>(w >> (8 * b)));
+        for (std::uint32_t w : rec.w) {
+          records.resize(records.size() + 4);
+          board::store_word(&records[records.size() - 4], w);
+        }
       }
-      std::memcpy(records.data(), &count, 4);  // little-endian host
+      board::store_word(records.data(), count);
       mon.pairs = count;
     }
     pair_records_[p.frame] = std::move(records);
@@ -285,31 +285,25 @@ void AcceleratorLt::run_job(const PciJob& j) {
   std::vector<std::uint8_t> buffer;
   switch (j.job) {
     case Job::DownPrediction: {
-      buffer.resize(9 * 8);
-      transport(pci_socket, tlm::TLM_READ_COMMAND, prediction_addr(), buffer.data(), buffer.size(), delay);
-      FixedHomography h;
-      for (int i = 0; i < 9; ++i) {
-        std::uint64_t v = 0;
-        for (int b = 0; b < 8; ++b) v |= static_cast<std::uint64_t>(buffer[static_cast<std::size_t>(8 * i + b)]) << (8 * b);
-        h.q[static_cast<std::size_t>(i)] = static_cast<std::int64_t>(v);
-      }
-      predictions_[j.frame] = h;
+      buffer.resize(board::kPredictionBytes);
+      transport(pci_socket, tlm::TLM_READ_COMMAND, host_map_.prediction, buffer.data(), buffer.size(), delay);
+      predictions_[j.frame] = board::decode_prediction(buffer.data());
       mon.ref_down_start_us = start;
       break;
     }
     case Job::DownImage:
       buffer.resize(frame_bytes_);
-      transport(pci_socket, tlm::TLM_READ_COMMAND, reference_addr(), buffer.data(), buffer.size(), delay);
+      transport(pci_socket, tlm::TLM_READ_COMMAND, host_map_.reference, buffer.data(), buffer.size(), delay);
       break;
     case Job::UpPairs: {
       std::vector<std::uint8_t>& rec = pair_records_[j.frame];
-      transport(pci_socket, tlm::TLM_WRITE_COMMAND, pairs_addr(), rec.data(), rec.size(), delay);
+      transport(pci_socket, tlm::TLM_WRITE_COMMAND, host_map_.pairs, rec.data(), rec.size(), delay);
       mon.pairs_up_start_us = start;
       break;
     }
     case Job::UpImage: {
       const int m = j.frame % 2;
-      transport(pci_socket, tlm::TLM_WRITE_COMMAND, image_addr(), dmi_[m], frame_bytes_, delay);
+      transport(pci_socket, tlm::TLM_WRITE_COMMAND, host_map_.image, dmi_[m], frame_bytes_, delay);
       // The uploader's first word reaches the DMA's FIFO a few clocks into the job.
       delay += pci.clock_period() *
                static_cast<double>(timing::image_up_wait_clocks(static_cast<double>(config_.board.pci.bytes_per_clock)));

@@ -36,6 +36,7 @@
 
 #include "systemc_modules/accelerator/accelerator.h"
 #include "systemc_modules/accelerator/board_controller.h"
+#include "systemc_modules/board_protocol/board_protocol.h"
 #include "systemc_modules/common/sc_compat.h"
 #include "systemc_modules/corner_detector/corner_detector_lt.h"
 #include "systemc_modules/frame_buffer/sdram_lt.h"
@@ -79,13 +80,8 @@ class AcceleratorLt : public sc_core::sc_module {
   CornerDetectorLt corner_detector;
   MatcherLt matcher;
 
-  // The host RAM layout is the RTL board controller's (host_driver.h HostMemoryMap).
-  std::uint32_t prediction_addr() const { return rtl::BoardController::kPredictionAddr; }
-  std::uint32_t reference_addr() const { return 128; }
-  std::uint32_t pairs_addr() const { return align(reference_addr() + frame_bytes_); }
-  std::uint32_t image_addr() const {
-    return align(pairs_addr() + 4 + 12 * static_cast<std::uint32_t>(config_.board.max_points));
-  }
+  // The host RAM layout, the same as the RTL board's (board_protocol.h).
+  const board::HostMemoryMap& host_map() const { return host_map_; }
   const std::map<int, rtl::FrameMonitor>& monitors() const { return monitors_; }
   std::uint64_t corner_latency_cycles() const { return corner_latency_; }
   std::uint64_t syncs() const { return syncs_; }  // quantum-keeper synchronisations (simulation effort)
@@ -109,7 +105,6 @@ class AcceleratorLt : public sc_core::sc_module {
     std::vector<Corner> corners;
   };
 
-  static std::uint32_t align(std::uint32_t a) { return (a + 63u) & ~63u; }
   static double us(const sc_core::sc_time& t) { return t.to_seconds() * 1e6; }
   void end_of_elaboration() override;
   void video_line(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay);
@@ -124,6 +119,7 @@ class AcceleratorLt : public sc_core::sc_module {
 
   AcceleratorLtConfig config_;
   std::uint32_t frame_bytes_ = 0;
+  board::HostMemoryMap host_map_;
   sc_core::sc_time t_pix_, t_fc_;
   tlm_utils::simple_initiator_socket<AcceleratorLt> mem_socket0{"mem_socket0"}, mem_socket1{"mem_socket1"},
       mem_socket2{"mem_socket2"}, pci_socket{"pci_socket"};

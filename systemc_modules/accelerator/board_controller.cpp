@@ -16,6 +16,7 @@ BoardController::BoardController(const sc_core::sc_module_name& name, const Boar
   frame_bytes_ = static_cast<std::uint32_t>(params_.width) * static_cast<std::uint32_t>(params_.height);
   if (frame_bytes_ % 4 != 0) throw std::invalid_argument("BoardController: W*H must be a multiple of 4 (whole words)");
   frame_words_ = frame_bytes_ / 4;
+  host_map_ = board::HostMemoryMap(params_.width, params_.height, params_.max_points);
   for (auto& bank : list_ram_) bank.assign(static_cast<std::size_t>(params_.max_points), 0u);
   pair_ram_.resize(static_cast<std::size_t>(params_.max_points));
 
@@ -228,11 +229,7 @@ void BoardController::on_memory() {
         mon.dropped = !cur_.grabbed;
         mon.drop_reason = cur_.drop_reason;
         if (cur_.grabbed && has_ref && cur_.count > 0) {
-          FixedHomography h;
-          for (int i = 0; i < 9; ++i)
-            h.q[static_cast<std::size_t>(i)] = static_cast<std::int64_t>(
-                static_cast<std::uint64_t>(prediction_words_[2 * i]) |
-                (static_cast<std::uint64_t>(prediction_words_[2 * i + 1]) << 32));
+          const FixedHomography h = board::decode_prediction(prediction_words_);
           ag_.load_prediction(&h);
           sel_o[cur_.memory].write(kAgCurrent);
           sel_o[kReferenceMemory].write(kAgReference);
@@ -572,21 +569,21 @@ void BoardController::on_pci() {
     jobs_.pop_front();
     switch (job_) {
       case PciJob::DownPrediction:
-        start_dma(false, kPredictionAddr, kPredictionBytes);
+        start_dma(false, host_map_.prediction, board::kPredictionBytes);
         monitors_[pci_ref_frame_].ref_down_start_us = now_us();
         break;
       case PciJob::DownImage: {
         const double t0 = monitors_[pci_ref_frame_].ref_down_start_us;
-        start_dma(false, reference_addr(), frame_bytes_);
+        start_dma(false, host_map_.reference, frame_bytes_);
         // The prediction's own transfer counts in the frame's PCI time, from its start.
         if (t0 >= 0) dma_t0_ = t0;
         break;
       }
       case PciJob::UpPairs:
-        start_dma(true, pairs_addr(), 4 + 12 * pci_pairs_);
+        start_dma(true, host_map_.pairs, board::pair_list_bytes(pci_pairs_));
         break;
       case PciJob::UpImage:
-        start_dma(true, image_addr(), frame_bytes_);
+        start_dma(true, host_map_.image, frame_bytes_);
         image_toggle.write(!image_toggle.read());
         break;
       case PciJob::None:

@@ -41,11 +41,8 @@
 // burst's worth of FIFO data or room (down_bursts_gray / up_bursts_gray), the PCI side
 // by the DMA's stream handshakes between the words of a job (docs/clocks.md).
 //
-// ---- Host memory (the PciDma's host buffer) -----------------------------------------
-//   kPredictionAddr: 9 × int64 (little endian), the prediction rHc(k−1) in Q39.24
-//   reference_addr(): W·H bytes, the reference image
-//   pairs_addr():     header + records
-//   image_addr():     W·H bytes, the current image
+// Host memory (the PciDma's host buffer) is laid out as board::HostMemoryMap
+// (board_protocol/board_protocol.h, shared with the TLM view and the host driver).
 //
 // Everything not hardware (per-frame timing monitors, schedule) is in FrameMonitor.
 #pragma once
@@ -64,6 +61,7 @@
 #include "systemc_modules/accelerator/cdc.h"
 #include "systemc_modules/accelerator/pair_record.h"
 #include "systemc_modules/address_generator/address_generator.h"
+#include "systemc_modules/board_protocol/board_protocol.h"
 #include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
 #include "systemc_modules/corner_detector/corner_detector.h"
@@ -108,8 +106,6 @@ struct FrameMonitor {
 
 class BoardController : public sc_core::sc_module {
  public:
-  static constexpr std::uint32_t kPredictionAddr = 0;
-  static constexpr std::uint32_t kPredictionBytes = 9 * 8;
   static constexpr std::uint32_t kNoMaster = 0xFFFFFFFFu;
 
   // Pixel domain.
@@ -191,11 +187,8 @@ class BoardController : public sc_core::sc_module {
   BoardController(const sc_core::sc_module_name& name, const BoardParams& params, AddressGenerator& ag,
                   const Matcher& matcher);
 
-  std::uint32_t prediction_addr() const { return kPredictionAddr; }
-  std::uint32_t reference_addr() const { return 128; }
-  std::uint32_t pairs_addr() const { return align(reference_addr() + frame_bytes_); }
-  std::uint32_t image_addr() const { return align(pairs_addr() + 4 + 12 * static_cast<std::uint32_t>(params_.max_points)); }
-  std::uint32_t host_bytes() const { return align(image_addr() + frame_bytes_); }
+  // Where the DMA finds and puts each block in host RAM (W, H and max_points).
+  const board::HostMemoryMap& host_map() const { return host_map_; }
 
   // Monitors of finished frames (in order), and a callback when a frame is done.
   const std::map<int, FrameMonitor>& monitors() const { return monitors_; }
@@ -206,7 +199,6 @@ class BoardController : public sc_core::sc_module {
   std::uint64_t pci_activations() const { return pci_activations_; }
 
  private:
-  static std::uint32_t align(std::uint32_t a) { return (a + 63u) & ~63u; }
   static double now_us() { return sc_core::sc_time_stamp().to_seconds() * 1e6; }
   void start_of_simulation() override;
 
@@ -250,6 +242,7 @@ class BoardController : public sc_core::sc_module {
   AddressGenerator& ag_;
   const Matcher& matcher_;
   std::uint32_t frame_bytes_ = 0, frame_words_ = 0;
+  board::HostMemoryMap host_map_;
 
   // Pixel domain.
   std::vector<std::uint32_t> list_ram_[2];
@@ -323,7 +316,7 @@ class BoardController : public sc_core::sc_module {
   bool dma_running_ = false, dma_start_ = false;
   double dma_t0_ = 0;
   std::uint32_t job_words_ = 0, job_index_ = 0;
-  std::array<std::uint32_t, 18> prediction_words_{};
+  board::PredictionWords prediction_words_{};  // the prediction registers
   bool pending_has_ref_ = false;
   int pci_frame_ = 0;                    // frame whose results are going up
   bool pci_dropped_ = false;
