@@ -142,8 +142,8 @@ void AcceleratorLt::video_line(tlm::tlm_generic_payload& trans, sc_core::sc_time
     mon.corner_end_us = us(p.corners_ready);
     if (p.dropped || p.list < 0) {
       mon.dropped = true;
-      mon.drop_reason = p.dropped ? "frame memory still in use (accelerator behind)"
-                                  : "corner-list RAM full (accelerator behind)";
+      mon.drop_reason = board::drop_reason_text(p.dropped ? board::DropReason::frame_memory_busy
+                                                          : board::DropReason::corner_list_full);
       p.dropped = true;
     } else {
       p.corners = std::move(list.corners);

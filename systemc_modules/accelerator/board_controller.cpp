@@ -188,18 +188,19 @@ void BoardController::on_memory() {
       info.memory = grabbed_.front().memory;
       info.grabbed = grabbed_.front().ok;
       info.stored = info.grabbed;
-      info.drop_reason = info.grabbed ? "" : "frame memory still in use (accelerator behind)";
+      info.drop = info.grabbed ? board::DropReason::none : board::DropReason::frame_memory_busy;
       grabbed_.pop_front();
     } else {
       info.grabbed = false;
-      info.drop_reason = "field not completely stored (video timing)";
+      info.drop = board::DropReason::field_incomplete;
     }
     if (list_reg_status_ != 0) {  // the detector found the field broken: the first reason
       info.grabbed = false;  // (a stored field's memory goes back to the grabber unmatched)
-      info.drop_reason = "video timing (" + describe_field_status(list_reg_status_) + ")";
+      info.drop = board::DropReason::video_timing;
+      info.field_status = list_reg_status_;
     } else if (info.list_lost && info.grabbed) {  // (a frame memory still in use is the first reason)
       info.grabbed = false;
-      info.drop_reason = "corner-list RAM full (accelerator behind)";
+      info.drop = board::DropReason::corner_list_full;
     }
     lists_.push_back(info);
   }
@@ -227,7 +228,8 @@ void BoardController::on_memory() {
         FrameMonitor& mon = monitors_[cur_.frame];
         mon.has_reference = has_ref;
         mon.dropped = !cur_.grabbed;
-        mon.drop_reason = cur_.drop_reason;
+        mon.drop_reason = board::drop_reason_text(
+            cur_.drop, cur_.drop == board::DropReason::video_timing ? describe_field_status(cur_.field_status) : "");
         if (cur_.grabbed && has_ref && cur_.count > 0) {
           const FixedHomography h = board::decode_prediction(prediction_words_);
           ag_.load_prediction(&h);
@@ -551,7 +553,7 @@ void BoardController::on_pci() {
         const bool late_drop = pci_frame_ == retracted_frame_;
         if (late_drop) {
           mon.dropped = true;
-          mon.drop_reason = "video timing (" + describe_field_status(retracted_status_) + ")";
+          mon.drop_reason = board::drop_reason_text(board::DropReason::video_timing, describe_field_status(retracted_status_));
           mon.pairs = 0;
         }
         done_dropped_o.write(late_drop);

@@ -86,7 +86,7 @@ enum SwitchSlave : std::uint32_t { kFrameMemory0 = 0, kFrameMemory1 = 1, kRefere
 struct FrameMonitor {
   int frame = -1;
   bool dropped = false;
-  std::string drop_reason;
+  std::string drop_reason;          // board::drop_reason_text (frames.csv, report.json)
   bool has_reference = false;
   std::uint32_t corners = 0, pairs = 0;
   std::uint64_t corner_cycles = 0;   // pixel clocks, last pixel -> list read out
@@ -214,7 +214,8 @@ class BoardController : public sc_core::sc_module {
     std::uint32_t count = 0;
     bool grabbed = false;       // the grabber completed a field into a free memory
     int memory = 0;
-    std::string drop_reason;
+    board::DropReason drop = board::DropReason::none;
+    std::uint32_t field_status = 0;  // with DropReason::video_timing: the detector's status word
     bool list_lost = false;     // no free corner-list bank when the list was read out
     bool stored = false;        // its field is in frame memory `memory` (reserved for it)
   };
