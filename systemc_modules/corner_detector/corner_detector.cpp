@@ -94,8 +94,7 @@ void CornerDetector::start_field() {
   in_x_ = 0;
   in_y_ = 0;
   pixels_ = 0;
-  hsyncs_since_row_ = 0;
-  row_gap_ = 0;
+  line_check_.start_field();
   for (auto& e : hi_) e = SpeEntry{};
   for (auto& e : lo_) e = SpeEntry{};
   for (auto& e : link_) e = SpeEntry{};
@@ -128,7 +127,7 @@ void CornerDetector::on_clock() {
 
   bool emitting = false;
   // A real vsync comes with its line's hsync (pal_source.h); a lone one is a glitch.
-  if (vsync && hsync) {
+  if (LineTimingCheck::starts_field(vsync, hsync)) {
     if (state_ == State::Drain || state_ == State::Readout)
       SC_REPORT_ERROR(kMsgType, "vsync before the previous field's corners were emitted; field dropped");
     else if (state_ == State::Active && pixels_ != 0)
@@ -142,8 +141,8 @@ void CornerDetector::on_clock() {
     list_out_ = false;
     start_field();
   } else if (state_ == State::Active && pixels_ != 0) {
-    if (vsync) break_field(FieldFault::vsync_glitch, in_y_);
-    else if (hsync && in_x_ != 0) break_field(FieldFault::short_line, in_y_);
+    const FieldFault fault = line_check_.clock(vsync, hsync, active, in_x_, in_y_ == 0);
+    if (fault != FieldFault::none) break_field(fault, in_y_);
   } else if ((state_ == State::Drain || state_ == State::Readout) && active) {
     break_field(FieldFault::extra_line, static_cast<std::uint32_t>(h_));
   } else if (state_ == State::WaitField && list_out_ && active) {  // too late to hold the list back
@@ -152,16 +151,6 @@ void CornerDetector::on_clock() {
     list_out_ = false;
     ++fields_broken_;
   }
-  if (state_ == State::Active) {
-    if (hsync && hsyncs_since_row_ < 0xFFFFu) ++hsyncs_since_row_;
-    if (active && in_x_ == 0 && in_y_ > 0) {  // a row starts: as many hsyncs before it as before row 1
-      if (hsyncs_since_row_ == 0 || (row_gap_ != 0 && hsyncs_since_row_ < row_gap_))
-        break_field(FieldFault::missing_hsync, in_y_);
-      else if (row_gap_ == 0)
-        row_gap_ = hsyncs_since_row_;
-    }
-  }
-
   switch (state_) {
     case State::WaitField:
       break;
@@ -177,7 +166,7 @@ void CornerDetector::on_clock() {
         if (++in_x_ == w_) {
           in_x_ = 0;
           ++in_y_;
-          hsyncs_since_row_ = 0;
+          line_check_.row_done();
         }
         if (++pixels_ == static_cast<std::uint32_t>(w_) * static_cast<std::uint32_t>(h_)) {
           state_ = State::Drain;

@@ -62,11 +62,12 @@
 #include "reference_model/corner_detector.h"
 #include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
+#include "systemc_modules/common/video_timing.h"
 
 namespace uwme::rtl {
 
-// Broken-field status word on corner_count_o (with field_done_o, no entries).
-enum class FieldFault : std::uint8_t { none, short_line, missing_hsync, vsync_glitch, short_field, extra_line };
+// Broken-field status word on corner_count_o (with field_done_o, no entries; FieldFault
+// in common/video_timing.h).
 constexpr std::uint32_t kFieldBroken = 0x80000000u;
 // With kFieldBroken: the field whose list has already gone out (an extra line after it).
 constexpr std::uint32_t kFieldLate = 0x40000000u;
@@ -232,8 +233,7 @@ class CornerDetector : public sc_core::sc_module {
   std::uint16_t in_x_ = 0, in_y_ = 0;  // position of the next element entering IN
   std::uint32_t pixels_ = 0;           // active pixels of the field so far
   std::uint32_t enable_count_ = 0;     // clock enables of the pipeline (sideband clock)
-  std::uint16_t hsyncs_since_row_ = 0; // hsyncs since the last row's last pixel
-  std::uint16_t row_gap_ = 0;          // hsyncs between row 0 and row 1 (0: not yet seen)
+  LineTimingCheck line_check_;         // the line checks, shared with the frame grabber
   std::uint32_t broken_ = 0;           // status word of the abandoned field, 0: none
   bool list_out_ = false;              // the field's list is out, its next vsync not yet seen
 

@@ -107,31 +107,23 @@ void FrameGrabber::on_pclk() {
   const bool vs = vsync_i.read();
   const bool act = active_i.read();
   const bool hs = hsync_i.read();
-  if (vs && hs) {  // a real vsync comes with its line's hsync (pal_source.h)
+  if (LineTimingCheck::starts_field(vs, hs)) {  // a real vsync comes with its line's hsync (pal_source.h)
     if (in_field_ && pix_count_ != field_pixels_) ++short_fields_;
     in_field_ = true;
     first_pending_ = true;
     parity_ = field_i.read();
     pix_count_ = 0;
     line_x_ = 0;
-    hsyncs_since_row_ = 0;
-    row_gap_ = 0;
+    line_check_.start_field();
     field_broken_ = false;
     pack_ = 0;
     lanes_ = 0;
     ++fields_started_;
-  } else if (in_field_ && pix_count_ != 0 && pix_count_ < field_pixels_) {
-    // Timing checks in the field's video (the corner detector's, before the last pixel).
-    bool broken = vs;                               // vsync glitch
-    if (hs) {
-      broken = broken || line_x_ != 0;              // short line
-      ++hsyncs_since_row_;
-    }
-    if (act && line_x_ == 0) {  // a row starts: as many hsyncs before it as before row 1
-      if (hsyncs_since_row_ == 0 || (row_gap_ != 0 && hsyncs_since_row_ < row_gap_)) broken = true;  // missing hsync
-      else if (row_gap_ == 0) row_gap_ = hsyncs_since_row_;
-    }
-    if (broken && !field_broken_) {
+  } else if (in_field_ && !field_broken_ && pix_count_ != 0 && pix_count_ < field_pixels_) {
+    // Timing checks in the field's video (the corner detector's, before the last pixel);
+    // the first fault breaks the field.
+    const bool first_row = pix_count_ < static_cast<std::uint32_t>(params_.width);
+    if (line_check_.clock(vs, hs, act, line_x_, first_row) != FieldFault::none) {
       field_broken_ = true;
       ++broken_fields_;
     }
@@ -149,7 +141,7 @@ void FrameGrabber::on_pclk() {
       ++pix_count_;
       if (++line_x_ == static_cast<std::uint32_t>(params_.width)) {
         line_x_ = 0;
-        hsyncs_since_row_ = 0;
+        line_check_.row_done();
       }
       if (lanes_ == 4 || pix_count_ == field_pixels_) {
         const bool first = first_pending_;

@@ -98,6 +98,7 @@
 
 #include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
+#include "systemc_modules/common/video_timing.h"
 
 namespace uwme::rtl {
 
@@ -208,8 +209,7 @@ class FrameGrabber : public sc_core::sc_module {
   bool parity_ = false;
   std::uint32_t pix_count_ = 0;
   std::uint32_t line_x_ = 0;          // pixel of the row (the line checks)
-  std::uint32_t hsyncs_since_row_ = 0;  // hsyncs since the last row's last pixel
-  std::uint32_t row_gap_ = 0;         // hsyncs between row 0 and row 1 (0: not yet seen)
+  LineTimingCheck line_check_;        // the corner detector's line checks (common/video_timing.h)
   bool field_broken_ = false;         // the field being packed failed a timing check
   std::uint32_t pack_ = 0;
   int lanes_ = 0;
