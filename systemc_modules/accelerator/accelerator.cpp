@@ -126,12 +126,7 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, const AcceleratorC
   frame_grabber.mclk_i(mclk_i);
   for (int m = 0; m < FrameGrabber::kMemories; ++m) {
     const int port = m == 0 ? kGrabber0 : kGrabber1;
-    frame_grabber.mem_req_o[m](m_req[port]);
-    frame_grabber.mem_we_o[m](m_we[port]);
-    frame_grabber.mem_addr_o[m](m_addr[port]);
-    frame_grabber.mem_wdata_o[m](m_wdata[port]);
-    frame_grabber.mem_burst_o[m](m_burst[port]);
-    frame_grabber.mem_ack_i[m](m_ack[port]);
+    frame_grabber.mem.bind(m, m_bus[port]);
   }
   frame_grabber.frame_ready_o(frame_ready);
   frame_grabber.current_buffer_o(current_buffer);
@@ -144,33 +139,11 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, const AcceleratorC
   // The three SDRAMs behind the switch.
   Sdram* memories[kSlaves] = {&frame_memory0, &frame_memory1, &reference_memory};
   for (int s = 0; s < static_cast<int>(kSlaves); ++s) {
-    Sdram& mem = *memories[s];
-    mem.clk_i(mclk_i);
-    mem.req_i(s_req[s]);
-    mem.we_i(s_we[s]);
-    mem.addr_i(s_addr[s]);
-    mem.wdata_i(s_wdata[s]);
-    mem.burst_i(s_burst[s]);
-    mem.ack_o(s_ack[s]);
-    mem.rdata_o(s_rdata[s]);
-    mem.rvalid_o(s_rvalid[s]);
+    memories[s]->clk_i(mclk_i);
+    memories[s]->bus.bind(s_bus[s]);
   }
-  memory_switch.m_req_i(m_req);
-  memory_switch.m_we_i(m_we);
-  memory_switch.m_addr_i(m_addr);
-  memory_switch.m_wdata_i(m_wdata);
-  memory_switch.m_burst_i(m_burst);
-  memory_switch.m_ack_o(m_ack);
-  memory_switch.m_rvalid_o(m_rvalid);
-  memory_switch.m_rdata_o(m_rdata);
-  memory_switch.s_req_o(s_req);
-  memory_switch.s_we_o(s_we);
-  memory_switch.s_addr_o(s_addr);
-  memory_switch.s_wdata_o(s_wdata);
-  memory_switch.s_burst_o(s_burst);
-  memory_switch.s_ack_i(s_ack);
-  memory_switch.s_rvalid_i(s_rvalid);
-  memory_switch.s_rdata_i(s_rdata);
+  memory_switch.masters_side.bind(m_bus);
+  memory_switch.slaves_side.bind(s_bus);
   memory_switch.sel_i(sel);
 
   // Address generator: corner port from the board, SDRAM masters on the switch, matcher port.
@@ -180,20 +153,8 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, const AcceleratorC
   ag.corner_addr_i(ag_corner_addr);
   ag.corner_last_i(ag_corner_last);
   ag.corner_ready_o(ag_corner_ready);
-  ag.cur_req_o(m_req[kAgCurrent]);
-  ag.cur_we_o(m_we[kAgCurrent]);
-  ag.cur_addr_o(m_addr[kAgCurrent]);
-  ag.cur_burst_o(m_burst[kAgCurrent]);
-  ag.cur_ack_i(m_ack[kAgCurrent]);
-  ag.cur_rvalid_i(m_rvalid[kAgCurrent]);
-  ag.cur_rdata_i(m_rdata[kAgCurrent]);
-  ag.ref_req_o(m_req[kAgReference]);
-  ag.ref_we_o(m_we[kAgReference]);
-  ag.ref_addr_o(m_addr[kAgReference]);
-  ag.ref_burst_o(m_burst[kAgReference]);
-  ag.ref_ack_i(m_ack[kAgReference]);
-  ag.ref_rvalid_i(m_rvalid[kAgReference]);
-  ag.ref_rdata_i(m_rdata[kAgReference]);
+  ag.cur_mem.bind(m_bus[kAgCurrent]);
+  ag.ref_mem.bind(m_bus[kAgReference]);
   ag.clk_i(fclk_i);
   ag.buf_we_o(buf_we);
   ag.buf_sel_o(buf_sel);
@@ -252,22 +213,8 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, const AcceleratorC
   board.ag_corner_addr_o(ag_corner_addr);
   board.ag_corner_last_o(ag_corner_last);
   board.ag_corner_ready_i(ag_corner_ready);
-  board.up_req_o(m_req[kUploader]);
-  board.up_we_o(m_we[kUploader]);
-  board.up_addr_o(m_addr[kUploader]);
-  board.up_wdata_o(m_wdata[kUploader]);
-  board.up_burst_o(m_burst[kUploader]);
-  board.up_ack_i(m_ack[kUploader]);
-  board.up_rvalid_i(m_rvalid[kUploader]);
-  board.up_rdata_i(m_rdata[kUploader]);
-  board.ld_req_o(m_req[kLoader]);
-  board.ld_we_o(m_we[kLoader]);
-  board.ld_addr_o(m_addr[kLoader]);
-  board.ld_wdata_o(m_wdata[kLoader]);
-  board.ld_burst_o(m_burst[kLoader]);
-  board.ld_ack_i(m_ack[kLoader]);
-  board.ld_rvalid_i(m_rvalid[kLoader]);
-  board.ld_rdata_i(m_rdata[kLoader]);
+  board.up_mem.bind(m_bus[kUploader]);
+  board.ld_mem.bind(m_bus[kLoader]);
   board.fclk_i(fclk_i);
   board.ag_start_i(start);
   board.ag_frame_done_i(frame_done);

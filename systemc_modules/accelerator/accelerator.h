@@ -26,6 +26,7 @@
 #include "systemc_modules/common/sc_compat.h"
 #include "systemc_modules/corner_detector/corner_detector.h"
 #include "systemc_modules/frame_buffer/sdram.h"
+#include "systemc_modules/frame_buffer/sdram_bus.h"
 #include "systemc_modules/frame_grabber/frame_grabber.h"
 #include "systemc_modules/matcher/matcher.h"
 #include "systemc_modules/pci/pci_dma.h"
@@ -95,14 +96,8 @@ class Accelerator : public sc_core::sc_module {
       current_valid{"current_valid"}, previous_valid{"previous_valid"}, writing_buffer{"writing_buffer"},
       ready_field{"ready_field"};
   // Switch master side (index = SwitchMaster) and slave side (index = SwitchSlave).
-  sc_core::sc_vector<sig<bool>> m_req{"m_req", kMasters}, m_we{"m_we", kMasters}, m_ack{"m_ack", kMasters},
-      m_rvalid{"m_rvalid", kMasters};
-  sc_core::sc_vector<sig<std::uint32_t>> m_addr{"m_addr", kMasters}, m_wdata{"m_wdata", kMasters},
-      m_burst{"m_burst", kMasters}, m_rdata{"m_rdata", kMasters};
-  sc_core::sc_vector<sig<bool>> s_req{"s_req", kSlaves}, s_we{"s_we", kSlaves}, s_ack{"s_ack", kSlaves},
-      s_rvalid{"s_rvalid", kSlaves};
-  sc_core::sc_vector<sig<std::uint32_t>> s_addr{"s_addr", kSlaves}, s_wdata{"s_wdata", kSlaves},
-      s_burst{"s_burst", kSlaves}, s_rdata{"s_rdata", kSlaves};
+  SdramBuses m_bus{"m_", kMasters};  // masters <-> switch: m_req_<m> .. m_rdata_<m> (sdram_bus.h)
+  SdramBuses s_bus{"s_", kSlaves};   // switch <-> SDRAMs: s_req_<s> .. s_rdata_<s>
   sc_core::sc_vector<sig<std::uint32_t>> sel{"sel"};  // created with the switch's initial selection
   // Board -> address generator corner port.
   sig<bool> ag_corner_valid{"ag_corner_valid"}, ag_corner_last{"ag_corner_last"}, ag_corner_ready{"ag_corner_ready"};

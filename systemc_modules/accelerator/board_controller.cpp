@@ -332,24 +332,24 @@ void BoardController::finish_frame(std::uint32_t pairs) {
 
 void BoardController::memory_loader() {
   // PCI down FIFO -> reference SDRAM, write bursts of at most burst_words, aligned.
-  if (ld_busy_ && ld_ack_i.read()) {  // one word transferred at this edge
+  if (ld_busy_ && ld_mem.ack.read()) {  // one word transferred at this edge
     down_fifo_.pop();
     ++ref_words_;
     if (--ld_left_ == 0) ld_busy_ = false;
-    else ld_wdata_o.write(down_fifo_.front());
+    else ld_mem.wdata.write(down_fifo_.front());
   }
   if (!ld_busy_) {
     const std::uint32_t len = loader_burst();
     if (loader_can_issue()) {
       ld_busy_ = true;
       ld_left_ = len;
-      ld_addr_o.write(ref_words_);
-      ld_burst_o.write(len);
-      ld_wdata_o.write(down_fifo_.front());
+      ld_mem.addr.write(ref_words_);
+      ld_mem.burst.write(len);
+      ld_mem.wdata.write(down_fifo_.front());
     }
   }
-  ld_req_o.write(ld_busy_);
-  ld_we_o.write(true);
+  ld_mem.req.write(ld_busy_);
+  ld_mem.we.write(true);
   down_rptr_gray.write(to_gray(down_fifo_.rptr()));
 }
 
@@ -373,25 +373,25 @@ bool BoardController::upload_can_issue() const {
 void BoardController::memory_uploader() {
   // Frame SDRAM -> PCI up FIFO: read bursts, as far as the FIFO has room for them.
   if (!up_active_) return;
-  if (up_rvalid_i.read()) {
-    up_fifo_.push(up_rdata_i.read());
+  if (up_mem.rvalid.read()) {
+    up_fifo_.push(up_mem.rdata.read());
     ++up_received_;
     --up_in_flight_;
   }
-  if (up_req_ && up_ack_i.read()) {  // the request was taken at this edge
+  if (up_req_ && up_mem.ack.read()) {  // the request was taken at this edge
     up_req_ = false;
-    const std::uint32_t len = up_burst_o.read();
+    const std::uint32_t len = up_mem.burst.read();
     up_next_ += len;
     up_in_flight_ += len;
   }
   if (!up_req_ && upload_can_issue()) {
     const std::uint32_t burst = static_cast<std::uint32_t>(params_.burst_words);
-    up_addr_o.write(up_next_);
-    up_burst_o.write(std::min({burst, frame_words_ - up_next_, burst - up_next_ % burst}));
+    up_mem.addr.write(up_next_);
+    up_mem.burst.write(std::min({burst, frame_words_ - up_next_, burst - up_next_ % burst}));
     up_req_ = true;
   }
-  up_req_o.write(up_req_);
-  up_we_o.write(false);
+  up_mem.req.write(up_req_);
+  up_mem.we.write(false);
   up_wptr_gray.write(to_gray(up_fifo_.wptr()));
   if (up_received_ == frame_words_ && up_in_flight_ == 0) {
     up_active_ = false;

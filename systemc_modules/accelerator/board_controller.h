@@ -65,6 +65,7 @@
 #include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
 #include "systemc_modules/corner_detector/corner_detector.h"
+#include "systemc_modules/frame_buffer/sdram_bus.h"
 #include "systemc_modules/matcher/matcher.h"
 
 namespace uwme::rtl {
@@ -129,14 +130,8 @@ class BoardController : public sc_core::sc_module {
   sc_core::sc_out<bool> ag_corner_last_o{"ag_corner_last_o"};
   sc_core::sc_in<bool> ag_corner_ready_i{"ag_corner_ready_i"};
   // Uploader (reads a frame memory) and loader (writes the reference memory): SDRAM masters.
-  sc_core::sc_out<bool> up_req_o{"up_req_o"}, up_we_o{"up_we_o"};
-  sc_core::sc_out<std::uint32_t> up_addr_o{"up_addr_o"}, up_wdata_o{"up_wdata_o"}, up_burst_o{"up_burst_o"};
-  sc_core::sc_in<bool> up_ack_i{"up_ack_i"}, up_rvalid_i{"up_rvalid_i"};
-  sc_core::sc_in<std::uint32_t> up_rdata_i{"up_rdata_i"};
-  sc_core::sc_out<bool> ld_req_o{"ld_req_o"}, ld_we_o{"ld_we_o"};
-  sc_core::sc_out<std::uint32_t> ld_addr_o{"ld_addr_o"}, ld_wdata_o{"ld_wdata_o"}, ld_burst_o{"ld_burst_o"};
-  sc_core::sc_in<bool> ld_ack_i{"ld_ack_i"}, ld_rvalid_i{"ld_rvalid_i"};
-  sc_core::sc_in<std::uint32_t> ld_rdata_i{"ld_rdata_i"};
+  SdramMasterPorts up_mem{"up_"};  // image uploader: up_req_o .. up_rdata_i (sdram_bus.h)
+  SdramMasterPorts ld_mem{"ld_"};  // reference loader: ld_req_o .. ld_rdata_i
 
   // fc domain.
   sc_core::sc_in<bool> fclk_i{"fclk_i"};

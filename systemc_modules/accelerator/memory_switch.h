@@ -17,21 +17,16 @@
 #include <systemc>
 
 #include "systemc_modules/common/sc_compat.h"
+#include "systemc_modules/frame_buffer/sdram_bus.h"
 
 namespace uwme::rtl {
 
 class MemorySwitch : public sc_core::sc_module {
  public:
-  // Master side (the switch is the memory for them).
-  sc_core::sc_vector<sc_core::sc_in<bool>> m_req_i, m_we_i;
-  sc_core::sc_vector<sc_core::sc_in<std::uint32_t>> m_addr_i, m_wdata_i, m_burst_i;
-  sc_core::sc_vector<sc_core::sc_out<bool>> m_ack_o, m_rvalid_o;
-  sc_core::sc_vector<sc_core::sc_out<std::uint32_t>> m_rdata_o;
-  // Slave side (the switch is the master for the SDRAM controllers).
-  sc_core::sc_vector<sc_core::sc_out<bool>> s_req_o, s_we_o;
-  sc_core::sc_vector<sc_core::sc_out<std::uint32_t>> s_addr_o, s_wdata_o, s_burst_o;
-  sc_core::sc_vector<sc_core::sc_in<bool>> s_ack_i, s_rvalid_i;
-  sc_core::sc_vector<sc_core::sc_in<std::uint32_t>> s_rdata_i;
+  // Master side (the switch is the memory for them): m_req_i_<m> .. m_rdata_o_<m>.
+  SdramSlavePortVector masters_side;
+  // Slave side (the switch is the master for the SDRAM controllers): s_req_o_<s> .. s_rdata_i_<s>.
+  SdramMasterPortVector slaves_side;
   sc_core::sc_vector<sc_core::sc_in<std::uint32_t>> sel_i;  // per slave: the master it serves
 
   UWME_SC_HAS_PROCESS(MemorySwitch);

@@ -121,7 +121,7 @@ void AddressGenerator::on_mem_clock() {
 
   // SDRAM request transfer at this edge.
   if (req_) {
-    const bool ack = req_ref_ ? ref_ack_i.read() : cur_ack_i.read();
+    const bool ack = req_ref_ ? ref_mem.ack.read() : cur_mem.ack.read();
     if (ack) {
       (req_ref_ ? outstanding_ref_ : outstanding_cur_) += bursts_.front().len;
       bursts_.pop_front();
@@ -150,8 +150,8 @@ void AddressGenerator::on_mem_clock() {
     e.addr = d.addr;
     ++wptr_;
   };
-  if (cur_rvalid_i.read()) take(pend_cur_, outstanding_cur_, cur_rdata_i.read());
-  if (ref_rvalid_i.read()) take(pend_ref_, outstanding_ref_, ref_rdata_i.read());
+  if (cur_mem.rvalid.read()) take(pend_cur_, outstanding_cur_, cur_mem.rdata.read());
+  if (ref_mem.rvalid.read()) take(pend_ref_, outstanding_ref_, ref_mem.rdata.read());
 
   // Point sequencer.
   bool blocked = false;
@@ -175,8 +175,8 @@ void AddressGenerator::on_mem_clock() {
       if (!other_busy && need <= depth) {
         req_ = true;
         req_ref_ = b.ref;
-        sc_core::sc_out<std::uint32_t>& addr = b.ref ? ref_addr_o : cur_addr_o;
-        sc_core::sc_out<std::uint32_t>& burst = b.ref ? ref_burst_o : cur_burst_o;
+        sc_core::sc_out<std::uint32_t>& addr = b.ref ? ref_mem.addr : cur_mem.addr;
+        sc_core::sc_out<std::uint32_t>& burst = b.ref ? ref_mem.burst : cur_mem.burst;
         addr.write(b.word);
         burst.write(b.len);
       } else if (!other_busy) {
@@ -206,8 +206,8 @@ void AddressGenerator::on_mem_clock() {
   if (busy) ++fetch_cycles_;
 
   cdc_wptr.write(wptr_);
-  cur_req_o.write(req_ && !req_ref_);
-  ref_req_o.write(req_ && req_ref_);
+  cur_mem.req.write(req_ && !req_ref_);
+  ref_mem.req.write(req_ && req_ref_);
   corner_ready_ = corners_.size() < static_cast<std::size_t>(params_.corner_fifo_depth);
   corner_ready_o.write(corner_ready_);
 
@@ -311,18 +311,18 @@ void AddressGenerator::trace(sc_core::sc_trace_file* tf) const {
   t(corner_addr_i, "corner_addr_i");
   t(corner_last_i, "corner_last_i");
   t(corner_ready_o, "corner_ready_o");
-  t(cur_req_o, "cur_req_o");
-  t(cur_addr_o, "cur_addr_o");
-  t(cur_burst_o, "cur_burst_o");
-  t(cur_ack_i, "cur_ack_i");
-  t(cur_rvalid_i, "cur_rvalid_i");
-  t(cur_rdata_i, "cur_rdata_i");
-  t(ref_req_o, "ref_req_o");
-  t(ref_addr_o, "ref_addr_o");
-  t(ref_burst_o, "ref_burst_o");
-  t(ref_ack_i, "ref_ack_i");
-  t(ref_rvalid_i, "ref_rvalid_i");
-  t(ref_rdata_i, "ref_rdata_i");
+  t(cur_mem.req, "cur_req_o");
+  t(cur_mem.addr, "cur_addr_o");
+  t(cur_mem.burst, "cur_burst_o");
+  t(cur_mem.ack, "cur_ack_i");
+  t(cur_mem.rvalid, "cur_rvalid_i");
+  t(cur_mem.rdata, "cur_rdata_i");
+  t(ref_mem.req, "ref_req_o");
+  t(ref_mem.addr, "ref_addr_o");
+  t(ref_mem.burst, "ref_burst_o");
+  t(ref_mem.ack, "ref_ack_i");
+  t(ref_mem.rvalid, "ref_rvalid_i");
+  t(ref_mem.rdata, "ref_rdata_i");
   t(clk_i, "clk_i");
   t(buf_we_o, "buf_we_o");
   t(buf_sel_o, "buf_sel_o");

@@ -66,6 +66,7 @@
 #include "reference_model/prediction.h"
 #include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
+#include "systemc_modules/frame_buffer/sdram_bus.h"
 
 namespace uwme::rtl {
 
@@ -90,14 +91,9 @@ class AddressGenerator : public sc_core::sc_module {
   sc_core::sc_in<std::uint32_t> corner_addr_i{"corner_addr_i"};
   sc_core::sc_in<bool> corner_last_i{"corner_last_i"};
   sc_core::sc_out<bool> corner_ready_o{"corner_ready_o"};
-  sc_core::sc_out<bool> cur_req_o{"cur_req_o"}, cur_we_o{"cur_we_o"};
-  sc_core::sc_out<std::uint32_t> cur_addr_o{"cur_addr_o"}, cur_burst_o{"cur_burst_o"};
-  sc_core::sc_in<bool> cur_ack_i{"cur_ack_i"}, cur_rvalid_i{"cur_rvalid_i"};
-  sc_core::sc_in<std::uint32_t> cur_rdata_i{"cur_rdata_i"};
-  sc_core::sc_out<bool> ref_req_o{"ref_req_o"}, ref_we_o{"ref_we_o"};
-  sc_core::sc_out<std::uint32_t> ref_addr_o{"ref_addr_o"}, ref_burst_o{"ref_burst_o"};
-  sc_core::sc_in<bool> ref_ack_i{"ref_ack_i"}, ref_rvalid_i{"ref_rvalid_i"};
-  sc_core::sc_in<std::uint32_t> ref_rdata_i{"ref_rdata_i"};
+  // Read-only SDRAM ports cur_req_o .. cur_rdata_i, ref_req_o .. ref_rdata_i (sdram_bus.h).
+  SdramReadPorts cur_mem{"cur_"};
+  SdramReadPorts ref_mem{"ref_"};
   // fc domain (matcher).
   sc_core::sc_in<bool> clk_i{"clk_i"};
   sc_core::sc_out<bool> buf_we_o{"buf_we_o"}, buf_sel_o{"buf_sel_o"};

@@ -67,14 +67,14 @@ cv::Mat Sdram::read_image(std::uint32_t base, int width, int height) const {
 void Sdram::trace(sc_core::sc_trace_file* tf) const {
   if (tf == nullptr) return;
   sc_core::sc_trace(tf, clk_i, clk_i.name());
-  sc_core::sc_trace(tf, req_i, req_i.name());
-  sc_core::sc_trace(tf, we_i, we_i.name());
-  sc_core::sc_trace(tf, addr_i, addr_i.name());
-  sc_core::sc_trace(tf, wdata_i, wdata_i.name());
-  sc_core::sc_trace(tf, burst_i, burst_i.name());
-  sc_core::sc_trace(tf, ack_o, ack_o.name());
-  sc_core::sc_trace(tf, rdata_o, rdata_o.name());
-  sc_core::sc_trace(tf, rvalid_o, rvalid_o.name());
+  sc_core::sc_trace(tf, bus.req, bus.req.name());
+  sc_core::sc_trace(tf, bus.we, bus.we.name());
+  sc_core::sc_trace(tf, bus.addr, bus.addr.name());
+  sc_core::sc_trace(tf, bus.wdata, bus.wdata.name());
+  sc_core::sc_trace(tf, bus.burst, bus.burst.name());
+  sc_core::sc_trace(tf, bus.ack, bus.ack.name());
+  sc_core::sc_trace(tf, bus.rdata, bus.rdata.name());
+  sc_core::sc_trace(tf, bus.rvalid, bus.rvalid.name());
 }
 
 void Sdram::start_refresh(std::uint64_t at) {
@@ -166,7 +166,7 @@ void Sdram::wake_lazily() {
   // ack_o as the clocked model registered it at edge k, for edge k + 1 (low during a
   // refresh in progress and from the edge before a due refresh on).
   const bool ack = cmd_free_ <= cycle_ && cycle_ < refresh_due_;
-  if (ack != ack_) ack_o.write(ack_ = ack);
+  if (ack != ack_) bus.ack.write(ack_ = ack);
   clk_demand_.set(true);
 }
 
@@ -194,7 +194,7 @@ void Sdram::on_clock() {
     else t = static_cast<std::uint64_t>(std::llround((sc_core::sc_time_stamp() - origin_) / period_));
   }
   cycle_ = t + 1;
-  const bool req = req_i.read();
+  const bool req = bus.req.read();
   const bool lazy = params_.lazy_refresh && period_ != sc_core::SC_ZERO_TIME;
   // Clocked refresh, nothing to do: no request, no data in flight, ready, no refresh
   // about to start.
@@ -205,9 +205,9 @@ void Sdram::on_clock() {
       wake_only_ = true;
       clk_demand_.set(false);
       if (target == ~std::uint64_t{0} - 1) {
-        next_trigger(req_i.value_changed_event());
+        next_trigger(bus.req.value_changed_event());
       } else {
-        next_trigger(period_ * static_cast<double>(target - t - 1) + period_ / 2.0, req_i.value_changed_event());
+        next_trigger(period_ * static_cast<double>(target - t - 1) + period_ / 2.0, bus.req.value_changed_event());
       }
     }
     return;
@@ -221,31 +221,31 @@ void Sdram::on_clock() {
     // wake catches up edges t + 1 .. now. ack_o keeps its value meanwhile.
     lazy_asleep_ = true;
     clk_demand_.set(false);
-    next_trigger(req_i.value_changed_event());
+    next_trigger(bus.req.value_changed_event());
     return;
   }
 
-  if (req && ack_o.read()) {  // a transfer at this edge
+  if (req && bus.ack.read()) {  // a transfer at this edge
     if (write_left_ > 0) {
       const std::uint32_t a = write_addr_++;
       schedule_word(a, true, t, false);
-      mem_[a] = wdata_i.read();
+      mem_[a] = bus.wdata.read();
       ++write_words_;
       --write_left_;
     } else {
       ++requests_;
       refresh_waited_ = false;
-      std::uint32_t len = burst_i.read();
-      const std::uint32_t addr = addr_i.read();
+      std::uint32_t len = bus.burst.read();
+      const std::uint32_t addr = bus.addr.read();
       if (len < 1 || len > static_cast<std::uint32_t>(params_.max_burst) ||
           static_cast<std::uint64_t>(addr) + len > mem_.size()) {
         std::ostringstream msg;
         msg << "request at word address " << addr << " with burst " << len << " (1.." << params_.max_burst
             << ", memory of " << mem_.size() << " words) ignored";
         SC_REPORT_ERROR("uwme/rtl/sdram", msg.str().c_str());
-      } else if (we_i.read()) {
+      } else if (bus.we.read()) {
         schedule_word(addr, true, t, true);
-        mem_[addr] = wdata_i.read();
+        mem_[addr] = bus.wdata.read();
         ++write_words_;
         write_left_ = len - 1;
         write_addr_ = addr + 1;
@@ -268,13 +268,13 @@ void Sdram::on_clock() {
   // Read data the master samples at the next edge.
   const bool valid = !returns_.empty() && returns_.front().cycle == t + 1;
   if (valid) {
-    rdata_o.write(returns_.front().data);
+    bus.rdata.write(returns_.front().data);
     returns_.pop_front();
   }
-  if (valid != rvalid_) rvalid_o.write(rvalid_ = valid);
+  if (valid != rvalid_) bus.rvalid.write(rvalid_ = valid);
   // Ready for a transfer at the next edge?
   const bool ack = cmd_free_ <= t + 1 && t + 1 < refresh_due_;
-  if (ack != ack_) ack_o.write(ack_ = ack);
+  if (ack != ack_) bus.ack.write(ack_ = ack);
 }
 
 }  // namespace uwme::rtl

@@ -32,6 +32,8 @@
 // a few lines keeps up to 4 rows open at once.
 //
 // ---- Controller interface (clk_i, rising edge) -------------------------------------
+// The ports req_i .. rvalid_o are the bundle `bus` (SdramSlavePorts, sdram_bus.h, where
+// the bus and its masters' bundles are declared once); bind them with bus.bind().
 // A transfer happens at a rising edge where req_i and ack_o are both 1 (as sampled at
 // that edge; ack_o is registered, the controller announces one clock ahead that it
 // will take the next transfer — the Avalon "waitrequest" rule). The master holds
@@ -98,6 +100,7 @@
 
 #include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
+#include "systemc_modules/frame_buffer/sdram_bus.h"
 
 namespace uwme::rtl {
 
@@ -156,14 +159,7 @@ class SdramWords {
 class Sdram : public sc_core::sc_module {
  public:
   sc_core::sc_in<bool> clk_i{"clk_i"};
-  sc_core::sc_in<bool> req_i{"req_i"};
-  sc_core::sc_in<bool> we_i{"we_i"};
-  sc_core::sc_in<std::uint32_t> addr_i{"addr_i"};   // word address
-  sc_core::sc_in<std::uint32_t> wdata_i{"wdata_i"}; // 4 pixels, lane 0 = first pixel
-  sc_core::sc_in<std::uint32_t> burst_i{"burst_i"}; // L words, 1..max_burst
-  sc_core::sc_out<bool> ack_o{"ack_o"};
-  sc_core::sc_out<std::uint32_t> rdata_o{"rdata_o"};
-  sc_core::sc_out<bool> rvalid_o{"rvalid_o"};
+  SdramSlavePorts bus{""};  // req_i .. rvalid_o (sdram_bus.h); bind with bus.bind(SdramBus)
 
   UWME_SC_HAS_PROCESS(Sdram);
   Sdram(const sc_core::sc_module_name& name, const SdramParams& params = {});

@@ -57,12 +57,12 @@ void FrameGrabber::trace(sc_core::sc_trace_file* tf) const {
   sc_core::sc_trace(tf, active_i, active_i.name());
   sc_core::sc_trace(tf, mclk_i, mclk_i.name());
   for (int m = 0; m < kMemories; ++m) {
-    sc_core::sc_trace(tf, mem_req_o[m], mem_req_o[m].name());
-    sc_core::sc_trace(tf, mem_we_o[m], mem_we_o[m].name());
-    sc_core::sc_trace(tf, mem_addr_o[m], mem_addr_o[m].name());
-    sc_core::sc_trace(tf, mem_wdata_o[m], mem_wdata_o[m].name());
-    sc_core::sc_trace(tf, mem_burst_o[m], mem_burst_o[m].name());
-    sc_core::sc_trace(tf, mem_ack_i[m], mem_ack_i[m].name());
+    sc_core::sc_trace(tf, mem.req[m], mem.req[m].name());
+    sc_core::sc_trace(tf, mem.we[m], mem.we[m].name());
+    sc_core::sc_trace(tf, mem.addr[m], mem.addr[m].name());
+    sc_core::sc_trace(tf, mem.wdata[m], mem.wdata[m].name());
+    sc_core::sc_trace(tf, mem.burst[m], mem.burst[m].name());
+    sc_core::sc_trace(tf, mem.ack[m], mem.ack[m].name());
   }
   sc_core::sc_trace(tf, wptr_gray_, wptr_gray_.name());
   sc_core::sc_trace(tf, rptr_gray_, rptr_gray_.name());
@@ -184,7 +184,7 @@ void FrameGrabber::on_mclk() {
     pulse_ = false;
   }
   if (busy_) {
-    if (mem_ack_i[mem_].read()) {  // transfer of word rptr_ at this edge
+    if (mem.ack[mem_].read()) {  // transfer of word rptr_ at this edge
       wait_run_ = 0;
       last_broken_ = ram_[rptr_ & depth_mask].broken;
       rptr_ = (rptr_ + 1u) & ptr_mask_;
@@ -204,7 +204,7 @@ void FrameGrabber::on_mclk() {
         ++frames_ready_;
       }
       if (left_ == 0) busy_ = false;
-      else mem_wdata_o[mem_].write(ram_[rptr_ & depth_mask].data);
+      else mem.wdata[mem_].write(ram_[rptr_ & depth_mask].data);
     } else {
       ++stall_cycles_;
       max_ack_wait_ = std::max(max_ack_wait_, ++wait_run_);
@@ -242,16 +242,16 @@ void FrameGrabber::on_mclk() {
         busy_ = true;
         left_ = len;
         ++bursts_;
-        mem_we_o[mem_].write(true);
-        mem_addr_o[mem_].write(addr);
-        mem_burst_o[mem_].write(len);
-        mem_wdata_o[mem_].write(head.data);
+        mem.we[mem_].write(true);
+        mem.addr[mem_].write(addr);
+        mem.burst[mem_].write(len);
+        mem.wdata[mem_].write(head.data);
       }
     }
   }
   for (int m = 0; m < kMemories; ++m) {
     const bool req = busy_ && m == mem_;
-    if (req != req_[m]) mem_req_o[m].write(req_[m] = req);
+    if (req != req_[m]) mem.req[m].write(req_[m] = req);
   }
   // Synchroniser of the write pointer. Settled: every stage, including the output the
   // logic above has just used, already holds the current pointer.

@@ -99,6 +99,7 @@
 #include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
 #include "systemc_modules/common/video_timing.h"
+#include "systemc_modules/frame_buffer/sdram_bus.h"
 
 namespace uwme::rtl {
 
@@ -125,12 +126,8 @@ class FrameGrabber : public sc_core::sc_module {
 
   // Memory clock domain: one controller port per frame memory (sdram.h protocol).
   sc_core::sc_in<bool> mclk_i{"mclk_i"};
-  sc_core::sc_vector<sc_core::sc_out<bool>> mem_req_o{"mem_req_o", kMemories};
-  sc_core::sc_vector<sc_core::sc_out<bool>> mem_we_o{"mem_we_o", kMemories};
-  sc_core::sc_vector<sc_core::sc_out<std::uint32_t>> mem_addr_o{"mem_addr_o", kMemories};
-  sc_core::sc_vector<sc_core::sc_out<std::uint32_t>> mem_wdata_o{"mem_wdata_o", kMemories};
-  sc_core::sc_vector<sc_core::sc_out<std::uint32_t>> mem_burst_o{"mem_burst_o", kMemories};
-  sc_core::sc_vector<sc_core::sc_in<bool>> mem_ack_i{"mem_ack_i", kMemories};
+  // Write-only: mem_req_o_<m> .. mem_ack_i_<m> (sdram_bus.h); bind with mem.bind(m, SdramBus).
+  SdramWritePortVector mem{"mem_", kMemories};
 
   // Status (memory clock domain).
   sc_core::sc_out<bool> frame_ready_o{"frame_ready_o"};

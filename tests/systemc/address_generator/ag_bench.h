@@ -20,20 +20,7 @@
 
 namespace uwme::test {
 
-struct MemWires {
-  sc_core::sc_signal<bool> req, we, ack, rvalid;
-  sc_core::sc_signal<std::uint32_t> addr, wdata, burst, rdata;
-  void bind_sdram(uwme::rtl::Sdram& s) {
-    s.req_i(req);
-    s.we_i(we);
-    s.addr_i(addr);
-    s.wdata_i(wdata);
-    s.burst_i(burst);
-    s.ack_o(ack);
-    s.rdata_o(rdata);
-    s.rvalid_o(rvalid);
-  }
-};
+using MemWires = uwme::rtl::SdramBusSignals;
 
 class AgBench : public sc_core::sc_module, public MatcherWires {
  public:
@@ -58,8 +45,8 @@ class AgBench : public sc_core::sc_module, public MatcherWires {
   AgBench(const sc_core::sc_module_name& name, const uwme::rtl::AddressGeneratorParams& ap,
           const uwme::rtl::MatcherParams& mp)
       : sc_core::sc_module(name), cur_mem("cur_mem"), ref_mem("ref_mem"), ag("ag", ap), dut("dut", mp) {
-    curw.bind_sdram(cur_mem);
-    refw.bind_sdram(ref_mem);
+    cur_mem.bus.bind(curw);
+    ref_mem.bus.bind(refw);
     cur_mem.clk_i(clk_mem_i);
     ref_mem.clk_i(clk_mem_i);
     ag.clk_mem_i(clk_mem_i);
@@ -68,20 +55,8 @@ class AgBench : public sc_core::sc_module, public MatcherWires {
     ag.corner_addr_i(corner_addr);
     ag.corner_last_i(corner_last);
     ag.corner_ready_o(corner_ready);
-    ag.cur_req_o(curw.req);
-    ag.cur_we_o(curw.we);
-    ag.cur_addr_o(curw.addr);
-    ag.cur_burst_o(curw.burst);
-    ag.cur_ack_i(curw.ack);
-    ag.cur_rvalid_i(curw.rvalid);
-    ag.cur_rdata_i(curw.rdata);
-    ag.ref_req_o(refw.req);
-    ag.ref_we_o(refw.we);
-    ag.ref_addr_o(refw.addr);
-    ag.ref_burst_o(refw.burst);
-    ag.ref_ack_i(refw.ack);
-    ag.ref_rvalid_i(refw.rvalid);
-    ag.ref_rdata_i(refw.rdata);
+    ag.cur_mem.bind(curw);
+    ag.ref_mem.bind(refw);
     ag.buf_we_o(we);
     ag.buf_sel_o(sel);
     ag.buf_addr_o(addr);

@@ -12,6 +12,7 @@
 #include <systemc>
 
 #include "systemc_modules/common/sc_compat.h"
+#include "systemc_modules/frame_buffer/sdram_bus.h"
 
 namespace uwme::rtl::test {
 
@@ -30,14 +31,7 @@ struct SdramOp {
 class SdramMaster : public sc_core::sc_module {
  public:
   sc_core::sc_in<bool> clk_i{"clk_i"};
-  sc_core::sc_out<bool> req_o{"req_o"};
-  sc_core::sc_out<bool> we_o{"we_o"};
-  sc_core::sc_out<std::uint32_t> addr_o{"addr_o"};
-  sc_core::sc_out<std::uint32_t> wdata_o{"wdata_o"};
-  sc_core::sc_out<std::uint32_t> burst_o{"burst_o"};
-  sc_core::sc_in<bool> ack_i{"ack_i"};
-  sc_core::sc_in<std::uint32_t> rdata_i{"rdata_i"};
-  sc_core::sc_in<bool> rvalid_i{"rvalid_i"};
+  SdramMasterPorts bus{""};  // req_o .. rdata_i (systemc_modules/frame_buffer/sdram_bus.h)
 
   std::vector<SdramOp> ops;
   std::uint64_t edges = 0;
@@ -55,23 +49,23 @@ class SdramMaster : public sc_core::sc_module {
  private:
   void on_edge() {
     const std::uint64_t e = edges++;
-    if (rvalid_i.read()) {
+    if (bus.rvalid.read()) {
       if (pending_reads_.empty()) {
         ++unexpected_rvalid;
       } else {
         SdramOp& op = ops[pending_reads_.front()];
         op.data_edges.push_back(e);
-        op.rdata.push_back(rdata_i.read());
+        op.rdata.push_back(bus.rdata.read());
         if (op.rdata.size() == op.len) pending_reads_.pop_front();
       }
     }
-    if (driving_ && ack_i.read()) {  // transfer at this edge
+    if (driving_ && bus.ack.read()) {  // transfer at this edge
       SdramOp& op = ops[current_];
       if (word_ == 0) op.accept_edge = e;
       op.last_accept_edge = e;
       ++word_;
       if (op.write && word_ < op.len) {
-        wdata_o.write(op.data[word_]);
+        bus.wdata.write(op.data[word_]);
       } else {
         if (!op.write) pending_reads_.push_back(current_);
         ++current_;
@@ -83,12 +77,12 @@ class SdramMaster : public sc_core::sc_module {
       driving_ = true;
       word_ = 0;
       op.req_edge = e + 1;
-      we_o.write(op.write);
-      addr_o.write(op.addr);
-      burst_o.write(op.len);
-      wdata_o.write(op.write ? op.data[0] : 0u);
+      bus.we.write(op.write);
+      bus.addr.write(op.addr);
+      bus.burst.write(op.len);
+      bus.wdata.write(op.write ? op.data[0] : 0u);
     }
-    req_o.write(driving_);
+    bus.req.write(driving_);
   }
   std::size_t current_ = 0;
   std::uint32_t word_ = 0;
@@ -101,34 +95,17 @@ template <class Sdram, class Params>
 struct SdramRig {
   static std::string n(const std::string& prefix, const char* what) { return prefix + "_" + what; }
   sc_core::sc_clock clk;  // 133.33 MHz
-  sc_core::sc_signal<bool> req, we, ack, rvalid;
-  sc_core::sc_signal<std::uint32_t> addr, wdata, burst, rdata;
+  SdramBusSignals bus;
   Sdram mem;
   SdramMaster master;
   explicit SdramRig(const Params& p, const std::string& prefix = "sdram")
       : clk(n(prefix, "clk").c_str(), sc_core::sc_time(7.5, sc_core::SC_NS)),
-        req(n(prefix, "req").c_str()), we(n(prefix, "we").c_str()), ack(n(prefix, "ack").c_str()),
-        rvalid(n(prefix, "rvalid").c_str()), addr(n(prefix, "addr").c_str()), wdata(n(prefix, "wdata").c_str()),
-        burst(n(prefix, "burst").c_str()), rdata(n(prefix, "rdata").c_str()),
+        bus(prefix + "_"),
         mem(prefix.c_str(), p), master(n(prefix, "master").c_str()) {
     mem.clk_i(clk);
-    mem.req_i(req);
-    mem.we_i(we);
-    mem.addr_i(addr);
-    mem.wdata_i(wdata);
-    mem.burst_i(burst);
-    mem.ack_o(ack);
-    mem.rdata_o(rdata);
-    mem.rvalid_o(rvalid);
+    mem.bus.bind(bus);
     master.clk_i(clk);
-    master.req_o(req);
-    master.we_o(we);
-    master.addr_o(addr);
-    master.wdata_o(wdata);
-    master.burst_o(burst);
-    master.ack_i(ack);
-    master.rdata_i(rdata);
-    master.rvalid_i(rvalid);
+    master.bus.bind(bus);
   }
 };
 

@@ -77,10 +77,10 @@ struct Side {
   Side(const std::string& name, const SdramParams& p)
       : rig(std::make_unique<Rig>(p, name)), mon(std::make_unique<Monitor>((name + "_mon").c_str())) {
     mon->clk_i(rig->clk);
-    mon->req_i(rig->req);
-    mon->ack_i(rig->ack);
-    mon->rvalid_i(rig->rvalid);
-    mon->rdata_i(rig->rdata);
+    mon->req_i(rig->bus.req);
+    mon->ack_i(rig->bus.ack);
+    mon->rvalid_i(rig->bus.rvalid);
+    mon->rdata_i(rig->bus.rdata);
   }
 };
 

@@ -64,9 +64,7 @@ class BasicFgRig : public sc_core::sc_module {
   Clock pclk, mclk;
   sc_core::sc_signal<std::uint8_t> pixel;
   sc_core::sc_signal<bool> hsync, vsync, field, active;
-  sc_core::sc_vector<sc_core::sc_signal<bool>> req{"req", 2}, we{"we", 2}, ack{"ack", 2}, rvalid{"rvalid", 2};
-  sc_core::sc_vector<sc_core::sc_signal<std::uint32_t>> addr{"addr", 2}, wdata{"wdata", 2}, burst{"burst", 2},
-      rdata{"rdata", 2};
+  SdramBuses bus{"", 2};  // grabber port m <-> memory m: req_<m> .. rdata_<m>
   sc_core::sc_signal<bool> frame_ready{"frame_ready"}, current{"current"}, previous{"previous"}, valid{"valid"}, previous_valid{"previous_valid"},
       writing{"writing"}, ready_field{"ready_field"};
   uwme::tb::PalSource source;
@@ -98,21 +96,9 @@ class BasicFgRig : public sc_core::sc_module {
     grabber.mclk_i(mclk);
     Sdram* mems[2] = {&mem0, &mem1};
     for (int m = 0; m < 2; ++m) {
-      grabber.mem_req_o[m](req[m]);
-      grabber.mem_we_o[m](we[m]);
-      grabber.mem_addr_o[m](addr[m]);
-      grabber.mem_wdata_o[m](wdata[m]);
-      grabber.mem_burst_o[m](burst[m]);
-      grabber.mem_ack_i[m](ack[m]);
+      grabber.mem.bind(m, bus[m]);
       mems[m]->clk_i(mclk);
-      mems[m]->req_i(req[m]);
-      mems[m]->we_i(we[m]);
-      mems[m]->addr_i(addr[m]);
-      mems[m]->wdata_i(wdata[m]);
-      mems[m]->burst_i(burst[m]);
-      mems[m]->ack_o(ack[m]);
-      mems[m]->rdata_o(rdata[m]);
-      mems[m]->rvalid_o(rvalid[m]);
+      mems[m]->bus.bind(bus[m]);
     }
     grabber.frame_ready_o(frame_ready);
     grabber.current_buffer_o(current);
