@@ -13,13 +13,13 @@
 //   rvalid   1      rdata carries a read word
 //   rdata    32     read data
 //
-// Every bundle constructs its ports and signals under the names the blocks had before
-// (prefix + "req_o", ...) and in their order, because the waveform tracer traces a
-// module's objects by their SystemC names in elaboration order (common/tracing.h):
-// the VCD and the GTKWave save file show the same signals in the same places. That is
-// why the bundles differ in their member order (the controller declares rdata before
-// rvalid) and why the board's signals and the memory switch's ports are vectors per
-// signal (all req, then all we, ...) rather than vectors of buses.
+// Every bundle names its ports prefix + the port's own name ("cur_" + "req_o", ...) and
+// constructs them in the order the block's ports are listed in its waveforms, because
+// the waveform tracer traces a module's objects by their SystemC names in elaboration
+// order (common/tracing.h): the VCD and the GTKWave save file keep the names and places
+// of the signals. That is why the bundles differ in their member order (the controller
+// lists rdata before rvalid) and why the board's signals and the memory switch's ports
+// are vectors per signal (all req, then all we, ...) rather than vectors of buses.
 #pragma once
 
 #include <cstdint>
