@@ -22,4 +22,5 @@ add_subdirectory(pci)              # PCI target / DMA model
 add_subdirectory(address_generator) # corner addresses -> search centres, window prefetch
 add_subdirectory(frame_grabber)    # PAL capture, dual-clock FIFO, double-buffered SDRAM writes
 add_subdirectory(board_protocol)   # the host protocol: host-memory map, prediction codec, drop reasons (no SystemC)
-add_subdirectory(accelerator)      # the board top level: blocks, memory switch, board controller (clock crossings)
+add_subdirectory(board_controller) # frame sequencing, the crossings between the four clock domains
+add_subdirectory(accelerator)      # the board top level: blocks, memory switch

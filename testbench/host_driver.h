@@ -21,7 +21,7 @@
 #include <systemc>
 
 #include "reference_model/prediction.h"
-#include "systemc_modules/accelerator/board_controller.h"
+#include "systemc_modules/board_controller/board_controller.h"
 #include "systemc_modules/board_protocol/board_protocol.h"
 #include "systemc_modules/common/sc_compat.h"
 

@@ -1,12 +1,11 @@
-# The accelerator board, RTL view: the chip top level (thesis fig. 6.1), board
-# controller (clock-domain crossings, frame sequencing), memory switch.
+# The accelerator board, RTL view: the chip top level (thesis fig. 6.1) and the memory
+# switch; the board controller is in ../board_controller.
 add_library(uwme_rtl_accelerator STATIC
   accelerator.cpp
-  board_controller.cpp
   memory_switch.cpp)
 target_link_libraries(uwme_rtl_accelerator PUBLIC
   uwme_rtl_corner_detector uwme_rtl_frame_grabber uwme_rtl_frame_buffer uwme_rtl_address_generator
-  uwme_rtl_matcher uwme_rtl_pci uwme_board_protocol)
+  uwme_rtl_matcher uwme_rtl_pci uwme_rtl_board_controller uwme_board_protocol)
 
 # The accelerator board, loosely-timed TLM-2.0 view (accelerator_lt.h).
 add_library(uwme_tlm_accelerator STATIC accelerator_lt.cpp)

@@ -20,7 +20,7 @@
 #include <systemc>
 
 #include "reference_model/accelerator.h"
-#include "systemc_modules/accelerator/board_controller.h"
+#include "systemc_modules/board_controller/board_controller.h"
 #include "systemc_modules/accelerator/memory_switch.h"
 #include "systemc_modules/address_generator/address_generator.h"
 #include "systemc_modules/common/sc_compat.h"

@@ -35,7 +35,7 @@
 #include <tlm_utils/tlm_quantumkeeper.h>
 
 #include "systemc_modules/accelerator/accelerator.h"
-#include "systemc_modules/accelerator/board_controller.h"
+#include "systemc_modules/board_controller/board_controller.h"
 #include "systemc_modules/board_protocol/board_protocol.h"
 #include "systemc_modules/common/sc_compat.h"
 #include "systemc_modules/corner_detector/corner_detector_lt.h"

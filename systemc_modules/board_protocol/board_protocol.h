@@ -1,6 +1,6 @@
 #pragma once
 // The board's protocol with the host PC, written once for every view that speaks it: the
-// RTL board controller (accelerator/board_controller.h), the TLM board
+// RTL board controller (board_controller/board_controller.h), the TLM board
 // (accelerator/accelerator_lt.h) and the host driver (testbench/host_driver.h). No SystemC:
 // only the layout of host RAM the board's bus-master DMA reads and writes (thesis 6.3.4,
 // fig. 6.15), the encoding of the prediction in it, and the reasons a frame is reported
@@ -20,7 +20,7 @@
 #include <tuple>
 
 #include "reference_model/prediction.h"
-#include "systemc_modules/accelerator/pair_record.h"
+#include "systemc_modules/board_protocol/pair_record.h"
 
 namespace uwme::board {
 

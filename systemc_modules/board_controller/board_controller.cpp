@@ -1,5 +1,5 @@
 // Board controller: see board_controller.h for the per-frame sequence and host memory map.
-#include "systemc_modules/accelerator/board_controller.h"
+#include "systemc_modules/board_controller/board_controller.h"
 
 #include <algorithm>
 #include <cmath>
