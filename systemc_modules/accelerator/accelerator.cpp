@@ -153,6 +153,8 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, const AcceleratorC
   ag.corner_addr_i(ag_corner_addr);
   ag.corner_last_i(ag_corner_last);
   ag.corner_ready_o(ag_corner_ready);
+  ag.prediction_i(ag_prediction);
+  ag.predict_i(ag_predict);
   ag.cur_mem.bind(m_bus[kAgCurrent]);
   ag.ref_mem.bind(m_bus[kAgReference]);
   ag.clk_i(fclk_i);
@@ -213,6 +215,8 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, const AcceleratorC
   board.ag_corner_addr_o(ag_corner_addr);
   board.ag_corner_last_o(ag_corner_last);
   board.ag_corner_ready_i(ag_corner_ready);
+  board.ag_prediction_o(ag_prediction);
+  board.ag_predict_o(ag_predict);
   board.up_mem.bind(m_bus[kUploader]);
   board.ld_mem.bind(m_bus[kLoader]);
   board.fclk_i(fclk_i);

@@ -102,6 +102,9 @@ class Accelerator : public sc_core::sc_module {
   // Board -> address generator corner port.
   sig<bool> ag_corner_valid{"ag_corner_valid"}, ag_corner_last{"ag_corner_last"}, ag_corner_ready{"ag_corner_ready"};
   sig<std::uint32_t> ag_corner_addr{"ag_corner_addr"};
+  // The board's prediction registers to the address generator (Q39.24, eq. 4.3).
+  sc_core::sc_vector<sig<std::int64_t>> ag_prediction{"ag_prediction", 9};
+  sig<bool> ag_predict{"ag_predict"};
   // Address generator -> matcher.
   sig<bool> buf_we{"buf_we"}, buf_sel{"buf_sel"}, start{"start"}, match_ready{"match_ready"}, frame_done{"frame_done"};
   sig<std::uint16_t> buf_addr{"buf_addr"}, point_cx{"point_cx"}, point_cy{"point_cy"}, search_cx{"search_cx"},

@@ -40,11 +40,6 @@ AddressGenerator::AddressGenerator(const sc_core::sc_module_name& name, const Ad
   dont_initialize();
 }
 
-void AddressGenerator::load_prediction(const FixedHomography* h) {
-  predict_ = h != nullptr;
-  if (h != nullptr) h_ = h->q;
-}
-
 void AddressGenerator::add_window(bool ref, std::uint32_t base, int x0, int y0, int side) {
   std::deque<Pending>& pend = ref ? pend_ref_ : pend_cur_;
   for (int i = 0; i < side; ++i) {
@@ -73,10 +68,12 @@ void AddressGenerator::plan_point() {
   if (x < a_ || y < a_ || x > W - 1 - a_ || y > H - 1 - a_)
     SC_REPORT_ERROR(kMsg, "corner too close to the border for its correlation window");
   int px = x, py = y;
-  if (predict_) {
-    const std::int64_t X = h_[0] * x + h_[1] * y + h_[2];
-    const std::int64_t Y = h_[3] * x + h_[4] * y + h_[5];
-    const std::int64_t Wh = h_[6] * x + h_[7] * y + h_[8];
+  if (predict_i.read()) {
+    std::array<std::int64_t, 9> h;
+    for (std::size_t i = 0; i < h.size(); ++i) h[i] = prediction_i[i].read();
+    const std::int64_t X = h[0] * x + h[1] * y + h[2];
+    const std::int64_t Y = h[3] * x + h[4] * y + h[5];
+    const std::int64_t Wh = h[6] * x + h[7] * y + h[8];
     if (Wh > 0) {
       constexpr std::int64_t kLimit = 1 << 24;
       px = static_cast<int>(std::clamp(div_round(X, Wh), -kLimit, kLimit));

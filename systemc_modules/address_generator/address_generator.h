@@ -45,8 +45,11 @@
 //     most once); ready_i from its ready_o (ignored the clock after
 //     a start, as the matcher requires). frame_done_o: one-clock pulse with the start of
 //     the point that came with corner_last_i.
-//   Prediction: load_prediction() before the frame (the host's registers, sent over PCI
-//   with the reference image); null = no prediction, search centred on the point.
+//   Prediction (memory domain): prediction_i, the nine Q39.24 entries of rHc(k−1)
+//   (eq. 4.3, row-major), and predict_i; the board controller drives them from its
+//   prediction registers (which the host sends over PCI with the reference image)
+//   before the frame's first corner and holds them for the frame. predict_i = 0: no
+//   prediction, each search window is centred on its point.
 //
 // Idle: the fetch pipeline sleeps while it has nothing to do or waits for FIFO room
 // (until corner_valid_i / the read pointer changes); the load pipeline sleeps outside
@@ -91,6 +94,8 @@ class AddressGenerator : public sc_core::sc_module {
   sc_core::sc_in<std::uint32_t> corner_addr_i{"corner_addr_i"};
   sc_core::sc_in<bool> corner_last_i{"corner_last_i"};
   sc_core::sc_out<bool> corner_ready_o{"corner_ready_o"};
+  sc_core::sc_vector<sc_core::sc_in<std::int64_t>> prediction_i{"prediction_i", 9};
+  sc_core::sc_in<bool> predict_i{"predict_i"};
   // Read-only SDRAM ports cur_req_o .. cur_rdata_i, ref_req_o .. ref_rdata_i (sdram_bus.h).
   SdramReadPorts cur_mem{"cur_"};
   SdramReadPorts ref_mem{"ref_"};
@@ -112,8 +117,6 @@ class AddressGenerator : public sc_core::sc_module {
   UWME_SC_HAS_PROCESS(AddressGenerator);
   AddressGenerator(const sc_core::sc_module_name& name, const AddressGeneratorParams& params);
 
-  // Prediction registers for the next frame: null = none (centre on the point).
-  void load_prediction(const FixedHomography* h);
   const AddressGeneratorParams& params() const { return params_; }
 
   // Counters. Memory clocks:
@@ -161,8 +164,6 @@ class AddressGenerator : public sc_core::sc_module {
 
   AddressGeneratorParams params_;
   int n_, a_, p_, side_;
-  bool predict_ = false;
-  std::array<std::int64_t, 9> h_{};
 
   // Shared FIFO storage (written by the memory side at wptr, read by the fc side).
   std::vector<Entry> fifo_;

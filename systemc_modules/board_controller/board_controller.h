@@ -36,6 +36,15 @@
 // status word (an extra line after the list was out) reaches the PCI side, which reports
 // that frame dropped at its interrupt although it was matched and uploaded.
 //
+// Structure: one module per clock domain inside this wrapper — BoardPixelSide
+// (pixel_side.h), BoardMemorySide (memory_side.h), BoardMatcherSide (matcher_side.h),
+// BoardPciSide (pci_side.h). Everything that passes between them is a signal of this
+// wrapper (a toggle with its quasi-static registers, or a Gray-coded count) or one of
+// the cdc.h primitives it owns: the corner-list RAM (pixel -> memory), the pair RAM
+// (fc -> PCI) and the two dual-clock FIFOs (PCI <-> memory). The prediction registers
+// (written by the PCI side's DMA) reach the address generator through the memory side's
+// ports ag_prediction_o / ag_predict_o.
+//
 // Sleeping: each of the four processes sleeps while nothing can happen in its domain
 // and releases its gated clock; the memory side is woken by the PCI side once per
 // burst's worth of FIFO data or room (down_bursts_gray / up_bursts_gray), the PCI side
@@ -47,47 +56,27 @@
 // Everything not hardware (per-frame timing monitors, schedule) is in FrameMonitor.
 #pragma once
 
-#include <array>
 #include <cstdint>
-#include <deque>
-#include <functional>
 #include <map>
-#include <string>
-#include <vector>
 
 #include <systemc>
 
-#include "reference_model/prediction.h"
+#include "systemc_modules/address_generator/address_generator.h"
+#include "systemc_modules/board_controller/board_params.h"
 #include "systemc_modules/board_controller/cdc.h"
 #include "systemc_modules/board_controller/frame_monitor.h"
-#include "systemc_modules/board_protocol/pair_record.h"
-#include "systemc_modules/address_generator/address_generator.h"
+#include "systemc_modules/board_controller/matcher_side.h"
+#include "systemc_modules/board_controller/memory_side.h"
+#include "systemc_modules/board_controller/pci_side.h"
+#include "systemc_modules/board_controller/pixel_side.h"
 #include "systemc_modules/board_protocol/board_protocol.h"
-#include "systemc_modules/clock/gated_clock.h"
-#include "systemc_modules/common/sc_compat.h"
-#include "systemc_modules/corner_detector/corner_detector.h"
 #include "systemc_modules/frame_buffer/sdram_bus.h"
 #include "systemc_modules/matcher/matcher.h"
 
 namespace uwme::rtl {
 
-struct BoardParams {
-  int width = 420, height = 288;
-  int max_points = 256;       // corner-list RAM entries per bank (N ≤ this)
-  int burst_words = 8;        // SDRAM bursts of the loader and uploader
-  int fifo_depth = 16;        // dual-clock FIFOs PCI <-> memory
-};
-
-// Switch master and slave numbering (MemorySwitch in accelerator.cpp).
-enum SwitchMaster : std::uint32_t {
-  kGrabber0 = 0, kGrabber1 = 1, kAgCurrent = 2, kAgReference = 3, kUploader = 4, kLoader = 5, kMasters = 6
-};
-enum SwitchSlave : std::uint32_t { kFrameMemory0 = 0, kFrameMemory1 = 1, kReferenceMemory = 2, kSlaves = 3 };
-
 class BoardController : public sc_core::sc_module {
  public:
-  static constexpr std::uint32_t kNoMaster = 0xFFFFFFFFu;
-
   // Pixel domain.
   sc_core::sc_in<bool> pclk_i{"pclk_i"};
   sc_core::sc_in<bool> vsync_i{"vsync_i"};    // selected field's vsync (schedule monitor)
@@ -141,7 +130,12 @@ class BoardController : public sc_core::sc_module {
   sc_core::sc_out<bool> done_dropped_o{"done_dropped_o"};   // status of the last done frame
   sc_core::sc_out<std::uint32_t> done_pairs_o{"done_pairs_o"};
 
-  // Crossing registers (exported by their domain; read by another through Synchronisers).
+  // The prediction registers to the address generator (memory domain; Q39.24, eq. 4.3).
+  sc_core::sc_vector<sc_core::sc_out<std::int64_t>> ag_prediction_o{"ag_prediction_o", board::kPredictionWords};
+  sc_core::sc_out<bool> ag_predict_o{"ag_predict_o"};
+
+  // Crossings between the domain modules (each written by one domain, read by another
+  // through Synchronisers; the registers beside a toggle are quasi-static).
   sc_core::sc_signal<bool> list_toggle{"list_toggle"};        // pixel -> memory
   sc_core::sc_signal<std::uint32_t> list_released_gray{"list_released_gray"};  // memory -> pixel: banks freed (Gray)
   sc_core::sc_signal<bool> match_toggle{"match_toggle"};      // fc -> memory
@@ -155,163 +149,56 @@ class BoardController : public sc_core::sc_module {
   // pushed down / popped up, divided by burst_words): what wakes the sleeping memory
   // side, once per burst's worth of data or room instead of once per word.
   sc_core::sc_signal<std::uint32_t> down_bursts_gray{"down_bursts_gray"}, up_bursts_gray{"up_bursts_gray"};
+  // With list_toggle: the list's bank, frame, count, lost flag and broken-field status.
+  sc_core::sc_signal<bool> list_bank{"list_bank"}, list_lost{"list_lost"};
+  sc_core::sc_signal<std::uint32_t> list_frame{"list_frame"}, list_count{"list_count"}, list_status{"list_status"};
+  // With retract_toggle: the frame and its status word.
+  sc_core::sc_signal<std::uint32_t> retract_frame{"retract_frame"}, retract_status{"retract_status"};
+  sc_core::sc_signal<std::uint32_t> match_pairs{"match_pairs"};  // with match_toggle
+  // With results_toggle: the frame, whether it is dropped, its pair count.
+  sc_core::sc_signal<std::uint32_t> result_frame{"result_frame"}, result_pairs{"result_pairs"};
+  sc_core::sc_signal<bool> result_dropped{"result_dropped"};
+  // With ref_toggle: whether the command brought a reference; the prediction registers
+  // (18 words as the DMA brought them down, low word first).
+  sc_core::sc_signal<bool> ref_has_ref{"ref_has_ref"};
+  sc_core::sc_vector<sc_core::sc_signal<std::uint32_t>> prediction{"prediction", 2 * board::kPredictionWords};
 
-  UWME_SC_HAS_PROCESS(BoardController);
   // ag, matcher: read for the frame monitors only (instrumentation, not ports).
-  BoardController(const sc_core::sc_module_name& name, const BoardParams& params, AddressGenerator& ag,
+  BoardController(const sc_core::sc_module_name& name, const BoardParams& params, const AddressGenerator& ag,
                   const Matcher& matcher);
 
   // Where the DMA finds and puts each block in host RAM (W, H and max_points).
   const board::HostMemoryMap& host_map() const { return host_map_; }
 
-  // Monitors of finished frames (in order), and a callback when a frame is done.
-  const std::map<int, FrameMonitor>& monitors() const { return monitors_; }
-  FrameMonitor& monitor(int frame) { return monitors_[frame]; }
-  std::uint64_t corner_latency_cycles() const { return corner_latency_; }
-  void set_latency_probe(std::function<std::uint64_t()> latency) { latency_probe_ = std::move(latency); }
-  std::uint64_t mem_activations() const { return mem_activations_; }
-  std::uint64_t pci_activations() const { return pci_activations_; }
+  // Monitors of finished frames (in order).
+  const std::map<int, FrameMonitor>& monitors() const { return log_.frames; }
+  FrameMonitor& monitor(int frame) { return log_.frames[frame]; }
+  std::uint64_t corner_latency_cycles() const { return log_.corner_latency; }
+  void set_latency_probe(std::function<std::uint64_t()> latency) { log_.latency_probe = std::move(latency); }
+  std::uint64_t mem_activations() const { return memory_side.activations(); }
+  std::uint64_t pci_activations() const { return pci_side.activations(); }
 
  private:
-  static double now_us() { return sc_core::sc_time_stamp().to_seconds() * 1e6; }
-  void start_of_simulation() override;
-
-  // What each sleeping process waits for, as event lists built once at the start of
-  // simulation: next_trigger(a | b | ...) would allocate a list at every sleep and free
-  // it at the wake (docs/performance.md). next_trigger keeps a pointer to a list, so
-  // they live as long as the module.
-  sc_core::sc_event_or_list wake_pixel_, wake_memory_, wake_fc_, wake_pci_idle_, wake_pci_word_;
-
-  struct ListInfo {
-    int frame = 0;
-    int bank = 0;
-    std::uint32_t count = 0;
-    bool grabbed = false;       // the grabber completed a field into a free memory
-    int memory = 0;
-    board::DropReason drop = board::DropReason::none;
-    std::uint32_t field_status = 0;  // with DropReason::video_timing: the detector's status word
-    bool list_lost = false;     // no free corner-list bank when the list was read out
-    bool stored = false;        // its field is in frame memory `memory` (reserved for it)
-  };
-  struct Grabbed {
-    int memory;
-    bool ok;
-  };
-  enum class MemPhase { Idle, Stream, Match };
-  enum class PciJob { None, DownPrediction, DownImage, UpPairs, UpImage };
-
-  void on_pixel();
-  void on_memory();
-  void on_fc();
-  void on_pci();
-  void memory_loader();
-  void memory_uploader();
-  bool upload_can_issue() const;
-  bool loader_can_issue() const;
-  std::uint32_t loader_burst() const;
-  void finish_frame(std::uint32_t pairs);
-  void release_list();
-  void start_dma(bool up, std::uint32_t host_addr, std::uint32_t bytes);
+  static BoardParams checked(const BoardParams& params);
+  void bind_pixel_side();
+  void bind_memory_side();
+  void bind_matcher_side();
+  void bind_pci_side();
 
   BoardParams params_;
-  AddressGenerator& ag_;
-  const Matcher& matcher_;
-  std::uint32_t frame_bytes_ = 0, frame_words_ = 0;
   board::HostMemoryMap host_map_;
-
-  // Pixel domain.
-  std::vector<std::uint32_t> list_ram_[2];
-  int list_bank_ = 0;
-  std::uint32_t list_fill_ = 0;
-  int fields_ = 0;                       // image fields seen (frame index of the next one)
-  bool pixel_wake_only_ = false;
-  // Quasi-static list registers (written before list_toggle flips).
-  int list_reg_bank_ = 0, list_reg_frame_ = 0;
-  std::uint32_t list_reg_count_ = 0;
-  bool list_reg_lost_ = false;
-  std::uint32_t list_reg_status_ = 0;    // broken-field status word (corner_detector.h), 0: a list
-  int retract_reg_frame_ = -1;           // quasi-static, with retract_toggle
-  std::uint32_t retract_reg_status_ = 0;
-  std::uint32_t lists_written_ = 0;      // lists stored in a bank (pixel side)
-  Synchroniser<std::uint32_t> released_sync_;
-  bool list_open_ = false, list_lost_ = false;
-
-  // Memory domain.
-  Synchroniser<bool> list_sync_, match_sync_, ref_sync_, image_sync_;
-  Synchroniser<std::uint32_t> down_wptr_sync_, up_rptr_sync_;
-  bool list_seen_ = false, match_seen_ = false, ref_seen_ = false, image_seen_ = false;
-  std::deque<ListInfo> lists_;
-  std::deque<Grabbed> grabbed_;           // fields the grabber completed, oldest first
-  bool memory_busy_[2] = {false, false};  // matched or uploaded: not the grabber's
-  bool field_ok_[2] = {true, true};       // the field being written into memory m found it free
-  bool writing_ = false;
-  std::uint32_t ref_words_ = 0;           // reference words written to SDRAM for the pending command
-  bool ref_pending_ = false;              // ref_toggle seen, waiting for the last words
-  bool ref_pending_has_ref_ = false;
-  std::deque<bool> ready_has_ref_;
-  MemPhase phase_ = MemPhase::Idle;
-  ListInfo cur_;
-  std::uint32_t stream_index_ = 0;
-  std::uint32_t lists_released_ = 0;     // banks given back to the pixel side
-  std::uint64_t ag_stall_seen_ = 0;
-  std::uint64_t array_steps_seen_ = 0, points_seen_ = 0;
-  bool corner_valid_ = false;
-  bool m_wake_only_ = false;
-  // Loader (PCI down FIFO -> reference SDRAM).
-  bool ld_busy_ = false;
-  std::uint32_t ld_left_ = 0;
-  // Uploader (frame SDRAM -> PCI up FIFO).
-  bool up_active_ = false;
-  int up_memory_ = 0;
-  std::uint32_t up_next_ = 0, up_received_ = 0, up_in_flight_ = 0;
-  bool up_req_ = false;
-  // Quasi-static results registers (written before results_toggle flips).
-  int res_frame_ = 0, res_memory_ = 0;
-  bool res_dropped_ = false;
-  std::uint32_t res_pairs_ = 0;
-
-  // fc domain.
-  std::vector<PairRecord> pair_ram_;
-  std::uint32_t fc_starts_ = 0, fc_results_ = 0, fc_pairs_ = 0;
-  bool fc_last_seen_ = false, fc_open_ = false;
-  bool fc_wake_only_ = false;
-  double fc_first_start_us_ = 0, fc_last_start_us_ = 0, fc_last_result_us_ = 0;
-  std::uint32_t fc_pairs_reg_ = 0;       // quasi-static, with match_toggle
-
-  // PCI domain.
+  // The crossing primitives (cdc.h) between the domain modules, and the monitors.
+  CornerListRam list_ram_;
+  PairRam pair_ram_;
   CdcFifo down_fifo_, up_fifo_;
-  Synchroniser<bool> cmd_sync_, results_sync_, retract_sync_;
-  bool retract_seen_ = false;
-  int retracted_frame_ = -1;             // reported dropped at its interrupt (late status word)
-  std::uint32_t retracted_status_ = 0;
-  Synchroniser<std::uint32_t> down_rptr_sync_, up_wptr_sync_;
-  bool cmd_seen_ = false, results_seen_ = false;
-  std::deque<PciJob> jobs_;
-  PciJob job_ = PciJob::None;
-  bool dma_running_ = false, dma_start_ = false;
-  double dma_t0_ = 0;
-  std::uint32_t job_words_ = 0, job_index_ = 0;
-  board::PredictionWords prediction_words_{};  // the prediction registers
-  bool pending_has_ref_ = false;
-  int pci_frame_ = 0;                    // frame whose results are going up
-  bool pci_dropped_ = false;
-  std::uint32_t pci_pairs_ = 0;
-  std::uint32_t done_frames_ = 0;
-  std::uint32_t down_pushed_ = 0, up_popped_ = 0;
-  bool down_ready_ = false, up_valid_ = false;
-  bool p_wake_only_ = false;
-  int pci_ref_frame_ = 0;                // frame the next host command is for
+  FrameMonitorLog log_;
 
-  // Each process demands its (gated) clock while awake (docs/clocks.md).
-  ClockDemand pixel_demand_, memory_demand_, fc_demand_, pci_demand_;
-
-  std::map<int, FrameMonitor> monitors_;
-  std::uint64_t corner_latency_ = 0;
-  std::function<std::uint64_t()> latency_probe_;
-  double vsync_us_ = 0, last_pixel_us_ = 0;
-  double pclk_period_us_ = 0, fclk_period_us_ = 0, pci_period_us_ = 0;  // from the bound clocks, at start of simulation
-  bool active_seen_ = false;
-  std::uint64_t mem_activations_ = 0, pci_activations_ = 0;
+ public:
+  // One module per clock domain (declared after what they share: built in this order).
+  BoardPixelSide pixel_side;
+  BoardMemorySide memory_side;
+  BoardMatcherSide matcher_side;
+  BoardPciSide pci_side;
 };
 
 }  // namespace uwme::rtl

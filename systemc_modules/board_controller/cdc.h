@@ -7,11 +7,16 @@
 //                   its pointer in Gray code from a register, an sc_signal the owning
 //                   module declares). "Full" and "empty" are judged from the stale,
 //                   synchronised copy of the other side's pointer, hence pessimistic.
-// Quasi-static data (corner lists, pair buffer, prediction registers) crosses as a
-// toggle through a Synchroniser: the data is written before the toggle flips, and the
-// receiver reads it only after it has seen the flip two of its clocks later.
+//   DualClockRam  — a RAM with a write port in one clock domain and a read port in
+//                   another (the corner-list RAM, the pair RAM); which words may be read
+//                   is told by a toggle crossing, never by the RAM itself.
+// Quasi-static data (the list, result and prediction registers: sc_signals between the
+// domain modules; the RAMs' contents) crosses as a toggle through a Synchroniser: the
+// data is written before the toggle flips, and the receiver reads it only after it has
+// seen the flip two of its clocks later.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
@@ -63,6 +68,18 @@ class CdcFifo {
   std::vector<std::uint32_t> ram_;
   std::uint32_t mask_;
   std::uint32_t wptr_ = 0, rptr_ = 0;
+};
+
+template <class T>
+class DualClockRam {
+ public:
+  explicit DualClockRam(std::size_t words) : ram_(words) {}
+  std::size_t size() const { return ram_.size(); }
+  void write(std::size_t addr, const T& value) { ram_[addr] = value; }  // write domain
+  const T& read(std::size_t addr) const { return ram_[addr]; }          // read domain
+
+ private:
+  std::vector<T> ram_;
 };
 
 }  // namespace uwme::rtl

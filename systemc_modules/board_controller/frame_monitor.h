@@ -3,6 +3,8 @@
 // hardware): what each view of the board controller measured of one frame, in the
 // units frames.csv, schedule.csv and report.json give them (docs/outputs.md).
 #include <cstdint>
+#include <functional>
+#include <map>
 #include <string>
 
 namespace uwme::rtl {
@@ -27,6 +29,19 @@ struct FrameMonitor {
   double pairs_up_start_us = 0, pairs_up_end_us = 0, image_up_start_us = 0, image_up_end_us = 0;
   double pci_us = 0;                 // the same, as simulated time (in the time resolution's grid)
   std::uint64_t pci_clocks = 0;      // PCI clocks of the frame's DMA jobs, each from its start edge to done
+};
+
+// What the RTL board controller's four clock-domain modules measure, in one place: each
+// writes the fields of the frames it handles (a frame's monitor is complete once the
+// host has its interrupt). Instrumentation only: no module decides anything from it.
+struct FrameMonitorLog {
+  std::map<int, FrameMonitor> frames;
+  std::uint64_t corner_latency = 0;                 // eq. 6.13, the last non-zero probe
+  std::function<std::uint64_t()> latency_probe;     // the corner detector's measurement
+  // The matcher side's times of the frame being matched; the memory side copies them into
+  // that frame's monitor when its match toggle arrives.
+  double first_start_us = 0, last_start_us = 0, last_result_us = 0;
+  double fclk_period_us = 0;  // the matcher clock's (its cycle counts), from the matcher side
 };
 
 }  // namespace uwme::rtl

@@ -104,6 +104,18 @@ struct SdramMasterPorts {
     rvalid(bus.rvalid);
     rdata(bus.rdata);
   }
+  // To the same ports of the enclosing module (a block inside a block, e.g. the board
+  // controller's memory side inside the board controller).
+  void bind(SdramMasterPorts& parent) {
+    req(parent.req);
+    we(parent.we);
+    addr(parent.addr);
+    wdata(parent.wdata);
+    burst(parent.burst);
+    ack(parent.ack);
+    rvalid(parent.rvalid);
+    rdata(parent.rdata);
+  }
 
   sc_core::sc_out<bool> req, we;
   sc_core::sc_out<std::uint32_t> addr, wdata, burst;

@@ -29,6 +29,9 @@ class AgBench : public sc_core::sc_module, public MatcherWires {
   sc_core::sc_signal<bool> corner_valid{"corner_valid"}, corner_last{"corner_last"}, corner_ready{"corner_ready"},
       frame_done{"frame_done"};
   sc_core::sc_signal<std::uint32_t> corner_addr{"corner_addr"};
+  // The prediction registers as the board controller drives them (Q39.24, eq. 4.3).
+  sc_core::sc_vector<sc_core::sc_signal<std::int64_t>> prediction{"prediction", 9};
+  sc_core::sc_signal<bool> predict{"predict"};
   uwme::rtl::Sdram cur_mem, ref_mem;
   uwme::rtl::AddressGenerator ag;
   uwme::rtl::Matcher dut;
@@ -40,6 +43,13 @@ class AgBench : public sc_core::sc_module, public MatcherWires {
   std::uint64_t last_done_edge = 0, array_busy_clocks = 0, first_start_edge = 0;
   std::uint64_t fc_edges = 0;  // consumer runs (= fc edges on an sc_clock)
   bool started = false;
+
+  // Drive the prediction registers for the frame (null: none, search centred on the point).
+  void set_prediction(const uwme::FixedHomography* h) {
+    predict.write(h != nullptr);
+    if (h != nullptr)
+      for (std::size_t i = 0; i < h->q.size(); ++i) prediction[i].write(h->q[i]);
+  }
 
   UWME_SC_HAS_PROCESS(AgBench);
   AgBench(const sc_core::sc_module_name& name, const uwme::rtl::AddressGeneratorParams& ap,
@@ -55,6 +65,8 @@ class AgBench : public sc_core::sc_module, public MatcherWires {
     ag.corner_addr_i(corner_addr);
     ag.corner_last_i(corner_last);
     ag.corner_ready_o(corner_ready);
+    ag.prediction_i(prediction);
+    ag.predict_i(predict);
     ag.cur_mem.bind(curw);
     ag.ref_mem.bind(refw);
     ag.buf_we_o(we);

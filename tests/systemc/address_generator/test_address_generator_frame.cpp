@@ -94,7 +94,7 @@ TEST(AddressGeneratorFrame, MatchesRunAccelerator) {
     b.clk_mem_i(mem);
     b.cur_mem.load_image(ap.cur_base, cur);
     b.ref_mem.load_image(ap.ref_base, ref);
-    b.ag.load_prediction(prediction);
+    b.set_prediction(prediction);
     for (std::size_t i = 0; i < dc.size(); ++i) {
       EXPECT_EQ(dc[i].address, ex.corners[i].address);
       b.corners.push_back(ex.corners[i].address);

@@ -108,7 +108,7 @@ TEST(GatedClocks, AddressGeneratorAndMatcherAsOnFreeRunningClocks) {
     for (AgBench* b : {t.free.get(), t.gated.get()}) {
       b->cur_mem.load_image(ap.cur_base, cur);
       b->ref_mem.load_image(ap.ref_base, ref);
-      b->ag.load_prediction(nullptr);
+      b->set_prediction(nullptr);
       for (const auto& c : corners) b->corners.push_back(c.address);
     }
     twins.push_back(std::move(t));

@@ -1,0 +1,23 @@
+#pragma once
+// What the board controller's four clock-domain modules share before elaboration: its
+// parameters and the memory switch's numbering (accelerator/memory_switch.h).
+#include <cstdint>
+
+namespace uwme::rtl {
+
+struct BoardParams {
+  int width = 420, height = 288;
+  int max_points = 256;       // corner-list RAM entries per bank (N ≤ this)
+  int burst_words = 8;        // SDRAM bursts of the loader and uploader
+  int fifo_depth = 16;        // dual-clock FIFOs PCI <-> memory
+};
+
+// Switch master and slave numbering (MemorySwitch in accelerator.cpp).
+enum SwitchMaster : std::uint32_t {
+  kGrabber0 = 0, kGrabber1 = 1, kAgCurrent = 2, kAgReference = 3, kUploader = 4, kLoader = 5, kMasters = 6
+};
+enum SwitchSlave : std::uint32_t { kFrameMemory0 = 0, kFrameMemory1 = 1, kReferenceMemory = 2, kSlaves = 3 };
+// A frame memory the switch connects to no master: the grabber's writes go to its sink.
+constexpr std::uint32_t kNoMaster = 0xFFFFFFFFu;
+
+}  // namespace uwme::rtl

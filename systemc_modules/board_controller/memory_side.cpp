@@ -1,0 +1,325 @@
+// Board controller, memory domain: see memory_side.h.
+#include "systemc_modules/board_controller/memory_side.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "systemc_modules/corner_detector/corner_detector.h"
+
+namespace uwme::rtl {
+
+BoardMemorySide::BoardMemorySide(const sc_core::sc_module_name& name, const BoardParams& params, const Shared& shared,
+                                 const AddressGenerator& ag, const Matcher& matcher)
+    : sc_core::sc_module(name),
+      params_(params),
+      frame_words_(static_cast<std::uint32_t>(params.width) * static_cast<std::uint32_t>(params.height) / 4),
+      shared_(shared),
+      ag_(ag),
+      matcher_(matcher) {
+  SC_METHOD(on_memory);
+  sensitive << mclk_i.pos();
+  dont_initialize();
+}
+
+void BoardMemorySide::start_of_simulation() {
+  demand_.attach(mclk_i);
+  for (const sc_core::sc_event* e :
+       {&list_toggle_i.value_changed_event(), &match_toggle_i.value_changed_event(), &ref_toggle_i.value_changed_event(),
+        &image_toggle_i.value_changed_event(), &down_bursts_gray_i.value_changed_event(),
+        &up_bursts_gray_i.value_changed_event(), &frame_ready_i.value_changed_event(),
+        &writing_buffer_i.value_changed_event()})
+    wake_ |= *e;
+}
+
+void BoardMemorySide::on_memory() {
+  ++activations_;
+  if (wake_only_) {  // woken by an input change: clocked again from the next edge
+    demand_.set(true);
+    wake_only_ = false;
+    return;
+  }
+  list_sync_.clock(list_toggle_i.read());
+  match_sync_.clock(match_toggle_i.read());
+  ref_sync_.clock(ref_toggle_i.read());
+  image_sync_.clock(image_toggle_i.read());
+  down_wptr_sync_.clock(down_wptr_gray_i.read());
+  up_rptr_sync_.clock(up_rptr_gray_i.read());
+
+  watch_grabber();
+  if (list_sync_.value() != list_seen_) take_list();
+  take_reference();
+  sequence();
+  // The PCI side asks for the image: read it out of its frame memory into the up FIFO.
+  if (image_sync_.value() != image_seen_) {
+    image_seen_ = image_sync_.value();
+    up_active_ = true;
+    up_memory_ = result_memory_;
+    up_next_ = up_received_ = up_in_flight_ = 0;
+    sel_o[up_memory_].write(kUploader);
+  }
+  uploader();
+  if (can_sleep()) {
+    wake_only_ = true;
+    demand_.set(false);
+    next_trigger(wake_);
+  }
+}
+
+void BoardMemorySide::watch_grabber() {
+  // A new field into memory m finds it free, or the frame will be dropped.
+  const bool writing = writing_buffer_i.read();
+  if (writing != writing_) {
+    writing_ = writing;
+    field_ok_[writing ? 1 : 0] = !memory_busy_[writing ? 1 : 0];
+  }
+  if (frame_ready_i.read()) {
+    const int m = current_buffer_i.read() ? 1 : 0;
+    grabbed_.push_back({m, field_ok_[m]});
+    // A complete frame is reserved until its image has gone up: the grabber's next field
+    // into this memory finds it busy and is dropped instead of overwriting it.
+    if (field_ok_[m]) {
+      memory_busy_[m] = true;
+      sel_o[m].write(kNoMaster);  // the grabber's writes into it now go to the switch's sink
+    }
+  }
+}
+
+void BoardMemorySide::take_list() {
+  // A corner list is complete (pixel domain): pair it with the field the grabber stored.
+  list_seen_ = list_sync_.value();
+  ListInfo info;
+  info.frame = static_cast<int>(list_frame_i.read());
+  info.bank = list_bank_i.read() ? 1 : 0;
+  info.count = list_count_i.read();
+  info.list_lost = list_lost_i.read();
+  // grabbed_ holds at most this field's entry: the grabber's frame_ready comes within
+  // a microsecond of the field's last pixel, before the list, and a field before the next.
+  if (!grabbed_.empty()) {
+    info.memory = grabbed_.front().memory;
+    info.grabbed = grabbed_.front().ok;
+    info.stored = info.grabbed;
+    info.drop = info.grabbed ? board::DropReason::none : board::DropReason::frame_memory_busy;
+    grabbed_.pop_front();
+  } else {
+    info.grabbed = false;
+    info.drop = board::DropReason::field_incomplete;
+  }
+  const std::uint32_t status = list_status_i.read();
+  if (status != 0) {  // the detector found the field broken: the first reason
+    info.grabbed = false;  // (a stored field's memory goes back to the grabber unmatched)
+    info.drop = board::DropReason::video_timing;
+    info.field_status = status;
+  } else if (info.list_lost && info.grabbed) {  // (a frame memory still in use is the first reason)
+    info.grabbed = false;
+    info.drop = board::DropReason::corner_list_full;
+  }
+  lists_.push_back(info);
+}
+
+void BoardMemorySide::take_reference() {
+  // The host's command: the reference (if any) is complete once its last word is written.
+  if (ref_sync_.value() != ref_seen_) {
+    ref_seen_ = ref_sync_.value();
+    ref_pending_ = true;
+    ref_pending_has_ref_ = ref_has_ref_i.read();
+  }
+  loader();
+  if (ref_pending_ && (!ref_pending_has_ref_ || ref_words_ == frame_words_)) {
+    ready_has_ref_.push_back(ref_pending_has_ref_);
+    ref_pending_ = false;
+    ref_words_ = 0;
+  }
+}
+
+void BoardMemorySide::sequence() {
+  switch (phase_) {
+    case Phase::Idle:
+      if (!lists_.empty() && !ready_has_ref_.empty()) start_frame();
+      break;
+    case Phase::Stream:
+      stream_corners();
+      break;
+    case Phase::Match:
+      if (match_sync_.value() != match_seen_) end_match();
+      break;
+  }
+}
+
+void BoardMemorySide::start_frame() {
+  cur_ = lists_.front();
+  lists_.pop_front();
+  const bool has_ref = ready_has_ref_.front();
+  ready_has_ref_.pop_front();
+  FrameMonitor& mon = shared_.log.frames[cur_.frame];
+  mon.has_reference = has_ref;
+  mon.dropped = !cur_.grabbed;
+  mon.drop_reason = board::drop_reason_text(
+      cur_.drop, cur_.drop == board::DropReason::video_timing ? describe_field_status(cur_.field_status) : "");
+  if (cur_.grabbed && has_ref && cur_.count > 0) {
+    // The prediction registers, as the host's DMA wrote them, to the address generator.
+    board::PredictionWords words{};
+    for (std::size_t i = 0; i < words.size(); ++i) words[i] = prediction_i[i].read();
+    const FixedHomography h = board::decode_prediction(words);
+    for (std::size_t i = 0; i < h.q.size(); ++i) ag_prediction_o[i].write(h.q[i]);
+    ag_predict_o.write(true);
+    sel_o[static_cast<std::size_t>(cur_.memory)].write(kAgCurrent);
+    sel_o[kReferenceMemory].write(kAgReference);
+    mon.release_us = now_us();
+    stream_index_ = 0;
+    phase_ = Phase::Stream;
+  } else {
+    if (!cur_.list_lost) release_list();
+    // A field that was stored but is dropped (its corner list was lost) sends no image
+    // up: its frame memory goes back to the grabber here.
+    if (cur_.stored && !cur_.grabbed) give_back(cur_.memory);
+    finish_frame(0);
+  }
+}
+
+void BoardMemorySide::stream_corners() {
+  if (corner_valid_ && ag_corner_ready_i.read()) ++stream_index_;  // a transfer at this edge
+  if (stream_index_ < cur_.count) {
+    const std::uint32_t e =
+        shared_.list_ram.read(static_cast<std::size_t>(cur_.bank) * static_cast<std::size_t>(params_.max_points) + stream_index_);
+    corner_valid_ = true;
+    ag_corner_addr_o.write(e & 0x7FFFFFFFu);
+    ag_corner_last_o.write(stream_index_ + 1 == cur_.count);
+  } else {
+    corner_valid_ = false;
+    release_list();
+    phase_ = Phase::Match;
+  }
+  ag_corner_valid_o.write(corner_valid_);
+}
+
+void BoardMemorySide::end_match() {
+  match_seen_ = match_sync_.value();
+  record_match(shared_.log.frames[cur_.frame]);
+  sel_o[kReferenceMemory].write(kLoader);
+  finish_frame(match_pairs_i.read());
+}
+
+void BoardMemorySide::record_match(FrameMonitor& mon) {
+  const FrameMonitorLog& log = shared_.log;
+  mon.first_start_us = log.first_start_us;
+  mon.last_result_us = log.last_result_us;
+  const double t_fc = log.fclk_period_us;
+  if (t_fc > 0) {
+    mon.fetch_cycles = static_cast<std::uint64_t>(std::llround((mon.first_start_us - mon.release_us) / t_fc));
+    mon.match_cycles = static_cast<std::uint64_t>(std::llround((mon.last_result_us - mon.first_start_us) / t_fc));
+    mon.array_cycles = static_cast<std::uint64_t>(std::llround((log.last_start_us - mon.first_start_us) / t_fc));
+  }
+  // The address generator's counters are cumulative: this frame's share.
+  mon.stall_cycles = ag_.stall_cycles() - ag_stall_seen_;
+  ag_stall_seen_ = ag_.stall_cycles();
+  // Every point's schedule has run by its result (the counts are cumulative).
+  if (matcher_.points_started() > points_seen_)
+    mon.array_schedule_cycles = static_cast<double>(matcher_.array_steps() - array_steps_seen_) /
+                                static_cast<double>(matcher_.points_started() - points_seen_);
+  array_steps_seen_ = matcher_.array_steps();
+  points_seen_ = matcher_.points_started();
+}
+
+bool BoardMemorySide::can_sleep() const {
+  // Nothing in flight and every crossing settled.
+  const bool settled = list_sync_.settled(list_toggle_i.read()) && match_sync_.settled(match_toggle_i.read()) &&
+                       ref_sync_.settled(ref_toggle_i.read()) && image_sync_.settled(image_toggle_i.read()) &&
+                       down_wptr_sync_.settled(down_wptr_gray_i.read()) && up_rptr_sync_.settled(up_rptr_gray_i.read());
+  const bool loader_idle = !ld_busy_ && !loader_can_issue();
+  const bool uploader_idle = !up_active_ || (!up_req_ && up_in_flight_ == 0 && !upload_can_issue());
+  const bool sequencer_idle =
+      phase_ == Phase::Match || (phase_ == Phase::Idle && (lists_.empty() || ready_has_ref_.empty()));
+  return settled && loader_idle && uploader_idle && sequencer_idle && !ref_pending_ && !frame_ready_i.read();
+}
+
+void BoardMemorySide::release_list() {
+  ++lists_released_;
+  list_released_gray_o.write(to_gray(lists_released_));
+}
+
+void BoardMemorySide::give_back(int memory) {
+  memory_busy_[memory] = false;
+  sel_o[static_cast<std::size_t>(memory)].write(memory == 0 ? kGrabber0 : kGrabber1);
+}
+
+void BoardMemorySide::finish_frame(std::uint32_t pairs) {
+  result_frame_o.write(static_cast<std::uint32_t>(cur_.frame));
+  result_memory_ = cur_.memory;
+  result_dropped_o.write(!cur_.grabbed);
+  result_pairs_o.write(pairs);
+  shared_.log.frames[cur_.frame].pairs = pairs;
+  results_toggle_o.write(!results_toggle_o.read());
+  phase_ = Phase::Idle;
+}
+
+void BoardMemorySide::loader() {
+  // PCI down FIFO -> reference SDRAM, write bursts of at most burst_words, aligned.
+  CdcFifo& fifo = shared_.down_fifo;
+  if (ld_busy_ && ld_mem.ack.read()) {  // one word transferred at this edge
+    fifo.pop();
+    ++ref_words_;
+    if (--ld_left_ == 0) ld_busy_ = false;
+    else ld_mem.wdata.write(fifo.front());
+  }
+  if (!ld_busy_ && loader_can_issue()) {
+    ld_busy_ = true;
+    ld_left_ = loader_burst();
+    ld_mem.addr.write(ref_words_);
+    ld_mem.burst.write(ld_left_);
+    ld_mem.wdata.write(fifo.front());
+  }
+  ld_mem.req.write(ld_busy_);
+  ld_mem.we.write(true);
+  down_rptr_gray_o.write(to_gray(fifo.rptr()));
+}
+
+std::uint32_t BoardMemorySide::loader_burst() const {
+  const std::uint32_t burst = static_cast<std::uint32_t>(params_.burst_words);
+  return std::min({burst, frame_words_ - std::min(ref_words_, frame_words_), burst - ref_words_ % burst});
+}
+
+bool BoardMemorySide::loader_can_issue() const {
+  const std::uint32_t len = loader_burst();
+  return len > 0 && shared_.down_fifo.available(from_gray(down_wptr_sync_.value())) >= len;
+}
+
+std::uint32_t BoardMemorySide::upload_burst() const {
+  const std::uint32_t burst = static_cast<std::uint32_t>(params_.burst_words);
+  return std::min({burst, frame_words_ - up_next_, burst - up_next_ % burst});
+}
+
+bool BoardMemorySide::upload_can_issue() const {
+  if (!up_active_ || up_next_ >= frame_words_) return false;
+  return shared_.up_fifo.room(from_gray(up_rptr_sync_.value())) >= upload_burst() + up_in_flight_;
+}
+
+void BoardMemorySide::uploader() {
+  // Frame SDRAM -> PCI up FIFO: read bursts, as far as the FIFO has room for them.
+  if (!up_active_) return;
+  CdcFifo& fifo = shared_.up_fifo;
+  if (up_mem.rvalid.read()) {
+    fifo.push(up_mem.rdata.read());
+    ++up_received_;
+    --up_in_flight_;
+  }
+  if (up_req_ && up_mem.ack.read()) {  // the request was taken at this edge
+    up_req_ = false;
+    const std::uint32_t len = up_mem.burst.read();
+    up_next_ += len;
+    up_in_flight_ += len;
+  }
+  if (!up_req_ && upload_can_issue()) {
+    up_mem.addr.write(up_next_);
+    up_mem.burst.write(upload_burst());
+    up_req_ = true;
+  }
+  up_mem.req.write(up_req_);
+  up_mem.we.write(false);
+  up_wptr_gray_o.write(to_gray(fifo.wptr()));
+  if (up_received_ == frame_words_ && up_in_flight_ == 0) {
+    up_active_ = false;
+    give_back(up_memory_);
+  }
+}
+
+}  // namespace uwme::rtl
