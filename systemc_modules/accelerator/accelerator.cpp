@@ -96,13 +96,25 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, const AcceleratorC
   const std::uint32_t initial_sel[kSlaves] = {kGrabber0, kGrabber1, kLoader};
   sel.init(kSlaves, [&](const char* n, std::size_t i) { return new sig<std::uint32_t>(n, initial_sel[i]); });
 
-  // Field select.
+  bind_field_select();
+  bind_corner_detector();
+  bind_frame_grabber();
+  bind_memories();
+  bind_address_generator();
+  bind_matcher();
+  bind_board();
+  bind_pci();
+}
+
+void Accelerator::bind_field_select() {
   field_select.vsync_i(vsync_i);
   field_select.field_i(field_i);
   field_select.active_i(active_i);
   field_select.vsync_o(vsync_sel);
   field_select.active_o(active_sel);
+}
 
+void Accelerator::bind_corner_detector() {
   // Corner detector (pixel domain).
   corner_detector.clk_i(pclk_i);
   corner_detector.pixel_i(pixel_i);
@@ -115,7 +127,9 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, const AcceleratorC
   corner_detector.corner_last_o(corner_last);
   corner_detector.field_done_o(field_done);
   corner_detector.corner_count_o(corner_count);
+}
 
+void Accelerator::bind_frame_grabber() {
   // Frame grabber (pixel -> memory domain), its two memory ports on the switch.
   frame_grabber.pclk_i(pclk_i);
   frame_grabber.pixel_i(pixel_i);
@@ -135,7 +149,9 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, const AcceleratorC
   frame_grabber.previous_valid_o(previous_valid);
   frame_grabber.writing_buffer_o(writing_buffer);
   frame_grabber.ready_field_o(ready_field);
+}
 
+void Accelerator::bind_memories() {
   // The three SDRAMs behind the switch.
   Sdram* memories[kSlaves] = {&frame_memory0, &frame_memory1, &reference_memory};
   for (int s = 0; s < static_cast<int>(kSlaves); ++s) {
@@ -145,7 +161,9 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, const AcceleratorC
   memory_switch.masters_side.bind(m_bus);
   memory_switch.slaves_side.bind(s_bus);
   memory_switch.sel_i(sel);
+}
 
+void Accelerator::bind_address_generator() {
   // Address generator: corner port from the board, SDRAM masters on the switch, matcher port.
   AddressGenerator& ag = address_generator;
   ag.clk_mem_i(mclk_i);
@@ -170,7 +188,9 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, const AcceleratorC
   ag.search_cy_o(search_cy);
   ag.ready_i(match_ready);
   ag.frame_done_o(frame_done);
+}
 
+void Accelerator::bind_matcher() {
   // Matcher (fc domain).
   matcher.clk_i(fclk_i);
   matcher.rst_i(matcher_rst);
@@ -196,8 +216,9 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, const AcceleratorC
   matcher.result_score_o(result_score);
   matcher.result_found_o(result_found);
   matcher.result_kept_o(result_kept);
+}
 
-  // Board controller.
+void Accelerator::bind_board() {
   board.pclk_i(pclk_i);
   board.vsync_i(vsync_sel);
   board.active_i(active_sel);
@@ -249,7 +270,9 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, const AcceleratorC
   board.done_dropped_o(done_dropped_o);
   board.done_pairs_o(done_pairs_o);
   board.set_latency_probe([this] { return static_cast<std::uint64_t>(corner_detector.latency_cycles()); });
+}
 
+void Accelerator::bind_pci() {
   // PCI DMA (PCI domain).
   pci.clk_i(pci_clk_i);
   pci.start_i(dma_start);

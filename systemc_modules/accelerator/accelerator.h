@@ -81,6 +81,16 @@ class Accelerator : public sc_core::sc_module {
   PciDma pci;
 
  private:
+  // The wiring, one block at a time (the blocks' ports in the order of fig. 6.1).
+  void bind_field_select();
+  void bind_corner_detector();
+  void bind_frame_grabber();
+  void bind_memories();
+  void bind_address_generator();
+  void bind_matcher();
+  void bind_board();
+  void bind_pci();
+
   AcceleratorConfig config_;
 
   template <class T>
