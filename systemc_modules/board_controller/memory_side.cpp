@@ -70,7 +70,7 @@ void BoardMemorySide::watch_grabber() {
   const bool writing = writing_buffer_i.read();
   if (writing != writing_) {
     writing_ = writing;
-    field_ok_[writing ? 1 : 0] = !memory_busy_[writing ? 1 : 0];
+    field_ok_[writing ? 1 : 0] = !memories_.held(writing ? 1 : 0);
   }
   if (frame_ready_i.read()) {
     const int m = current_buffer_i.read() ? 1 : 0;
@@ -78,7 +78,7 @@ void BoardMemorySide::watch_grabber() {
     // A complete frame is reserved until its image has gone up: the grabber's next field
     // into this memory finds it busy and is dropped instead of overwriting it.
     if (field_ok_[m]) {
-      memory_busy_[m] = true;
+      memories_.hold(m);
       sel_o[m].write(kNoMaster);  // the grabber's writes into it now go to the switch's sink
     }
   }
@@ -92,27 +92,21 @@ void BoardMemorySide::take_list() {
   info.bank = list_bank_i.read() ? 1 : 0;
   info.count = list_count_i.read();
   info.list_lost = list_lost_i.read();
+  board::FieldFate fate;
   // grabbed_ holds at most this field's entry: the grabber's frame_ready comes within
   // a microsecond of the field's last pixel, before the list, and a field before the next.
-  if (!grabbed_.empty()) {
+  fate.completed = !grabbed_.empty();
+  if (fate.completed) {
     info.memory = grabbed_.front().memory;
-    info.grabbed = grabbed_.front().ok;
-    info.stored = info.grabbed;
-    info.drop = info.grabbed ? board::DropReason::none : board::DropReason::frame_memory_busy;
+    fate.memory_free = grabbed_.front().ok;
+    info.stored = fate.memory_free;  // reserved for it until its image is up, or it is dropped
     grabbed_.pop_front();
-  } else {
-    info.grabbed = false;
-    info.drop = board::DropReason::field_incomplete;
   }
-  const std::uint32_t status = list_status_i.read();
-  if (status != 0) {  // the detector found the field broken: the first reason
-    info.grabbed = false;  // (a stored field's memory goes back to the grabber unmatched)
-    info.drop = board::DropReason::video_timing;
-    info.field_status = status;
-  } else if (info.list_lost && info.grabbed) {  // (a frame memory still in use is the first reason)
-    info.grabbed = false;
-    info.drop = board::DropReason::corner_list_full;
-  }
+  info.field_status = list_status_i.read();
+  fate.timing_broken = info.field_status != 0;
+  fate.list_bank_free = !info.list_lost;
+  info.drop = board::drop_reason(fate);
+  info.grabbed = info.drop == board::DropReason::none;
   lists_.push_back(info);
 }
 
@@ -238,7 +232,7 @@ void BoardMemorySide::release_list() {
 }
 
 void BoardMemorySide::give_back(int memory) {
-  memory_busy_[memory] = false;
+  memories_.release(memory);
   sel_o[static_cast<std::size_t>(memory)].write(memory == 0 ? kGrabber0 : kGrabber1);
 }
 

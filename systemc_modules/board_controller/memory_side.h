@@ -92,7 +92,7 @@ class BoardMemorySide : public sc_core::sc_module {
     int frame = 0;
     int bank = 0;
     std::uint32_t count = 0;
-    bool grabbed = false;       // the grabber completed a field into a free memory
+    bool grabbed = false;       // not dropped: stored in a free memory, its list kept, timing sound
     int memory = 0;
     board::DropReason drop = board::DropReason::none;
     std::uint32_t field_status = 0;  // with DropReason::video_timing: the detector's status word
@@ -142,8 +142,8 @@ class BoardMemorySide : public sc_core::sc_module {
   bool list_seen_ = false, match_seen_ = false, ref_seen_ = false, image_seen_ = false;
   std::deque<ListInfo> lists_;
   std::deque<Grabbed> grabbed_;           // fields the grabber completed, oldest first
-  bool memory_busy_[2] = {false, false};  // matched or uploaded: not the grabber's
-  bool field_ok_[2] = {true, true};       // the field being written into memory m found it free
+  board::FrameMemoryReservations memories_;  // matched or uploaded: not the grabber's
+  bool field_ok_[board::kFrameMemories] = {true, true};  // the field being written into memory m found it free
   bool writing_ = false;
   std::uint32_t ref_words_ = 0;           // reference words written to SDRAM for the pending command
   bool ref_pending_ = false;              // ref_toggle seen, waiting for the last words

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "systemc_modules/board_protocol/board_protocol.h"
 #include "systemc_modules/corner_detector/corner_detector.h"
 
 namespace uwme::rtl {
@@ -50,7 +51,7 @@ void BoardPixelSide::on_pixel() {
   const std::uint32_t in_use = lists_written_ - from_gray(released_sync_.value());
   if ((valid || done) && !list_open_) {
     list_open_ = true;
-    list_lost_ = in_use >= 2;
+    list_lost_ = in_use >= static_cast<std::uint32_t>(board::kCornerListBanks);
   }
   if (valid && !list_lost_) store_entry();
   if (done) close_list();

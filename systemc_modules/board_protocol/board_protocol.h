@@ -92,6 +92,36 @@ enum class DropReason {
   video_timing,       // the corner detector found the field broken (detail: what and where)
 };
 
+// ---- Reservations: what the board holds for a frame, and which reason a drop gets ------
+// Two frame memories (frame k's field goes into the one the grabber alternates to) and a
+// corner-list RAM of two banks. A frame holds its frame memory from its complete field
+// until its image has gone up over PCI, and its bank from its list's read-out until the
+// list has been streamed to the address generator; a field that finds its memory held,
+// or a list that finds both banks held, is dropped, not queued (the camera does not wait).
+constexpr int kFrameMemories = 2;
+constexpr int kCornerListBanks = 2;
+
+class FrameMemoryReservations {
+ public:
+  bool held(int memory) const { return held_[memory]; }
+  void hold(int memory) { held_[memory] = true; }
+  void release(int memory) { held_[memory] = false; }
+
+ private:
+  bool held_[kFrameMemories] = {false, false};
+};
+
+// What happened to one field on its way in, in the order the board learns it.
+struct FieldFate {
+  bool timing_broken = false;  // the corner detector found its video timing broken
+  bool completed = true;       // the grabber completed the field (into some memory)
+  bool memory_free = true;     // ... and found that memory free
+  bool list_bank_free = true;  // its corner list found a free bank
+};
+// The one reason a dropped field is reported with (none: not dropped). The first fault
+// wins: broken timing, then an incomplete field, then a busy memory, then a full list RAM.
+DropReason drop_reason(const FieldFate& fate);
+
 // The reason's words as the status reports them (frames.csv, report.json): no comma.
 // `detail` is the video-timing fault, e.g. "short line at row 144" (describe_field_status
 // in corner_detector.h); the other reasons take none. none is "".

@@ -57,3 +57,34 @@ TEST(BoardProtocol, DropReasonTexts) {
 
 }  // namespace
 }  // namespace uwme::board
+
+namespace {
+
+// Which reason a dropped field gets when several faults meet: the first the board
+// learns of (broken timing, an incomplete field, a busy memory, a full list RAM).
+TEST(BoardProtocol, DropReasonPrecedence) {
+  using uwme::board::DropReason;
+  using uwme::board::FieldFate;
+  EXPECT_EQ(uwme::board::drop_reason(FieldFate{}), DropReason::none);
+  FieldFate all{true, false, false, false};
+  EXPECT_EQ(uwme::board::drop_reason(all), DropReason::video_timing);
+  all.timing_broken = false;
+  EXPECT_EQ(uwme::board::drop_reason(all), DropReason::field_incomplete);
+  all.completed = true;
+  EXPECT_EQ(uwme::board::drop_reason(all), DropReason::frame_memory_busy);
+  all.memory_free = true;
+  EXPECT_EQ(uwme::board::drop_reason(all), DropReason::corner_list_full);
+}
+
+TEST(BoardProtocol, FrameMemoryReservations) {
+  uwme::board::FrameMemoryReservations r;
+  EXPECT_FALSE(r.held(0));
+  EXPECT_FALSE(r.held(1));
+  r.hold(1);
+  EXPECT_FALSE(r.held(0));
+  EXPECT_TRUE(r.held(1));
+  r.release(1);
+  EXPECT_FALSE(r.held(1));
+}
+
+}  // namespace
