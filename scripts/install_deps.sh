@@ -24,6 +24,9 @@ UWME_DEBIAN_PACKAGES=(
   dpkg-dev xz-utils
   # tables of scripts/quality.sh and scripts/bench.sh, plots of `uwme-sim sweep`
   python3 python3-matplotlib
+  # docs/images/architecture.svg from docs/architecture.dot (scripts/render_architecture.sh,
+  # the architecture tests): dot and gvpr, and the font whose metrics the layout uses
+  graphviz fonts-dejavu-core
 )
 
 name="install_deps.sh"
