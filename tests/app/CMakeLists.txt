@@ -92,6 +92,13 @@ add_test(NAME no_outside_citations
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/no_outside_citations.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(no_outside_citations PROPERTIES TIMEOUT 60 LABELS unit)
 
+# docs/images/architecture.svg is what Graphviz makes of docs/architecture.dot now (a .dot
+# edited without rendering it again fails). Needs no build. The .dot against the model:
+# test_architecture_rtl and test_architecture_tlm (tests/systemc/architecture).
+add_test(NAME test_architecture_svg
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/render_architecture.sh --check)
+set_tests_properties(test_architecture_svg PROPERTIES TIMEOUT 60 LABELS unit)
+
 # docs/schedule.md's example rows and the figures of docs/schedule.md, timing.md and tlm.md
 # that come from runs, checked against TLM and RTL runs of the shipped sequence.
 add_test(NAME docs_figures
