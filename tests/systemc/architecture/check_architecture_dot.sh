@@ -9,8 +9,9 @@
 #     VIEW_in), that no node names (a name counts as drawn when something inside it is
 #     named);
 #   - stale: a name in the .dot that is no object of the model (or a VIEW_in that is no
-#     module), a file named in a label (an "RTL ..." line for rtl, "TLM ..." for tlm,
-#     others for rtl) that does not exist, under SOURCE_DIR or SOURCE_DIR/systemc_modules.
+#     module), a file named in a node's or cluster's label (an "RTL ..." line for rtl,
+#     "TLM ..." for tlm, others for rtl) that does not exist, under SOURCE_DIR or
+#     SOURCE_DIR/systemc_modules.
 # One line per problem, then a count; exit 1 if any.
 #
 # Usage: check_architecture_dot.sh BOARD_HIERARCHY VIEW(rtl|tlm) SOURCE_DIR
@@ -34,10 +35,19 @@ SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=DISABLE "$prog" "$view" >"$work/model" 2>"$wor
   || { cat "$work/model.err" >&2; die "$prog $view failed (above)"; }
 grep -q '^board ' "$work/model" || die "$prog $view printed no 'board <name>' line"
 
-# One line per node and per top-level cluster: KIND<TAB>ID<TAB>names<TAB>in-names<TAB>label.
+# One line per node and per cluster: KIND<TAB>ID<TAB>names<TAB>in-names<TAB>label. The
+# attributes of top-level clusters only (nested subgraphs inherit them); the labels of all.
 gvpr -a "$view" '
-BEG_G { graph_t s; for (s = fstsubg($G); s; s = nxtsubg(s))
-          printf("cluster\t%s\t%s\t%s\t%s\n", s.name, aget(s, ARGV[0]), aget(s, ARGV[0] + "_in"), aget(s, "label")); }
+BEG_G {
+  graph_t s, c, stack[int]; int n = 0, top[int];
+  for (s = fstsubg($G); s; s = nxtsubg(s)) { top[n] = 1; stack[n++] = s; }
+  while (n > 0) {
+    s = stack[--n];
+    if (top[n]) printf("cluster\t%s\t%s\t%s\t%s\n", s.name, aget(s, ARGV[0]), aget(s, ARGV[0] + "_in"), aget(s, "label"));
+    else if (match(s.name, "cluster") == 0) printf("cluster\t%s\t\t\t%s\n", s.name, aget(s, "label"));
+    for (c = fstsubg(s); c; c = nxtsubg(c)) { top[n] = 0; stack[n++] = c; }
+  }
+}
 N { printf("node\t%s\t%s\t%s\t%s\n", $.name, aget($, ARGV[0]), aget($, ARGV[0] + "_in"), aget($, "label")); }
 ' "$dot_file" >"$work/dot" 2>"$work/dot.err" || { cat "$work/dot.err" >&2; die "gvpr could not read docs/architecture.dot (above)"; }
 
