@@ -72,13 +72,17 @@ awk -F '\t' -v view="$view" '
     }
   }
   END {
-    for (r = 1; r <= nrefs; r++) {
+    for (r = 1; r <= nrefs; r++) {  # one line per stale name, with the nodes that name it
       split(refs[r], x, SUBSEP)
-      if (!(x[2] in kind))
-        printf("stale: %s: %s=\"%s\": the %s model has no such module, process or socket\n", x[1], x[3], x[2], toupper(view))
-      else if (x[3] ~ /_in$/ && kind[x[2]] != "sc_module")
-        printf("stale: %s: %s=\"%s\" is a %s, not a module\n", x[1], x[3], x[2], kind[x[2]])
+      key = x[3] "=\"" x[2] "\""
+      if (!(x[2] in kind)) why = "the " toupper(view) " model has no such module, process or socket"
+      else if (x[3] ~ /_in$/ && kind[x[2]] != "sc_module") why = "a " kind[x[2]] ", not a module"
+      else continue
+      if (!(key in stale)) { stale_order[++nstale] = key; stale[key] = why; where_of[key] = x[1] }
+      else where_of[key] = where_of[key] ", " x[1]
     }
+    for (i = 1; i <= nstale; i++)
+      printf("stale: %s (%s): %s\n", stale_order[i], where_of[stale_order[i]], stale[stale_order[i]])
     for (i = 1; i <= count; i++) {
       o = order[i]; p = parent(o); why = ""
       if (p == "" && kind[o] == "sc_module") why = "a module of the testbench"
