@@ -37,6 +37,7 @@ grep -q '^board ' "$work/model" || die "$prog $view printed no 'board <name>' li
 
 # One line per node and per cluster: KIND<TAB>ID<TAB>names<TAB>in-names<TAB>label. The
 # attributes of top-level clusters only (nested subgraphs inherit them); the labels of all.
+# shellcheck disable=SC2016  # a gvpr program: its $ are gvpr's
 gvpr -a "$view" '
 BEG_G {
   graph_t s, c, stack[int]; int n = 0, top[int];
