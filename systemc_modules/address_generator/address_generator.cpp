@@ -115,89 +115,11 @@ void AddressGenerator::on_mem_clock() {
 
   // Corner input FIFO.
   if (corner_ready_ && corner_valid_i.read()) corners_.emplace_back(corner_addr_i.read(), corner_last_i.read());
-
-  // SDRAM request transfer at this edge.
-  if (req_) {
-    const bool ack = req_ref_ ? ref_mem.ack.read() : cur_mem.ack.read();
-    if (ack) {
-      (req_ref_ ? outstanding_ref_ : outstanding_cur_) += bursts_.front().len;
-      bursts_.pop_front();
-      req_ = false;
-      ++requests_;
-    } else {
-      ++sdram_wait_;
-    }
-  }
+  take_request();
   // Read data into the crossing FIFO (room was reserved when the burst was issued).
-  auto take = [&](std::deque<Pending>& pend, std::uint32_t& outstanding, std::uint32_t data) {
-    if (pend.empty() || outstanding == 0) {
-      SC_REPORT_ERROR(kMsg, "unexpected read data");
-      return;
-    }
-    const Pending d = pend.front();
-    pend.pop_front();
-    --outstanding;
-    ++words_read_;
-    Entry& e = fifo_[wptr_ % depth];
-    e = Entry{};
-    e.sel = d.sel;
-    e.data = data;
-    e.lo = d.lo;
-    e.hi = d.hi;
-    e.addr = d.addr;
-    ++wptr_;
-  };
-  if (cur_mem.rvalid.read()) take(pend_cur_, outstanding_cur_, cur_mem.rdata.read());
-  if (ref_mem.rvalid.read()) take(pend_ref_, outstanding_ref_, ref_mem.rdata.read());
-
-  // Point sequencer.
-  bool blocked = false;
-  if (state_ == FetchState::Idle && !corners_.empty()) {
-    point_addr_ = corners_.front().first;
-    point_last_ = corners_.front().second;
-    corners_.pop_front();
-    state_ = FetchState::Project;
-    countdown_ = params_.project_latency;
-  }
-  if (state_ == FetchState::Project && --countdown_ <= 0) {
-    plan_point();
-    state_ = FetchState::Fetch;
-  }
-  if (state_ == FetchState::Fetch) {
-    if (!req_ && !bursts_.empty()) {
-      const Burst& b = bursts_.front();
-      // Switch memories only when the other one's data are all in (one FIFO write per clock).
-      const bool other_busy = b.ref ? outstanding_cur_ > 0 : outstanding_ref_ > 0;
-      const std::uint32_t need = fifo_used_mem() + outstanding_cur_ + outstanding_ref_ + b.len + 1;
-      if (!other_busy && need <= depth) {
-        req_ = true;
-        req_ref_ = b.ref;
-        sc_core::sc_out<std::uint32_t>& addr = b.ref ? ref_mem.addr : cur_mem.addr;
-        sc_core::sc_out<std::uint32_t>& burst = b.ref ? ref_mem.burst : cur_mem.burst;
-        addr.write(b.word);
-        burst.write(b.len);
-      } else if (!other_busy) {
-        blocked = outstanding_cur_ + outstanding_ref_ == 0;
-      }
-    }
-    if (!req_ && bursts_.empty() && outstanding_cur_ + outstanding_ref_ == 0) state_ = FetchState::Command;
-  }
-  if (state_ == FetchState::Command) {
-    if (fifo_used_mem() + 1 <= depth) {
-      Entry& e = fifo_[wptr_ % depth];
-      e = Entry{};
-      e.command = true;
-      e.cx = static_cast<std::uint16_t>(cx_);
-      e.cy = static_cast<std::uint16_t>(cy_);
-      e.sx = static_cast<std::uint16_t>(sx_);
-      e.sy = static_cast<std::uint16_t>(sy_);
-      e.last = point_last_;
-      ++wptr_;
-      state_ = FetchState::Idle;
-    } else {
-      blocked = true;
-    }
-  }
+  if (cur_mem.rvalid.read()) take_word(pend_cur_, outstanding_cur_, cur_mem.rdata.read());
+  if (ref_mem.rvalid.read()) take_word(pend_ref_, outstanding_ref_, ref_mem.rdata.read());
+  const bool blocked = sequence_point();
   if (fifo_used_mem() > depth) SC_REPORT_ERROR(kMsg, "crossing FIFO overflow");
   const bool busy = state_ == FetchState::Project || req_ || outstanding_cur_ + outstanding_ref_ > 0;
   if (busy) ++fetch_cycles_;
@@ -218,6 +140,94 @@ void AddressGenerator::on_mem_clock() {
     mem_demand_.set(false);
     next_trigger(wake_fetch_);
   }
+}
+
+void AddressGenerator::take_request() {
+  // SDRAM request transfer at this edge.
+  if (!req_) return;
+  const bool ack = req_ref_ ? ref_mem.ack.read() : cur_mem.ack.read();
+  if (ack) {
+    (req_ref_ ? outstanding_ref_ : outstanding_cur_) += bursts_.front().len;
+    bursts_.pop_front();
+    req_ = false;
+    ++requests_;
+  } else {
+    ++sdram_wait_;
+  }
+}
+
+void AddressGenerator::take_word(std::deque<Pending>& pend, std::uint32_t& outstanding, std::uint32_t data) {
+  if (pend.empty() || outstanding == 0) {
+    SC_REPORT_ERROR(kMsg, "unexpected read data");
+    return;
+  }
+  const Pending d = pend.front();
+  pend.pop_front();
+  --outstanding;
+  ++words_read_;
+  Entry& e = fifo_[wptr_ % static_cast<std::uint32_t>(params_.cdc_depth)];
+  e = Entry{};
+  e.sel = d.sel;
+  e.data = data;
+  e.lo = d.lo;
+  e.hi = d.hi;
+  e.addr = d.addr;
+  ++wptr_;
+}
+
+bool AddressGenerator::sequence_point() {
+  // Point sequencer: next corner -> projection -> window bursts -> start command.
+  bool blocked = false;
+  if (state_ == FetchState::Idle && !corners_.empty()) {
+    point_addr_ = corners_.front().first;
+    point_last_ = corners_.front().second;
+    corners_.pop_front();
+    state_ = FetchState::Project;
+    countdown_ = params_.project_latency;
+  }
+  if (state_ == FetchState::Project && --countdown_ <= 0) {
+    plan_point();
+    state_ = FetchState::Fetch;
+  }
+  if (state_ == FetchState::Fetch) {
+    if (!req_ && !bursts_.empty()) blocked = issue_burst();
+    if (!req_ && bursts_.empty() && outstanding_cur_ + outstanding_ref_ == 0) state_ = FetchState::Command;
+  }
+  if (state_ == FetchState::Command) {
+    if (fifo_used_mem() + 1 <= static_cast<std::uint32_t>(params_.cdc_depth)) {
+      Entry& e = fifo_[wptr_ % static_cast<std::uint32_t>(params_.cdc_depth)];
+      e = Entry{};
+      e.command = true;
+      e.cx = static_cast<std::uint16_t>(cx_);
+      e.cy = static_cast<std::uint16_t>(cy_);
+      e.sx = static_cast<std::uint16_t>(sx_);
+      e.sy = static_cast<std::uint16_t>(sy_);
+      e.last = point_last_;
+      ++wptr_;
+      state_ = FetchState::Idle;
+    } else {
+      blocked = true;
+    }
+  }
+  return blocked;
+}
+
+bool AddressGenerator::issue_burst() {
+  // Returns whether the fetch is blocked (waiting only for FIFO room).
+  const Burst& b = bursts_.front();
+  // Switch memories only when the other one's data are all in (one FIFO write per clock).
+  const bool other_busy = b.ref ? outstanding_cur_ > 0 : outstanding_ref_ > 0;
+  const std::uint32_t need = fifo_used_mem() + outstanding_cur_ + outstanding_ref_ + b.len + 1;
+  if (!other_busy && need <= static_cast<std::uint32_t>(params_.cdc_depth)) {
+    req_ = true;
+    req_ref_ = b.ref;
+    sc_core::sc_out<std::uint32_t>& addr = b.ref ? ref_mem.addr : cur_mem.addr;
+    sc_core::sc_out<std::uint32_t>& burst = b.ref ? ref_mem.burst : cur_mem.burst;
+    addr.write(b.word);
+    burst.write(b.len);
+    return false;
+  }
+  return !other_busy && outstanding_cur_ + outstanding_ref_ == 0;
 }
 
 void AddressGenerator::on_fc_clock() {

@@ -159,6 +159,10 @@ class AddressGenerator : public sc_core::sc_module {
   void on_mem_clock();
   void on_fc_clock();
   void plan_point();             // split into bursts and word descriptors
+  void take_request();           // the SDRAM took the request at this edge (or made it wait)
+  void take_word(std::deque<Pending>& pend, std::uint32_t& outstanding, std::uint32_t data);
+  bool sequence_point();         // the point sequencer; true: blocked on FIFO room
+  bool issue_burst();
   void add_window(bool ref, std::uint32_t base, int x0, int y0, int side);
   std::uint32_t fifo_used_mem() const { return wptr_ - rptr_sync_[1]; }
 
