@@ -285,188 +285,257 @@ void rate_repeatability(const std::vector<cv::Point>& prev, const std::vector<cv
 }
 
 // ---------------------------------------------------------------------------------
-// One sequence, every experiment, frame pair by frame pair (k−1 reference, k current).
+// The experiments, one function each, on one frame pair (k−1 reference, k current).
 
+// What every experiment reads from the configuration, once per sequence.
+struct Setup {
+  AcceleratorParams ap;
+  host::TextureParams host_texture;
+  double tol = 0, min_score = 0, ransac_px = 0;
+  int n = 0, q = 0;      // correlation and search windows
+  int p = 0, reach = 0;  // search half-width; how far a match can be from the centre
+  int margin = 0;        // the detector's margin
+  cv::Size size;
+};
+
+Setup setup_of(const Config& cfg, cv::Size size) {
+  Setup u;
+  u.ap = accelerator_params(cfg);
+  u.host_texture = host_params(cfg).texture;
+  u.tol = cfg.get_double("quality.tolerance_px");
+  u.min_score = cfg.get_double("match.min_score");
+  u.ransac_px = cfg.get_double("host.ransac_threshold");
+  u.n = u.ap.match.corr_window, u.q = u.ap.match.search_window;
+  u.p = search_half(u.ap.match), u.reach = u.p - corr_half(u.ap.match);
+  u.margin = effective_corner_margin(u.ap.corner);
+  u.size = size;
+  return u;
+}
+
+// What one frame shows every experiment: its corners by both detectors and its 20
+// texture energy maps (fig. 4.14's operators).
+struct FrameFeatures {
+  std::vector<cv::Point> tk, hs;  // Tomasi–Kanade (the hardware's), Harris–Stephens
+  std::vector<cv::Mat> energy;    // [operator]
+};
+
+FrameFeatures features_of(const cv::Mat& img, const Setup& u) {
+  FrameFeatures f;
+  for (const Corner& c : detect_corners(img, u.ap.corner)) f.tk.emplace_back(c.x, c.y);
+  for (const HarrisCorner& c : detect_harris(img, u.ap.corner.n_points, u.margin)) f.hs.emplace_back(c.x, c.y);
+  f.energy.resize(kOperators);
+  for (int i = 0; i < kOperators; ++i)
+    f.energy[static_cast<std::size_t>(i)] = host::texture_energy(img, operator_of(i), u.host_texture.energy_window);
+  return f;
+}
+
+// One frame pair: frame k (current, Ic) against frame k−1 (reference, Ir).
+struct FramePair {
+  const Sequence& s;
+  std::size_t k;
+  const cv::Mat& mc;        // matching images (prefiltered when the accelerator is)
+  const cv::Mat& mr;
+  const FrameFeatures& fc;  // current
+  const FrameFeatures& fr;  // reference
+  host::Homography truth;   // current -> reference
+};
+
+// Fig. 4.8: every criterion (eq. 4.11–4.18, and the PPE's fixed-point MNCC) on the
+// Tomasi–Kanade points. Returns the MNCC pairs (eq. 4.18) the accelerator would send
+// (score ≥ match.min_score), which experiments 3 and 4 start from.
+std::vector<EvalPair> compare_criteria(const Setup& u, const FramePair& f,
+                                       std::array<CriterionStats, kCriteria.size() + 1>& stats) {
+  for (auto& c : stats) ++c.frame_pairs;
+  std::vector<EvalPair> pairs;
+  for (const cv::Point& c : f.fc.tk) {
+    const cv::Point centre = clamp_search_centre(c, u.p, u.size.width, u.size.height);
+    const Eigen::Vector2d t = host::project(f.truth, Eigen::Vector2d(c.x, c.y));
+    const bool reachable =
+        std::abs(t.x() - centre.x) <= u.reach + u.tol && std::abs(t.y() - centre.y) <= u.reach + u.tol;
+    for (std::size_t i = 0; i <= kCriteria.size(); ++i) {
+      CriterionStats& st = stats[i];
+      ++st.points;
+      st.reachable += reachable;
+      cv::Point r;
+      bool found = false;
+      double value = 0;
+      if (static_cast<int>(i) == kPpe) {
+        const MatchResult m = match_point(f.mc, f.mr, c, centre, u.ap.match);
+        found = m.found, r = {m.rx, m.ry};
+      } else {
+        const CriterionMatch m = criterion_search(kCriteria[i], f.mc, c, f.mr, centre, u.n, u.q);
+        found = m.found, r = {m.rx, m.ry}, value = m.value;
+      }
+      if (!found) continue;
+      const double e = error_px(f.truth, c, r);
+      st.right += e <= u.tol;
+      if (i < kCriteria.size() && kCriteria[i] == Criterion::MNCC && value >= u.min_score) {
+        EvalPair ep;
+        ep.c = c, ep.r = r, ep.mncc = value, ep.error = e, ep.right = e <= u.tol;
+        const cv::Mat& obj = f.s.objects[f.k];
+        ep.on_object = !obj.empty() && obj.at<std::uint8_t>(c.y, c.x) != 0;
+        pairs.push_back(ep);
+      }
+    }
+  }
+  return pairs;
+}
+
+// pairs.csv's rows of one frame pair.
+void append_pairs_csv(const FramePair& f, const std::vector<EvalPair>& pairs, std::string& csv) {
+  const int kc = static_cast<int>(f.k), kr = kc - 1;
+  for (const auto& ep : pairs)
+    csv += fmt::format("{},{},{},{},{},{},{},{:.6f},{:.3f},{:d},{:d}\n", f.s.name, kc, kr, ep.c.x, ep.c.y, ep.r.x,
+                       ep.r.y, ep.mncc, ep.error, ep.right, ep.on_object);
+}
+
+// Fig. 4.7: modified Tomasi–Kanade vs Harris–Stephens, repeatability and right MNCC
+// matches of each detector's points.
+void compare_detectors(const Setup& u, const FramePair& f, std::array<DetectorStats, 2>& stats) {
+  const host::Homography prev_to_cur = f.truth.inverse();
+  const std::array<const std::vector<cv::Point>*, 2> now = {&f.fc.tk, &f.fc.hs}, before = {&f.fr.tk, &f.fr.hs};
+  for (std::size_t d = 0; d < 2; ++d) {
+    DetectorStats& st = stats[d];
+    ++st.frame_pairs;
+    st.corners += static_cast<long long>(now[d]->size());
+    rate_repeatability(*before[d], *now[d], prev_to_cur, u.margin, u.size, u.tol, st);
+    for (const cv::Point& c : *now[d]) {
+      const cv::Point centre = clamp_search_centre(c, u.p, u.size.width, u.size.height);
+      const CriterionMatch m = criterion_search(Criterion::MNCC, f.mc, c, f.mr, centre, u.n, u.q);
+      if (!m.found) continue;
+      ++st.matched;
+      st.right += error_px(f.truth, c, {m.rx, m.ry}) <= u.tol;
+    }
+  }
+}
+
+std::vector<host::TexturePair> texture_pairs_of(const std::vector<EvalPair>& pairs) {
+  std::vector<host::TexturePair> tp;
+  for (const auto& ep : pairs) tp.push_back({ep.c, ep.r});
+  return tp;
+}
+
+// Fig. 4.14 and table 4.2: each of the 20 operators alone, at every neighbourhood m and
+// subsampling s, with the oracle threshold of 4.4.1.
+void rate_texture_operators(const Setup& u, const FramePair& f, const std::vector<EvalPair>& pairs,
+                            std::vector<TextureStats>& stats) {
+  const std::vector<host::TexturePair> tp = texture_pairs_of(pairs);
+  if (tp.empty()) return;
+  for (int op = 0; op < kOperators; ++op) {
+    const host::TextureEnergies ec{f.fc.energy[static_cast<std::size_t>(op)], {}};
+    const host::TextureEnergies er{f.fr.energy[static_cast<std::size_t>(op)], {}};
+    for (std::size_t mi = 0; mi < kNeighbourhoods.size(); ++mi)
+      for (std::size_t si = 0; si < kSubsamples.size(); ++si) {
+        host::TextureParams params = u.host_texture;
+        params.op = operator_of(op), params.op2.reset(), params.combine = host::Combine::None;
+        params.neighbourhood = kNeighbourhoods[mi], params.subsample = kSubsamples[si];
+        const host::TextureDecision dec = host::texture_reject(ec, er, tp, params);
+        rate_texture(dec.similarity, dec.kept, pairs, stats[texture_index(op, mi, si)]);
+      }
+  }
+}
+
+// Table 4.3: table 4.3's six operators in pairs at m = 25, s = 2: diagonal single, below
+// it the sum, above it the minimum.
+void rate_operator_pairs(const Setup& u, const FramePair& f, const std::vector<EvalPair>& pairs,
+                         std::vector<TextureStats>& stats) {
+  const std::vector<host::TexturePair> tp = texture_pairs_of(pairs);
+  if (tp.empty()) return;
+  const auto& six = table43_operators();
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) {
+      const int combo = i == j ? 0 : i > j ? 1 : 2;
+      const auto op1 = static_cast<std::size_t>(six[static_cast<std::size_t>(i)]);
+      const auto op2 = static_cast<std::size_t>(six[static_cast<std::size_t>(j)]);
+      host::TextureParams params = u.host_texture;
+      params.op = operator_of(static_cast<int>(op1));
+      params.neighbourhood = kTable43M, params.subsample = kTable43S;
+      params.combine = combo == 0 ? host::Combine::None : combo == 1 ? host::Combine::Sum : host::Combine::Min;
+      if (combo != 0) params.op2 = operator_of(static_cast<int>(op2));
+      else params.op2.reset();
+      const host::TextureEnergies ec{f.fc.energy[op1], combo ? f.fc.energy[op2] : cv::Mat()};
+      const host::TextureEnergies er{f.fr.energy[op1], combo ? f.fr.energy[op2] : cv::Mat()};
+      const host::TextureDecision dec = host::texture_reject(ec, er, tp, params);
+      rate_texture(dec.similarity, dec.kept, pairs, stats[pair_index(i, j, combo)]);
+    }
+}
+
+// Thesis 4.4 / 4.4.2: texture rejection vs RANSAC vs LMedS on the same MNCC pairs
+// (kMethods' order), each followed by the homography: precision, recall, time, pose
+// error.
+void compare_outlier_rejection(const Setup& u, const FramePair& f, const std::vector<EvalPair>& pairs,
+                               std::array<RobustStats, kMethods.size()>& stats) {
+  const std::vector<host::TexturePair> tp = texture_pairs_of(pairs);
+  std::vector<host::PointPair> pp;
+  long long right = 0;
+  for (const auto& ep : pairs) {
+    pp.push_back({Eigen::Vector2d(ep.c.x, ep.c.y), Eigen::Vector2d(ep.r.x, ep.r.y)});
+    right += ep.right;
+  }
+  for (std::size_t m = 0; m < kMethods.size(); ++m) {
+    RobustStats& st = stats[m];
+    ++st.frame_pairs;
+    st.pairs += static_cast<long long>(pp.size());
+    st.right += right;
+    std::vector<bool> kept(pp.size(), true);
+    std::optional<host::Homography> h;
+    const auto start = Clock::now();
+    if (m == 0) {
+      h = host::estimate_homography_dlt(pp);
+    } else if (m == 1) {
+      // As the host does it: both images' energy maps, similarities, ε threshold, then
+      // the DLT on the kept pairs (eq. 4.5).
+      if (!tp.empty()) kept = host::texture_reject(f.s.frames[f.k], f.s.frames[f.k - 1], tp, u.host_texture).kept;
+      std::vector<host::PointPair> in;
+      for (std::size_t i = 0; i < pp.size(); ++i)
+        if (kept[i]) in.push_back(pp[i]);
+      h = host::estimate_homography_dlt(in);
+    } else {
+      h = host::estimate_homography_robust(pp, m == 2 ? host::RobustMethod::Ransac : host::RobustMethod::Lmeds,
+                                           u.ransac_px, &kept);
+    }
+    st.ms += std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    for (std::size_t i = 0; i < pp.size(); ++i) {
+      st.kept += kept[i];
+      st.kept_right += kept[i] && pairs[i].right;
+    }
+    if (h) {
+      ++st.estimated;
+      st.pose_error_sum += host::mean_corner_error(*h, f.truth, u.size);
+    } else {
+      ++st.failures;
+    }
+  }
+}
+
+// One sequence: every experiment on every frame pair, in the order above.
 SequenceResult evaluate(const Sequence& s, const Config& cfg, std::string& pairs_csv) {
   const auto t0 = Clock::now();
   SequenceResult res;
   res.name = s.name;
   res.frames = static_cast<int>(s.frames.size());
-  const AcceleratorParams ap = accelerator_params(cfg);
-  const host::TextureParams host_texture = host_params(cfg).texture;
-  const double tol = cfg.get_double("quality.tolerance_px");
-  const double min_score = cfg.get_double("match.min_score");
-  const double ransac_px = cfg.get_double("host.ransac_threshold");
-  const int n = ap.match.corr_window, q = ap.match.search_window;
-  const int p = search_half(ap.match), reach = p - corr_half(ap.match);
-  const int margin = effective_corner_margin(ap.corner);
-  const cv::Size size = s.frames.front().size();
-  const int energy_window = host_texture.energy_window;
+  const Setup u = setup_of(cfg, s.frames.front().size());
 
   // Matching images (the accelerator's prefilter when enabled; corners on raw pixels).
   std::vector<cv::Mat> match_img(s.frames.size());
   for (std::size_t k = 0; k < s.frames.size(); ++k)
-    match_img[k] = ap.prefilter ? gaussian_prefilter(s.frames[k]) : s.frames[k];
+    match_img[k] = u.ap.prefilter ? gaussian_prefilter(s.frames[k]) : s.frames[k];
 
-  std::vector<cv::Point> tk_prev, hs_prev;
-  std::vector<cv::Mat> energy_prev, energy_cur;
-  const auto energies_of = [&](const cv::Mat& img) {
-    std::vector<cv::Mat> e(kOperators);
-    for (int i = 0; i < kOperators; ++i) e[static_cast<std::size_t>(i)] = host::texture_energy(img, operator_of(i), energy_window);
-    return e;
-  };
-
+  FrameFeatures prev;
   for (std::size_t k = 0; k < s.frames.size(); ++k) {
     if (g_stop_signal.load() != 0) break;
-    const cv::Mat& cur = s.frames[k];
-    std::vector<cv::Point> tk, hs;
-    for (const Corner& c : detect_corners(cur, ap.corner)) tk.emplace_back(c.x, c.y);
-    for (const HarrisCorner& c : detect_harris(cur, ap.corner.n_points, margin)) hs.emplace_back(c.x, c.y);
-    energy_cur = energies_of(cur);
-    if (k == 0) {
-      tk_prev = std::move(tk), hs_prev = std::move(hs), energy_prev = std::move(energy_cur);
-      continue;
+    FrameFeatures cur = features_of(s.frames[k], u);
+    if (k > 0) {
+      const int kc = static_cast<int>(k);
+      const FramePair f{s, k, match_img[k], match_img[k - 1], cur, prev, truth_of(s, kc, kc - 1)};
+      const std::vector<EvalPair> pairs = compare_criteria(u, f, res.criteria);
+      append_pairs_csv(f, pairs, pairs_csv);
+      compare_detectors(u, f, res.detectors);
+      rate_texture_operators(u, f, pairs, res.texture);
+      rate_operator_pairs(u, f, pairs, res.pairs);
+      compare_outlier_rejection(u, f, pairs, res.robust);
     }
-    const int kc = static_cast<int>(k), kr = kc - 1;
-    const cv::Mat& mc = match_img[k];
-    const cv::Mat& mr = match_img[k - 1];
-    const host::Homography truth = truth_of(s, kc, kr);  // current -> reference
-
-    // --- Fig. 4.8: every criterion on the Tomasi–Kanade points -------------------
-    for (auto& c : res.criteria) ++c.frame_pairs;
-    std::vector<EvalPair> pairs;
-    for (const cv::Point& c : tk) {
-      const cv::Point centre = clamp_search_centre(c, p, size.width, size.height);
-      const Eigen::Vector2d t = host::project(truth, Eigen::Vector2d(c.x, c.y));
-      const bool reachable = std::abs(t.x() - centre.x) <= reach + tol && std::abs(t.y() - centre.y) <= reach + tol;
-      for (std::size_t i = 0; i <= kCriteria.size(); ++i) {
-        CriterionStats& st = res.criteria[i];
-        ++st.points;
-        st.reachable += reachable;
-        cv::Point r;
-        bool found = false;
-        double value = 0;
-        if (static_cast<int>(i) == kPpe) {
-          const MatchResult m = match_point(mc, mr, c, centre, ap.match);
-          found = m.found, r = {m.rx, m.ry};
-        } else {
-          const CriterionMatch m = criterion_search(kCriteria[i], mc, c, mr, centre, n, q);
-          found = m.found, r = {m.rx, m.ry}, value = m.value;
-        }
-        if (!found) continue;
-        const double e = error_px(truth, c, r);
-        st.right += e <= tol;
-        // Experiments 3 and 4 start from the MNCC pairs (eq. 4.18) the accelerator would
-        // send (score ≥ match.min_score).
-        if (i < kCriteria.size() && kCriteria[i] == Criterion::MNCC && value >= min_score) {
-          EvalPair ep;
-          ep.c = c, ep.r = r, ep.mncc = value, ep.error = e, ep.right = e <= tol;
-          const cv::Mat& obj = s.objects[k];
-          ep.on_object = !obj.empty() && obj.at<std::uint8_t>(c.y, c.x) != 0;
-          pairs.push_back(ep);
-        }
-      }
-    }
-    for (const auto& ep : pairs)
-      pairs_csv += fmt::format("{},{},{},{},{},{},{},{:.6f},{:.3f},{:d},{:d}\n", s.name, kc, kr, ep.c.x, ep.c.y, ep.r.x,
-                               ep.r.y, ep.mncc, ep.error, ep.right, ep.on_object);
-
-    // --- Fig. 4.7: the two detectors ----------------------------------------------
-    const host::Homography prev_to_cur = truth.inverse();
-    const std::array<const std::vector<cv::Point>*, 2> now = {&tk, &hs}, before = {&tk_prev, &hs_prev};
-    for (std::size_t d = 0; d < 2; ++d) {
-      DetectorStats& st = res.detectors[d];
-      ++st.frame_pairs;
-      st.corners += static_cast<long long>(now[d]->size());
-      rate_repeatability(*before[d], *now[d], prev_to_cur, margin, size, tol, st);
-      for (const cv::Point& c : *now[d]) {
-        const cv::Point centre = clamp_search_centre(c, p, size.width, size.height);
-        const CriterionMatch m = criterion_search(Criterion::MNCC, mc, c, mr, centre, n, q);
-        if (!m.found) continue;
-        ++st.matched;
-        st.right += error_px(truth, c, {m.rx, m.ry}) <= tol;
-      }
-    }
-
-    // --- Fig. 4.14, table 4.3: texture rejection with the oracle threshold ---------
-    std::vector<host::TexturePair> tp;
-    for (const auto& ep : pairs) tp.push_back({ep.c, ep.r});
-    if (!tp.empty()) {
-      for (int op = 0; op < kOperators; ++op) {
-        const host::TextureEnergies ec{energy_cur[static_cast<std::size_t>(op)], {}};
-        const host::TextureEnergies er{energy_prev[static_cast<std::size_t>(op)], {}};
-        for (std::size_t mi = 0; mi < kNeighbourhoods.size(); ++mi)
-          for (std::size_t si = 0; si < kSubsamples.size(); ++si) {
-            host::TextureParams params = host_texture;
-            params.op = operator_of(op), params.op2.reset(), params.combine = host::Combine::None;
-            params.neighbourhood = kNeighbourhoods[mi], params.subsample = kSubsamples[si];
-            const host::TextureDecision dec = host::texture_reject(ec, er, tp, params);
-            rate_texture(dec.similarity, dec.kept, pairs, res.texture[texture_index(op, mi, si)]);
-          }
-      }
-      const auto& six = table43_operators();
-      for (int i = 0; i < 6; ++i)
-        for (int j = 0; j < 6; ++j) {
-          // Table 4.3: diagonal single, below it the sum, above it the minimum.
-          const int combo = i == j ? 0 : i > j ? 1 : 2;
-          host::TextureParams params = host_texture;
-          params.op = operator_of(six[static_cast<std::size_t>(i)]);
-          params.neighbourhood = kTable43M, params.subsample = kTable43S;
-          params.combine = combo == 0 ? host::Combine::None : combo == 1 ? host::Combine::Sum : host::Combine::Min;
-          if (combo != 0) params.op2 = operator_of(six[static_cast<std::size_t>(j)]);
-          else params.op2.reset();
-          const host::TextureEnergies ec{energy_cur[static_cast<std::size_t>(six[static_cast<std::size_t>(i)])],
-                                         combo ? energy_cur[static_cast<std::size_t>(six[static_cast<std::size_t>(j)])] : cv::Mat()};
-          const host::TextureEnergies er{energy_prev[static_cast<std::size_t>(six[static_cast<std::size_t>(i)])],
-                                         combo ? energy_prev[static_cast<std::size_t>(six[static_cast<std::size_t>(j)])] : cv::Mat()};
-          const host::TextureDecision dec = host::texture_reject(ec, er, tp, params);
-          rate_texture(dec.similarity, dec.kept, pairs, res.pairs[pair_index(i, j, combo)]);
-        }
-    }
-
-    // --- Texture rejection vs RANSAC vs LMedS ------------------------------------
-    std::vector<host::PointPair> pp;
-    long long right = 0;
-    for (const auto& ep : pairs) {
-      pp.push_back({Eigen::Vector2d(ep.c.x, ep.c.y), Eigen::Vector2d(ep.r.x, ep.r.y)});
-      right += ep.right;
-    }
-    for (std::size_t m = 0; m < kMethods.size(); ++m) {
-      RobustStats& st = res.robust[m];
-      ++st.frame_pairs;
-      st.pairs += static_cast<long long>(pp.size());
-      st.right += right;
-      std::vector<bool> kept(pp.size(), true);
-      std::optional<host::Homography> h;
-      const auto start = Clock::now();
-      if (m == 0) {
-        h = host::estimate_homography_dlt(pp);
-      } else if (m == 1) {
-        // As the host does it: both images' energy maps, similarities, ε threshold, then
-        // the DLT on the kept pairs (eq. 4.5).
-        if (!tp.empty()) kept = host::texture_reject(cur, s.frames[k - 1], tp, host_texture).kept;
-        std::vector<host::PointPair> in;
-        for (std::size_t i = 0; i < pp.size(); ++i)
-          if (kept[i]) in.push_back(pp[i]);
-        h = host::estimate_homography_dlt(in);
-      } else {
-        h = host::estimate_homography_robust(pp, m == 2 ? host::RobustMethod::Ransac : host::RobustMethod::Lmeds,
-                                             ransac_px, &kept);
-      }
-      st.ms += std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-      for (std::size_t i = 0; i < pp.size(); ++i) {
-        st.kept += kept[i];
-        st.kept_right += kept[i] && pairs[i].right;
-      }
-      if (h) {
-        ++st.estimated;
-        st.pose_error_sum += host::mean_corner_error(*h, truth, size);
-      } else {
-        ++st.failures;
-      }
-    }
-
-    tk_prev = std::move(tk), hs_prev = std::move(hs), energy_prev = std::move(energy_cur);
+    prev = std::move(cur);
   }
   res.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return res;
