@@ -125,6 +125,27 @@ void CornerDetector::on_clock() {
   const bool hsync = hsync_i.read();
   const bool active = active_i.read();
 
+  bool emitting = check_field_timing(vsync, hsync, active);
+  switch (state_) {
+    case State::WaitField:
+      break;
+    case State::Active:
+      if (active) clock_pixel();
+      break;
+    case State::Drain:
+      clock_drain();
+      break;
+    case State::Readout:
+      if (clock_readout()) emitting = true;
+      break;
+  }
+  if (!emitting && (out_valid_ || out_last_ || out_done_ || !outputs_initialised_))
+    set_outputs(false, 0, 0, false, false, emitted_);
+  state_code_ = static_cast<std::uint8_t>(state_);
+  if (params_.sleep_when_idle) sleep_if_idle(vsync, hsync, active);
+}
+
+bool CornerDetector::check_field_timing(bool vsync, bool hsync, bool active) {
   bool emitting = false;
   // A real vsync comes with its line's hsync (pal_source.h); a lone one is a glitch.
   if (LineTimingCheck::starts_field(vsync, hsync)) {
@@ -151,92 +172,80 @@ void CornerDetector::on_clock() {
     list_out_ = false;
     ++fields_broken_;
   }
-  switch (state_) {
-    case State::WaitField:
-      break;
-    case State::Active:
-      if (active) {
-        Pix in;
-        in.v = pixel_i.read();
-        in.t.x = in_x_;
-        in.t.y = in_y_;
-        in.t.field = field_;
-        in.t.valid = true;
-        step_pipeline(in);
-        if (++in_x_ == w_) {
-          in_x_ = 0;
-          ++in_y_;
-          line_check_.row_done();
-        }
-        if (++pixels_ == static_cast<std::uint32_t>(w_) * static_cast<std::uint32_t>(h_)) {
-          state_ = State::Drain;
-          last_pixel_enable_ = enable_count_;
-        }
-      }
-      break;
-    case State::Drain: {
-      // Dummy elements (outside the image) push the last windows through.
-      Pix in;
-      in.t.x = in_x_;
-      in.t.y = in_y_;
-      in.t.field = field_;
-      step_pipeline(in);
-      if (++in_x_ == w_) {
-        in_x_ = 0;
-        ++in_y_;
-      }
-      if (compare_r_.t.field == field_ && compare_r_.t.x == w_ - 4 && compare_r_.t.y == h_ - 4) {
-        drain_cycles_ = enable_count_ - last_pixel_enable_;
-        state_ = State::Readout;
-        readout_index_ = -1;
-        readout_clocks_ = 0;
-      }
-      break;
-    }
-    case State::Readout: {
-      ++readout_clocks_;
-      if (readout_index_ < 0) {
-        // Element 0 takes the last COMPARE value; from now on the array settles behind
-        // its last input while the read-out follows one element per clock.
-        SpeEntry in;
-        in.full = compare_r_.candidate;
-        in.p = compare_r_.p;
-        in.addr = compare_r_.addr;
-        spe_step(in);
-        readout_index_ = 0;
-        break;
-      }
-      SpeEntry e;
-      bool last = false;
-      const bool has = read_entry(readout_index_, e, last);
-      spe_step(SpeEntry{});
-      emitting = true;
-      if (has) {
-        ++emitted_;
-        ++readout_index_;
-        set_outputs(true, e.addr, e.p, last, last, emitted_);
-      } else {
-        last = true;  // empty list (only possible at entry 0)
-        set_outputs(false, 0, 0, false, true, emitted_);
-      }
-      if (last) {
-        for (auto& x : hi_) x = SpeEntry{};
-        for (auto& x : lo_) x = SpeEntry{};
-        ++fields_done_;
-        readout_cycles_ = readout_clocks_;
-        latency_first_ = cur_lat_first_;
-        latency_min_ = cur_lat_min_;
-        latency_max_ = cur_lat_max_;
-        state_ = State::WaitField;
-        list_out_ = true;
-      }
-      break;
-    }
+  return emitting;
+}
+
+void CornerDetector::clock_pixel() {
+  Pix in;
+  in.v = pixel_i.read();
+  in.t.x = in_x_;
+  in.t.y = in_y_;
+  in.t.field = field_;
+  in.t.valid = true;
+  step_pipeline(in);
+  if (++in_x_ == w_) {
+    in_x_ = 0;
+    ++in_y_;
+    line_check_.row_done();
   }
-  if (!emitting && (out_valid_ || out_last_ || out_done_ || !outputs_initialised_))
-    set_outputs(false, 0, 0, false, false, emitted_);
-  state_code_ = static_cast<std::uint8_t>(state_);
-  if (params_.sleep_when_idle) sleep_if_idle(vsync, hsync, active);
+  if (++pixels_ == static_cast<std::uint32_t>(w_) * static_cast<std::uint32_t>(h_)) {
+    state_ = State::Drain;
+    last_pixel_enable_ = enable_count_;
+  }
+}
+
+void CornerDetector::clock_drain() {
+  // Dummy elements (outside the image) push the last windows through.
+  Pix in;
+  in.t.x = in_x_;
+  in.t.y = in_y_;
+  in.t.field = field_;
+  step_pipeline(in);
+  if (++in_x_ == w_) {
+    in_x_ = 0;
+    ++in_y_;
+  }
+  if (compare_r_.t.field == field_ && compare_r_.t.x == w_ - 4 && compare_r_.t.y == h_ - 4) {
+    drain_cycles_ = enable_count_ - last_pixel_enable_;
+    state_ = State::Readout;
+    readout_index_ = -1;
+    readout_clocks_ = 0;
+  }
+}
+
+bool CornerDetector::clock_readout() {
+  ++readout_clocks_;
+  if (readout_index_ < 0) {
+    // Element 0 takes the last COMPARE value; from now on the array settles behind
+    // its last input while the read-out follows one element per clock.
+    spe_step(compare_entry());
+    readout_index_ = 0;
+    return false;
+  }
+  SpeEntry e;
+  bool last = false;
+  const bool has = read_entry(readout_index_, e, last);
+  spe_step(SpeEntry{});
+  if (has) {
+    ++emitted_;
+    ++readout_index_;
+    set_outputs(true, e.addr, e.p, last, last, emitted_);
+  } else {
+    last = true;  // empty list (only possible at entry 0)
+    set_outputs(false, 0, 0, false, true, emitted_);
+  }
+  if (last) {
+    for (auto& x : hi_) x = SpeEntry{};
+    for (auto& x : lo_) x = SpeEntry{};
+    ++fields_done_;
+    readout_cycles_ = readout_clocks_;
+    latency_first_ = cur_lat_first_;
+    latency_min_ = cur_lat_min_;
+    latency_max_ = cur_lat_max_;
+    state_ = State::WaitField;
+    list_out_ = true;
+  }
+  return true;
 }
 
 void CornerDetector::sleep_if_idle(bool vsync, bool hsync, bool active) {
@@ -270,117 +279,124 @@ void CornerDetector::start_of_simulation() {
 }
 
 void CornerDetector::step_pipeline(const Pix& in) {
+  // One clock enable of the pipeline (corner_detector.h). Each register loads what the
+  // one before it held at this edge, so the stages update from the last (the SPE array)
+  // to the first (IN).
   const std::uint32_t e = enable_count_++;
-  const int w = w_, h = h_;
-
-  // SPE array: element 0 compares the old COMPARE register with its own.
-  {
-    SpeEntry s;
-    s.full = compare_r_.candidate;
-    s.p = compare_r_.p;
-    s.addr = compare_r_.addr;
-    spe_step(s);
-  }
-
-  // COMPARE (NMS) from the WG3 window: P ≥ each neighbour and P > 0.
-  {
-    const auto& win = wg3_.win;
-    const Tag& c = win[1][1].t;
-    // c.field == field_: an abandoned (broken) field leaves its elements in the pipeline
-    // (no drain); they must not become candidates of the next one.
-    const bool valid = c.x >= 3 && c.x <= w - 4 && c.y >= 3 && c.y <= h - 4 && c.field == win[2][2].t.field &&
-                       c.field == field_;
-    compare_r_.t = c;
-    compare_r_.t.valid = valid;
-    compare_r_.t.birth = win[0][0].t.birth;
-    compare_r_.candidate = false;
-    if (valid) {
-      const std::uint64_t p = win[1][1].p;
-      const bool is_max = p > 0 && p >= win[0][0].p && p >= win[0][1].p && p >= win[0][2].p && p >= win[1][0].p &&
-                          p >= win[1][2].p && p >= win[2][0].p && p >= win[2][1].p && p >= win[2][2].p;
-      const bool inside = c.x >= margin_ && c.x <= w - 1 - margin_ && c.y >= margin_ && c.y <= h - 1 - margin_;
-      compare_r_.candidate = is_max && inside;
-      compare_r_.p = p;
-      compare_r_.addr = static_cast<std::uint32_t>(c.y) * static_cast<std::uint32_t>(w) + c.x;
-      const std::uint32_t lat = e - compare_r_.t.birth;
-      if (c.x == 3 && c.y == 3) cur_lat_first_ = lat;
-      cur_lat_min_ = std::min(cur_lat_min_, lat);
-      cur_lat_max_ = std::max(cur_lat_max_, lat);
-      if (probes_.nms) probes_.nms(c.x, c.y, p, is_max, lat);
-    }
-  }
-
+  spe_step(compare_entry());  // SPE array: element 0 compares the old COMPARE register with its own
+  compare_stage(e);
   wg3_.push(p_r_);
-
-  // P from SUMS (eq. 6.3/6.4), saturated to p_bits.
-  {
-    std::uint64_t p = 0;
-    if (sums_r_.t.valid) {
-      const std::int64_t lambda = params_.corner.lambda;
-      const std::int64_t a = sums_r_.a, b = sums_r_.b, c = sums_r_.c;
-      if (a > lambda) {
-        const std::int64_t v = (a - lambda) * (c - lambda) - b * b;  // ≤ 48 bits (table 6.1)
-        if (v > 0) p = std::min(static_cast<std::uint64_t>(v), p_limit_);
-      }
-      if (probes_.cornerness) probes_.cornerness(sums_r_.t.x, sums_r_.t.y, sums_r_.a, sums_r_.b, sums_r_.c, p);
-    }
-    p_r_.p = p;
-    p_r_.t = sums_r_.t;
-  }
-
-  // SUMS from the WG2 window (eq. 6.2).
-  {
-    const auto& win = wg2_.win;
-    const Tag& c = win[1][1].t;
-    const bool valid = c.x >= 2 && c.x <= w - 3 && c.y >= 2 && c.y <= h - 3 && c.field == win[2][2].t.field;
-    std::int32_t a = 0, b = 0, cc = 0;
-    if (valid) {
-      for (const auto& row : win)
-        for (const auto& v : row) {
-          a += v.xx;
-          b += v.xy;
-          cc += v.yy;
-        }
-    }
-    sums_r_.a = a;
-    sums_r_.b = b;
-    sums_r_.c = cc;
-    sums_r_.t = c;
-    sums_r_.t.valid = valid;
-    sums_r_.t.birth = win[0][0].t.birth;
-  }
-
+  cornerness_stage();
+  sums_stage();
   wg2_.push(products_r_);
+  products_stage();
+  prewitt_stage();
+  wg1_.push(in_r_);
+  // IN: the pixel register at the block boundary.
+  in_r_ = in;
+  in_r_.t.birth = e;
+}
 
-  // PRODUCTS from PREWITT.
+CornerDetector::SpeEntry CornerDetector::compare_entry() const {
+  SpeEntry s;
+  s.full = compare_r_.candidate;
+  s.p = compare_r_.p;
+  s.addr = compare_r_.addr;
+  return s;
+}
+
+// COMPARE (NMS) from the WG3 window: P ≥ each neighbour and P > 0.
+void CornerDetector::compare_stage(std::uint32_t e) {
+  const int w = w_, h = h_;
+  const auto& win = wg3_.win;
+  const Tag& c = win[1][1].t;
+  // c.field == field_: an abandoned (broken) field leaves its elements in the pipeline
+  // (no drain); they must not become candidates of the next one.
+  const bool valid = c.x >= 3 && c.x <= w - 4 && c.y >= 3 && c.y <= h - 4 && c.field == win[2][2].t.field &&
+                     c.field == field_;
+  compare_r_.t = c;
+  compare_r_.t.valid = valid;
+  compare_r_.t.birth = win[0][0].t.birth;
+  compare_r_.candidate = false;
+  if (!valid) return;
+  const std::uint64_t p = win[1][1].p;
+  const bool is_max = p > 0 && p >= win[0][0].p && p >= win[0][1].p && p >= win[0][2].p && p >= win[1][0].p &&
+                      p >= win[1][2].p && p >= win[2][0].p && p >= win[2][1].p && p >= win[2][2].p;
+  const bool inside = c.x >= margin_ && c.x <= w - 1 - margin_ && c.y >= margin_ && c.y <= h - 1 - margin_;
+  compare_r_.candidate = is_max && inside;
+  compare_r_.p = p;
+  compare_r_.addr = static_cast<std::uint32_t>(c.y) * static_cast<std::uint32_t>(w) + c.x;
+  const std::uint32_t lat = e - compare_r_.t.birth;
+  if (c.x == 3 && c.y == 3) cur_lat_first_ = lat;
+  cur_lat_min_ = std::min(cur_lat_min_, lat);
+  cur_lat_max_ = std::max(cur_lat_max_, lat);
+  if (probes_.nms) probes_.nms(c.x, c.y, p, is_max, lat);
+}
+
+// P from SUMS (eq. 6.3/6.4), saturated to p_bits.
+void CornerDetector::cornerness_stage() {
+  std::uint64_t p = 0;
+  if (sums_r_.t.valid) {
+    const std::int64_t lambda = params_.corner.lambda;
+    const std::int64_t a = sums_r_.a, b = sums_r_.b, c = sums_r_.c;
+    if (a > lambda) {
+      const std::int64_t v = (a - lambda) * (c - lambda) - b * b;  // ≤ 48 bits (table 6.1)
+      if (v > 0) p = std::min(static_cast<std::uint64_t>(v), p_limit_);
+    }
+    if (probes_.cornerness) probes_.cornerness(sums_r_.t.x, sums_r_.t.y, sums_r_.a, sums_r_.b, sums_r_.c, p);
+  }
+  p_r_.p = p;
+  p_r_.t = sums_r_.t;
+}
+
+// SUMS from the WG2 window (eq. 6.2).
+void CornerDetector::sums_stage() {
+  const int w = w_, h = h_;
+  const auto& win = wg2_.win;
+  const Tag& c = win[1][1].t;
+  const bool valid = c.x >= 2 && c.x <= w - 3 && c.y >= 2 && c.y <= h - 3 && c.field == win[2][2].t.field;
+  std::int32_t a = 0, b = 0, cc = 0;
+  if (valid) {
+    for (const auto& row : win)
+      for (const auto& v : row) {
+        a += v.xx;
+        b += v.xy;
+        cc += v.yy;
+      }
+  }
+  sums_r_.a = a;
+  sums_r_.b = b;
+  sums_r_.c = cc;
+  sums_r_.t = c;
+  sums_r_.t.valid = valid;
+  sums_r_.t.birth = win[0][0].t.birth;
+}
+
+// PRODUCTS from PREWITT.
+void CornerDetector::products_stage() {
   products_r_.xx = prewitt_r_.ix * prewitt_r_.ix;
   products_r_.xy = prewitt_r_.ix * prewitt_r_.iy;
   products_r_.yy = prewitt_r_.iy * prewitt_r_.iy;
   products_r_.t = prewitt_r_.t;
+}
 
-  // PREWITT from the WG1 window (eq. 6.1).
-  {
-    const auto& win = wg1_.win;
-    const Tag& c = win[1][1].t;
-    const bool valid = c.x >= 1 && c.x <= w - 2 && c.y >= 1 && c.y <= h - 2 && c.field == win[2][2].t.field;
-    std::int32_t ix = 0, iy = 0;
-    if (valid) {
-      ix = (win[0][2].v + win[1][2].v + win[2][2].v) - (win[0][0].v + win[1][0].v + win[2][0].v);
-      iy = (win[2][0].v + win[2][1].v + win[2][2].v) - (win[0][0].v + win[0][1].v + win[0][2].v);
-      if (probes_.prewitt) probes_.prewitt(c.x, c.y, ix, iy);
-    }
-    prewitt_r_.ix = ix;
-    prewitt_r_.iy = iy;
-    prewitt_r_.t = c;
-    prewitt_r_.t.valid = valid;
-    prewitt_r_.t.birth = win[0][0].t.birth;
+// PREWITT from the WG1 window (eq. 6.1).
+void CornerDetector::prewitt_stage() {
+  const int w = w_, h = h_;
+  const auto& win = wg1_.win;
+  const Tag& c = win[1][1].t;
+  const bool valid = c.x >= 1 && c.x <= w - 2 && c.y >= 1 && c.y <= h - 2 && c.field == win[2][2].t.field;
+  std::int32_t ix = 0, iy = 0;
+  if (valid) {
+    ix = (win[0][2].v + win[1][2].v + win[2][2].v) - (win[0][0].v + win[1][0].v + win[2][0].v);
+    iy = (win[2][0].v + win[2][1].v + win[2][2].v) - (win[0][0].v + win[0][1].v + win[0][2].v);
+    if (probes_.prewitt) probes_.prewitt(c.x, c.y, ix, iy);
   }
-
-  wg1_.push(in_r_);
-
-  // IN: the pixel register at the block boundary.
-  in_r_ = in;
-  in_r_.t.birth = e;
+  prewitt_r_.ix = ix;
+  prewitt_r_.iy = iy;
+  prewitt_r_.t = c;
+  prewitt_r_.t.valid = valid;
+  prewitt_r_.t.birth = win[0][0].t.birth;
 }
 
 CornerDetector::SpeEntry CornerDetector::spe_element(std::size_t k, const SpeEntry& x) {

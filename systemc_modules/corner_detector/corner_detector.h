@@ -212,10 +212,24 @@ class CornerDetector : public sc_core::sc_module {
   enum class State : std::uint8_t { WaitField, Active, Drain, Readout };
 
   void on_clock();
+  // The phases of on_clock: the field's timing checks (true: drove field_done_o), then
+  // by state one active pixel, one drain element or one read-out entry (true: drove
+  // the corner outputs).
+  bool check_field_timing(bool vsync, bool hsync, bool active);
+  void clock_pixel();
+  void clock_drain();
+  bool clock_readout();
   void sleep_if_idle(bool vsync, bool hsync, bool active);
   void start_field();
   void break_field(FieldFault fault, std::uint32_t row);
+  // One clock enable of the pipeline, and its stages (drawn at the top), last to first.
   void step_pipeline(const Pix& in);
+  SpeEntry compare_entry() const;  // the COMPARE register as the SPE array's input
+  void compare_stage(std::uint32_t enable);
+  void cornerness_stage();
+  void sums_stage();
+  void products_stage();
+  void prewitt_stage();
   void spe_step(SpeEntry in);  // one clock of the SPE array, `in` enters element 0
   SpeEntry spe_element(std::size_t k, const SpeEntry& x);
   bool read_entry(int r, SpeEntry& e, bool& last) const;
