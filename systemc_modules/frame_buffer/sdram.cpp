@@ -226,37 +226,8 @@ void Sdram::on_clock() {
   }
 
   if (req && bus.ack.read()) {  // a transfer at this edge
-    if (write_left_ > 0) {
-      const std::uint32_t a = write_addr_++;
-      schedule_word(a, true, t, false);
-      mem_[a] = bus.wdata.read();
-      ++write_words_;
-      --write_left_;
-    } else {
-      ++requests_;
-      refresh_waited_ = false;
-      std::uint32_t len = bus.burst.read();
-      const std::uint32_t addr = bus.addr.read();
-      if (len < 1 || len > static_cast<std::uint32_t>(params_.max_burst) ||
-          static_cast<std::uint64_t>(addr) + len > mem_.size()) {
-        std::ostringstream msg;
-        msg << "request at word address " << addr << " with burst " << len << " (1.." << params_.max_burst
-            << ", memory of " << mem_.size() << " words) ignored";
-        SC_REPORT_ERROR("uwme/rtl/sdram", msg.str().c_str());
-      } else if (bus.we.read()) {
-        schedule_word(addr, true, t, true);
-        mem_[addr] = bus.wdata.read();
-        ++write_words_;
-        write_left_ = len - 1;
-        write_addr_ = addr + 1;
-      } else {
-        for (std::uint32_t i = 0; i < len; ++i) {
-          const std::uint64_t c = schedule_word(addr + i, false, t, i == 0);
-          returns_.push_back(ReadReturn{c + static_cast<std::uint64_t>(params_.cas_latency), mem_[addr + i]});
-          ++read_words_;
-        }
-      }
-    }
+    if (write_left_ > 0) write_next_word(t);
+    else accept_request(t);
   } else if (req) {
     ++stall_cycles_;
     if (!refresh_waited_ && refreshes_ > 0 && t >= refresh_start_ && t < refresh_end_) {
@@ -264,7 +235,46 @@ void Sdram::on_clock() {
       refresh_waited_ = true;
     }
   }
+  drive_outputs(t);
+}
 
+void Sdram::write_next_word(std::uint64_t t) {
+  // The next word of a write burst.
+  const std::uint32_t a = write_addr_++;
+  schedule_word(a, true, t, false);
+  mem_[a] = bus.wdata.read();
+  ++write_words_;
+  --write_left_;
+}
+
+void Sdram::accept_request(std::uint64_t t) {
+  // A new request: a write takes its first word now, a read schedules every word's return.
+  ++requests_;
+  refresh_waited_ = false;
+  std::uint32_t len = bus.burst.read();
+  const std::uint32_t addr = bus.addr.read();
+  if (len < 1 || len > static_cast<std::uint32_t>(params_.max_burst) ||
+      static_cast<std::uint64_t>(addr) + len > mem_.size()) {
+    std::ostringstream msg;
+    msg << "request at word address " << addr << " with burst " << len << " (1.." << params_.max_burst
+        << ", memory of " << mem_.size() << " words) ignored";
+    SC_REPORT_ERROR("uwme/rtl/sdram", msg.str().c_str());
+  } else if (bus.we.read()) {
+    schedule_word(addr, true, t, true);
+    mem_[addr] = bus.wdata.read();
+    ++write_words_;
+    write_left_ = len - 1;
+    write_addr_ = addr + 1;
+  } else {
+    for (std::uint32_t i = 0; i < len; ++i) {
+      const std::uint64_t c = schedule_word(addr + i, false, t, i == 0);
+      returns_.push_back(ReadReturn{c + static_cast<std::uint64_t>(params_.cas_latency), mem_[addr + i]});
+      ++read_words_;
+    }
+  }
+}
+
+void Sdram::drive_outputs(std::uint64_t t) {
   // Read data the master samples at the next edge.
   const bool valid = !returns_.empty() && returns_.front().cycle == t + 1;
   if (valid) {

@@ -210,6 +210,11 @@ class Sdram : public sc_core::sc_module {
   };
 
   void on_clock();
+  // The phases of one edge t of on_clock: a transfer (the next word of a write burst, or
+  // a new request), then rdata_o / rvalid_o / ack_o for edge t + 1.
+  void write_next_word(std::uint64_t t);
+  void accept_request(std::uint64_t t);
+  void drive_outputs(std::uint64_t t);
   void start_of_simulation() override;
   std::uint64_t schedule_word(std::uint32_t word_address, bool write, std::uint64_t earliest, bool first);
   void start_refresh(std::uint64_t at);
