@@ -183,72 +183,8 @@ void FrameGrabber::on_mclk() {
     frame_ready_o.write(false);
     pulse_ = false;
   }
-  if (busy_) {
-    if (mem.ack[mem_].read()) {  // transfer of word rptr_ at this edge
-      wait_run_ = 0;
-      last_broken_ = ram_[rptr_ & depth_mask].broken;
-      rptr_ = (rptr_ + 1u) & ptr_mask_;
-      rptr_gray_.write(to_gray(rptr_));
-      head_opened_ = false;
-      ++write_words_[mem_];
-      ++index_;
-      --left_;
-      if (index_ == field_words_ && !last_broken_) {  // every word of the field acknowledged
-        pulse_ = true;
-        frame_ready_o.write(true);
-        current_buffer_o.write(mem_ != 0);
-        previous_buffer_o.write(mem_ == 0);
-        current_valid_o.write(true);
-        previous_valid_o.write(prev_complete_);
-        ready_field_o.write(field_parity_);
-        ++frames_ready_;
-      }
-      if (left_ == 0) busy_ = false;
-      else mem.wdata[mem_].write(ram_[rptr_ & depth_mask].data);
-    } else {
-      ++stall_cycles_;
-      max_ack_wait_ = std::max(max_ack_wait_, ++wait_run_);
-    }
-  }
-  if (!busy_) {
-    const std::uint32_t avail = fill(from_gray(wsync_.back()), rptr_);  // words this side sees
-    if (avail > 0) {
-      const Entry& head = ram_[rptr_ & depth_mask];
-      if (head.first && !head_opened_) {  // a new field: the other memory
-        const bool complete = index_ == field_words_ && !last_broken_;
-        if (any_field_ && !complete) ++incomplete_fields_;
-        prev_complete_ = any_field_ && complete;
-        last_broken_ = false;
-        mem_ ^= 1;
-        any_field_ = true;
-        index_ = 0;
-        field_parity_ = head.parity;
-        head_opened_ = true;
-        writing_buffer_o.write(mem_ != 0);
-      }
-      const std::uint32_t burst = static_cast<std::uint32_t>(params_.burst_words);
-      const std::uint32_t addr = params_.base_word + index_;
-      std::uint32_t len = std::min({burst, field_words_ - index_, burst - addr % burst});
-      bool ready = len > 0 && avail >= len;
-      // A field cut short: the next field's first word ends this one's last burst.
-      for (std::uint32_t k = 1; k < std::min(len, avail); ++k) {
-        if (ram_[(rptr_ + k) & depth_mask].first) {
-          len = k;
-          ready = true;
-          break;
-        }
-      }
-      if (any_field_ && ready) {
-        busy_ = true;
-        left_ = len;
-        ++bursts_;
-        mem.we[mem_].write(true);
-        mem.addr[mem_].write(addr);
-        mem.burst[mem_].write(len);
-        mem.wdata[mem_].write(head.data);
-      }
-    }
-  }
+  if (busy_) write_word(depth_mask);
+  if (!busy_) start_burst(depth_mask);
   for (int m = 0; m < kMemories; ++m) {
     const bool req = busy_ && m == mem_;
     if (req != req_[m]) mem.req[m].write(req_[m] = req);
@@ -264,6 +200,76 @@ void FrameGrabber::on_mclk() {
     m_wake_only_ = true;
     mclk_demand_.set(false);
     next_trigger(writer_wake_gray_.value_changed_event());
+  }
+}
+
+// One edge of a burst: the SDRAM acknowledged word rptr_ (the FIFO's head), or stalls.
+void FrameGrabber::write_word(std::uint32_t depth_mask) {
+  if (mem.ack[mem_].read()) {  // transfer of word rptr_ at this edge
+    wait_run_ = 0;
+    last_broken_ = ram_[rptr_ & depth_mask].broken;
+    rptr_ = (rptr_ + 1u) & ptr_mask_;
+    rptr_gray_.write(to_gray(rptr_));
+    head_opened_ = false;
+    ++write_words_[mem_];
+    ++index_;
+    --left_;
+    if (index_ == field_words_ && !last_broken_) {  // every word of the field acknowledged
+      pulse_ = true;
+      frame_ready_o.write(true);
+      current_buffer_o.write(mem_ != 0);
+      previous_buffer_o.write(mem_ == 0);
+      current_valid_o.write(true);
+      previous_valid_o.write(prev_complete_);
+      ready_field_o.write(field_parity_);
+      ++frames_ready_;
+    }
+    if (left_ == 0) busy_ = false;
+    else mem.wdata[mem_].write(ram_[rptr_ & depth_mask].data);
+  } else {
+    ++stall_cycles_;
+    max_ack_wait_ = std::max(max_ack_wait_, ++wait_run_);
+  }
+}
+
+// Idle: a burst starts as soon as the words it needs have crossed into this domain.
+void FrameGrabber::start_burst(std::uint32_t depth_mask) {
+  const std::uint32_t avail = fill(from_gray(wsync_.back()), rptr_);  // words this side sees
+  if (avail > 0) {
+    const Entry& head = ram_[rptr_ & depth_mask];
+    if (head.first && !head_opened_) {  // a new field: the other memory
+      const bool complete = index_ == field_words_ && !last_broken_;
+      if (any_field_ && !complete) ++incomplete_fields_;
+      prev_complete_ = any_field_ && complete;
+      last_broken_ = false;
+      mem_ ^= 1;
+      any_field_ = true;
+      index_ = 0;
+      field_parity_ = head.parity;
+      head_opened_ = true;
+      writing_buffer_o.write(mem_ != 0);
+    }
+    const std::uint32_t burst = static_cast<std::uint32_t>(params_.burst_words);
+    const std::uint32_t addr = params_.base_word + index_;
+    std::uint32_t len = std::min({burst, field_words_ - index_, burst - addr % burst});
+    bool ready = len > 0 && avail >= len;
+    // A field cut short: the next field's first word ends this one's last burst.
+    for (std::uint32_t k = 1; k < std::min(len, avail); ++k) {
+      if (ram_[(rptr_ + k) & depth_mask].first) {
+        len = k;
+        ready = true;
+        break;
+      }
+    }
+    if (any_field_ && ready) {
+      busy_ = true;
+      left_ = len;
+      ++bursts_;
+      mem.we[mem_].write(true);
+      mem.addr[mem_].write(addr);
+      mem.burst[mem_].write(len);
+      mem.wdata[mem_].write(head.data);
+    }
   }
 }
 

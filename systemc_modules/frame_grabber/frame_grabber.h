@@ -178,6 +178,9 @@ class FrameGrabber : public sc_core::sc_module {
   void start_of_simulation() override;
   void on_pclk();
   void on_mclk();
+  // The phases of on_mclk: a burst's word, or the start of the next burst.
+  void write_word(std::uint32_t depth_mask);
+  void start_burst(std::uint32_t depth_mask);
   void push(const Entry& e);
   std::uint32_t to_gray(std::uint32_t b) const { return b ^ (b >> 1); }
   std::uint32_t from_gray(std::uint32_t g) const;
