@@ -24,6 +24,8 @@ UWME_DEBIAN_PACKAGES=(
   dpkg-dev xz-utils
   # tables of scripts/quality.sh and scripts/bench.sh, plots of `uwme-sim sweep`
   python3 python3-matplotlib
+  # tests/app/function_length.sh: function extents (ctags' end: field)
+  universal-ctags
 )
 
 name="install_deps.sh"

@@ -92,6 +92,12 @@ add_test(NAME no_outside_citations
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/no_outside_citations.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(no_outside_citations PROPERTIES TIMEOUT 60 LABELS unit)
 
+# No function in systemc_modules/ longer than 80 lines (universal-ctags; skipped without
+# it). Needs no build.
+add_test(NAME function_length
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/function_length.sh ${PROJECT_SOURCE_DIR} 80)
+set_tests_properties(function_length PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60 LABELS unit)
+
 # docs/schedule.md's example rows and the figures of docs/schedule.md, timing.md and tlm.md
 # that come from runs, checked against TLM and RTL runs of the shipped sequence.
 add_test(NAME docs_figures
