@@ -55,7 +55,10 @@ for scene in mixed rocks sand algae turbid; do
   done
 done
 
-if [[ -d "$sparus" ]]; then
+if ! [[ -d "$sparus" ]]; then
+  # The real frames are not part of a clone: say so rather than drop their table silently.
+  uwme_info "$sparus: no such folder; the table of real frames (SIFT + RANSAC) is left out"
+else
   echo
   echo "| real frames | reference | frames rated | kept pairs rated | agreeing within 2 px |"
   echo "|---|---|---|---|---|"

@@ -16,6 +16,11 @@ function(uwme_register_quick_target target)
   endif()
 endfunction()
 
+# Test data: the repository's own (stimuli/, fuzz/corpus/) and Debian's opencv-doc images
+# (UWME_OPENCV_SAMPLES_DIR; scripts/install_deps.sh installs them). No test reads the
+# real frames beside the repository (../shared/data): a clone does not have them. A test
+# that needs them must say so and GTEST_SKIP (or exit with its SKIP_RETURN_CODE) with a
+# message when they are absent, never fall back to other data.
 # uwme_add_gtest(NAME SOURCES src... LIBS lib... [TIMEOUT s] [LABELS l...])  (default unit)
 function(uwme_add_gtest name)
   cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
@@ -30,7 +35,6 @@ function(uwme_add_gtest name)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     UWME_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    UWME_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
     UWME_OPENCV_SAMPLES_DIR="/usr/share/doc/opencv-doc/examples/data")
   # Discovery runs the executable: under the sanitizers it starts slower.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}")
