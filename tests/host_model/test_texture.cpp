@@ -353,10 +353,6 @@ TEST(HostTexture, TextureRejectRemovesPlantedOutliersOnARealImage) {
   for (std::size_t i = 0; i < p.pairs.size(); ++i) (p.outlier[i] ? out_mean : in_mean) += d.similarity[i];
   EXPECT_GT(in_mean / it, 0.9);
   EXPECT_LT(out_mean / ot, 0.3);
-  if (std::getenv("UWME_DEBUG"))
-    for (std::size_t i = 0; i < p.pairs.size(); ++i)
-      std::printf("%d %d %d %d %d %.3f %d\n", int(p.outlier[i]), p.pairs[i].current.x, p.pairs[i].current.y,
-                  p.pairs[i].reference.x, p.pairs[i].reference.y, d.similarity[i], int(d.kept[i]));
   for (std::size_t i = 0; i < p.pairs.size(); ++i)
     EXPECT_EQ(d.kept[i], d.similarity[i] >= d.threshold);
 }

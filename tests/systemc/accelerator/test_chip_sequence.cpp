@@ -10,7 +10,6 @@ TEST(ChipSequence, PairsImagesAndCycleAnchorsEqualTheReference) {
   uwme::tb::ChipTestbenchConfig cfg;
   cfg.accelerator.algorithm.corner.margin = uwme::required_corner_margin(cfg.accelerator.algorithm.match);
   cfg.accelerator.algorithm.match.min_score_fixed = 1 << 19;  // 0.5
-  if (std::getenv("FREE")) cfg.gated_clocks = false;
   // A small shift as the host's prediction (eq. 4.3 through the board's Q39.24 registers).
   chip_check::ChipRun run("tb", cfg, chip_check::default_sequence(4),
                           uwme::FixedHomography::from_double({1, 0, 1.5, 0, 1, -2.0, 0, 0, 1}));
