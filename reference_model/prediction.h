@@ -11,9 +11,16 @@
 
 namespace uwme {
 
+// The prediction as the host sends it down with each reference image: nine int64 words
+// (two's complement, little endian). The one definition of its size, for the board's
+// host-memory map (systemc_modules/board_protocol/board_protocol.h) and the PCI time
+// of the closed forms (reference_model/timing.cpp).
+constexpr std::uint32_t kPredictionWords = 9;
+constexpr std::uint32_t kPredictionBytes = 8 * kPredictionWords;
+
 struct FixedHomography {
   static constexpr int kFractionBits = 24;
-  std::array<std::int64_t, 9> q{};  // row-major h11..h33, value · 2^24, rounded
+  std::array<std::int64_t, kPredictionWords> q{};  // row-major h11..h33, value · 2^24, rounded
 
   static FixedHomography identity();
   // From a row-major double homography; it is normalised so that h33 = 1.
@@ -23,5 +30,6 @@ struct FixedHomography {
   // maps to or behind infinity (w ≤ 0) is returned unchanged.
   cv::Point project(int x, int y) const;
 };
+static_assert(sizeof(FixedHomography::q) == kPredictionBytes, "the words sent are q's");
 
 }  // namespace uwme

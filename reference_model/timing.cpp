@@ -1,6 +1,7 @@
 #include "reference_model/timing.h"
 
 #include "reference_model/bit_widths.h"
+#include "reference_model/prediction.h"  // kPredictionBytes, nine Q39.24 words
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +11,6 @@ namespace uwme::timing {
 std::int64_t ppe_latency_cycles(int corr_window) { return widths::sqrt_bits(corr_window) + kPpeExtraStages; }
 
 namespace {
-constexpr std::int64_t kPredictionBytes = 9 * 8;  // nine Q39.24 words
 constexpr std::int64_t kPairBytes = 4 * 2 + 4;    // cx, cy, rx, ry (16 bit) + score (32 bit)
 constexpr std::int64_t kHeaderBytes = 4;          // pair count
 }  // namespace

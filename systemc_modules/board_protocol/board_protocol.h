@@ -28,8 +28,8 @@ namespace uwme::board {
 
 constexpr std::uint32_t kAlignment = 64;         // every block after the header
 constexpr std::uint32_t kPredictionAddr = 0;
-constexpr std::uint32_t kPredictionWords = 9;    // h11..h33, row-major
-constexpr std::uint32_t kPredictionBytes = 8 * kPredictionWords;  // int64 each
+using uwme::kPredictionWords;  // h11..h33, row-major (reference_model/prediction.h)
+using uwme::kPredictionBytes;  // int64 each
 constexpr std::uint32_t kHeaderBytes = 128;      // the prediction's block (room to spare)
 constexpr std::uint32_t kPairCountBytes = 4;     // the pair list's header word: the count
 constexpr std::uint32_t kPairRecordBytes = 4 * static_cast<std::uint32_t>(std::tuple_size_v<decltype(rtl::PairRecord::w)>);
