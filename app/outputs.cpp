@@ -30,14 +30,6 @@ std::string num(double v) {
   return fmt::format("{:.12g}", v);
 }
 
-// A file name may hold a comma or a quote: quoted as RFC 4180 says, and only then.
-std::string csv_cell(const std::string& v) {
-  if (v.find_first_of(",\"\r\n") == std::string::npos) return v;
-  std::string q = "\"";
-  for (const char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
 std::string matrix(const host::Homography& h) {
   std::string s;
   for (int r = 0; r < 3; ++r)
@@ -46,6 +38,13 @@ std::string matrix(const host::Homography& h) {
 }
 
 }  // namespace
+
+std::string csv_cell(const std::string& v) {
+  if (v.find_first_of(",\"\r\n") == std::string::npos) return v;
+  std::string q = "\"";
+  for (const char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
 
 const std::vector<std::string>& run_output_names() {
   static const std::vector<std::string> names = {"frames.csv",   "pairs.csv",    "quality.csv",

@@ -40,6 +40,10 @@ struct PairRow {
   bool kept = false;
 };
 
+// One CSV cell as RFC 4180 writes it: quoted, its quotes doubled, when it holds a comma,
+// a quote, CR or LF (a file name, a sweep's value); as it is otherwise.
+std::string csv_cell(const std::string& v);
+
 // report.json "resources" (docs/resources.md): per block and total LE / DSP / memory
 // bits of the calibrated model (the thesis' datapath), the device and what our RTL stores.
 nlohmann::json resources_json(const ResourceInputs& in, const ResourceEstimate& r);

@@ -21,6 +21,7 @@
 
 #include "app/config.h"
 #include "app/input.h"
+#include "app/outputs.h"
 #include "app/plot_script.h"
 #include "app/provenance.h"
 #include "app/run.h"
@@ -165,13 +166,6 @@ std::string last_line(const fs::path& log) {
   while (std::getline(in, line))
     if (!line.empty()) last = line;
   return last;
-}
-
-std::string csv_cell(std::string v) {
-  if (v.find_first_of(",\"\n") == std::string::npos) return v;
-  std::string q = "\"";
-  for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
 }
 
 std::string number(double v) { return fmt::format("{:.6g}", v); }

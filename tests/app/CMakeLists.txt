@@ -1,6 +1,8 @@
 # The program: configuration table and YAML, and the real uwme-sim executable run as a
 # user runs it (exit status, one-line errors, output files, end-to-end accuracy).
 uwme_add_gtest(test_config SOURCES test_config.cpp LIBS uwme_app)
+# The CSV quoting of frames.csv and sweep.csv (app/outputs.h).
+uwme_add_gtest(test_outputs SOURCES test_outputs.cpp LIBS uwme_app)
 
 uwme_add_gtest(test_cli SOURCES test_cli.cpp cli_runner.cpp LIBS uwme_app uwme_stimuli uwme_host opencv_videoio TIMEOUT 600 LABELS program)
 target_compile_definitions(test_cli PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
