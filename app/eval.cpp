@@ -59,7 +59,7 @@ Sequence load_sequence(const fs::path& dir, const Config& cfg, long long max_fra
     throw InputError(fmt::format("{}: {}", dir.string(),
                                  fs::exists(dir, ec) ? "not a folder (eval needs a folder of frames with gt.csv)"
                                                      : "no such folder"));
-  const fs::path gt_file = dir / "gt.csv";
+  const fs::path gt_file = QualityMeter::ground_truth_file(dir);
   if (!fs::exists(gt_file, ec))
     throw InputError(fmt::format("{}: not found (eval needs ground truth; `uwme-sim stimuli` writes it)",
                                  gt_file.string()));

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/input.h"
+#include "app/quality.h"
 
 namespace uwme::app {
 
@@ -109,9 +110,9 @@ InputIdentity identify_input(const fs::path& input) {
     id.bytes += hash_file(h, f);
   }
   // Only a folder's gt.csv is read (the quality measurement, docs/quality.md).
-  if (id.kind == "folder" && fs::is_regular_file(id.path / "gt.csv", ec)) {
+  if (id.kind == "folder" && fs::is_regular_file(QualityMeter::ground_truth_file(id.path), ec)) {
     id.ground_truth = true;
-    hash_file(h, id.path / "gt.csv");
+    hash_file(h, QualityMeter::ground_truth_file(id.path));
   }
   id.sha256 = h.hex();
   return id;

@@ -58,10 +58,12 @@ void put_number(std::FILE* f, double v) {
 std::vector<cv::Matx33d> QualityMeter::ground_truth_of(const std::filesystem::path& input) {
   std::error_code ec;
   if (!std::filesystem::is_directory(input, ec)) return {};
-  const std::filesystem::path gt = input / "gt.csv";
+  const std::filesystem::path gt = ground_truth_file(input);
   if (!std::filesystem::exists(gt, ec)) return {};
   return stimuli::read_gt_csv(gt);
 }
+
+std::filesystem::path QualityMeter::ground_truth_file(const std::filesystem::path& input) { return input / "gt.csv"; }
 
 QualityMeter::QualityMeter(const QualityParams& params, std::vector<cv::Matx33d> gt, cv::Size frame_size)
     : params_(params), gt_(std::move(gt)), size_(frame_size) {}

@@ -61,6 +61,8 @@ class QualityMeter {
   // Ground truth beside an input folder (gt.csv), or none. Throws std::runtime_error
   // naming the file when it exists but cannot be read.
   static std::vector<cv::Matx33d> ground_truth_of(const std::filesystem::path& input);
+  // Where that ground truth lies: gt.csv in the input folder (`uwme-sim stimuli` writes it).
+  static std::filesystem::path ground_truth_file(const std::filesystem::path& input);
 
  private:
   QualityParams params_;

@@ -50,7 +50,7 @@ RunSession::RunSession(const Config& cfg, const std::filesystem::path& out_dir, 
   if (gt > 0 && frames_to_run > 0 && gt < static_cast<std::size_t>(frames_to_run))
     throw InputError(fmt::format("{}: ground truth for {} frames, the run has {} (give --frames {} to rate only "
                                  "those)",
-                                 (input / "gt.csv").string(), gt, frames_to_run, gt));
+                                 QualityMeter::ground_truth_file(input).string(), gt, frames_to_run, gt));
 }
 
 void RunSession::begin(const std::vector<std::filesystem::path>& keep) {
@@ -66,7 +66,7 @@ void RunSession::describe_inputs(const FrameSource& source, const std::string& c
              {"config_file", config_file.empty() ? nlohmann::json() : nlohmann::json(config_file)},
              {"ground_truth", nullptr}};
   if (quality_.ground_truth_frames() > 0)
-    inputs_["ground_truth"] = {{"file", (source.path() / "gt.csv").string()},
+    inputs_["ground_truth"] = {{"file", QualityMeter::ground_truth_file(source.path()).string()},
                                {"frames", quality_.ground_truth_frames()}};
 }
 
