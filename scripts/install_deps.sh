@@ -27,6 +27,8 @@ UWME_DEBIAN_PACKAGES=(
   # docs/images/architecture.svg from docs/architecture.dot (scripts/render_architecture.sh,
   # the architecture tests): dot and gvpr, and the font whose metrics the layout uses
   graphviz fonts-dejavu-core
+  # tests/app/function_length.sh: function extents (ctags' end: field)
+  universal-ctags
 )
 
 name="install_deps.sh"

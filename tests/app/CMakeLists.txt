@@ -1,6 +1,8 @@
 # The program: configuration table and YAML, and the real uwme-sim executable run as a
 # user runs it (exit status, one-line errors, output files, end-to-end accuracy).
 uwme_add_gtest(test_config SOURCES test_config.cpp LIBS uwme_app)
+# The CSV quoting of frames.csv and sweep.csv (app/outputs.h).
+uwme_add_gtest(test_outputs SOURCES test_outputs.cpp LIBS uwme_app)
 
 uwme_add_gtest(test_cli SOURCES test_cli.cpp cli_runner.cpp LIBS uwme_app uwme_stimuli uwme_host opencv_videoio TIMEOUT 600 LABELS program)
 target_compile_definitions(test_cli PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
@@ -98,6 +100,12 @@ set_tests_properties(no_outside_citations PROPERTIES TIMEOUT 60 LABELS unit)
 add_test(NAME test_architecture_svg
   COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/render_architecture.sh --check)
 set_tests_properties(test_architecture_svg PROPERTIES TIMEOUT 60 LABELS unit)
+
+# No function in systemc_modules/ longer than 80 lines (universal-ctags; skipped without
+# it). Needs no build.
+add_test(NAME function_length
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/function_length.sh ${PROJECT_SOURCE_DIR} 80)
+set_tests_properties(function_length PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60 LABELS unit)
 
 # docs/schedule.md's example rows and the figures of docs/schedule.md, timing.md and tlm.md
 # that come from runs, checked against TLM and RTL runs of the shipped sequence.
