@@ -55,7 +55,7 @@ std::uint64_t SdramLt::access_clocks(std::uint64_t addr, std::size_t bytes, bool
   return clocks;
 }
 
-void SdramLt::b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay) {
+void SdramLt::b_transport(int /*master*/, tlm::tlm_generic_payload& trans, sc_core::sc_time& delay) {
   const std::uint64_t addr = trans.get_address();
   const std::size_t len = trans.get_data_length();
   if (trans.get_byte_enable_ptr() != nullptr || trans.get_streaming_width() < len) {
@@ -78,8 +78,7 @@ void SdramLt::b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& del
   trans.set_response_status(tlm::TLM_OK_RESPONSE);
 }
 
-bool SdramLt::get_direct_mem_ptr(tlm::tlm_generic_payload& trans, tlm::tlm_dmi& dmi) {
-  (void)trans;
+bool SdramLt::get_direct_mem_ptr(int /*master*/, tlm::tlm_generic_payload& /*trans*/, tlm::tlm_dmi& dmi) {
   dmi.set_dmi_ptr(data_.get());
   dmi.set_start_address(0);
   dmi.set_end_address(size_ - 1);
@@ -90,7 +89,7 @@ bool SdramLt::get_direct_mem_ptr(tlm::tlm_generic_payload& trans, tlm::tlm_dmi& 
   return true;
 }
 
-unsigned int SdramLt::transport_dbg(tlm::tlm_generic_payload& trans) {
+unsigned int SdramLt::transport_dbg(int /*master*/, tlm::tlm_generic_payload& trans) {
   const std::uint64_t addr = trans.get_address();
   if (addr >= size_) return 0;
   const std::size_t len = std::min<std::size_t>(trans.get_data_length(), size_ - addr);

@@ -3,7 +3,9 @@
 // sdram.h). A b_transport target holding bytes (pixel address y·W + x, eq. 6.11, the
 // RTL's words as 4 little-endian bytes), with the access time annotated from an
 // open-row model of the RTL controller, and DMI to the whole array for the blocks that
-// read frames directly (corner detector, matcher).
+// read frames directly (address generator, board controller). Several masters reach one
+// memory (the frame grabber, the address generator, the board's uploader or loader: the
+// RTL's memory switch), each on its own binding of the one target socket.
 //
 // Timing of one transaction of B bytes at byte address a (memory clock, SdramParams):
 //   words  = the 32-bit words touched, split into bursts of at most max_burst words
@@ -22,7 +24,7 @@
 
 #include <systemc>
 #include <tlm>
-#include <tlm_utils/simple_target_socket.h>
+#include <tlm_utils/multi_passthrough_target_socket.h>
 
 #include "systemc_modules/frame_buffer/sdram.h"
 
@@ -30,7 +32,7 @@ namespace uwme::tlmv {
 
 class SdramLt : public sc_core::sc_module {
  public:
-  tlm_utils::simple_target_socket<SdramLt> socket{"socket"};
+  tlm_utils::multi_passthrough_target_socket<SdramLt> socket{"socket"};
 
   // `bytes`: the part of the memory the board uses (allocated zero-filled on first touch).
   SdramLt(const sc_core::sc_module_name& name, const rtl::SdramParams& params, std::size_t bytes);
@@ -54,9 +56,10 @@ class SdramLt : public sc_core::sc_module {
   struct Free {
     void operator()(std::uint8_t* p) const { std::free(p); }
   };
-  void b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay);
-  bool get_direct_mem_ptr(tlm::tlm_generic_payload& trans, tlm::tlm_dmi& dmi);
-  unsigned int transport_dbg(tlm::tlm_generic_payload& trans);
+  // (the first argument: which master's binding; all see the same memory)
+  void b_transport(int master, tlm::tlm_generic_payload& trans, sc_core::sc_time& delay);
+  bool get_direct_mem_ptr(int master, tlm::tlm_generic_payload& trans, tlm::tlm_dmi& dmi);
+  unsigned int transport_dbg(int master, tlm::tlm_generic_payload& trans);
 
   rtl::SdramParams params_;
   sc_core::sc_time period_;
