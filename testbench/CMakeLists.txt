@@ -8,5 +8,5 @@ add_library(uwme_chip_testbench STATIC chip_testbench.cpp host_driver.cpp)
 target_link_libraries(uwme_chip_testbench PUBLIC uwme_testbench uwme_rtl_accelerator uwme_board_protocol fmt::fmt)
 
 # The same testbench for the loosely-timed view: camera (TLM), board (TLM), HostDriver.
-add_library(uwme_chip_testbench_lt STATIC chip_testbench_lt.cpp video_source_lt.cpp)
+add_library(uwme_chip_testbench_lt STATIC chip_testbench_lt.cpp pal_source_lt.cpp)
 target_link_libraries(uwme_chip_testbench_lt PUBLIC uwme_chip_testbench uwme_tlm_accelerator)

@@ -24,13 +24,11 @@ ChipTestbenchLt::ChipTestbenchLt(const sc_core::sc_module_name& name, const Chip
   video.socket.bind(accelerator.video);
   video.set_frame_callback([this](cv::Mat& frame) { return take_frame(end_requested_, host, next_frame_, frame); });
   host_signals_.connect(accelerator, host);
-  // The TLM board's corner detector and matcher are kernels of the accelerator's threads,
-  // named by their place in it; the matcher fetches its own windows (no address generator).
-  const std::string board = accelerator.name();
-  host.set_stuck_probe([this, board](int k) {
-    return where_is_frame({&accelerator.monitors(), video.frames_sent(), accelerator.points_started(), video.name(),
-                           board + ".corner_detector", board, board + ".matcher", board + ".matcher",
-                           accelerator.pci.name()},
+  host.set_stuck_probe([this](int k) {
+    const tlmv::AcceleratorLt& a = accelerator;
+    return where_is_frame({&a.monitors(), video.frames_sent(), a.points_started(), video.name(),
+                           a.corner_detector.name(), a.board.name(), a.address_generator.name(), a.matcher.name(),
+                           a.pci.name()},
                           k);
   });
 }

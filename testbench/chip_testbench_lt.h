@@ -1,5 +1,5 @@
 // Whole-chip testbench of the loosely-timed view: the same pieces as chip_testbench.h —
-// the camera (its TLM view, video_source_lt.h), the board (accelerator_lt.h) and the
+// the camera (its TLM view, pal_source_lt.h), the board (accelerator_lt.h) and the
 // same HostDriver module, which sees the board only through its PCI registers, the
 // interrupt and host RAM — so that both views run the host software through the same
 // callback and are compared frame by frame.
@@ -15,7 +15,7 @@
 #include "systemc_modules/accelerator/accelerator_lt.h"
 #include "testbench/chip_testbench.h"
 #include "testbench/host_driver.h"
-#include "testbench/video_source_lt.h"
+#include "testbench/pal_source_lt.h"
 
 namespace uwme::tb {
 
@@ -30,7 +30,7 @@ class ChipTestbenchLt : public sc_core::sc_module {
   ChipTestbenchLt(const sc_core::sc_module_name& name, const ChipTestbenchConfig& config, sc_core::sc_time quantum,
                   NextFrame next_frame, FrameDone frame_done);
 
-  VideoSourceLt video;
+  PalSourceLt video;
   tlmv::AcceleratorLt accelerator;
   HostDriver host;
 

@@ -3,6 +3,7 @@
 add_library(uwme_rtl_corner_detector STATIC corner_detector.cpp)
 target_link_libraries(uwme_rtl_corner_detector PUBLIC uwme_systemc_common uwme_reference uwme_rtl_clock)
 
-# Loosely-timed view (corner_detector_lt.h): the reference kernel with the RTL's latency.
+# Loosely-timed TLM-2.0 view (corner_detector_lt.h): the field's lines in, the reference
+# kernel's list out with the RTL's latency.
 add_library(uwme_tlm_corner_detector STATIC corner_detector_lt.cpp)
 target_link_libraries(uwme_tlm_corner_detector PUBLIC uwme_systemc_common uwme_reference)

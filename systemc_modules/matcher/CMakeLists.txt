@@ -13,7 +13,7 @@ add_library(uwme_rtl_matcher STATIC
 # the RTL computes every result itself, cycle by cycle.
 target_link_libraries(uwme_rtl_matcher PUBLIC uwme_systemc_common uwme_rtl_clock uwme_reference)
 
-# Loosely-timed view (matcher_lt.h): the reference kernel with the RTL's fetch and
-# match cycles.
+# Loosely-timed TLM-2.0 view (matcher_lt.h): the reference kernel with the RTL's fetch
+# and match cycles, its windows from the address generator's LT view.
 add_library(uwme_tlm_matcher STATIC matcher_lt.cpp)
-target_link_libraries(uwme_tlm_matcher PUBLIC uwme_systemc_common uwme_reference)
+target_link_libraries(uwme_tlm_matcher PUBLIC uwme_systemc_common uwme_reference uwme_tlm_address_generator)

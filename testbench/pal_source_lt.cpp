@@ -1,22 +1,22 @@
-#include "testbench/video_source_lt.h"
+#include "testbench/pal_source_lt.h"
 
 #include <stdexcept>
 #include <vector>
 
 #include <tlm_utils/tlm_quantumkeeper.h>
 
-#include "systemc_modules/accelerator/accelerator_lt.h"
+#include "systemc_modules/common/video_line_lt.h"
 
 namespace uwme::tb {
 
-VideoSourceLt::VideoSourceLt(const sc_core::sc_module_name& name, const PalSourceParams& params)
+PalSourceLt::PalSourceLt(const sc_core::sc_module_name& name, const PalSourceParams& params)
     : sc_core::sc_module(name), params_(params), timing_(pal_timing(params)) {
-  if (params.fields_per_image != 2) throw std::invalid_argument("VideoSourceLt: one image per PAL frame only");
-  if (params.fault != PalFault::none) throw std::invalid_argument("VideoSourceLt: video-timing faults are pin-level");
+  if (params.fields_per_image != 2) throw std::invalid_argument("PalSourceLt: one image per PAL frame only");
+  if (params.fault != PalFault::none) throw std::invalid_argument("PalSourceLt: video-timing faults are pin-level");
   SC_THREAD(run);
 }
 
-void VideoSourceLt::run() {
+void PalSourceLt::run() {
   const sc_core::sc_time t = sc_core::sc_time(1.0 / params_.clock_hz, sc_core::SC_SEC);
   const double n = timing_.samples_per_line;
   const double frame_samples = n * (timing_.lines_field1 + timing_.lines_field2);
@@ -33,7 +33,7 @@ void VideoSourceLt::run() {
     cv::Mat frame;
     if (!callback_ || !callback_(frame)) break;
     if (frame.type() != CV_8UC1 || frame.cols != params_.width || frame.rows != params_.height)
-      SC_REPORT_FATAL("uwme/tb/video_lt", "frame of the wrong size or type");
+      SC_REPORT_FATAL("uwme/tb/pal_source_lt", "frame of the wrong size or type");
     ext.image = k;
     ext.vsync = field_start + t;  // sample 0 of line 0, sampled at the first edge
     for (int r = 0; r < params_.height; ++r) {
@@ -53,7 +53,7 @@ void VideoSourceLt::run() {
       trans.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
       socket->b_transport(trans, delay);
       ++transactions_;
-      if (trans.is_response_error()) SC_REPORT_ERROR("uwme/tb/video_lt", "the board refused a video line");
+      if (trans.is_response_error()) SC_REPORT_ERROR("uwme/tb/pal_source_lt", "the board refused a video line");
       qk.set(delay);
       if (qk.need_sync()) qk.sync();
     }

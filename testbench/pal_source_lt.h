@@ -18,14 +18,14 @@
 
 namespace uwme::tb {
 
-class VideoSourceLt : public sc_core::sc_module {
+class PalSourceLt : public sc_core::sc_module {
  public:
   using FrameCallback = std::function<bool(cv::Mat& frame)>;  // false: no more frames
 
-  tlm_utils::simple_initiator_socket<VideoSourceLt> socket{"socket"};
+  tlm_utils::simple_initiator_socket<PalSourceLt> socket{"socket"};
 
-  UWME_SC_HAS_PROCESS(VideoSourceLt);
-  VideoSourceLt(const sc_core::sc_module_name& name, const PalSourceParams& params);
+  UWME_SC_HAS_PROCESS(PalSourceLt);
+  PalSourceLt(const sc_core::sc_module_name& name, const PalSourceParams& params);
 
   void set_frame_callback(FrameCallback callback) { callback_ = std::move(callback); }
   const PalTiming& timing() const { return timing_; }
