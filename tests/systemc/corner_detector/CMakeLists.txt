@@ -34,3 +34,7 @@ uwme_add_systemc_test(test_rtl_corner_detector_faults
   SOURCES test_rtl_corner_detector_faults.cpp
   LIBS ${UWME_CD_TEST_LIBS} uwme_testbench
   TIMEOUT 120)
+
+# The loosely-timed view: the reference list at the field's last line, the RTL's cycles.
+uwme_add_systemc_test(test_corner_detector_lt SOURCES test_corner_detector_lt.cpp
+  LIBS uwme_tlm_corner_detector TIMEOUT 60)

@@ -8,3 +8,6 @@ target_compile_definitions(test_frame_grabber_420 PRIVATE UWME_FG_WIDTH=420 UWME
 uwme_add_systemc_test(test_frame_grabber_630 SOURCES test_frame_grabber_rows.cpp LIBS ${UWME_FG_TEST_LIBS} TIMEOUT 120)
 target_compile_definitions(test_frame_grabber_630 PRIVATE UWME_FG_WIDTH=630 UWME_FG_CLOCK_HZ=12.0e6)
 uwme_add_systemc_test(test_frame_grabber_faults SOURCES test_frame_grabber_faults.cpp LIBS ${UWME_FG_TEST_LIBS} TIMEOUT 120)
+# The loosely-timed view: double buffering and the held-memory drop.
+uwme_add_systemc_test(test_frame_grabber_lt SOURCES test_frame_grabber_lt.cpp
+  LIBS uwme_tlm_frame_grabber uwme_tlm_frame_buffer TIMEOUT 60)

@@ -17,3 +17,5 @@ uwme_add_systemc_test(test_matcher_bulk
   SOURCES test_matcher_bulk.cpp
   LIBS uwme_rtl_matcher uwme_reference opencv_imgcodecs
   TIMEOUT 120)
+# The loosely-timed view with a stand-in address generator: reference results, RTL cycles.
+uwme_add_systemc_test(test_matcher_lt SOURCES test_matcher_lt.cpp LIBS uwme_tlm_matcher TIMEOUT 60)

@@ -1,0 +1,84 @@
+// The corner detector's loosely-timed view (systemc_modules/corner_detector/
+// corner_detector_lt.h) fed a field line by line: its list is the reference model's
+// (detect_corners with the margin of the search window's half size p), sent at the
+// field's last line with that line's time, complete 8 + N + 2 pixel clocks after the last
+// pixel (drain, read-out, hand-over) and with eq. 6.13's latency 3·(2W + 3) + 5.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "systemc_modules/common/video_line_lt.h"
+#include "systemc_modules/corner_detector/corner_detector_lt.h"
+#include "tests/systemc/lt_rig.h"
+
+namespace {
+
+using namespace uwme::tlmv;
+constexpr int kW = 420, kH = 64;
+
+// Bright squares on a noisy background: many corners, some near the borders.
+cv::Mat field_image() {
+  cv::Mat img(kH, kW, CV_8UC1);
+  cv::RNG rng(7);
+  rng.fill(img, cv::RNG::UNIFORM, 0, 40);
+  for (int i = 0; i < 60; ++i) {
+    const int x = rng.uniform(0, kW - 8), y = rng.uniform(0, kH - 8);
+    img(cv::Rect(x, y, 8, 8)).setTo(rng.uniform(120, 255));
+  }
+  return img;
+}
+
+TEST(CornerDetectorLt, TheReferenceListAtTheLastLineWithTheRtlsCycles) {
+  uwme::AcceleratorParams params;
+  params.corner.n_points = 20;
+  params.corner.margin = 3;  // the detector widens it to p = 14 (29×29 search windows)
+  CornerDetectorLt detector("detector", params, kW, kH);
+  test::Initiator grabber("grabber");
+  test::Recorder<CornerListLt> board("board");
+  grabber.socket.bind(detector.video);
+  detector.list.bind(board.socket);
+  sc_core::sc_start(sc_core::SC_ZERO_TIME);
+
+  const cv::Mat img = field_image();
+  VideoLineExtension ext;
+  ext.image = 3;
+  const sc_core::sc_time last(7, sc_core::SC_US);
+  for (int r = 0; r < kH; ++r) {
+    ext.row = r;
+    ext.last_row = r + 1 == kH;
+    tlm::tlm_generic_payload trans;
+    trans.set_command(tlm::TLM_WRITE_COMMAND);
+    trans.set_data_ptr(const_cast<std::uint8_t*>(img.ptr(r)));
+    trans.set_data_length(kW);
+    trans.set_streaming_width(kW);
+    trans.set_extension(&ext);
+    sc_core::sc_time delay = last;
+    grabber.socket->b_transport(trans, delay);
+    trans.clear_extension(&ext);
+    ASSERT_EQ(trans.get_response_status(), tlm::TLM_OK_RESPONSE);
+    EXPECT_EQ(board.got.size(), r + 1 == kH ? 1u : 0u);
+  }
+  ASSERT_EQ(board.got.size(), 1u);
+  const CornerListLt& list = board.got[0];
+  uwme::CornerParams ref = params.corner;
+  ref.margin = 14;
+  const std::vector<uwme::Corner> expected = uwme::detect_corners(img, ref);
+  ASSERT_EQ(list.corners.size(), expected.size());
+  EXPECT_EQ(list.corners.size(), 20u);
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(list.corners[i].x, expected[i].x) << i;
+    EXPECT_EQ(list.corners[i].y, expected[i].y) << i;
+    EXPECT_EQ(list.corners[i].p, expected[i].p) << i;
+  }
+  EXPECT_EQ(list.image, 3);
+  EXPECT_EQ(list.last_pixel, last);
+  EXPECT_EQ(board.at[0], last);
+  EXPECT_EQ(list.end_of_field_cycles, 8u + 20u + 2u);
+  EXPECT_EQ(list.latency_cycles, 2534u);  // eq. 6.13 for W = 420
+  EXPECT_EQ(detector.latency_cycles(), 2534u);
+}
+
+}  // namespace
