@@ -1,9 +1,10 @@
 #pragma once
 // The PAL camera of the testbench, loosely-timed view (pin view: pal_source.h). The same
 // parameters and field timing (pal_timing()), the same frame callback: each image is
-// sent as one TLM transaction per active row (tlmv::VideoLineExtension), issued at the
-// time of the row's last active sample — the edge at which the pin view's last pixel of
-// that row would be sampled — as the initiator's local time under a quantum keeper.
+// sent to the board's frame grabber as one TLM transaction per active row
+// (systemc_modules/common/video_line_lt.h), issued at the time of the row's last active
+// sample — the edge at which the pin view's last pixel of that row would be sampled — as
+// the initiator's local time under a quantum keeper.
 // Images go into field 1 of each PAL frame (25 images/s, fields_per_image = 2); faults
 // of the pin view are not modelled (a config error for the TLM view).
 #include <functional>

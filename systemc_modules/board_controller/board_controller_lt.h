@@ -56,10 +56,10 @@ class BoardControllerLt : public sc_core::sc_module {
   tlm_utils::simple_target_socket<BoardControllerLt> field_status{"field_status"}, corner_list{"corner_list"};
   Initiator grabber_control{"grabber_control"}, ag_control{"ag_control"}, match{"match"}, dma{"dma"},
       up_mem0{"up_mem0"}, up_mem1{"up_mem1"}, ld_mem{"ld_mem"};
+  // Host registers: the RTL board's command and status signals.
   sc_core::sc_in<bool> cmd_toggle_i{"cmd_toggle_i"}, cmd_has_ref_i{"cmd_has_ref_i"};
-  sc_core::sc_out<std::uint32_t> done_frames_o{"done_frames_o"};
+  sc_core::sc_out<std::uint32_t> done_frames_o{"done_frames_o"}, done_pairs_o{"done_pairs_o"};
   sc_core::sc_out<bool> done_dropped_o{"done_dropped_o"};
-  sc_core::sc_out<std::uint32_t> done_pairs_o{"done_pairs_o"};
 
   UWME_SC_HAS_PROCESS(BoardControllerLt);
   BoardControllerLt(const sc_core::sc_module_name& name, const BoardControllerLtParams& params);

@@ -1,10 +1,10 @@
 #pragma once
 // The board's protocol with the host PC, written once for every view that speaks it: the
-// RTL board controller (board_controller/board_controller.h), the TLM board
-// (accelerator/accelerator_lt.h) and the host driver (testbench/host_driver.h). No SystemC:
-// only the layout of host RAM the board's bus-master DMA reads and writes (thesis 6.3.4,
-// fig. 6.15), the encoding of the prediction in it, and the reasons a frame is reported
-// dropped.
+// RTL board controller (board_controller/board_controller.h), the TLM board controller
+// (board_controller/board_controller_lt.h) and the host driver (testbench/host_driver.h).
+// No SystemC: only the layout of host RAM the board's bus-master DMA reads and writes
+// (thesis 6.3.4, fig. 6.15), the encoding of the prediction in it, and the reasons a frame
+// is reported dropped.
 //
 // ---- Host memory (the PciDma's host buffer) -----------------------------------------
 //   prediction (0):   9 × int64 little endian, the prediction rHc(k−1) in Q39.24 (eq. 4.3)
