@@ -12,6 +12,7 @@
 #include <tlm_utils/simple_target_socket.h>
 
 #include "systemc_modules/common/lt_transport.h"
+#include "systemc_modules/common/video_line_lt.h"
 
 namespace uwme::tlmv::test {
 
@@ -57,5 +58,20 @@ struct WriteSink : sc_core::sc_module {
     trans.set_response_status(trans.is_write() ? tlm::TLM_OK_RESPONSE : tlm::TLM_COMMAND_ERROR_RESPONSE);
   }
 };
+
+// One video line of `width` bytes (common/video_line_lt.h) from `camera`: its response.
+inline tlm::tlm_response_status send_line(Initiator& camera, VideoLineExtension& line, std::uint8_t* data, int width,
+                                          sc_core::sc_time& delay) {
+  tlm::tlm_generic_payload trans;
+  trans.set_command(tlm::TLM_WRITE_COMMAND);
+  trans.set_address(static_cast<std::uint64_t>(line.row) * static_cast<std::uint64_t>(width));
+  trans.set_data_ptr(data);
+  trans.set_data_length(static_cast<unsigned int>(width));
+  trans.set_streaming_width(static_cast<unsigned int>(width));
+  trans.set_extension(&line);
+  camera.socket->b_transport(trans, delay);
+  trans.clear_extension(&line);
+  return trans.get_response_status();
+}
 
 }  // namespace uwme::tlmv::test

@@ -49,16 +49,8 @@ TEST(CornerDetectorLt, TheReferenceListAtTheLastLineWithTheRtlsCycles) {
   for (int r = 0; r < kH; ++r) {
     ext.row = r;
     ext.last_row = r + 1 == kH;
-    tlm::tlm_generic_payload trans;
-    trans.set_command(tlm::TLM_WRITE_COMMAND);
-    trans.set_data_ptr(const_cast<std::uint8_t*>(img.ptr(r)));
-    trans.set_data_length(kW);
-    trans.set_streaming_width(kW);
-    trans.set_extension(&ext);
     sc_core::sc_time delay = last;
-    grabber.socket->b_transport(trans, delay);
-    trans.clear_extension(&ext);
-    ASSERT_EQ(trans.get_response_status(), tlm::TLM_OK_RESPONSE);
+    ASSERT_EQ(test::send_line(grabber, ext, const_cast<std::uint8_t*>(img.ptr(r)), kW, delay), tlm::TLM_OK_RESPONSE);
     EXPECT_EQ(board.got.size(), r + 1 == kH ? 1u : 0u);
   }
   ASSERT_EQ(board.got.size(), 1u);

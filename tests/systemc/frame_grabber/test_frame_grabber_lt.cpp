@@ -29,17 +29,9 @@ void send_field(test::Initiator& camera, int k, sc_core::sc_time last) {
     for (int x = 0; x < kW; ++x) line[static_cast<std::size_t>(x)] = pixel(k, r, x);
     ext.row = r;
     ext.last_row = r + 1 == kH;
-    tlm::tlm_generic_payload trans;
-    trans.set_command(tlm::TLM_WRITE_COMMAND);
-    trans.set_address(static_cast<std::uint64_t>(r) * kW);
-    trans.set_data_ptr(line.data());
-    trans.set_data_length(kW);
-    trans.set_streaming_width(kW);
-    trans.set_extension(&ext);
     sc_core::sc_time delay = last;
-    camera.socket->b_transport(trans, delay);
-    trans.clear_extension(&ext);
-    EXPECT_EQ(trans.get_response_status(), tlm::TLM_OK_RESPONSE) << "image " << k << " row " << r;
+    EXPECT_EQ(test::send_line(camera, ext, line.data(), kW, delay), tlm::TLM_OK_RESPONSE)
+        << "image " << k << " row " << r;
     EXPECT_EQ(delay, last);  // the writes are hidden behind the FIFO
   }
 }
@@ -101,18 +93,11 @@ TEST(FrameGrabberLt, FieldKIntoMemoryKMod2AHeldMemoryDropsTheFieldTheDetectorSee
   EXPECT_EQ(detector.writes[2 * kH + 1].addr, static_cast<std::uint64_t>(kW));
 
   // A line whose field's first line never came, and a memory that is not there, are errors.
-  tlm::tlm_generic_payload trans;
   std::vector<std::uint8_t> line(kW);
   VideoLineExtension ext;
   ext.image = 5;
   ext.row = 1;
-  trans.set_command(tlm::TLM_WRITE_COMMAND);
-  trans.set_data_ptr(line.data());
-  trans.set_data_length(kW);
-  trans.set_extension(&ext);
-  camera.socket->b_transport(trans, zero);
-  trans.clear_extension(&ext);
-  EXPECT_TRUE(trans.is_response_error());
+  EXPECT_EQ(test::send_line(camera, ext, line.data(), kW, zero), tlm::TLM_GENERIC_ERROR_RESPONSE);
   tlm::tlm_generic_payload release;
   release.set_command(tlm::TLM_WRITE_COMMAND);
   release.set_address(2);
