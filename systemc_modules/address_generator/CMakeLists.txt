@@ -7,4 +7,4 @@ target_link_libraries(uwme_rtl_address_generator PUBLIC uwme_systemc_common uwme
 # Loosely-timed TLM-2.0 view (address_generator_lt.h): the prediction registers, the
 # search centre of eq. 4.3 and the window-load cycles, DMI to the three memories.
 add_library(uwme_tlm_address_generator STATIC address_generator_lt.cpp)
-target_link_libraries(uwme_tlm_address_generator PUBLIC uwme_systemc_common uwme_reference uwme_board_protocol)
+target_link_libraries(uwme_tlm_address_generator PUBLIC uwme_tlm_frame_grabber uwme_reference uwme_board_protocol)

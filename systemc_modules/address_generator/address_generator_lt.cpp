@@ -1,5 +1,7 @@
 #include "systemc_modules/address_generator/address_generator_lt.h"
 
+#include <iterator>
+
 #include "reference_model/mncc.h"
 #include "reference_model/timing.h"
 #include "systemc_modules/board_protocol/board_protocol.h"
@@ -15,7 +17,8 @@ AddressGeneratorLt::AddressGeneratorLt(const sc_core::sc_module_name& name, cons
 
 void AddressGeneratorLt::end_of_elaboration() {
   tlm_utils::simple_initiator_socket<AddressGeneratorLt>* sockets[] = {&cur_mem0, &cur_mem1, &ref_mem};
-  for (int m = 0; m < 3; ++m) memory_[m] = cv::Mat(height_, width_, CV_8UC1, dmi_pointer(*sockets[m]));
+  static_assert(std::size(sockets) == kReference + 1, "a socket per memory");
+  for (int m = 0; m <= kReference; ++m) memory_[m] = cv::Mat(height_, width_, CV_8UC1, dmi_pointer(*sockets[m]));
 }
 
 void AddressGeneratorLt::write_register(tlm::tlm_generic_payload& trans, sc_core::sc_time& /*delay*/) {
@@ -26,7 +29,7 @@ void AddressGeneratorLt::write_register(tlm::tlm_generic_payload& trans, sc_core
     trans.set_response_status(tlm::TLM_COMMAND_ERROR_RESPONSE);
   } else if (addr == kSelectAddr && len == 4) {
     const std::uint32_t m = board::load_word(trans.get_data_ptr());
-    if (m < 2) current_ = static_cast<int>(m);
+    if (m < static_cast<std::uint32_t>(FrameGrabberLt::kMemories)) current_ = static_cast<int>(m);
     else trans.set_response_status(tlm::TLM_GENERIC_ERROR_RESPONSE);
   } else if (addr == kPredictionAddr && len == board::kPredictionBytes) {
     prediction_ = board::decode_prediction(trans.get_data_ptr());
@@ -41,7 +44,7 @@ void AddressGeneratorLt::fetch(tlm::tlm_generic_payload& trans, sc_core::sc_time
   const cv::Point c = w->point;
   w->search_centre = clamp_search_centre(prediction_.project(c.x, c.y), search_half(match_), width_, height_);
   w->current = &memory_[current_];
-  w->reference = &memory_[2];
+  w->reference = &memory_[kReference];
   w->load_words = static_cast<std::uint64_t>(
       timing::point_load_words(c.x, w->search_centre.x, match_.corr_window, match_.search_window));
 }

@@ -23,6 +23,7 @@
 #include "reference_model/accelerator.h"
 #include "reference_model/prediction.h"
 #include "systemc_modules/common/lt_transport.h"
+#include "systemc_modules/frame_grabber/frame_grabber_lt.h"
 
 namespace uwme::tlmv {
 
@@ -59,7 +60,8 @@ class AddressGeneratorLt : public sc_core::sc_module {
 
   MatchParams match_;
   int width_ = 0, height_ = 0;
-  cv::Mat memory_[3];   // frame memory 0, 1, the reference memory (DMI)
+  static constexpr int kReference = FrameGrabberLt::kMemories;
+  cv::Mat memory_[kReference + 1];  // frame memories 0, 1, the reference memory (DMI)
   int current_ = 0;     // the frame memory holding the current image
   FixedHomography prediction_ = FixedHomography::identity();
 };

@@ -150,7 +150,7 @@ void BoardControllerLt::match_thread() {
 void BoardControllerLt::match_frame(Pending& p, rtl::FrameMonitor& mon) {
   // The frame's memory through the switch and its prediction registers, then the list.
   sc_core::sc_time zero = sc_core::SC_ZERO_TIME;
-  std::uint8_t select[4];
+  std::uint8_t select[sizeof(std::uint32_t)];  // one word (board_protocol.h's byte order)
   board::store_word(select, static_cast<std::uint32_t>(p.memory));
   transport(ag_control, tlm::TLM_WRITE_COMMAND, AddressGeneratorLt::kSelectAddr, select, sizeof select, zero);
   transport(ag_control, tlm::TLM_WRITE_COMMAND, AddressGeneratorLt::kPredictionAddr, predictions_[p.frame].data(),

@@ -17,6 +17,7 @@
 #include <tlm_utils/simple_target_socket.h>
 
 #include "systemc_modules/common/lt_transport.h"
+#include "systemc_modules/frame_grabber/frame_grabber.h"
 
 namespace uwme::tlmv {
 
@@ -32,7 +33,7 @@ struct FieldLt : Message<FieldLt> {
 
 class FrameGrabberLt : public sc_core::sc_module {
  public:
-  static constexpr int kMemories = 2;
+  static constexpr int kMemories = rtl::FrameGrabber::kMemories;  // the RTL's two frame memories
 
   tlm_utils::simple_target_socket<FrameGrabberLt> video{"video"}, control{"control"};
   tlm_utils::simple_initiator_socket<FrameGrabberLt> mem0{"mem0"}, mem1{"mem1"}, detector{"detector"},
