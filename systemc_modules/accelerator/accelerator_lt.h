@@ -3,13 +3,12 @@
 // same blocks as the RTL view (accelerator.h), each block's LT view in its own folder,
 // bound by TLM-2.0 sockets instead of pins (docs/tlm.md):
 //
-//   camera ─video─▶ frame_grabber ─lines─▶ corner_detector
-//                    │ mem0/1  │ status      │ list
-//                    ▼         ▼             ▼
-//   frame_memory0/1 ◀── board (BoardControllerLt) ──match──▶ matcher ──windows──▶ address_generator
-//   reference_memory ◀─ld/up──┘ │ dma          ag_control ─────────────────────────────▶ │ cur_mem0/1, ref_mem
-//                               ▼                                                      ▼
-//                              pci (PciDmaLt) ◀─▶ host RAM             frame_memory0/1, reference_memory (DMI)
+//   camera ─video─▶ frame_grabber ─detector─▶ corner_detector ─list─▶ board
+//   frame_grabber ─status─▶ board ─grabber_control─▶ frame_grabber   (fields; memory release)
+//   frame_grabber ─mem0/1─▶ frame_memory0/1                            (line writes)
+//   board ─match─▶ matcher ─windows─▶ address_generator ─DMI─▶ frame_memory0/1, reference_memory
+//   board ─ag_control─▶ address_generator                              (memory select, prediction)
+//   board ─dma─▶ pci ◀─▶ host RAM; board ─up_mem0/1, ld_mem (DMI)─▶ the memories
 //
 // Host registers (cmd_toggle_i, cmd_has_ref_i) and status registers (done_*) are the
 // RTL's signals, bound to the board controller, so testbench/host_driver.h drives both
