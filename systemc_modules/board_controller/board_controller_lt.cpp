@@ -77,10 +77,13 @@ void BoardControllerLt::on_corner_list(tlm::tlm_generic_payload& trans, sc_core:
   mon.corner_latency = list->latency_cycles;
   p.corners_ready = list->last_pixel + t_pix_ * static_cast<double>(list->end_of_field_cycles);
   mon.corner_end_us = us(p.corners_ready);
-  if (p.dropped || p.list < 0) {
+  board::FieldFate fate;
+  fate.memory_free = p.stored;
+  fate.list_bank_free = p.list >= 0;
+  const board::DropReason drop = board::drop_reason(fate);
+  if (drop != board::DropReason::none) {
     mon.dropped = true;
-    mon.drop_reason = board::drop_reason_text(p.dropped ? board::DropReason::frame_memory_busy
-                                                        : board::DropReason::corner_list_full);
+    mon.drop_reason = board::drop_reason_text(drop);
     p.dropped = true;
   } else {
     p.corners = std::move(list->corners);

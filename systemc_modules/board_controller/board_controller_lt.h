@@ -112,7 +112,7 @@ class BoardControllerLt : public sc_core::sc_module {
   FieldLt field_;
   // Corner-list RAM (two banks, as the RTL's): when each written list frees its bank
   // (SC_MAX_TIME until the matcher knows). A list read out while two are in use is lost.
-  static constexpr int kListBanks = 2;
+  static constexpr int kListBanks = board::kCornerListBanks;
   std::vector<sc_core::sc_time> list_release_;
   int lists_in_use(const sc_core::sc_time& at) const;
   // Frames after capture, in order; the matching queue.

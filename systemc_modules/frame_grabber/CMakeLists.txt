@@ -6,4 +6,4 @@ target_link_libraries(uwme_rtl_frame_grabber PUBLIC uwme_systemc_common uwme_rtl
 # Loosely-timed TLM-2.0 view (frame_grabber_lt.h): the video-line target, frame memory
 # k mod 2, the reservation of each memory until the board releases it.
 add_library(uwme_tlm_frame_grabber STATIC frame_grabber_lt.cpp)
-target_link_libraries(uwme_tlm_frame_grabber PUBLIC uwme_rtl_frame_grabber)
+target_link_libraries(uwme_tlm_frame_grabber PUBLIC uwme_rtl_frame_grabber uwme_board_protocol)

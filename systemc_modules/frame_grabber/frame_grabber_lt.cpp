@@ -22,8 +22,8 @@ void FrameGrabberLt::video_line(tlm::tlm_generic_payload& trans, sc_core::sc_tim
     field_ = FieldLt();
     field_.image = k;
     field_.memory = m;
-    field_.stored = holder_[m] < 0;  // else frame k − 2's image is not up yet
-    if (field_.stored) holder_[m] = k;
+    field_.stored = !memories_.held(m);  // else frame k − 2's image is not up yet
+    if (field_.stored) memories_.hold(m);
     field_.vsync = line->vsync;
     send(status, field_, delay);
   }
@@ -52,7 +52,7 @@ void FrameGrabberLt::release(tlm::tlm_generic_payload& trans, sc_core::sc_time& 
     trans.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
     return;
   }
-  holder_[m] = -1;
+  memories_.release(static_cast<int>(m));
   trans.set_response_status(tlm::TLM_OK_RESPONSE);
 }
 

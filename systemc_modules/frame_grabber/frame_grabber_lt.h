@@ -16,6 +16,7 @@
 #include <tlm_utils/simple_initiator_socket.h>
 #include <tlm_utils/simple_target_socket.h>
 
+#include "systemc_modules/board_protocol/board_protocol.h"
 #include "systemc_modules/common/lt_transport.h"
 #include "systemc_modules/frame_grabber/frame_grabber.h"
 
@@ -34,6 +35,7 @@ struct FieldLt : Message<FieldLt> {
 class FrameGrabberLt : public sc_core::sc_module {
  public:
   static constexpr int kMemories = rtl::FrameGrabber::kMemories;  // the RTL's two frame memories
+  static_assert(kMemories == board::kFrameMemories, "the board protocol's reservations cover every frame memory");
 
   tlm_utils::simple_target_socket<FrameGrabberLt> video{"video"}, control{"control"};
   tlm_utils::simple_initiator_socket<FrameGrabberLt> mem0{"mem0"}, mem1{"mem1"}, detector{"detector"},
@@ -41,7 +43,7 @@ class FrameGrabberLt : public sc_core::sc_module {
 
   FrameGrabberLt(const sc_core::sc_module_name& name, int width, int height);
 
-  bool held(int memory) const { return holder_[memory] >= 0; }
+  bool held(int memory) const { return memories_.held(memory); }
 
  private:
   void video_line(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay);
@@ -50,7 +52,7 @@ class FrameGrabberLt : public sc_core::sc_module {
   int width_ = 0, height_ = 0;
   int capturing_ = -1;                 // image being written, -1: none
   FieldLt field_;                      // the field being captured
-  int holder_[kMemories] = {-1, -1};   // image holding each frame memory, -1: free
+  board::FrameMemoryReservations memories_;  // held from a stored field's start until its image is up
 };
 
 }  // namespace uwme::tlmv
