@@ -1,6 +1,7 @@
 #include "reference_model/timing.h"
 
 #include "reference_model/bit_widths.h"
+#include "reference_model/pair_list.h"   // the pair list's sizes
 #include "reference_model/prediction.h"  // kPredictionBytes, nine Q39.24 words
 
 #include <algorithm>
@@ -11,8 +12,8 @@ namespace uwme::timing {
 std::int64_t ppe_latency_cycles(int corr_window) { return widths::sqrt_bits(corr_window) + kPpeExtraStages; }
 
 namespace {
-constexpr std::int64_t kPairBytes = 4 * 2 + 4;    // cx, cy, rx, ry (16 bit) + score (32 bit)
-constexpr std::int64_t kHeaderBytes = 4;          // pair count
+constexpr std::int64_t kPairBytes = kPairRecordBytes;   // one pair's record (pair_list.h)
+constexpr std::int64_t kHeaderBytes = kPairCountBytes;  // the pair count
 }  // namespace
 
 int samples_at(double us, double clock_hz) { return static_cast<int>(std::floor(us * (clock_hz * 1e-6) + 0.5 + 1e-9)); }

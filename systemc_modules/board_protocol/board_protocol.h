@@ -19,6 +19,7 @@
 #include <string>
 #include <tuple>
 
+#include "reference_model/pair_list.h"
 #include "reference_model/prediction.h"
 #include "systemc_modules/board_protocol/pair_record.h"
 
@@ -31,13 +32,13 @@ constexpr std::uint32_t kPredictionAddr = 0;
 using uwme::kPredictionWords;  // h11..h33, row-major (reference_model/prediction.h)
 using uwme::kPredictionBytes;  // int64 each
 constexpr std::uint32_t kHeaderBytes = 128;      // the prediction's block (room to spare)
-constexpr std::uint32_t kPairCountBytes = 4;     // the pair list's header word: the count
-constexpr std::uint32_t kPairRecordBytes = 4 * static_cast<std::uint32_t>(std::tuple_size_v<decltype(rtl::PairRecord::w)>);
+using uwme::kPairCountBytes;                     // the pair list's sizes (reference_model/pair_list.h)
+using uwme::kPairRecordBytes;
+static_assert(kPairRecordBytes == 4 * std::tuple_size_v<decltype(rtl::PairRecord::w)>, "a record is PairRecord's words");
 static_assert(kPredictionAddr + kPredictionBytes <= kHeaderBytes, "the prediction fits in the header");
 
 constexpr std::uint32_t align(std::uint32_t addr) { return (addr + kAlignment - 1) & ~(kAlignment - 1); }
-// The pair list of `pairs` pairs: the count and the records (what the DMA sends up).
-constexpr std::uint32_t pair_list_bytes(std::uint32_t pairs) { return kPairCountBytes + kPairRecordBytes * pairs; }
+using uwme::pair_list_bytes;  // the count and the records of `pairs` pairs (what the DMA sends up)
 
 // Where each block lies, for a W×H frame and a pair RAM of max_points records.
 struct HostMemoryMap {
