@@ -27,6 +27,7 @@ add_library(uwme_app
   plot_script.cpp
   provenance.cpp
   quality.cpp
+  realtime_plot.cpp
   run.cpp
   session.cpp
   schedule.cpp

@@ -5,6 +5,7 @@
 //   uwme-sim stimuli --out DIR [--frames N] [--seed S] [--scene NAME]...
 //   uwme-sim config [--config FILE.yaml] [--set key=value]... [--markdown]
 //   uwme-sim schedule --input DIR/schedule.csv --out FILE.png [--from-frame K] [--frames N]
+//   uwme-sim schedule --input DIR/frames.csv --realtime --out FILE.png [--from-frame K] [--frames N]
 //   uwme-sim eval --input SEQ [--input SEQ]... --out DIR [--config FILE.yaml] [--set key=value]... [--frames N]
 //
 // Exit status: 0 success, 2 bad input or configuration (one line on stderr naming the
@@ -26,6 +27,7 @@
 #include "app/config.h"
 #include "app/eval.h"
 #include "app/input.h"
+#include "app/realtime_plot.h"
 #include "app/run.h"
 #include "app/schedule.h"
 #include "app/sweep.h"
@@ -148,6 +150,43 @@ int schedule_command(std::filesystem::path input, const std::filesystem::path& o
   return 0;
 }
 
+// Draws frames.csv's latency and slack per frame (docs/schedule.md, "The long run").
+// `input` may be the run's output folder.
+int realtime_command(std::filesystem::path input, const std::filesystem::path& out, int from_frame, int frames,
+                     double period_us) {
+  namespace fs = std::filesystem;
+  constexpr int kNotGiven = std::numeric_limits<int>::min();
+  if (from_frame != kNotGiven && from_frame < 0)
+    throw ConfigError(fmt::format("--from-frame {}: must be 0 or more", from_frame));
+  if (frames != kNotGiven && frames < 1) throw ConfigError(fmt::format("--frames {}: must be 1 or more", frames));
+  if (!(period_us > 0)) throw ConfigError(fmt::format("--period-us {}: must be positive", period_us));
+  if (fs::is_directory(input)) input /= "frames.csv";
+  const auto points = uwme::app::read_realtime_csv(input);
+  if (points.empty()) throw InputError(fmt::format("{}: no frames", input.string()));
+  const auto [min_it, max_it] = std::minmax_element(
+      points.begin(), points.end(), [](const auto& a, const auto& b) { return a.frame < b.frame; });
+  const int min_frame = min_it->frame, max_frame = max_it->frame;
+  uwme::app::RealtimeStyle style;
+  style.period_us = period_us;
+  if (from_frame != kNotGiven) style.first_frame = from_frame;
+  if (frames != kNotGiven) style.frames = frames;
+  const int first = style.first_frame.value_or(min_frame);
+  const int last = style.frames > 0 ? first + style.frames - 1 : max_frame;
+  if (first > max_frame || last < min_frame) {
+    std::string selection = style.first_frame ? fmt::format("--from-frame {}", first) : "";
+    if (style.frames > 0) selection += fmt::format("{}--frames {}", selection.empty() ? "" : " ", frames);
+    throw ConfigError(fmt::format("{}: {} has frames {}-{}", selection, input.string(), min_frame, max_frame));
+  }
+  try {
+    uwme::app::write_realtime_png(out, points, style);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(e.what());
+  }
+  std::printf("%s: %d×%d, latency and slack of frames %d-%d of %s\n", out.string().c_str(), style.width,
+              style.height, std::max(first, min_frame), std::min(last, max_frame), input.string().c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -215,16 +254,20 @@ int main(int argc, char** argv) {
   conf->add_flag("--markdown", markdown, "Print docs/config.md (the table of every key)");
 
   // schedule
-  auto* sched = app.add_subcommand("schedule", "Draw a run's schedule.csv as a Gantt chart (thesis fig. 6.15)");
+  auto* sched = app.add_subcommand("schedule", "Draw a run's schedule.csv as a Gantt chart (thesis fig. 6.15), or "
+                                               "with --realtime frames.csv's latency and slack per frame");
   std::string sched_input, sched_out;
   // INT_MIN: not given; given values are range-checked in schedule_command.
   int sched_from = std::numeric_limits<int>::min(), sched_frames = std::numeric_limits<int>::min();
   double sched_period_us = 40000;
-  sched->add_option("--input", sched_input, "schedule.csv, or the run's output folder holding it")->required();
+  bool sched_realtime = false;
+  sched->add_option("--input", sched_input, "schedule.csv (frames.csv with --realtime), or the run's output folder")
+      ->required();
   sched->add_option("--out", sched_out, "Picture to write (PNG)")->required();
   sched->add_option("--from-frame", sched_from, "First frame drawn (default: the first in the file)");
   sched->add_option("--frames", sched_frames, "Number of frames drawn (default: to the last in the file)");
   sched->add_option("--period-us", sched_period_us, "Frame period in µs (1e6 / video.fps)")->capture_default_str();
+  sched->add_flag("--realtime", sched_realtime, "Draw frames.csv's latency and slack per frame instead (the long run)");
 
   // eval
   auto* eval = app.add_subcommand("eval", "Reproduce the thesis' chapter-4 experiments (figs. 4.7, 4.8, 4.14, "
@@ -283,6 +326,8 @@ int main(int argc, char** argv) {
       uwme::app::install_stop_handlers();
       return uwme::app::eval_command(cfg, options);
     }
+    if (*sched && sched_realtime)
+      return realtime_command(sched_input, sched_out, sched_from, sched_frames, sched_period_us);
     if (*sched) return schedule_command(sched_input, sched_out, sched_from, sched_frames, sched_period_us);
     if (*stim) return stimuli_command(stim_out, stim_frames, stim_seed, scenes, stim_width, stim_height, stim_sets);
     if (*conf) {

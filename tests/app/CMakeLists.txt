@@ -13,6 +13,12 @@ uwme_add_gtest(test_schedule SOURCES test_schedule.cpp cli_runner.cpp LIBS uwme_
 target_compile_definitions(test_schedule PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
 add_dependencies(test_schedule uwme-sim)
 
+# The long run's latency and slack: frames.csv read by name, the picture's pixels against
+# its layout, `uwme-sim schedule --realtime`.
+uwme_add_gtest(test_realtime_plot SOURCES test_realtime_plot.cpp cli_runner.cpp LIBS uwme_app LABELS program)
+target_compile_definitions(test_realtime_plot PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
+add_dependencies(test_realtime_plot uwme-sim)
+
 # `uwme-sim run --model rtl` (needs the SystemC views in the program).
 if(UWME_WITH_SYSTEMC)
   uwme_add_gtest(test_cli_rtl SOURCES test_cli_rtl.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 600 LABELS program)
