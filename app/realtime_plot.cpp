@@ -384,7 +384,8 @@ cv::Mat draw_realtime(const std::vector<RealtimePoint>& points, const RealtimeSt
     if (!points[i].dropped) continue;
     const int x = cvRound(L.x_of(points[i].frame)) - drop_width / 2;
     for (const cv::Rect* plot : {&L.latency_plot, &L.slack_plot})
-      cv::rectangle(img, cv::Rect(x, plot->y + 1, drop_width, plot->height - 2), style.dropped_colour, cv::FILLED);
+      cv::rectangle(img, cv::Rect(x, plot->y + 1, drop_width, plot->height - 2) & cv::Rect(plot->x + 1, plot->y,
+                    plot->width - 2, plot->height), style.dropped_colour, cv::FILLED);
   }
   dashed_hline(img, L.latency_plot, cvRound(L.y_latency(style.period_us)), style.period_colour);
   cv::line(img, {L.slack_plot.x + 1, cvRound(L.y_slack(0))}, {L.slack_plot.x + L.slack_plot.width - 2,
