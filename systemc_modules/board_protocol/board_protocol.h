@@ -19,6 +19,7 @@
 #include <string>
 #include <tuple>
 
+#include "reference_model/drop_reason.h"
 #include "reference_model/pair_list.h"
 #include "reference_model/prediction.h"
 #include "systemc_modules/board_protocol/pair_record.h"
@@ -83,15 +84,11 @@ FixedHomography decode_prediction(const PredictionWords& words);
 FixedHomography decode_prediction(const std::uint8_t* bytes);
 
 // ---- Dropped frames ---------------------------------------------------------------------
-// Why the board reports a frame dropped (done_dropped_o): it drops a field rather than
-// stall the camera (thesis fig. 6.15: one frame after another through the blocks).
-enum class DropReason {
-  none,
-  frame_memory_busy,  // the field's frame memory still held by frame k − 2 (accelerator behind)
-  corner_list_full,   // no free corner-list RAM bank when the list was read out
-  field_incomplete,   // the grabber did not complete the field (video timing)
-  video_timing,       // the corner detector found the field broken (detail: what and where)
-};
+// DropReason, FieldFate, drop_reason() and drop_reason_text(): reference_model/drop_reason.h.
+using ::uwme::DropReason;
+using ::uwme::FieldFate;
+using ::uwme::drop_reason;
+using ::uwme::drop_reason_text;
 
 // ---- Reservations: what the board holds for a frame, and which reason a drop gets ------
 // Two frame memories (frame k's field goes into the one the grabber alternates to) and a
@@ -111,21 +108,5 @@ class FrameMemoryReservations {
  private:
   bool held_[kFrameMemories] = {false, false};
 };
-
-// What happened to one field on its way in, in the order the board learns it.
-struct FieldFate {
-  bool timing_broken = false;  // the corner detector found its video timing broken
-  bool completed = true;       // the grabber completed the field (into some memory)
-  bool memory_free = true;     // ... and found that memory free
-  bool list_bank_free = true;  // its corner list found a free bank
-};
-// The one reason a dropped field is reported with (none: not dropped). The first fault
-// wins: broken timing, then an incomplete field, then a busy memory, then a full list RAM.
-DropReason drop_reason(const FieldFate& fate);
-
-// The reason's words as the status reports them (frames.csv, report.json): no comma.
-// `detail` is the video-timing fault, e.g. "short line at row 144" (describe_field_status
-// in corner_detector.h); the other reasons take none. none is "".
-std::string drop_reason_text(DropReason reason, const std::string& detail = {});
 
 }  // namespace uwme::board
