@@ -43,7 +43,7 @@ struct ChipTestbenchConfig {
 // The board's PCI registers and interrupt as the host sees them, for either view of the
 // board (both have the same cmd_* inputs and done_* outputs).
 struct HostSignals {
-  sc_core::sc_signal<bool> cmd_toggle{"cmd_toggle"}, cmd_has_ref{"cmd_has_ref"};
+  sc_core::sc_signal<bool> cmd_toggle{"cmd_toggle"}, cmd_has_ref{"cmd_has_ref"}, cmd_keep_ref{"cmd_keep_ref"};
   sc_core::sc_signal<std::uint32_t> done_frames{"done_frames"}, done_pairs{"done_pairs"};
   sc_core::sc_signal<bool> done_dropped{"done_dropped"};
 
@@ -51,11 +51,13 @@ struct HostSignals {
   void connect(Board& board, HostDriver& host) {
     board.cmd_toggle_i(cmd_toggle);
     board.cmd_has_ref_i(cmd_has_ref);
+    board.cmd_keep_ref_i(cmd_keep_ref);
     board.done_frames_o(done_frames);
     board.done_dropped_o(done_dropped);
     board.done_pairs_o(done_pairs);
     host.cmd_toggle_o(cmd_toggle);
     host.cmd_has_ref_o(cmd_has_ref);
+    host.cmd_keep_ref_o(cmd_keep_ref);
     host.done_frames_i(done_frames);
     host.done_dropped_i(done_dropped);
     host.done_pairs_i(done_pairs);

@@ -27,13 +27,14 @@ void HostDriver::send_command(const HostReply& reply) {
     const board::PredictionBytes prediction = board::encode_prediction(reply.prediction);
     std::memcpy(&ram_[m.prediction], prediction.data(), prediction.size());
     const cv::Mat& ref = reply.reference;
-    if (ref.type() != CV_8UC1 || ref.cols != params_.width || ref.rows != params_.height)
+    if (!reply.keep_reference && (ref.type() != CV_8UC1 || ref.cols != params_.width || ref.rows != params_.height))
       SC_REPORT_FATAL("uwme/tb/host", "host reference image of the wrong size or type");
-    for (int y = 0; y < ref.rows; ++y)
+    for (int y = 0; !reply.keep_reference && y < ref.rows; ++y)
       std::memcpy(&ram_[m.reference + static_cast<std::size_t>(y) * ref.cols], ref.ptr(y),
                   static_cast<std::size_t>(ref.cols));
   }
   cmd_has_ref_o.write(reply.has_reference);
+  cmd_keep_ref_o.write(reply.has_reference && reply.keep_reference);
   cmd_toggle_o.write(!cmd_toggle_o.read());
 }
 

@@ -1,7 +1,7 @@
 // The host PC's side of the accelerator board (thesis 4.2.2 and fig. 6.15), as a SystemC
 // module that sees the board only as a PCI device: its status registers and interrupt
 // (done_frames_i counts finished frames; done_dropped_i, done_pairs_i describe the last
-// one), its command register (cmd_toggle_o, cmd_has_ref_o) and the host RAM the board's
+// one), its command register (cmd_toggle_o, cmd_has_ref_o, cmd_keep_ref_o) and the host RAM the board's
 // bus-master DMA reads and writes (the PciDma's host buffer, laid out as
 // board::HostMemoryMap, board_protocol.h).
 // Per finished frame it reads the pairs and the current image from RAM, hands them to
@@ -45,6 +45,9 @@ struct ChipFrame {
 struct HostReply {
   bool has_reference = false;
   cv::Mat reference;               // CV_8UC1, width x height
+  // The board keeps the reference it has (the same image as the last command's): only
+  // the prediction goes down (thesis 4.2.2: I_r(k+1) = I_r(k) while the overlap lasts).
+  bool keep_reference = false;
   FixedHomography prediction = FixedHomography::identity();
   // The host CPU's (modelled) time for this frame: the command goes down this much after
   // the frame's results were read.
@@ -71,7 +74,7 @@ class HostDriver : public sc_core::sc_module {
 
   sc_core::sc_in<std::uint32_t> done_frames_i{"done_frames_i"}, done_pairs_i{"done_pairs_i"};
   sc_core::sc_in<bool> done_dropped_i{"done_dropped_i"};
-  sc_core::sc_out<bool> cmd_toggle_o{"cmd_toggle_o"}, cmd_has_ref_o{"cmd_has_ref_o"};
+  sc_core::sc_out<bool> cmd_toggle_o{"cmd_toggle_o"}, cmd_has_ref_o{"cmd_has_ref_o"}, cmd_keep_ref_o{"cmd_keep_ref_o"};
 
   UWME_SC_HAS_PROCESS(HostDriver);
   HostDriver(const sc_core::sc_module_name& name, std::vector<std::uint8_t>& ram, const HostDriverParams& params,

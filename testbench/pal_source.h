@@ -113,7 +113,7 @@ struct PalSourceParams {
   double line_us = 64.0;          // PAL line period
   int lines_per_frame = 625;      // two fields: field 1 ⌈L/2⌉ lines, field 2 ⌊L/2⌋ (PAL 313 + 312)
   double front_porch_us = timing::kFrontPorchUs;  // end of active video to the next hsync (1.65 µs)
-  int first_active_line = 23;     // field line (0 = vsync line) of the active window start
+  int first_active_line = timing::kFirstActiveLine;  // field line (0 = vsync line) of the active window start
   int active_window_lines = 288;  // lines of the active window
   int fields_per_image = 1;       // 1: every field an image; 2: field 1 only (25 images/s)
   bool trailing_vsync = true;     // the end-of-stream vsync pulse (see above)

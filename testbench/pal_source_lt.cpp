@@ -36,6 +36,13 @@ void PalSourceLt::run() {
       SC_REPORT_FATAL("uwme/tb/pal_source_lt", "frame of the wrong size or type");
     ext.image = k;
     ext.vsync = field_start + t;  // sample 0 of line 0, sampled at the first edge
+    // The grabber takes a frame memory for the field at its first pixel (as the pin view
+    // does): the kernel is there when the first line goes, so that a memory freed before
+    // that pixel is free for it.
+    const sc_core::sc_time first_pixel =
+        field_start + t * (n * params_.first_active_line + timing_.h_active_start + 1);
+    if (first_pixel > sc_core::sc_time_stamp()) wait(first_pixel - sc_core::sc_time_stamp());
+    qk.reset();
     for (int r = 0; r < params_.height; ++r) {
       const int field_line = params_.first_active_line + r * timing_.line_step;
       const double last_sample = n * field_line + timing_.h_active_start + params_.width - 1;

@@ -60,7 +60,7 @@ class Accelerator : public sc_core::sc_module {
   sc_core::sc_in<bool> pclk_i{"pclk_i"}, mclk_i{"mclk_i"}, fclk_i{"fclk_i"}, pci_clk_i{"pci_clk_i"};
   sc_core::sc_in<std::uint8_t> pixel_i{"pixel_i"};
   sc_core::sc_in<bool> hsync_i{"hsync_i"}, vsync_i{"vsync_i"}, field_i{"field_i"}, active_i{"active_i"};
-  sc_core::sc_in<bool> cmd_toggle_i{"cmd_toggle_i"}, cmd_has_ref_i{"cmd_has_ref_i"};
+  sc_core::sc_in<bool> cmd_toggle_i{"cmd_toggle_i"}, cmd_has_ref_i{"cmd_has_ref_i"}, cmd_keep_ref_i{"cmd_keep_ref_i"};
   sc_core::sc_out<std::uint32_t> done_frames_o{"done_frames_o"};
   sc_core::sc_out<bool> done_dropped_o{"done_dropped_o"};
   sc_core::sc_out<std::uint32_t> done_pairs_o{"done_pairs_o"};

@@ -77,6 +77,7 @@ AcceleratorLt::AcceleratorLt(const sc_core::sc_module_name& name, const Accelera
   // Host registers.
   board.cmd_toggle_i(cmd_toggle_i);
   board.cmd_has_ref_i(cmd_has_ref_i);
+  board.cmd_keep_ref_i(cmd_keep_ref_i);
   board.done_frames_o(done_frames_o);
   board.done_dropped_o(done_dropped_o);
   board.done_pairs_o(done_pairs_o);

@@ -40,7 +40,7 @@ class AcceleratorLt : public sc_core::sc_module {
  public:
   tlm::tlm_target_socket<> video{"video"};  // the camera's lines, to the frame grabber
   // Host registers, bound to the board controller's.
-  sc_core::sc_in<bool> cmd_toggle_i{"cmd_toggle_i"}, cmd_has_ref_i{"cmd_has_ref_i"};
+  sc_core::sc_in<bool> cmd_toggle_i{"cmd_toggle_i"}, cmd_has_ref_i{"cmd_has_ref_i"}, cmd_keep_ref_i{"cmd_keep_ref_i"};
   sc_core::sc_out<std::uint32_t> done_frames_o{"done_frames_o"}, done_pairs_o{"done_pairs_o"};
   sc_core::sc_out<bool> done_dropped_o{"done_dropped_o"};
 

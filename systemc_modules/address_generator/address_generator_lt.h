@@ -11,7 +11,7 @@
 //            frame memory and the reference memory), and the RTL's cycles for loading
 //            them: ⌈(x mod 4 + w) / 4⌉ words per row of width w starting at column x,
 //            one word per fc clock through the 4-byte window-buffer port
-//            (timing::point_load_words), the first point kFetchOverheadCycles more.
+//            (timing::point_load_words), the first point timing::kFirstFetchOverheadCycles more.
 #include <cstdint>
 
 #include <opencv2/core.hpp>
@@ -38,10 +38,6 @@ struct WindowFetchLt : Message<WindowFetchLt> {
 
 class AddressGeneratorLt : public sc_core::sc_module {
  public:
-  // Request to the frame buffers, SDRAM row opening and CAS latency, and the crossing
-  // into the fc domain before the first point's windows, in fc clocks (the RTL's first
-  // fetch minus its window words).
-  static constexpr std::uint64_t kFetchOverheadCycles = 8;
   static constexpr std::uint64_t kSelectAddr = 0, kPredictionAddr = 64;
 
   tlm_utils::simple_target_socket<AddressGeneratorLt> control{"control"}, windows{"windows"};

@@ -80,6 +80,7 @@ void BoardController::bind_memory_side() {
   m.match_pairs_i(match_pairs);
   m.ref_toggle_i(ref_toggle);
   m.ref_has_ref_i(ref_has_ref);
+  m.ref_keep_i(ref_keep);
   m.prediction_i(prediction);
   m.image_toggle_i(image_toggle);
   m.down_wptr_gray_i(down_wptr_gray);
@@ -128,11 +129,13 @@ void BoardController::bind_pci_side() {
   p.up_ready_i(up_ready_i);
   p.cmd_toggle_i(cmd_toggle_i);
   p.cmd_has_ref_i(cmd_has_ref_i);
+  p.cmd_keep_ref_i(cmd_keep_ref_i);
   p.done_frames_o(done_frames_o);
   p.done_dropped_o(done_dropped_o);
   p.done_pairs_o(done_pairs_o);
   p.ref_toggle_o(ref_toggle);
   p.ref_has_ref_o(ref_has_ref);
+  p.ref_keep_o(ref_keep);
   p.prediction_o(prediction);
   p.image_toggle_o(image_toggle);
   p.down_wptr_gray_o(down_wptr_gray);

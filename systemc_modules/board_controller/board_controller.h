@@ -22,9 +22,10 @@
 //                goes back to the frame grabber; done_frames_o counts the frame
 //                (the host's interrupt).
 //  host          reads pairs and image, decides the next reference and writes the
-//                command registers (cmd_toggle_i, cmd_has_ref_i): DMA down of the
-//                prediction (9 Q39.24 words) into the prediction registers, then of the
-//                reference image through a dual-clock FIFO into the reference SDRAM.
+//                command registers (cmd_toggle_i, cmd_has_ref_i, cmd_keep_ref_i): DMA
+//                down of the prediction (9 Q39.24 words) into the prediction registers,
+//                then of the reference image through a dual-clock FIFO into the
+//                reference SDRAM, unless the host keeps the reference the board has.
 // Reservations: a completed frame holds its frame memory (the switch sinks the grabber's
 // writes into it) until its image is up, and its corner-list bank until the list has been
 // streamed (the memory side counts released banks back to the pixel side, Gray-coded).
@@ -126,6 +127,7 @@ class BoardController : public sc_core::sc_module {
   // Host registers (PCI target writes) and the interrupt.
   sc_core::sc_in<bool> cmd_toggle_i{"cmd_toggle_i"};
   sc_core::sc_in<bool> cmd_has_ref_i{"cmd_has_ref_i"};
+  sc_core::sc_in<bool> cmd_keep_ref_i{"cmd_keep_ref_i"};  // the reference stays: only the prediction comes
   sc_core::sc_out<std::uint32_t> done_frames_o{"done_frames_o"};
   sc_core::sc_out<bool> done_dropped_o{"done_dropped_o"};   // status of the last done frame
   sc_core::sc_out<std::uint32_t> done_pairs_o{"done_pairs_o"};
@@ -160,7 +162,7 @@ class BoardController : public sc_core::sc_module {
   sc_core::sc_signal<bool> result_dropped{"result_dropped"};
   // With ref_toggle: whether the command brought a reference; the prediction registers
   // (18 words as the DMA brought them down, low word first).
-  sc_core::sc_signal<bool> ref_has_ref{"ref_has_ref"};
+  sc_core::sc_signal<bool> ref_has_ref{"ref_has_ref"}, ref_keep{"ref_keep"};
   sc_core::sc_vector<sc_core::sc_signal<std::uint32_t>> prediction{"prediction", 2 * board::kPredictionWords};
 
   // ag, matcher: read for the frame monitors only (instrumentation, not ports).

@@ -101,8 +101,12 @@ void BoardControllerLt::on_command() {
   const int i = commands_++;  // command i carries the reference of frame i
   if (cmd_has_ref_i.read()) {
     refs_[i] = Ref::Pending;
-    queue(Job::DownPrediction, i);
-    queue(Job::DownImage, i);
+    if (cmd_keep_ref_i.read()) {
+      queue(Job::DownPredictionKept, i);  // the reference memory keeps its image
+    } else {
+      queue(Job::DownPrediction, i);
+      queue(Job::DownImage, i);
+    }
   } else {
     refs_[i] = Ref::None;
     ref_event_.notify(sc_core::SC_ZERO_TIME);
@@ -230,22 +234,27 @@ sc_core::sc_time BoardControllerLt::transfer(const PciJob& j) {
   sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
   switch (j.job) {
     case Job::DownPrediction:
+    case Job::DownPredictionKept:
       transport(dma, tlm::TLM_READ_COMMAND, host_map_.prediction, predictions_[j.frame].data(),
                 board::kPredictionBytes, delay);
       mon.ref_down_start_us = start;
+      mon.pci_bytes_down += board::kPredictionBytes;
       break;
     case Job::DownImage:
       down_image_.resize(frame_bytes);
       transport(dma, tlm::TLM_READ_COMMAND, host_map_.reference, down_image_.data(), frame_bytes, delay);
+      mon.pci_bytes_down += frame_bytes;
       break;
     case Job::UpPairs: {
       std::vector<std::uint8_t>& rec = pair_records_[j.frame];
       transport(dma, tlm::TLM_WRITE_COMMAND, host_map_.pairs, rec.data(), rec.size(), delay);
+      mon.pci_bytes_up += rec.size();
       mon.pairs_up_start_us = start;
       break;
     }
     case Job::UpImage:
       transport(dma, tlm::TLM_WRITE_COMMAND, host_map_.image, frame_memory_[j.memory], frame_bytes, delay);
+      mon.pci_bytes_up += frame_bytes;
       // The uploader's first word reaches the DMA's FIFO a few clocks into the job.
       delay += t_pci_ * static_cast<double>(timing::image_up_wait_clocks(static_cast<double>(params_.pci_bytes_per_clock)));
       mon.image_up_start_us = start;
@@ -262,8 +271,9 @@ void BoardControllerLt::finish_job(const PciJob& j) {
     case Job::DownPrediction:
       break;
     case Job::DownImage:
+    case Job::DownPredictionKept:
       // Into the reference SDRAM (the loader's writes are hidden behind the PCI).
-      std::memcpy(reference_memory_, down_image_.data(), host_map_.frame_bytes);
+      if (j.job == Job::DownImage) std::memcpy(reference_memory_, down_image_.data(), host_map_.frame_bytes);
       refs_[j.frame] = Ref::Ready;
       mon.ref_down_end_us = us(sc_core::sc_time_stamp());
       ref_event_.notify(sc_core::SC_ZERO_TIME);

@@ -20,8 +20,8 @@
 //                 done_frames_o counts the frame.
 // The reference image goes into the reference memory (ld_mem, the loader), the current
 // image is read from its frame memory (up_mem0/1, the uploader), both through DMI: the
-// SDRAM's part is hidden behind the PCI. Host registers (cmd_toggle_i, cmd_has_ref_i)
-// and status registers (done_*) are the RTL's signals, so testbench/host_driver.h drives
+// SDRAM's part is hidden behind the PCI. Host registers (cmd_toggle_i, cmd_has_ref_i,
+// cmd_keep_ref_i)// and status registers (done_*) are the RTL's signals, so testbench/host_driver.h drives
 // both views unchanged; per-frame timing goes into rtl::FrameMonitor as in the RTL.
 #include <cstdint>
 #include <deque>
@@ -57,7 +57,7 @@ class BoardControllerLt : public sc_core::sc_module {
   Initiator grabber_control{"grabber_control"}, ag_control{"ag_control"}, match{"match"}, dma{"dma"},
       up_mem0{"up_mem0"}, up_mem1{"up_mem1"}, ld_mem{"ld_mem"};
   // Host registers: the RTL board's command and status signals.
-  sc_core::sc_in<bool> cmd_toggle_i{"cmd_toggle_i"}, cmd_has_ref_i{"cmd_has_ref_i"};
+  sc_core::sc_in<bool> cmd_toggle_i{"cmd_toggle_i"}, cmd_has_ref_i{"cmd_has_ref_i"}, cmd_keep_ref_i{"cmd_keep_ref_i"};
   sc_core::sc_out<std::uint32_t> done_frames_o{"done_frames_o"}, done_pairs_o{"done_pairs_o"};
   sc_core::sc_out<bool> done_dropped_o{"done_dropped_o"};
 
@@ -69,7 +69,8 @@ class BoardControllerLt : public sc_core::sc_module {
   const std::map<int, rtl::FrameMonitor>& monitors() const { return monitors_; }
 
  private:
-  enum class Job { DownPrediction, DownImage, UpPairs, UpImage, DoneDropped };
+  // DownPrediction ends a command that keeps the reference (cmd_keep_ref_i), DownImage the others.
+  enum class Job { DownPrediction, DownPredictionKept, DownImage, UpPairs, UpImage, DoneDropped };
   struct PciJob {
     Job job;
     int frame;

@@ -29,6 +29,7 @@ struct FrameMonitor {
   double pairs_up_start_us = 0, pairs_up_end_us = 0, image_up_start_us = 0, image_up_end_us = 0;
   double pci_us = 0;                 // the same, as simulated time (in the time resolution's grid)
   std::uint64_t pci_clocks = 0;      // PCI clocks of the frame's DMA jobs, each from its start edge to done
+  std::uint64_t pci_bytes_down = 0, pci_bytes_up = 0;  // the lengths of the frame's DMA jobs
 };
 
 // What the RTL board controller's four clock-domain modules measure, in one place: each

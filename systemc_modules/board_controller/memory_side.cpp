@@ -116,9 +116,10 @@ void BoardMemorySide::take_reference() {
     ref_seen_ = ref_sync_.value();
     ref_pending_ = true;
     ref_pending_has_ref_ = ref_has_ref_i.read();
+    ref_pending_keep_ = ref_keep_i.read();
   }
   loader();
-  if (ref_pending_ && (!ref_pending_has_ref_ || ref_words_ == frame_words_)) {
+  if (ref_pending_ && (!ref_pending_has_ref_ || ref_pending_keep_ || ref_words_ == frame_words_)) {
     ready_has_ref_.push_back(ref_pending_has_ref_);
     ref_pending_ = false;
     ref_words_ = 0;

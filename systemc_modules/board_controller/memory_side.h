@@ -64,6 +64,7 @@ class BoardMemorySide : public sc_core::sc_module {
   // the prediction registers, "upload the image", the FIFO pointers.
   sc_core::sc_in<bool> ref_toggle_i{"ref_toggle_i"};
   sc_core::sc_in<bool> ref_has_ref_i{"ref_has_ref_i"};
+  sc_core::sc_in<bool> ref_keep_i{"ref_keep_i"};  // the reference memory keeps its image: no words come
   sc_core::sc_vector<sc_core::sc_in<std::uint32_t>> prediction_i{"prediction_i", 2 * board::kPredictionWords};
   sc_core::sc_in<bool> image_toggle_i{"image_toggle_i"};
   sc_core::sc_in<std::uint32_t> down_wptr_gray_i{"down_wptr_gray_i"}, up_rptr_gray_i{"up_rptr_gray_i"};
@@ -147,7 +148,7 @@ class BoardMemorySide : public sc_core::sc_module {
   bool writing_ = false;
   std::uint32_t ref_words_ = 0;           // reference words written to SDRAM for the pending command
   bool ref_pending_ = false;              // ref_toggle seen, waiting for the last words
-  bool ref_pending_has_ref_ = false;
+  bool ref_pending_has_ref_ = false, ref_pending_keep_ = false;
   std::deque<bool> ready_has_ref_;
   Phase phase_ = Phase::Idle;
   ListInfo cur_;

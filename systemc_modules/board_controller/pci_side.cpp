@@ -68,10 +68,12 @@ void BoardPciSide::take_command() {
   if (cmd == cmd_seen_) return;
   cmd_seen_ = cmd;
   if (cmd_has_ref_i.read()) {
+    keep_ref_ = cmd_keep_ref_i.read();
     jobs_.push_back(Job::DownPrediction);
-    jobs_.push_back(Job::DownImage);
+    if (!keep_ref_) jobs_.push_back(Job::DownImage);
   } else {
     ref_has_ref_o.write(false);
+    ref_keep_o.write(false);
     ++ref_frame_;
     ref_toggle_o.write(!ref_toggle_o.read());
   }
@@ -115,20 +117,26 @@ void BoardPciSide::record_job(FrameMonitor& mon, double t1) {
   mon.pci_clocks += static_cast<std::uint64_t>(std::llround((t1 - dma_t0_) / pci_period_us_));
 }
 
+void BoardPciSide::command_done(FrameMonitor& mon, double t1) {
+  // The command's last transfer is over (the image's, or the prediction's when the
+  // reference is kept; a kept reference's prediction counts from its own start).
+  if (keep_ref_) dma_t0_ = mon.ref_down_start_us;
+  record_job(mon, t1);
+  mon.ref_down_end_us = t1;
+  ref_has_ref_o.write(true);
+  ref_keep_o.write(keep_ref_);
+  ++ref_frame_;
+  ref_toggle_o.write(!ref_toggle_o.read());
+}
+
 void BoardPciSide::end_job() {
   dma_running_ = false;
   const double t1 = now_us();
   std::map<int, FrameMonitor>& frames = shared_.log.frames;
   switch (job_) {
-    case Job::DownImage: {
-      FrameMonitor& mon = frames[ref_frame_];
-      record_job(mon, t1);
-      mon.ref_down_end_us = t1;
-      ref_has_ref_o.write(true);
-      ++ref_frame_;
-      ref_toggle_o.write(!ref_toggle_o.read());
+    case Job::DownImage:
+      command_done(frames[ref_frame_], t1);
       break;
-    }
     case Job::UpPairs: {
       FrameMonitor& mon = frames[pci_frame_];
       record_job(mon, t1);
@@ -155,6 +163,8 @@ void BoardPciSide::end_job() {
       break;
     }
     case Job::DownPrediction:
+      if (keep_ref_) command_done(frames[ref_frame_], t1);
+      break;
     case Job::None:
       break;
   }
@@ -180,19 +190,23 @@ void BoardPciSide::start_next_job() {
     case Job::DownPrediction:
       start_dma(false, host_map_.prediction, board::kPredictionBytes);
       frames[ref_frame_].ref_down_start_us = now_us();
+      frames[ref_frame_].pci_bytes_down += board::kPredictionBytes;
       break;
     case Job::DownImage: {
       const double t0 = frames[ref_frame_].ref_down_start_us;
       start_dma(false, host_map_.reference, frame_bytes_);
+      frames[ref_frame_].pci_bytes_down += frame_bytes_;
       // The prediction's own transfer counts in the frame's PCI time, from its start.
       if (t0 >= 0) dma_t0_ = t0;
       break;
     }
     case Job::UpPairs:
       start_dma(true, host_map_.pairs, board::pair_list_bytes(pci_pairs_));
+      frames[pci_frame_].pci_bytes_up += board::pair_list_bytes(pci_pairs_);
       break;
     case Job::UpImage:
       start_dma(true, host_map_.image, frame_bytes_);
+      frames[pci_frame_].pci_bytes_up += frame_bytes_;
       image_toggle_o.write(!image_toggle_o.read());
       break;
     case Job::None:

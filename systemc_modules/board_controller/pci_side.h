@@ -1,8 +1,9 @@
 #pragma once
 // Board controller, PCI domain (board_controller.h): the DMA job sequencer and the host
 // registers. A host command (cmd_toggle_i) brings the prediction down into the
-// prediction registers and the reference image through the down FIFO (or, without a
-// reference, only says so); either way the ref toggle tells the memory domain. A
+// prediction registers and the reference image through the down FIFO (only the
+// prediction when the host keeps the reference, cmd_keep_ref_i; without a reference it
+// only says so); either way the ref toggle tells the memory domain. A
 // frame's results (results toggle) go up as the pair list from the pair RAM and the
 // image through the up FIFO; then done_frames_o counts the frame (the host's interrupt).
 // One DMA job at a time, in the order they were asked for.
@@ -37,6 +38,7 @@ class BoardPciSide : public sc_core::sc_module {
   // Host registers (PCI target writes) and the interrupt.
   sc_core::sc_in<bool> cmd_toggle_i{"cmd_toggle_i"};
   sc_core::sc_in<bool> cmd_has_ref_i{"cmd_has_ref_i"};
+  sc_core::sc_in<bool> cmd_keep_ref_i{"cmd_keep_ref_i"};  // the reference stays: only the prediction comes
   sc_core::sc_out<std::uint32_t> done_frames_o{"done_frames_o"};
   sc_core::sc_out<bool> done_dropped_o{"done_dropped_o"};   // status of the last done frame
   sc_core::sc_out<std::uint32_t> done_pairs_o{"done_pairs_o"};
@@ -45,6 +47,7 @@ class BoardPciSide : public sc_core::sc_module {
   // wakes the sleeping memory side once per burst's worth of data or room).
   sc_core::sc_out<bool> ref_toggle_o{"ref_toggle_o"};
   sc_core::sc_out<bool> ref_has_ref_o{"ref_has_ref_o"};  // quasi-static, with ref_toggle_o
+  sc_core::sc_out<bool> ref_keep_o{"ref_keep_o"};        // quasi-static: the reference memory keeps its image
   sc_core::sc_vector<sc_core::sc_out<std::uint32_t>> prediction_o{"prediction_o", 2 * board::kPredictionWords};
   sc_core::sc_out<bool> image_toggle_o{"image_toggle_o"};
   sc_core::sc_out<std::uint32_t> down_wptr_gray_o{"down_wptr_gray_o"}, up_rptr_gray_o{"up_rptr_gray_o"};
@@ -81,6 +84,7 @@ class BoardPciSide : public sc_core::sc_module {
   void move_words();
   void end_job();
   void record_job(FrameMonitor& mon, double t1);
+  void command_done(FrameMonitor& mon, double t1);
   void start_next_job();
   void start_dma(bool up, std::uint32_t host_addr, std::uint32_t bytes);
   void drive_streams();
@@ -113,6 +117,7 @@ class BoardPciSide : public sc_core::sc_module {
   std::uint32_t down_pushed_ = 0, up_popped_ = 0;
   bool down_ready_ = false, up_valid_ = false;
   int ref_frame_ = 0;                    // frame the next host command is for
+  bool keep_ref_ = false;                // the running command keeps the reference (prediction only)
 };
 
 }  // namespace uwme::rtl

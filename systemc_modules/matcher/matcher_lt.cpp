@@ -37,7 +37,7 @@ void MatcherLt::compute(MatchFrameLt& f) {
   }
   // The matcher waits for the first point's windows; later ones load behind the array.
   f.stall_cycles = static_cast<std::uint64_t>(words.front());
-  f.fetch_cycles = f.stall_cycles + AddressGeneratorLt::kFetchOverheadCycles;
+  f.fetch_cycles = static_cast<std::uint64_t>(timing::first_fetch_cycles(words.front()));
   const auto t_pe = static_cast<std::uint64_t>(timing::array_cycles_per_point(m.array, m.corr_window, m.search_window));
   const auto points = static_cast<std::uint64_t>(f.corners->size());
   f.cycles_per_point = t_pe;

@@ -60,7 +60,7 @@ struct Bench : sc_core::sc_module {
   test::Initiator grabber{"grabber"}, detector{"detector"};
   test::WriteSink grabber_control{"grabber_control"}, ag_control{"ag_control"};
   test::Recorder<MatchFrameLt> matcher{"matcher"};
-  sc_core::sc_signal<bool> cmd_toggle{"cmd_toggle"}, cmd_has_ref{"cmd_has_ref"}, done_dropped{"done_dropped"};
+  sc_core::sc_signal<bool> cmd_toggle{"cmd_toggle"}, cmd_has_ref{"cmd_has_ref"}, cmd_keep_ref{"cmd_keep_ref"}, done_dropped{"done_dropped"};
   sc_core::sc_signal<std::uint32_t> done_frames{"done_frames"}, done_pairs{"done_pairs"};
   std::vector<std::uint32_t> done_seen;  // done_pairs at each done_frames change, dropped as ~0
 
@@ -76,6 +76,7 @@ struct Bench : sc_core::sc_module {
     board.cmd_toggle_i(cmd_toggle);
     grabber.socket.bind(board.field_status);
     board.cmd_has_ref_i(cmd_has_ref);
+    board.cmd_keep_ref_i(cmd_keep_ref);
     detector.socket.bind(board.corner_list);
     board.done_frames_o(done_frames);
     board.grabber_control.bind(grabber_control.socket);
