@@ -143,6 +143,12 @@ tb::HostDriver::FrameDone ChipRun::frame_done() {
     // time resolution's rounding of the 30.303 ns period, 0.12 clock per image).
     t.pci_us = static_cast<double>(m.pci_clocks) / (chip_.clocks.pci_hz / 1e6);
     t.frame_us = t.corner_us + t.match_us + t.pci_us;
+    t.capture_end_us = m.capture_end_us;
+    t.corner_end_us = m.corner_end_us;
+    t.ref_ready_us = m.ref_down_end_us;
+    t.at_host_us = sc_core::sc_time_stamp().to_seconds() * 1e6;
+    t.pci_bytes_down = static_cast<long long>(m.pci_bytes_down);
+    t.pci_bytes_up = static_cast<long long>(m.pci_bytes_up);
     const FrameNotes notes = pending_notes_.empty() ? FrameNotes{} : pending_notes_.front();
     if (!pending_notes_.empty()) pending_notes_.pop_front();
     session_.record_frame(f.frame, f.image, acc, t, notes);
@@ -152,6 +158,7 @@ tb::HostDriver::FrameDone ChipRun::frame_done() {
     reply.has_reference = next.has_reference;
     reply.reference = next.image;
     reply.prediction = next.prediction;
+    reply.keep_reference = next.keep_reference;
     reply.host_time = sc_core::sc_time(session_.last_host_cpu_us(), sc_core::SC_US);
     return reply;
   };
@@ -234,15 +241,7 @@ void ChipRun::write_schedule(const std::map<int, rtl::FrameMonitor>& monitors,
     }
   }
   for (const tb::HostInterval& h : host) add(h.frame, "host", h.start_us, h.end_us);
-  if (!schedule.empty()) {
-    write_schedule_csv(options_.out / "schedule.csv", schedule);
-    ScheduleStyle style;
-    style.period_us = session_.period_us();
-    style.first_frame = 0;
-    style.frames = std::min(4, session_.frames());
-    if (!cv::imwrite((options_.out / "schedule.png").string(), draw_schedule(schedule, style)))
-      throw std::runtime_error((options_.out / "schedule.png").string() + ": cannot write");
-  }
+  write_schedule_files(options_.out, schedule, session_.period_us(), session_.frames());
 }
 
 }  // namespace uwme::app

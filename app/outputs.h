@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,9 +26,13 @@ struct FrameRow {
   host::Homography mHc = host::Homography::Identity();
   long long corner_cycles = 0, match_cycles = 0;
   double pci_us = 0, frame_us = 0;
-  bool budget_met = true;
+  bool budget_met = true;  // the frame's deadline was met (docs/timing.md); 0 for a dropped frame
   std::string status = "ok";
-  std::string source;  // the frame's file (or "clip.mp4 frame K"), frames.csv's last column
+  std::string source;  // the frame's file (or "clip.mp4 frame K")
+  // From the schedule (docs/timing.md): end of capture → the host's result, and the
+  // deadline minus the loop turn's end; none for a dropped frame. PCI bytes of the frame.
+  std::optional<double> latency_us, slack_us;
+  long long pci_bytes_down = 0, pci_bytes_up = 0;
 };
 
 struct PairRow {

@@ -71,6 +71,33 @@ timing::FrameTimingInputs timing_inputs(const Config& cfg) {
   return t;
 }
 
+timing::LoopParams loop_params(const Config& cfg) {
+  timing::LoopParams p;
+  const double pixel_hz = cfg.get_double("video.pixel_clock_mhz") * 1e6;
+  p.pixel = timing::period_ps(pixel_hz);
+  p.compute = timing::period_ps(cfg.get_double("match.clock_mhz") * 1e6);
+  p.memory = timing::period_ps(cfg.get_double("memory.clock_mhz") * 1e6);
+  p.pci = timing::period_ps(cfg.get_double("pci.clock_mhz") * 1e6);
+  p.width = cfg.get_i("video.width");
+  p.height = cfg.get_i("video.height");
+  p.pci_bytes_per_clock = cfg.get_double("pci.bytes_per_clock");
+  p.pci_burst_bytes = cfg.get_i("pci.burst_bytes");
+  p.n_points = cfg.get_i("corner.n_points");
+  // The camera of the SystemC testbench (testbench/pal_source.h): one field per frame of
+  // video.lines_per_frame lines, image row r on field line 23 + r · step, the active
+  // pixels ending a front porch before the line's end.
+  const int lines = cfg.get_i("video.lines_per_frame");
+  const double line_us = 1e6 / (cfg.get_double("video.fps") * lines);
+  const timing::CameraLine line = timing::camera_line(pixel_hz, line_us, timing::kFrontPorchUs, p.width);
+  const std::int64_t n = line.samples_per_line;
+  const int step = std::max(1, cfg.get_i("video.active_lines") / p.height);
+  p.camera.frame_samples = n * lines;
+  p.camera.first_pixel_sample = n * timing::kFirstActiveLine + line.active_start + 1;
+  p.camera.last_pixel_sample =
+      n * (timing::kFirstActiveLine + std::int64_t{p.height - 1} * step) + line.active_start + p.width;
+  return p;
+}
+
 ResourceInputs resource_inputs(const Config& cfg) {
   const AcceleratorParams a = accelerator_params(cfg);
   ResourceInputs r;

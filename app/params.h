@@ -4,6 +4,7 @@
 #include "host_model/host_software.h"
 #include "reference_model/accelerator.h"
 #include "reference_model/resources.h"
+#include "reference_model/loop_schedule.h"
 #include "reference_model/timing.h"
 
 namespace uwme::app {
@@ -12,6 +13,8 @@ AcceleratorParams accelerator_params(const Config& cfg);
 host::HostParams host_params(const Config& cfg);
 // Frame-independent part of the timing inputs (sizes, clocks, windows).
 timing::FrameTimingInputs timing_inputs(const Config& cfg);
+// The closed loop's clocks and camera timing for the reference model's schedule.
+timing::LoopParams loop_params(const Config& cfg);
 // The resource model's inputs (docs/resources.md), on the thesis' EP1S25.
 ResourceInputs resource_inputs(const Config& cfg);
 

@@ -12,7 +12,10 @@
 
 #include "app/input.h"
 #include "app/params.h"
+#include "app/schedule.h"
 #include "app/session.h"
+#include "reference_model/drop_reason.h"
+#include "reference_model/loop_schedule.h"
 
 namespace uwme::app {
 
@@ -27,13 +30,79 @@ std::map<std::string, ModelRunner>& model_registry() {
   return models;
 }
 
-// The reference model: the thesis' equations give its timing columns.
+// The reference model's frame: the accelerator's results from the bit-exact model, its
+// timing from the closed forms and the loop's schedule (loop_schedule.h).
+struct ReferenceFrame {
+  AcceleratorOutput acc;
+  FrameTimingRow timing;
+};
+
+ReferenceFrame reference_frame(int k, const cv::Mat& frame, const NextReference& ref, RunSession& session,
+                               timing::FrameTimingInputs& ti, timing::LoopSchedule& loop) {
+  ReferenceFrame out;
+  AcceleratorOutput& acc = out.acc;
+  const timing::LoopFrame& admitted = loop.admit(k);
+  const bool matching = ref.has_reference && !admitted.dropped;
+  const AcceleratorFrame af = run_accelerator(frame, matching ? ref.image : cv::Mat(),
+                                              matching ? &ref.prediction : nullptr, session.accelerator());
+  acc.corners = static_cast<int>(af.corners.size());
+  for (std::size_t i = 0; i < af.matches.size(); ++i) {
+    const MatchResult& m = af.matches[i];
+    if (m.kept) acc.pairs.push_back({static_cast<int>(i), m.cx, m.cy, m.rx, m.ry, m.score});
+  }
+  ti.has_reference = matching;
+  ti.matched_points = matching ? acc.corners : 0;
+  ti.load_words.clear();
+  for (const MatchResult& m : af.matches)
+    ti.load_words.push_back(timing::point_load_words(m.cx, m.sx, ti.corr_window, ti.search_window));
+  ti.pairs_sent = static_cast<int>(acc.pairs.size());
+  const timing::FrameTiming ft = timing::frame_timing(ti);
+  std::int64_t fetch = 0;
+  if (admitted.dropped) {
+    FieldFate fate;
+    fate.memory_free = admitted.memory_free;
+    fate.list_bank_free = admitted.list_bank_free;
+    acc.dropped = true;
+    acc.drop_reason = drop_reason_text(drop_reason(fate));
+    acc.pairs.clear();
+    loop.dropped(k);
+  } else {
+    std::int64_t array = 0;
+    if (ft.match_cycles > 0) {
+      fetch = timing::first_fetch_cycles(ti.load_words.front());
+      const std::int64_t per_point = timing::array_cycles_per_point(ti.array, ti.corr_window, ti.search_window);
+      array = ti.arrays > 1 ? timing::lane_schedule(ti.load_words, per_point, ti.arrays, ti.corr_window).array_cycles
+                            : (acc.corners - 1) * per_point;
+    }
+    loop.processed(k, fetch, array, ft.match_cycles, ft.match_cycles > 0 ? acc.corners : 0, ti.pairs_sent);
+  }
+  const timing::LoopFrame& lf = loop.frame(k);
+  FrameTimingRow& t = out.timing;
+  t.corner_cycles = ft.corner_cycles;
+  t.match_cycles = admitted.dropped ? 0 : ft.match_cycles;
+  t.corner_us = ft.corner_us;
+  t.match_us = static_cast<double>(fetch + t.match_cycles) / ti.match_clock_mhz;
+  t.pci_us = static_cast<double>(lf.pci_clocks) / ti.pci_clock_mhz;
+  t.frame_us = t.corner_us + t.match_us + t.pci_us;
+  t.capture_end_us = timing::us_of(lf.capture_end);
+  t.corner_end_us = timing::us_of(lf.corner_end);
+  t.ref_ready_us = lf.ref_down_end < 0 ? -1.0 : timing::us_of(lf.ref_down_end);
+  t.at_host_us = timing::us_of(lf.at_host);
+  t.pci_bytes_down = lf.pci_bytes_down;
+  t.pci_bytes_up = lf.pci_bytes_up;
+  return out;
+}
+
+// The reference model: the bit-exact datapath, and the loop's schedule from the design's
+// closed forms, so that it drops and misses the frames the SystemC views do.
 int run_reference(const Config& cfg, const RunOptions& options, FrameSource& source, RunSession& session,
                   std::string& error) {
   const long long max_frames = cfg.get_int("sim.frames");
   timing::FrameTimingInputs ti = timing_inputs(cfg);
+  timing::LoopSchedule loop(loop_params(cfg));
   const ProgressLine progress(options.quiet || options.verbose, options.frames_to_run);
   session.begin();
+  int frames = 0;
   for (int k = 0; max_frames == 0 || k < max_frames; ++k) {
     if (const int sig = g_stop_signal.load()) return 128 + sig;
     std::optional<cv::Mat> frame;
@@ -45,27 +114,14 @@ int run_reference(const Config& cfg, const RunOptions& options, FrameSource& sou
       return 2;
     }
     if (!frame) break;
-    const NextReference ref = session.next_reference();
-    const AcceleratorFrame af = run_accelerator(*frame, ref.has_reference ? ref.image : cv::Mat(),
-                                                ref.has_reference ? &ref.prediction : nullptr, session.accelerator());
-    AcceleratorOutput acc;
-    acc.corners = static_cast<int>(af.corners.size());
-    for (std::size_t i = 0; i < af.matches.size(); ++i) {
-      const MatchResult& m = af.matches[i];
-      if (m.kept) acc.pairs.push_back({static_cast<int>(i), m.cx, m.cy, m.rx, m.ry, m.score});
-    }
-    ti.has_reference = ref.has_reference;
-    ti.matched_points = ref.has_reference ? acc.corners : 0;
-    ti.load_words.clear();
-    if (ti.arrays > 1 && ref.has_reference)
-      for (const MatchResult& m : af.matches)
-        ti.load_words.push_back(timing::point_load_words(m.cx, m.sx, ti.corr_window, ti.search_window));
-    ti.pairs_sent = static_cast<int>(acc.pairs.size());
-    const timing::FrameTiming ft = timing::frame_timing(ti);
-    FrameTimingRow t{ft.corner_cycles, ft.match_cycles, ft.corner_us, ft.match_us, ft.pci_us, ft.frame_us};
-    session.record_frame(k, *frame, acc, t, notes);
+    const ReferenceFrame rf = reference_frame(k, *frame, session.next_reference(), session, ti, loop);
+    session.record_frame(k, *frame, rf.acc, rf.timing, notes);
+    const NextReference next = session.next_reference();
+    loop.host_done(k, session.last_host_cpu_us(), next.has_reference, next.keep_reference, false);
     progress.update(k, session.frames());
+    frames = k + 1;
   }
+  write_schedule_files(options.out, loop_schedule_entries(loop, frames), session.period_us(), session.frames());
   return 0;
 }
 

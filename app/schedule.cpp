@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "app/input.h"
@@ -393,6 +394,40 @@ cv::Mat draw_schedule(const std::vector<ScheduleEntry>& entries, const ScheduleS
                        format_period(period), format_period(budget)),
            {L.plot.x, 54}, kSmallFont, faint_text);
   return img;
+}
+
+void write_schedule_files(const std::filesystem::path& dir, const std::vector<ScheduleEntry>& entries,
+                          double period_us, int frames) {
+  if (entries.empty()) return;
+  write_schedule_csv(dir / "schedule.csv", entries);
+  ScheduleStyle style;
+  style.period_us = period_us;
+  style.first_frame = 0;
+  style.frames = std::min(4, frames);
+  if (!cv::imwrite((dir / "schedule.png").string(), draw_schedule(entries, style)))
+    throw std::runtime_error((dir / "schedule.png").string() + ": cannot write");
+}
+
+std::vector<ScheduleEntry> loop_schedule_entries(const timing::LoopSchedule& loop, int frames) {
+  std::vector<ScheduleEntry> board, host;
+  auto add = [](std::vector<ScheduleEntry>& to, int k, const char* stage, timing::Ps t0, timing::Ps t1) {
+    if (t0 >= 0 && t1 >= t0) to.push_back({k, stage, timing::us_of(t0), timing::us_of(t1)});
+  };
+  for (int k = 0; k < frames; ++k) {
+    const timing::LoopFrame& f = loop.frame(k);
+    add(board, k, "capture", f.capture_start, f.capture_end);
+    add(board, k, "corner", f.capture_end, f.corner_end);
+    add(board, k, "reference_down", f.ref_down_start, f.ref_down_end);
+    if (f.first_start >= 0) {
+      add(board, k, "fetch", f.release, f.first_start);
+      add(board, k, "match", f.first_start, f.last_result);
+    }
+    add(board, k, "pairs_up", f.pairs_up_start, f.pairs_up_end);
+    add(board, k, "image_up", f.image_up_start, f.image_up_end);
+    add(host, k, "host", f.host_start, f.host_end);
+  }
+  board.insert(board.end(), host.begin(), host.end());
+  return board;
 }
 
 }  // namespace uwme::app

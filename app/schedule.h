@@ -9,6 +9,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "reference_model/loop_schedule.h"
+
 namespace uwme::app {
 
 struct ScheduleEntry {
@@ -36,6 +38,15 @@ void write_schedule_csv(const std::filesystem::path& path, const std::vector<Sch
 // non-numeric or negative frame, non-numeric or non-finite time, end before start).
 // Blank lines are skipped.
 std::vector<ScheduleEntry> read_schedule_csv(const std::filesystem::path& path);
+
+// A run's schedule.csv and schedule.png (its first four frames) in `dir`; nothing when
+// `entries` is empty. Throws std::runtime_error naming a file that cannot be written.
+void write_schedule_files(const std::filesystem::path& dir, const std::vector<ScheduleEntry>& entries,
+                          double period_us, int frames);
+
+// The reference model's schedule (reference_model/loop_schedule.h) of frames 0 … frames−1
+// as the SystemC views record theirs (docs/schedule.md).
+std::vector<ScheduleEntry> loop_schedule_entries(const timing::LoopSchedule& loop, int frames);
 
 struct ScheduleStyle {
   int width = 1600;       // image width; the height follows from the lane count

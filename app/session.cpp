@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -70,20 +71,71 @@ void RunSession::describe_inputs(const FrameSource& source, const std::string& c
                                {"frames", quality_.ground_truth_frames()}};
 }
 
-NextReference RunSession::next_reference() const {
-  NextReference r;
-  if (!host_started_) return r;
-  r.has_reference = true;
-  r.image = host_.reference().image;
-  // Search windows centred on rHc(k−1)·c (eq. 4.3); without prediction the identity,
-  // which projects every point onto itself.
-  if (predict_) r.prediction = FixedHomography::from_double(row_major(host_.prediction()));
-  return r;
+void RunSession::decide_command() {
+  // The reference and prediction for the next frame. Search windows centred on
+  // rHc(k−1)·c (eq. 4.3); without prediction the identity, which projects every point
+  // onto itself. A reference equal to the one the board has stays there (thesis 4.2.2):
+  // only the prediction goes down.
+  NextReference next;
+  if (host_started_) {
+    next.has_reference = true;
+    next.image = host_.reference().image;
+    if (predict_) next.prediction = FixedHomography::from_double(row_major(host_.prediction()));
+    const cv::Mat& sent = command_.image;
+    next.keep_reference = command_.has_reference && sent.size() == next.image.size() &&
+                          sent.type() == next.image.type() && cv::norm(sent, next.image, cv::NORM_INF) == 0;
+    next.image = next.image.clone();  // the host may redraw its reference in place
+  }
+  command_ = next;
+}
+
+void RunSession::host_frame(int k, const cv::Mat& image, const AcceleratorOutput& acc, FrameRow& row,
+                            std::vector<PairFate>& fates) {
+  const host::HostFrameResult hr = host_.process(k, image, acc.pairs);
+  if (viz_)
+    for (std::size_t i = 0; i < acc.pairs.size(); ++i)
+      fates.push_back(hr.kept[i] ? PairFate::Kept : hr.outside[i] ? PairFate::OutsideWindow : PairFate::Rejected);
+  row.ref_frame = hr.reference.frame;
+  row.ref_source = hr.reference.source;
+  row.pairs = static_cast<int>(acc.pairs.size());
+  row.kept = hr.kept_count;
+  row.rHc = hr.update.rHc;
+  row.mHc = hr.update.mHc;
+  row.status = hr.update.status;
+  for (std::size_t i = 0; i < acc.pairs.size(); ++i) {
+    const host::AcceleratorPair& s = acc.pairs[i];
+    PairRow p;
+    p.frame = k;
+    p.ref_frame = hr.reference.frame;
+    p.ref_source = hr.reference.source;
+    p.point = s.point;
+    p.cx = s.cx;
+    p.cy = s.cy;
+    p.rx = s.rx;
+    p.ry = s.ry;
+    p.score_fixed = s.score_fixed;
+    p.score = static_cast<double>(s.score_fixed) / static_cast<double>(widths::kScoreOne);
+    p.texture_sim = hr.similarity[i];
+    p.kept = hr.kept[i];
+    out_.write_pair(p);
+  }
+  quality_.frame(k, image, acc.pairs, hr);
+  totals_.outside_window += hr.outside_count;
+  totals_.host_wall_us += hr.host_wall_us;
+  const host::HostCpuTime& cpu = cpu_frame_;
+  totals_.host_cpu.outlier_us += cpu.outlier_us;
+  totals_.host_cpu.estimate_us += cpu.estimate_us;
+  totals_.host_cpu.mosaic_us += cpu.mosaic_us;
+  last_host_cpu_us_ = cpu.total_us();
+  totals_.match_points += acc.corners;
+  ++totals_.matched_frames;
 }
 
 void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutput& acc, const FrameTimingRow& timing,
                               const FrameNotes& notes) {
   begin();
+  // The frame before is complete now: this frame's command has arrived.
+  complete_pending(timing.ref_ready_us);
   totals_.converted_colour += notes.converted_colour;
   totals_.scaled_depth += notes.scaled_depth;
   totals_.resized += notes.resized;
@@ -91,7 +143,6 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
   FrameRow row;
   row.frame = k;
   std::vector<PairFate> hr_fates;
-  const host::HostCpuTime& cpu = cpu_frame_;
   last_host_cpu_us_ = 0;
   row.corners = acc.corners;
   if (acc.dropped) {
@@ -102,46 +153,11 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
     host_.first_frame(image);
     host_started_ = true;
     row.status = "initial";
-    last_host_cpu_us_ = cpu.mosaic_us;
+    last_host_cpu_us_ = cpu_frame_.mosaic_us;
   } else {
-    const host::HostFrameResult hr = host_.process(k, image, acc.pairs);
-    if (viz_)
-      for (std::size_t i = 0; i < acc.pairs.size(); ++i)
-        hr_fates.push_back(hr.kept[i] ? PairFate::Kept : hr.outside[i] ? PairFate::OutsideWindow : PairFate::Rejected);
-    row.ref_frame = hr.reference.frame;
-    row.ref_source = hr.reference.source;
-    row.pairs = static_cast<int>(acc.pairs.size());
-    row.kept = hr.kept_count;
-    row.rHc = hr.update.rHc;
-    row.mHc = hr.update.mHc;
-    row.status = hr.update.status;
-    for (std::size_t i = 0; i < acc.pairs.size(); ++i) {
-      const host::AcceleratorPair& s = acc.pairs[i];
-      PairRow p;
-      p.frame = k;
-      p.ref_frame = hr.reference.frame;
-      p.ref_source = hr.reference.source;
-      p.point = s.point;
-      p.cx = s.cx;
-      p.cy = s.cy;
-      p.rx = s.rx;
-      p.ry = s.ry;
-      p.score_fixed = s.score_fixed;
-      p.score = static_cast<double>(s.score_fixed) / static_cast<double>(widths::kScoreOne);
-      p.texture_sim = hr.similarity[i];
-      p.kept = hr.kept[i];
-      out_.write_pair(p);
-    }
-    quality_.frame(k, image, acc.pairs, hr);
-    totals_.outside_window += hr.outside_count;
-    totals_.host_wall_us += hr.host_wall_us;
-    totals_.host_cpu.outlier_us += cpu.outlier_us;
-    totals_.host_cpu.estimate_us += cpu.estimate_us;
-    totals_.host_cpu.mosaic_us += cpu.mosaic_us;
-    last_host_cpu_us_ = cpu.total_us();
-    totals_.match_points += acc.corners;
-    ++totals_.matched_frames;
+    host_frame(k, image, acc, row, hr_fates);
   }
+  decide_command();
   // What the frame's status word does not say: the input's conversions and a frame
   // without corners (flat or saturated), e.g. "ok (converted from 16-bit)",
   // "few_pairs (no corners)". report.json counts the status words alone.
@@ -154,10 +170,16 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
   row.match_cycles = timing.match_cycles;
   row.pci_us = timing.pci_us;
   row.frame_us = timing.frame_us;
-  row.budget_met = timing.frame_us <= period_us_;
+  row.pci_bytes_down = timing.pci_bytes_down;
+  row.pci_bytes_up = timing.pci_bytes_up;
   row.source = notes.source;
   sources_.push_back(notes.source);
-  out_.write_frame(row);
+  if (acc.dropped) {
+    const std::string& why = acc.drop_reason;
+    realtime_.dropped_by_reason[why.substr(0, why.find(" ("))]++;
+  }
+  pending_ = PendingRow{row, acc.dropped, timing.corner_end_us,
+                        timing.at_host_us < 0 ? -1 : timing.at_host_us + last_host_cpu_us_, timing.capture_end_us};
   out_.flush();
   if (viz_) write_viz(k, image, acc, hr_fates, timing, row.status);
   if (verbose_)
@@ -166,7 +188,6 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
                  last_host_cpu_us_ / 1000.0);
 
   ++totals_.frames;
-  totals_.frames_budget_met += row.budget_met;
   totals_.corners += row.corners;
   totals_.pairs += row.pairs;
   totals_.kept += row.kept;
@@ -176,6 +197,104 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
   totals_.frame_us_sum += timing.frame_us;
   totals_.frame_us_max = std::max(totals_.frame_us_max, timing.frame_us);
   totals_.status[base_status]++;
+  realtime_.bytes_down += timing.pci_bytes_down;
+  realtime_.bytes_up += timing.pci_bytes_up;
+}
+
+void RunSession::complete_pending(double next_ref_ready_us) {
+  if (!pending_) return;
+  PendingRow& p = *pending_;
+  FrameRow& row = p.row;
+  // Frame k is on time when its results have been through the host and the board has
+  // the command for frame k+1 by the moment frame k+1's corner list is ready, one
+  // period after frame k's (docs/timing.md).
+  if (!p.dropped && p.host_end_us >= 0 && p.corner_end_us >= 0) {
+    const double done = std::max(p.host_end_us, next_ref_ready_us);
+    const double deadline = p.corner_end_us + period_us_;
+    row.latency_us = p.host_end_us - p.capture_end_us;
+    row.slack_us = deadline - done;
+    row.budget_met = *row.slack_us >= 0;
+    realtime_.latency_us.push_back(*row.latency_us);
+    realtime_.slack_us.push_back(*row.slack_us);
+    realtime_.slack_frame.push_back(row.frame);
+    if (!row.budget_met) ++realtime_.misses;
+  } else {
+    row.budget_met = false;
+  }
+  totals_.frames_budget_met += row.budget_met;
+  realtime_.points.push_back({row.frame, row.latency_us.value_or(std::nan("")), row.slack_us.value_or(std::nan("")),
+                              p.dropped, row.budget_met});
+  out_.write_frame(row);
+  out_.flush();
+  pending_.reset();
+}
+
+namespace {
+// Nearest-rank percentile of `v` (0 for none).
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+  return v[std::min(v.size() - 1, rank == 0 ? 0 : rank - 1)];
+}
+// Least-squares slope of y over x.
+double slope(const std::vector<int>& x, const std::vector<double>& y) {
+  const auto n = static_cast<double>(x.size());
+  if (x.size() < 2) return 0.0;
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    sx += x[i];
+    sy += y[i];
+    sxx += static_cast<double>(x[i]) * x[i];
+    sxy += x[i] * y[i];
+  }
+  const double d = n * sxx - sx * sx;
+  return d == 0 ? 0.0 : (n * sxy - sx * sy) / d;
+}
+}  // namespace
+
+nlohmann::json RunSession::realtime_json() const {
+  const Realtime& rt = realtime_;
+  const int offered = totals_.frames;
+  int dropped = 0;
+  for (const auto& [why, n] : rt.dropped_by_reason) dropped += n;
+  const int processed = offered - dropped;
+  const int on_time = processed - rt.misses;
+  // Steady state: over the run's second half no frame is dropped and the slack drifts by
+  // less than 1 µs per frame (1 ms over 1000 frames). A late frame whose lateness does
+  // not grow (a reference switch's longer download) does not break it.
+  std::vector<int> half_x;
+  std::vector<double> half_y;
+  bool clean = true;
+  for (const RealtimePoint& p : rt.points) {
+    if (p.frame < offered / 2) continue;
+    clean = clean && !p.dropped;
+    if (!p.dropped) {
+      half_x.push_back(p.frame);
+      half_y.push_back(p.slack_us);
+    }
+  }
+  const double drift = slope(half_x, half_y);
+  const double span_s = offered * period_us_ * 1e-6;
+  return {{"period_us", period_us_},
+          {"deadline", "the next frame's corner list ready: end of capture + corner read-out + one period"},
+          {"frames_offered", offered},
+          {"frames_processed", processed},
+          {"frames_dropped", dropped},
+          {"dropped_by_reason", rt.dropped_by_reason},
+          {"deadline_misses", rt.misses},
+          {"frames_on_time", on_time},
+          {"latency_us", {{"p50", percentile(rt.latency_us, 0.50)}, {"p95", percentile(rt.latency_us, 0.95)},
+                          {"max", rt.latency_us.empty() ? 0.0 : *std::max_element(rt.latency_us.begin(), rt.latency_us.end())}}},
+          {"slack_us", {{"min", rt.slack_us.empty() ? 0.0 : *std::min_element(rt.slack_us.begin(), rt.slack_us.end())},
+                        {"p50", percentile(rt.slack_us, 0.50)}}},
+          // Frames processed (and on time) per second of the camera's video.
+          {"sustained_fps", span_s > 0 ? processed / span_s : 0.0},
+          {"on_time_fps", span_s > 0 ? on_time / span_s : 0.0},
+          {"slack_slope_us_per_frame", drift},
+          {"steady_state", offered >= 4 && clean && std::fabs(drift) < 1.0},
+          {"pci_bytes_down_per_frame", offered ? static_cast<double>(rt.bytes_down) / offered : 0.0},
+          {"pci_bytes_up_per_frame", offered ? static_cast<double>(rt.bytes_up) / offered : 0.0}};
 }
 
 void RunSession::write_viz(int k, const cv::Mat& image, const AcceleratorOutput& acc,
@@ -184,9 +303,9 @@ void RunSession::write_viz(int k, const cv::Mat& image, const AcceleratorOutput&
   const std::filesystem::path dir = out_dir_ / "viz";
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  const std::string caption = fmt::format("frame {} ({}): accelerator {:.2f} ms{}, host {:.2f} ms (model)", k, status,
-                                          timing.frame_us / 1000.0, timing.frame_us <= period_us_ ? " fits" : " LATE",
-                                          last_host_cpu_us_ / 1000.0);
+  // (Whether the frame met its deadline is known one frame later: frames.csv.)
+  const std::string caption = fmt::format("frame {} ({}): accelerator busy {:.2f} ms, host {:.2f} ms (model)", k,
+                                          status, timing.frame_us / 1000.0, last_host_cpu_us_ / 1000.0);
   const std::filesystem::path match = dir / fmt::format("match_{:04d}.png", k);
   if (!cv::imwrite(match.string(), draw_match_overlay(image, acc.pairs, fates, caption)))
     throw std::runtime_error(match.string() + ": cannot write");
@@ -203,6 +322,7 @@ void RunSession::write_viz(int k, const cv::Mat& image, const AcceleratorOutput&
 void RunSession::finish(const std::string& model, double wall_s, bool interrupted, const std::string& error,
                         const nlohmann::json& stages, const nlohmann::json& extra) {
   begin(begin_keep_);
+  complete_pending(-1);  // the last frame: no command follows it
   const Totals& t = totals_;
   if (t.frames > 0 && host_started_) out_.write_mosaic(host_.controller().mosaic().image());
   nlohmann::json r;
@@ -263,6 +383,12 @@ void RunSession::finish(const std::string& model, double wall_s, bool interrupte
     r["mosaic"] = {{"offset", {0, 0}}, {"size", {0, 0}}, {"pixels_written", 0}};
   }
   if (quality_.enabled()) r["quality"] = quality_.summary();
+  r["realtime"] = realtime_json();
+  if (!realtime_.points.empty()) {  // latency and slack over the whole run
+    RealtimeStyle style;
+    style.period_us = period_us_;
+    write_realtime_png(out_dir_ / "realtime.png", realtime_.points, style);
+  }
   try {  // the resource model (docs/resources.md)
     const ResourceInputs ri = resource_inputs(cfg_);
     r["resources"] = resources_json(ri, estimate_resources(ri));

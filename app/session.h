@@ -6,6 +6,7 @@
 // at once, and tells the model the reference for the next frame.
 #include <chrono>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "app/input.h"
 #include "app/outputs.h"
 #include "app/quality.h"
+#include "app/realtime_plot.h"
 #include "app/viz.h"
 #include "host_model/cpu_model.h"
 #include "host_model/host_software.h"
@@ -25,10 +27,17 @@
 
 namespace uwme::app {
 
-// The accelerator's timing of one frame, as a model measured or computed it.
+// The accelerator's timing of one frame, as a model measured or computed it, and the
+// moments of its schedule the deadline is measured from (docs/timing.md; simulated µs,
+// -1 when unknown).
 struct FrameTimingRow {
   long long corner_cycles = 0, match_cycles = 0;
   double corner_us = 0, match_us = 0, pci_us = 0, frame_us = 0;
+  double capture_end_us = -1;  // the field's last active pixel
+  double corner_end_us = -1;   // its corner list ready
+  double ref_ready_us = -1;    // the command for this frame complete on the board
+  double at_host_us = -1;      // the frame's results (or its drop) told to the host
+  long long pci_bytes_down = 0, pci_bytes_up = 0;
 };
 
 // What the accelerator sent for one frame.
@@ -44,6 +53,9 @@ struct NextReference {
   bool has_reference = false;
   cv::Mat image;
   FixedHomography prediction = FixedHomography::identity();
+  // The same image as the reference sent before: the board keeps it, only the prediction
+  // goes down (thesis 4.2.2).
+  bool keep_reference = false;
 };
 
 class RunSession {
@@ -62,9 +74,12 @@ class RunSession {
   void describe_inputs(const FrameSource& source, const std::string& config_file);
   void add_output(const std::filesystem::path& file) { extra_outputs_.push_back(file); }
 
-  // The reference and prediction frame k (k ≥ 1) is matched against (frame 0: none).
-  NextReference next_reference() const;
-  // Frame k's results: host work, CSV rows (written and flushed now).
+  // The reference and prediction the next frame is matched against (frame 0: none), as
+  // the host decided after the frame record_frame() last handled.
+  NextReference next_reference() const { return command_; }
+  // Frame k's results: host work, CSV rows (pairs.csv now; frames.csv's row once its
+  // deadline is known: at the next frame's record_frame(), which brings that frame's
+  // ref_ready_us, or at finish()).
   void record_frame(int k, const cv::Mat& image, const AcceleratorOutput& acc, const FrameTimingRow& timing,
                     const FrameNotes& notes);
   int frames() const { return totals_.frames; }
@@ -91,6 +106,20 @@ class RunSession {
   double period_us() const { return period_us_; }
 
  private:
+  // What the real-time verdicts are made of (report.json "realtime").
+  struct Realtime {
+    std::vector<double> latency_us, slack_us;  // processed frames, in order
+    std::vector<int> slack_frame;
+    std::map<std::string, int> dropped_by_reason;
+    int misses = 0;
+    long long bytes_down = 0, bytes_up = 0;
+    std::vector<RealtimePoint> points;  // every frame, in order (realtime.png)
+  };
+  struct PendingRow {
+    FrameRow row;
+    bool dropped = false;
+    double corner_end_us = -1, host_end_us = -1, capture_end_us = -1;
+  };
   struct Totals {
     int frames = 0, frames_budget_met = 0;
     long long corners = 0, pairs = 0, kept = 0, outside_window = 0;
@@ -102,6 +131,12 @@ class RunSession {
     std::map<std::string, int> status;
   };
 
+  void host_frame(int k, const cv::Mat& image, const AcceleratorOutput& acc, FrameRow& row,
+                  std::vector<PairFate>& fates);
+  void decide_command();
+  // Frame k's row once the next command's arrival (-1: none comes) is known.
+  void complete_pending(double next_ref_ready_us);
+  nlohmann::json realtime_json() const;
   void write_viz(int k, const cv::Mat& image, const AcceleratorOutput& acc, const std::vector<PairFate>& fates,
                  const FrameTimingRow& timing, const std::string& status) const;
 
@@ -113,6 +148,9 @@ class RunSession {
   bool predict_;
   bool host_started_ = false;
   Totals totals_;
+  Realtime realtime_;
+  std::optional<PendingRow> pending_;
+  NextReference command_;  // the host's command for the next frame
   QualityMeter quality_;
   host::HostCpuTime cpu_frame_;  // the CPU model's time of one frame (the same for every frame)
   double cpu_speedup_;

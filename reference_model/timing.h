@@ -57,6 +57,14 @@ constexpr std::int64_t point_load_words(int cx, int sx, int corr_window, int sea
 // many lanes the one write port (and SDRAM port) bounds the rate. Measured on the RTL:
 // the start command takes one clock after the last word.
 constexpr std::int64_t kStartCommandCycles = 1;
+// Before the first point of a frame: the request to the frame buffers, the SDRAM row
+// opening and CAS latency, and the crossing into the fc domain, in fc clocks on top of
+// the first point's window words (the RTL's first fetch, measured: 299–315 clocks of
+// which 292–307 are words).
+constexpr std::int64_t kFirstFetchOverheadCycles = 8;
+constexpr std::int64_t first_fetch_cycles(std::int64_t first_point_words) {
+  return first_point_words + kFirstFetchOverheadCycles;
+}
 struct LaneSchedule {
   std::int64_t array_cycles = 0;  // first start -> last start
   std::int64_t match_cycles = 0;  // first start -> last result (+ T_PPE + hand-over)
@@ -89,6 +97,8 @@ constexpr std::int64_t kPairHandOverCycles = 2;
 // is left, N − W − F, for the sync, which needs at least 2 samples. The reference model
 // applies the same rule to video.pixel_clock_mhz as the SystemC views' camera.
 constexpr double kFrontPorchUs = 1.65;
+// The field line (0: the vsync line) on which the active window starts.
+constexpr int kFirstActiveLine = 23;
 constexpr int kMinSyncSamples = 2;
 struct CameraLine {
   int samples_per_line = 0;  // N
