@@ -10,6 +10,7 @@ add_library(uwme_reference
   prediction.cpp
   prefilter.cpp
   resources.cpp
+  timing_closure.cpp
   timing.cpp)
 target_include_directories(uwme_reference PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uwme_reference PUBLIC opencv_core opencv_imgproc PRIVATE fmt::fmt)

@@ -43,3 +43,7 @@ uwme_add_gtest(test_ref_accelerator
 uwme_add_gtest(test_resources
   SOURCES test_resources.cpp
   LIBS ${UWME_REF_TEST_LIBS})
+
+uwme_add_gtest(test_timing_closure
+  SOURCES test_timing_closure.cpp
+  LIBS ${UWME_REF_TEST_LIBS})
