@@ -31,6 +31,7 @@ add_library(uwme_app
   session.cpp
   schedule.cpp
   sweep.cpp
+  timing_closure.cpp
   viz.cpp)
 target_include_directories(uwme_app PUBLIC ${PROJECT_SOURCE_DIR})
 # `uwme-sim sweep` draws its plots with this script (Debian's matplotlib).

@@ -1,5 +1,7 @@
 #pragma once
 // Configuration → the parameter structs of the reference model and the host software.
+#include <nlohmann/json.hpp>
+
 #include "app/config.h"
 #include "host_model/host_software.h"
 #include "reference_model/accelerator.h"
@@ -14,5 +16,9 @@ host::HostParams host_params(const Config& cfg);
 timing::FrameTimingInputs timing_inputs(const Config& cfg);
 // The resource model's inputs (docs/resources.md), on the thesis' EP1S25.
 ResourceInputs resource_inputs(const Config& cfg);
+// report.json "timing_closure" (docs/resources.md, "Timing closure"): per checked block
+// its configured clock, the model's maximum and whether it is met, and `met` overall;
+// {"error": …} for a configuration outside the modelled design. (app/timing_closure.cpp)
+nlohmann::json timing_closure_json(const Config& cfg);
 
 }  // namespace uwme::app

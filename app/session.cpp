@@ -269,6 +269,7 @@ void RunSession::finish(const std::string& model, double wall_s, bool interrupte
   } catch (const std::invalid_argument& e) {
     r["resources"] = {{"error", e.what()}};
   }
+  r["timing_closure"] = timing_closure_json(cfg_);  // the clocks against their maxima (docs/resources.md)
   if (extra.is_object()) r.merge_patch(extra);
   if (!error.empty()) r["error"] = error;
   std::vector<std::string> outputs = out_.written(extra_outputs_);

@@ -388,7 +388,7 @@ std::size_t write_sweep_csv(const SweepSpec& s, const fs::path& out, const std::
   std::vector<std::string> header = {"point"};
   header.insert(header.end(), s.keys.begin(), s.keys.end());
   for (const char* c : {"status", "frames", "dropped", "cycles_per_point", "frame_us", "frame_us_max", "budget_met",
-                        "fps_max", "kept_pairs", "le", "dsp", "memory_bits", "fits_device"})
+                        "fps_max", "kept_pairs", "le", "dsp", "memory_bits", "fits_device", "timing_closure"})
     header.emplace_back(c);
   if (quality) header.insert(header.end(), {"precision", "recall", "drift_percent"});
   const auto at = [](const nlohmann::json& j, std::initializer_list<const char*> path) {
@@ -443,6 +443,9 @@ std::size_t write_sweep_csv(const SweepSpec& s, const fs::path& out, const std::
       row.insert(row.end(), {"", "", ""});
     }
     row.push_back(fits.is_boolean() ? (fits.get<bool>() ? "1" : "0") : "");
+    // Whether every checked clock is below its maximum (report.json "timing_closure").
+    const nlohmann::json closed = at(r, {"timing_closure", "met"});
+    row.push_back(closed.is_boolean() ? (closed.get<bool>() ? "1" : "0") : "");
     if (quality && r.contains("quality") && r["quality"].contains("ground_truth")) {
       const nlohmann::json& q = r["quality"]["ground_truth"];
       row.insert(row.end(), {number(q.value("precision", 0.0)), number(q.value("recall", 0.0)),

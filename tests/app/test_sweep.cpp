@@ -101,6 +101,30 @@ TEST(Sweep, ProductOfZippedListsOneRowPerPointAndResume) {
   EXPECT_LT(std::stoll(rows[1][static_cast<std::size_t>(le)]), std::stoll(rows[3][static_cast<std::size_t>(le)]));
   EXPECT_LT(std::stoll(rows[1][static_cast<std::size_t>(dsp)]), std::stoll(rows[3][static_cast<std::size_t>(dsp)]));
   EXPECT_EQ(rows[1][static_cast<std::size_t>(le)], rows[2][static_cast<std::size_t>(le)]);
+
+  // Timing closure (docs/resources.md): the matcher's maximum is 19.47 MHz at 15×15
+  // (thesis §6.3.3) and a little more for these smaller windows (model: 22.16 MHz at 7×7,
+  // 20.73 at 11×11), so fc = 15 MHz (table 6.13) closes and fc = 30 MHz (§6.3.4) does not;
+  // the 8 MHz pixel clock is far below the corner detector's 87.07 MHz.
+  const int tc = column(h, "timing_closure");
+  ASSERT_EQ(tc, column(h, "fits_device") + 1);
+  const double matcher_max[4] = {22.156, 22.156, 20.726, 20.726};
+  for (int i = 0; i < 4; ++i) {
+    SCOPED_TRACE(i);
+    const auto& row = rows[static_cast<std::size_t>(i + 1)];
+    const bool slow = expect[i][2] == "15";
+    EXPECT_EQ(row[static_cast<std::size_t>(tc)], slow ? "1" : "0");
+    const nlohmann::json report = nlohmann::json::parse(
+        uwme::test::read_text(out / "points" / ("000" + std::to_string(i)) / "report.json"));
+    const nlohmann::json& t = report.at("timing_closure");
+    EXPECT_EQ(t.at("met").get<bool>(), slow);
+    EXPECT_EQ(t.at("matcher").at("met").get<bool>(), slow);
+    EXPECT_DOUBLE_EQ(t.at("matcher").at("clock_mhz").get<double>(), std::stod(expect[i][2]));
+    EXPECT_NEAR(t.at("matcher").at("max_mhz").get<double>(), matcher_max[i], 0.001);
+    EXPECT_TRUE(t.at("corner_detector").at("met").get<bool>());
+    EXPECT_DOUBLE_EQ(t.at("corner_detector").at("clock_mhz").get<double>(), 8.0);
+    EXPECT_DOUBLE_EQ(t.at("corner_detector").at("max_mhz").get<double>(), 87.07);
+  }
   // The plots, when Debian's matplotlib is there to draw them.
   if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0) {
     for (const char* png : {"frame_time.png", "resources.png", "pareto.png"})
@@ -454,6 +478,18 @@ TEST(Sweep, CsvSaysWhetherAPointDroppedFramesAndFitsTheDevice) {
                      total.at("memory_bits").get<long long>() <= 1944576;
     EXPECT_EQ(row[static_cast<std::size_t>(fits)], fit ? "1" : "0");
     EXPECT_EQ(report.at("resources").at("model").at("device").at("fits").get<bool>(), fit);
+  }
+  // The thesis' design point at its fc = 15 MHz: the maxima of §6.3.3, met, whatever the
+  // array kind or count.
+  const int tc = column(h, "timing_closure");
+  ASSERT_GE(tc, 0);
+  for (int i = 0; i < 3; ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_EQ(rows[static_cast<std::size_t>(i + 1)][static_cast<std::size_t>(tc)], "1");
+    const nlohmann::json report = nlohmann::json::parse(
+        uwme::test::read_text(out / "points" / ("000" + std::to_string(i)) / "report.json"));
+    EXPECT_DOUBLE_EQ(report.at("timing_closure").at("matcher").at("max_mhz").get<double>(), 19.47);
+    EXPECT_DOUBLE_EQ(report.at("timing_closure").at("corner_detector").at("max_mhz").get<double>(), 87.07);
   }
   EXPECT_EQ(rows[1][static_cast<std::size_t>(fits)], "1");  // Yang: 13156 LEs (docs/resources.md)
   EXPECT_EQ(rows[2][static_cast<std::size_t>(fits)], "1");  // AB1: 14341 LEs
