@@ -8,8 +8,9 @@ match.array), with the 40 ms frame period.
 resources.png: the resource model's LEs and DSP elements (with the EP1S25's capacity) and
 memory bits against the same axis, the same lines (docs/resources.md).
 pareto.png: frame time against LEs for every point, the non-dominated points among those
-that fit the device and drop no frame (no other such point is both faster and smaller)
-marked and joined; the others crossed out.
+that fit the device, drop no frame and meet timing closure (no other such point is both
+faster and smaller) marked and joined; the others crossed out: red for not fitting or
+dropping frames, grey for a clock above its block's maximum (docs/resources.md).
 Needs Debian's python3-matplotlib; says so and exits 0 without it.
 """
 import csv
@@ -18,7 +19,8 @@ import sys
 
 # sweep.csv's measured columns (by name; every other column is a swept key).
 FIXED = {"point", "status", "frames", "dropped", "cycles_per_point", "frame_us", "frame_us_max", "budget_met",
-         "fps_max", "kept_pairs", "le", "dsp", "memory_bits", "fits_device", "precision", "recall", "drift_percent"}
+         "fps_max", "kept_pairs", "le", "dsp", "memory_bits", "fits_device", "timing_closure",
+         "precision", "recall", "drift_percent"}
 WINDOW_KEYS = ["match.corr_window", "match.search_window"]
 DEVICE = {"le": 25660, "dsp": 80}  # EP1S25F672, thesis table 6.11
 
@@ -117,20 +119,25 @@ def main(path):
 
     # Pareto: minimise both frame time (the worst frame: what the 40 ms budget is about)
     # and LEs.
-    # A point that does not fit the device or drops frames is no design choice: drawn,
-    # but never on the front.
+    # A point that does not fit the device, drops frames or clocks a block above its
+    # maximum (timing_closure 0) is no design choice: drawn, but never on the front.
     pts = [(number(r["le"]), number(r["frame_us_max"]) / 1000.0, r) for r in rows
            if number(r.get("le", "")) is not None and number(r["frame_us_max"]) is not None]
-    feasible = [p for p in pts if number(p[2].get("fits_device", "")) != 0 and not number(p[2].get("dropped", ""))]
-    infeasible = [p for p in pts if p not in feasible]
+    misfit = [p for p in pts if number(p[2].get("fits_device", "")) == 0 or number(p[2].get("dropped", ""))]
+    unclosed = [p for p in pts if p not in misfit and number(p[2].get("timing_closure", "")) == 0]
+    feasible = [p for p in pts if p not in misfit and p not in unclosed]
     front = [p for p in feasible
              if not any(q[0] <= p[0] and q[1] <= p[1] and (q[0] < p[0] or q[1] < p[1]) for q in feasible)]
     front.sort(key=lambda p: p[0])
     fig, ax = plt.subplots(figsize=(7, 4.5), dpi=110)
-    ax.scatter([p[0] for p in feasible], [p[1] for p in feasible], color="grey", s=20, label="sweep points")
-    if infeasible:
-        ax.scatter([p[0] for p in infeasible], [p[1] for p in infeasible], color="red", marker="x", s=24,
-                   label="does not fit the device or drops frames")
+    ax.scatter([p[0] for p in feasible], [p[1] for p in feasible], color="grey", s=20,
+               label="sweep points (feasible)")
+    if misfit:
+        ax.scatter([p[0] for p in misfit], [p[1] for p in misfit], color="red", marker="x", s=24,
+                   label="infeasible: does not fit the device or drops frames")
+    if unclosed:
+        ax.scatter([p[0] for p in unclosed], [p[1] for p in unclosed], color="grey", marker="x", s=32,
+                   label="infeasible: fails timing closure (a clock above its maximum)")
     ax.plot([p[0] for p in front], [p[1] for p in front], color="C0", marker="o", markersize=8,
             drawstyle="steps-post", label="non-dominated")
     for le, ms, r in front:
