@@ -11,6 +11,7 @@ add_library(uwme_reference
   prefilter.cpp
   resources.cpp
   timing.cpp
+  timing_closure.cpp
   loop_schedule.cpp
   drop_reason.cpp)
 target_include_directories(uwme_reference PUBLIC ${PROJECT_SOURCE_DIR})
