@@ -159,6 +159,10 @@ std::vector<KeySpec> make_table() {
       choice_key("host.reference", "mosaic", {"mosaic", "keyframe", "previous"},
                  "Next reference image: cut from the mosaic when the overlap falls below the threshold (the thesis' "
                  "controller), the raw image of the frame last added (same rule), or always the previous frame."),
+      bool_key("host.keep_reference", "true",
+               "When the next reference is the image the board already has (the mosaic controller keeps I_r, thesis "
+               "4.2.2), send only the prediction down and let the board keep its reference; false: the whole image "
+               "goes down every frame."),
       real_key("host.cpu_speedup", "60", "×", 1, 1e6,
                "Host CPU model: how much faster the host is than the thesis' AMD K7 1300 MHz of table 6.9 (0.34 s "
                "outlier rejection, 0.06 s motion estimation, 0.21 s mosaic per 420×288 frame). In the RTL and TLM "

@@ -11,6 +11,7 @@
 
 #include "app/params.h"
 #include "app/provenance.h"
+#include "reference_model/drop_reason.h"
 #include "reference_model/bit_widths.h"
 
 namespace uwme::app {
@@ -41,6 +42,7 @@ RunSession::RunSession(const Config& cfg, const std::filesystem::path& out_dir, 
       host_(host_params(cfg), size),
       period_us_(1e6 / cfg.get_double("video.fps")),
       predict_(cfg.get_bool("host.predict")),
+      keep_reference_(cfg.get_bool("host.keep_reference")),
       quality_({cfg.get_double("quality.tolerance_px"), cfg.get_bool("quality.sift")},
                input.empty() ? std::vector<cv::Matx33d>{} : QualityMeter::ground_truth_of(input), size),
       cpu_frame_(host::HostCpuModel{cfg.get_double("host.cpu_speedup")}.frame_time(size)),
@@ -82,7 +84,7 @@ void RunSession::decide_command() {
     next.image = host_.reference().image;
     if (predict_) next.prediction = FixedHomography::from_double(row_major(host_.prediction()));
     const cv::Mat& sent = command_.image;
-    next.keep_reference = command_.has_reference && sent.size() == next.image.size() &&
+    next.keep_reference = keep_reference_ && command_.has_reference && sent.size() == next.image.size() &&
                           sent.type() == next.image.type() && cv::norm(sent, next.image, cv::NORM_INF) == 0;
     next.image = next.image.clone();  // the host may redraw its reference in place
   }
@@ -175,8 +177,7 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
   row.source = notes.source;
   sources_.push_back(notes.source);
   if (acc.dropped) {
-    const std::string& why = acc.drop_reason;
-    realtime_.dropped_by_reason[why.substr(0, why.find(" ("))]++;
+    realtime_.dropped_by_reason[drop_reason_name(drop_reason_of_text(acc.drop_reason))]++;
   }
   pending_ = PendingRow{row, acc.dropped, timing.corner_end_us,
                         timing.at_host_us < 0 ? -1 : timing.at_host_us + last_host_cpu_us_, timing.capture_end_us};
@@ -237,19 +238,18 @@ double percentile(std::vector<double> v, double q) {
   const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
   return v[std::min(v.size() - 1, rank == 0 ? 0 : rank - 1)];
 }
-// Least-squares slope of y over x.
-double slope(const std::vector<int>& x, const std::vector<double>& y) {
-  const auto n = static_cast<double>(x.size());
-  if (x.size() < 2) return 0.0;
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    sx += x[i];
-    sy += y[i];
-    sxx += static_cast<double>(x[i]) * x[i];
-    sxy += x[i] * y[i];
+// The drift of the slack per frame over the run's second half: the median slack of its
+// last quarter less that of its third, over the frames between the quarters' middles.
+// Medians, so that the few frames late after a reference switch do not tilt it; a slack
+// that shrinks from frame to frame does.
+double slack_drift(const std::vector<RealtimePoint>& points, int offered) {
+  std::vector<double> third, fourth;
+  for (const RealtimePoint& p : points) {
+    if (p.dropped || p.frame < offered / 2) continue;
+    (p.frame < offered * 3 / 4 ? third : fourth).push_back(p.slack_us);
   }
-  const double d = n * sxx - sx * sx;
-  return d == 0 ? 0.0 : (n * sxy - sx * sy) / d;
+  if (third.empty() || fourth.empty()) return 0.0;
+  return (percentile(fourth, 0.5) - percentile(third, 0.5)) / (offered / 4.0);
 }
 }  // namespace
 
@@ -261,20 +261,12 @@ nlohmann::json RunSession::realtime_json() const {
   const int processed = offered - dropped;
   const int on_time = processed - rt.misses;
   // Steady state: over the run's second half no frame is dropped and the slack drifts by
-  // less than 1 µs per frame (1 ms over 1000 frames). A late frame whose lateness does
-  // not grow (a reference switch's longer download) does not break it.
-  std::vector<int> half_x;
-  std::vector<double> half_y;
+  // less than 1 µs per frame (1 ms over 1000 frames). A frame late after a reference
+  // switch, whose lateness does not grow, does not break it.
   bool clean = true;
-  for (const RealtimePoint& p : rt.points) {
-    if (p.frame < offered / 2) continue;
-    clean = clean && !p.dropped;
-    if (!p.dropped) {
-      half_x.push_back(p.frame);
-      half_y.push_back(p.slack_us);
-    }
-  }
-  const double drift = slope(half_x, half_y);
+  for (const RealtimePoint& p : rt.points)
+    if (p.frame >= offered / 2) clean = clean && !p.dropped;
+  const double drift = slack_drift(rt.points, offered);
   const double span_s = offered * period_us_ * 1e-6;
   return {{"period_us", period_us_},
           {"deadline", "the next frame's corner list ready: end of capture + corner read-out + one period"},

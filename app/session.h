@@ -146,6 +146,7 @@ class RunSession {
   host::HostSoftware host_;
   double period_us_;
   bool predict_;
+  bool keep_reference_;  // host.keep_reference
   bool host_started_ = false;
   Totals totals_;
   Realtime realtime_;

@@ -77,6 +77,7 @@ host:
   min_pairs: 4
   predict: true
   predict_velocity: false   # true: constant-velocity prediction instead of eq. 4.3's
+  keep_reference: true  # a kept reference stays on the board: only the prediction goes down
   cpu_speedup: 60       # host CPU model: × the thesis' K7-1300 (table 6.9): 10.2 ms per frame
   reference: mosaic     # mosaic | keyframe | previous
   overlap_threshold: 0.4

@@ -21,4 +21,23 @@ std::string drop_reason_text(DropReason reason, const std::string& detail) {
   return "";
 }
 
+const char* drop_reason_name(DropReason reason) {
+  switch (reason) {
+    case DropReason::none: return "none";
+    case DropReason::frame_memory_busy: return "frame_memory_busy";
+    case DropReason::corner_list_full: return "corner_list_full";
+    case DropReason::field_incomplete: return "field_incomplete";
+    case DropReason::video_timing: return "video_timing";
+  }
+  return "none";
+}
+
+DropReason drop_reason_of_text(const std::string& text) {
+  for (const DropReason r : {DropReason::frame_memory_busy, DropReason::corner_list_full, DropReason::field_incomplete})
+    if (text == drop_reason_text(r)) return r;
+  const std::string timing = drop_reason_text(DropReason::video_timing);  // "video timing ()"
+  if (text.rfind(timing.substr(0, timing.size() - 1), 0) == 0) return DropReason::video_timing;
+  return DropReason::none;
+}
+
 }  // namespace uwme

@@ -31,5 +31,10 @@ DropReason drop_reason(const FieldFate& fate);
 // `detail` is the video-timing fault, e.g. "short line at row 144" (describe_field_status
 // in corner_detector.h); the other reasons take none. none is "".
 std::string drop_reason_text(DropReason reason, const std::string& detail = {});
+// The reason's name as report.json counts it (realtime.dropped_by_reason): the
+// enumerator's, "frame_memory_busy", …; and the reason a drop_reason_text() is of (none
+// for any other text).
+const char* drop_reason_name(DropReason reason);
+DropReason drop_reason_of_text(const std::string& text);
 
 }  // namespace uwme

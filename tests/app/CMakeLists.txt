@@ -19,6 +19,18 @@ uwme_add_gtest(test_realtime_plot SOURCES test_realtime_plot.cpp cli_runner.cpp 
 target_compile_definitions(test_realtime_plot PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
 add_dependencies(test_realtime_plot uwme-sim)
 
+# Real-time verdicts against the simulated schedule, in every view the build has; the
+# 1000-frame run is the `long` twin.
+uwme_add_gtest(test_cli_realtime SOURCES test_cli_realtime.cpp realtime_checks.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 900 LABELS program)
+uwme_add_gtest(test_cli_realtime_long SOURCES test_cli_realtime_long.cpp realtime_checks.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 1800 LABELS long)
+foreach(t test_cli_realtime test_cli_realtime_long)
+  target_compile_definitions(${t} PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
+  if(UWME_WITH_SYSTEMC)
+    target_compile_definitions(${t} PRIVATE UWME_TEST_WITH_SYSTEMC)
+  endif()
+  add_dependencies(${t} uwme-sim)
+endforeach()
+
 # `uwme-sim run --model rtl` (needs the SystemC views in the program).
 if(UWME_WITH_SYSTEMC)
   uwme_add_gtest(test_cli_rtl SOURCES test_cli_rtl.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 600 LABELS program)

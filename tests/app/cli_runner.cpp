@@ -1,5 +1,7 @@
 #include "tests/app/cli_runner.h"
 
+#include <gtest/gtest.h>
+
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -50,20 +52,51 @@ int csv_column(const std::vector<std::string>& header, const std::string& name) 
 }
 
 std::vector<std::string> csv_without_column(const std::filesystem::path& p, const std::string& column) {
+  return csv_without_columns(p, {column});
+}
+
+std::vector<std::string> csv_without_columns(const std::filesystem::path& p, const std::vector<std::string>& columns) {
   const auto rows = read_csv_cells(p);
   if (rows.empty()) return {};
-  std::size_t drop = rows[0].size();
-  for (std::size_t i = 0; i < rows[0].size(); ++i)
-    if (rows[0][i] == column) drop = i;
-  if (drop == rows[0].size()) return {};
+  std::vector<bool> drop(rows[0].size(), false);
+  for (const std::string& c : columns) {
+    const int i = csv_column(rows[0], c);
+    if (i < 0) return {};
+    drop[static_cast<std::size_t>(i)] = true;
+  }
   std::vector<std::string> out;
   for (const auto& r : rows) {
     std::string line;
     for (std::size_t i = 0; i < r.size(); ++i)
-      if (i != drop) line += r[i] + ",";
+      if (i >= drop.size() || !drop[i]) line += r[i] + ",";
     out.push_back(line);
   }
   return out;
+}
+
+const std::vector<std::string>& timed_frame_columns() {
+  static const std::vector<std::string> columns = {"frame_us", "latency_us", "slack_us"};
+  return columns;
+}
+
+void expect_frames_equal_but_timing(const std::filesystem::path& a, const std::filesystem::path& b,
+                                    double tolerance_us) {
+  const auto fa = csv_without_columns(a, timed_frame_columns());
+  ASSERT_GT(fa.size(), 1u) << a;
+  EXPECT_EQ(fa, csv_without_columns(b, timed_frame_columns())) << a << " vs " << b;
+  const auto ca = read_csv_cells(a), cb = read_csv_cells(b);
+  ASSERT_EQ(ca.size(), cb.size());
+  for (const std::string& name : timed_frame_columns()) {
+    const int c = csv_column(ca[0], name);
+    ASSERT_GE(c, 0) << name;
+    for (std::size_t k = 1; k < ca.size(); ++k) {
+      const std::string& x = ca[k][static_cast<std::size_t>(c)];
+      const std::string& y = cb[k][static_cast<std::size_t>(c)];
+      ASSERT_EQ(x.empty(), y.empty()) << name << ", frame " << k - 1;
+      if (!x.empty())
+        EXPECT_NEAR(std::stod(x), std::stod(y), tolerance_us) << name << ", frame " << k - 1 << ": " << a << " vs " << b;
+    }
+  }
 }
 
 CliResult run_uwme_sim(const std::string& args) {

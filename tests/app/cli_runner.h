@@ -35,5 +35,15 @@ std::vector<std::vector<std::string>> read_csv_cells(const std::filesystem::path
 int csv_column(const std::vector<std::string>& header, const std::string& name);
 // The lines of a CSV file without the column named `column` (empty if it has none).
 std::vector<std::string> csv_without_column(const std::filesystem::path& p, const std::string& column);
+// The same without several columns (empty if one is missing).
+std::vector<std::string> csv_without_columns(const std::filesystem::path& p, const std::vector<std::string>& columns);
+
+// frames.csv's columns of elapsed time: the views agree on them within the first window
+// fetch's spread (docs/timing.md), not to the bit: frame_us, latency_us, slack_us.
+const std::vector<std::string>& timed_frame_columns();
+// frames.csv of two runs without timed_frame_columns() are equal, and each timed cell of
+// a row is within `tolerance_us` of the other run's (both empty or both numbers).
+void expect_frames_equal_but_timing(const std::filesystem::path& a, const std::filesystem::path& b,
+                                    double tolerance_us);
 
 }  // namespace uwme::test

@@ -3,8 +3,10 @@
 // run goes on, and every other frame is what the same sequence gives without the
 // broken frame. The independent check: a run without fault of the input folder with
 // that frame removed (frames after it renumbered one lower). The host never uses a
-// dropped frame as a reference, so frames.csv (all columns but frame_us, which holds
-// SDRAM refresh phases) and pairs.csv must be equal once the frame numbers are mapped.
+// dropped frame as a reference, so frames.csv (all columns but the elapsed times, which
+// hold SDRAM refresh phases and the runs' own schedules) and pairs.csv must be equal once
+// the frame numbers are mapped.
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -44,7 +46,7 @@ std::vector<std::vector<std::string>> mapped_rows(const fs::path& csv, int skip)
   EXPECT_FALSE(cells.empty()) << csv;
   if (cells.empty()) return {};
   const std::vector<std::string> header = cells[0];
-  const int frame = column(header, "frame"), ref = column(header, "ref_frame"), us = column(header, "frame_us");
+  const int frame = column(header, "frame"), ref = column(header, "ref_frame");
   EXPECT_EQ(frame, 0);
   EXPECT_GE(ref, 0);
   std::vector<std::vector<std::string>> out;
@@ -58,8 +60,13 @@ std::vector<std::vector<std::string>> mapped_rows(const fs::path& csv, int skip)
     };
     renumber(row[static_cast<std::size_t>(frame)]);
     renumber(row[static_cast<std::size_t>(ref)]);
-    if (us >= 0) row.erase(row.begin() + us);
-    out.push_back(row);
+    // Without the elapsed times (frame_us, latency_us, slack_us: the runs' schedules differ).
+    std::vector<std::string> kept;
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      const auto& timed = uwme::test::timed_frame_columns();
+      if (std::find(timed.begin(), timed.end(), header[c]) == timed.end()) kept.push_back(row[c]);
+    }
+    out.push_back(kept);
   }
   return out;
 }

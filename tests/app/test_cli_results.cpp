@@ -111,7 +111,7 @@ TEST(CliResults, AReusedOutputFolderHoldsOnlyTheLastRunsOutputs) {
   std::ofstream(out / "notes.txt") << "the user's own file\n";
   const std::string first = models().size() > 1 ? "tlm" : "reference";
 
-  // 1. A run with --viz on a sequence with ground truth: schedule (SystemC views),
+  // 1. A run with --viz on a sequence with ground truth: schedule,
   //    quality.csv, six frames of viz/.
   CliResult r = run(first, kDefault, out, "--quiet --frames 6 --viz");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -126,7 +126,7 @@ TEST(CliResults, AReusedOutputFolderHoldsOnlyTheLastRunsOutputs) {
   r = run("reference", plain, out, "--quiet");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(files_below(out), (std::set<std::string>{"frames.csv", "pairs.csv", "report.json", "mosaic.png",
-                                                      "notes.txt"}));
+                                                      "schedule.csv", "schedule.png", "realtime.png", "notes.txt"}));
   expect_folder_is_the_runs(out, {"notes.txt"}, "reference after " + first);
   EXPECT_EQ(column(out / "frames.csv", "frame").size(), 2u);
 

@@ -24,11 +24,13 @@ std::string read_file(const fs::path& p) { return uwme::test::read_text(p); }
 std::vector<std::string> lines(const fs::path& p) { return uwme::test::read_lines(p); }
 std::vector<std::vector<std::string>> cells_of(const fs::path& p) { return uwme::test::read_csv_cells(p); }
 
-// frames.csv without frame_us, which in the RTL also holds the matcher's first window
-// fetch from SDRAM; corner_cycles, match_cycles, pci_us and budget_met, measured by the
+// frames.csv without frame_us, latency_us and slack_us, which in the RTL also hold the
+// matcher's first window fetch from SDRAM as measured; corner_cycles, match_cycles, pci_us and budget_met, measured by the
 // RTL and computed from the design's closed forms by the reference model
 // (reference_model/timing.h), are compared as they are.
-std::vector<std::string> host_columns(const fs::path& p) { return uwme::test::csv_without_column(p, "frame_us"); }
+std::vector<std::string> host_columns(const fs::path& p) {
+  return uwme::test::csv_without_columns(p, uwme::test::timed_frame_columns());
+}
 
 const fs::path kDefault = fs::path(UWME_SOURCE_DIR) / "stimuli/default";
 
@@ -46,9 +48,9 @@ TEST(CliRtl, PairsEqualTheReferenceModelAndAnchorsAreMeasured) {
   EXPECT_GT(lines(rtl / "pairs.csv").size(), 100u);
   EXPECT_EQ(host_columns(rtl / "frames.csv"), host_columns(ref / "frames.csv"));
   ASSERT_EQ(host_columns(rtl / "frames.csv").size(), 4u);
-  // The RTL's frame time also holds the matcher's first window fetch from SDRAM (≈ 300
-  // fc clocks = 20 µs, depending on the SDRAMs' rows and refresh), which the reference
-  // model leaves out.
+  // The RTL's frame time holds the matcher's first window fetch from SDRAM as measured
+  // (≈ 300 fc clocks = 20 µs, depending on the SDRAMs' rows and refresh), the reference
+  // model's its closed form (the first point's window words and 8 clocks).
   const auto rc = cells_of(rtl / "frames.csv"), qc = cells_of(ref / "frames.csv");
   ASSERT_EQ(rc.size(), qc.size());
   ASSERT_FALSE(rc.empty());
@@ -60,8 +62,7 @@ TEST(CliRtl, PairsEqualTheReferenceModelAndAnchorsAreMeasured) {
     ASSERT_EQ(qc[k].size(), qc[0].size());
     const double frame_r = std::stod(rc[k][static_cast<std::size_t>(us)]),
                  frame_q = std::stod(qc[k][static_cast<std::size_t>(us)]);
-    EXPECT_GE(frame_r, frame_q) << "frame " << k - 1;
-    EXPECT_LE(frame_r - frame_q, 0.001 * frame_q) << "frame " << k - 1;
+    EXPECT_LE(std::fabs(frame_r - frame_q), 0.001 * frame_q) << "frame " << k - 1;
   }
 
   const auto report = nlohmann::json::parse(read_file(rtl / "report.json"));
@@ -81,10 +82,11 @@ TEST(CliRtl, HostCpuModelDelaysTheReplyAndASlowHostMakesTheBoardDropFrames) {
   // host.cpu_speedup scales thesis table 6.9 (0.34 + 0.06 + 0.21 s per 420x288 frame on
   // a K7-1300): the host lane of schedule.csv lasts exactly that, from the moment the
   // frame's image is up. At 20x (30.5 ms) the reference for the next frame comes too
-  // late and the board drops frames; at 60x (10.2 ms, the default) it does not.
+  // late, each frame waits longer than the one before, and from frame 6 on the board
+  // drops frames; at 60x (10.2 ms, the default) it does not.
   for (const double speedup : {60.0, 20.0}) {
     const fs::path out = temp_dir("host_cpu_" + std::to_string(static_cast<int>(speedup)));
-    const auto r = run_uwme_sim("run --model rtl --quiet --frames 6 --input '" + kDefault.string() + "' --out '" +
+    const auto r = run_uwme_sim("run --model rtl --quiet --frames 10 --input '" + kDefault.string() + "' --out '" +
                                 out.string() + "' --set host.cpu_speedup=" + std::to_string(speedup));
     ASSERT_EQ(r.status, 0) << r.err;
     std::map<int, bool> dropped_frame;

@@ -21,14 +21,17 @@ using uwme::test::run_uwme_sim;
 namespace {
 
 const fs::path kDefault = fs::path(UWME_SOURCE_DIR) / "stimuli/default";
+// The views' elapsed times differ by the RTL's first window fetch from SDRAM against the
+// TLM's closed form (a few fc clocks per frame, docs/timing.md) and by where each
+// frame's PCI jobs meet the PCI clock's edges: far below this.
+constexpr double kTimingToleranceUs = 50.0;
 
 // The TLM run equals the RTL run (see the top of the file).
 void compare(const fs::path& tlm, const fs::path& rtl) {
   EXPECT_EQ(uwme::test::read_text(tlm / "pairs.csv"), uwme::test::read_text(rtl / "pairs.csv"));
   EXPECT_GT(uwme::test::read_lines(rtl / "pairs.csv").size(), 1u);
-  const auto tf = uwme::test::csv_without_column(tlm / "frames.csv", "frame_us");
-  ASSERT_GT(tf.size(), 2u);
-  EXPECT_EQ(tf, uwme::test::csv_without_column(rtl / "frames.csv", "frame_us"));
+  // Every column but the elapsed times equal; those within the first fetch's spread.
+  uwme::test::expect_frames_equal_but_timing(tlm / "frames.csv", rtl / "frames.csv", kTimingToleranceUs);
   const auto tc = uwme::test::read_csv_cells(tlm / "frames.csv"), rc = uwme::test::read_csv_cells(rtl / "frames.csv");
   ASSERT_EQ(tc.size(), rc.size());
   const int us = uwme::test::csv_column(tc[0], "frame_us");
@@ -159,8 +162,7 @@ TEST(CliTlm, ArraysAndLanesGiveYangsPairsInEveryViewWithTheirOwnCycles) {
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(uwme::test::read_text(rtl / "pairs.csv"), uwme::test::read_text(yang / "pairs.csv"));
     EXPECT_EQ(uwme::test::read_text(ref / "pairs.csv"), uwme::test::read_text(yang / "pairs.csv"));
-    EXPECT_EQ(uwme::test::csv_without_column(ref / "frames.csv", "frame_us"),
-              uwme::test::csv_without_column(rtl / "frames.csv", "frame_us"));
+    uwme::test::expect_frames_equal_but_timing(ref / "frames.csv", rtl / "frames.csv", kTimingToleranceUs);
     // Cycles per point of one array, counted in the RTL simulation, against the thesis'
     // formulas written out here: eq. 6.14 (Yang, p = 2α) and table 5.2 with p' = p − α.
     const auto report = nlohmann::json::parse(uwme::test::read_text(rtl / "report.json"));
@@ -182,14 +184,16 @@ TEST(CliTlm, ArraysAndLanesGiveYangsPairsInEveryViewWithTheirOwnCycles) {
 }
 
 // A camera other than PAL (video.lines_per_frame, video.active_lines): 640×480 with 200
-// points on two lanes and a 16-bit PCI (2 bytes per clock) fits the 40 ms period (docs/rtl_matcher.md,
-// "Lanes"), in both SystemC views alike; a frame taller than the camera's active window
+// points on two lanes and a 16-bit PCI (2 bytes per clock) keeps up with the 40 ms period
+// (docs/rtl_matcher.md, "Lanes") with a host fast enough for the larger image (the CPU
+// model scales with it: 24.3 ms at the default 60×, 7.3 ms at 200×), in both SystemC
+// views alike; a frame taller than the camera's active window
 // is a config error naming the key, in both.
 TEST(CliTlm, A640x480CameraAndAFrameTallerThanTheActiveWindow) {
   const std::string camera =
       "--frames 3 --set video.width=640 --set video.height=480 --set video.resize=true "
       "--set video.pixel_clock_mhz=21 --set video.lines_per_frame=1050 --set video.active_lines=480 "
-      "--set corner.n_points=200 --set match.arrays=2 --set pci.bytes_per_clock=2";
+      "--set corner.n_points=200 --set match.arrays=2 --set pci.bytes_per_clock=2 --set host.cpu_speedup=200";
   const fs::path tlm = expect_tlm_equals_rtl("vga", kDefault, camera);
   const auto cells = uwme::test::read_csv_cells(tlm / "frames.csv");
   const int budget_met = uwme::test::csv_column(cells[0], "budget_met");
