@@ -102,38 +102,46 @@ expect "$schedule_md" "$(fig "$csv" '(e[1,"fetch"] - s[1,"fetch"])' 'takes %.2f 
 expect "$schedule_md" "$(fig "$csv" '(e[1,"match"] - s[1,"match"]) / 1000, e[1,"match"] / 1000, (e[1,"match"] - 80000) / 1000' "\`match\` takes $ms and ends at $ms, $ms into")" "frame 1's match"
 expect "$schedule_md" "$(fig "$csv" '(e[1,"pairs_up"] - s[1,"pairs_up"]), (e[1,"image_up"] - s[1,"image_up"]) / 1000' "pairs (%.0f µs) and the image ($ms)")" "frame 1's pairs_up and image_up"
 expect "$schedule_md" "$(fig "$csv" 'e[1,"image_up"] / 1000, (e[1,"capture"] + 40000 - e[1,"image_up"]) / 1000' "ends at $ms, $ms before frame 1's budget end")" "frame 1's last transfer and margin"
-expect "$schedule_md" "$(fig "$csv" '(e[1,"host"] - s[1,"host"]) / 1000, e[2,"reference_down"] / 1000, (s[2,"fetch"] - e[2,"corner"]) / 1000' "host takes $ms for frame 1, and frame 2's reference is down at $ms, $ms after")" "frame 2's wait"
+expect "$schedule_md" "$(fig "$csv" '(e[1,"host"] - s[1,"host"]) / 1000' "host takes $ms for frame 1, and frame 2's command")" "frame 1's host time"
+expect "$schedule_md" "$(fig "$csv" 'e[2,"reference_down"] / 1000, (e[2,"corner"] - e[2,"reference_down"]) / 1000' "is down at $ms, $ms before frame 2's corners")" "frame 2's command"
 expect "$schedule_md" "$(fig "$csv" '(e[2,"image_up"] - e[1,"image_up"]) / 1000' "takes $ms from frame 1's image up to frame 2's")" "one turn of the loop"
 expect "$schedule_md" "$(fig "$csv" 'last, (s[last,"fetch"] - e[last,"corner"]) / 1000, (e[last,"match"] - 40000 * (last + 1)) / 1000, (e[last,"capture"] + 40000 - e[last,"image_up"]) / 1000' "frame %d, the last of the default sequence, waits $ms, its matching ends $ms into the next period and its last transfer $ms before")" "the last frame's wait"
 expect "$schedule_md" "$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "frame_us") c = i } NR > 1 && $c > m { m = $c } END { printf "%.2f ms at most", m / 1000 }' "$f")" "the largest frame_us"
-[[ "$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "budget_met") c = i } NR > 1 && $c != 1 { n++ } END { print n + 0 }' "$f")" == 0 ]] \
-  || bad "$schedule_md: says every frame has budget_met = 1; some do not"
-expect "$schedule_md" "$(fig "$csv" '(40000 - (e[2,"image_up"] - e[1,"image_up"] - (e[1,"host"] - s[1,"host"]))) / 1000' "host model of at most $ms per frame")" "the host time that keeps the loop within the period"
+# The late frames (budget_met = 0) the page names, their slack, and the host time that
+# would have made them on time (frame 1's host time less the largest lateness).
+col() { awk -F, -v name="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == name) c = i; next } { print $1 "," $c }' "$1"; }
+late="$(col "$f" budget_met | awk -F, '$2 == 0 { printf "%s%s", (n++ ? ", " : ""), $1 }')"
+expect "$schedule_md" "In this run that is frame $late (" "the late frames"
+worst="$(col "$f" slack_us | awk -F, '$2 != "" && (m == "" || $2 < m) { m = $2 } END { print m }')"
+expect "$schedule_md" "$(awk -v w="$worst" 'BEGIN { printf "`slack_us` = −%.2f ms", -w / 1000 }')" "the late frame's slack"
+expect "$schedule_md" "$(fig "$csv" '(e[1,"host"] - s[1,"host"] + '"$worst"') / 1000' "host model of at most $ms per frame")" "the host time that keeps every frame on time"
 
 # From frame 2 on, frame k's reference goes down within frame k's own period.
 [[ "$(awk -F, 'NR > 1 && $2 == "reference_down" && $1 >= 2 && ($3 < 40000 * $1 || $4 > 40000 * ($1 + 1)) { n++ } END { print n + 0 }' "$csv")" == 0 ]] \
   || bad "$schedule_md: says reference_down of frame k >= 2 runs within frame k's period; not in this run"
 
-# The host speed-up the page names keeps every frame's fetch at its corner end; one less does not.
+# The host speed-up the page names keeps every frame on time; one less does not.
 speedup="$(grep -oE 'host\.cpu_speedup` ≥ [0-9]+' "$work/schedule.md.flat" | grep -oE '[0-9]+$' | head -n 1 || true)"
 if [[ -z "$speedup" ]]; then
   bad "$schedule_md: no '\`host.cpu_speedup\` ≥ N' found"
 else
-  waits() {  # frames whose fetch starts after their corner row ends
-    awk -F, 'NR > 1 { s[$1, $2] = $3; e[$1, $2] = $4; if ($2 == "fetch") k[$1] = 1 }
-      END { for (i in k) if (s[i, "fetch"] - e[i, "corner"] > 1e-6) n++; print n + 0 }' "$1"
+  waits() {  # frames that missed their deadline (budget_met = 0)
+    col "$1" budget_met | awk -F, '$2 == 0 { n++ } END { print n + 0 }'
   }
   run fast --model tlm --input "$src/stimuli/default" --set host.cpu_speedup="$speedup"
   run slower --model tlm --input "$src/stimuli/default" --set host.cpu_speedup=$((speedup - 1))
-  [[ "$(waits "$work/fast/schedule.csv")" == 0 ]] || bad "$schedule_md: with host.cpu_speedup=$speedup frames still wait for their reference"
-  [[ "$(waits "$work/slower/schedule.csv")" != 0 ]] || bad "$schedule_md: with host.cpu_speedup=$((speedup - 1)) no frame waits: $speedup is not the least"
+  [[ "$(waits "$work/fast/frames.csv")" == 0 ]] || bad "$schedule_md: with host.cpu_speedup=$speedup frames are still late"
+  [[ "$(waits "$work/slower/frames.csv")" != 0 ]] || bad "$schedule_md: with host.cpu_speedup=$((speedup - 1)) no frame is late: $speedup is not the least"
 fi
 
 # The 160-frame sequence: the frames dropped, with the status the page quotes.
 "$sim" stimuli --out "$work/seq160" --frames 160 --seed 1 --scene sand >"$work/seq160.log" 2>&1 || { cat "$work/seq160.log" >&2; die "uwme-sim stimuli failed"; }
 expect "$schedule_md" "build/uwme-sim stimuli --out out/seq160 --frames 160 --seed 1 --scene sand" "the 160-frame sequence's command"
-expect "$schedule_md" "build/uwme-sim run --model tlm --input out/seq160 --out out/seq160_tlm" "the 160-frame run"
-run long --model tlm --input "$work/seq160"
+expect "$schedule_md" "build/uwme-sim run --model tlm --input out/seq160 --out out/seq160_tlm --set host.keep_reference=false" "the 160-frame run"
+run long --model tlm --input "$work/seq160" --set host.keep_reference=false
+run long_kept --model tlm --input "$work/seq160"
+[[ "$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "status") c = i } NR > 1 && $c ~ /^dropped/ { n++ } END { print n + 0 }' "$work/long_kept/frames.csv")" == 0 ]] \
+  || bad "$schedule_md: says the 160 frames with the reference kept drop nothing; they do"
 dropped="$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "status") c = i } NR > 1 && $c ~ /^dropped/ { printf "%s%s", (n++ ? " and " : ""), $1 }' "$work/long/frames.csv")"
 expect "$schedule_md" "drops frames $dropped (status" "the frames dropped on 160 generated frames"
 status="$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "status") c = i } NR > 1 && $c ~ /^dropped/ { print $c; exit }' "$work/long/frames.csv")"
@@ -147,8 +155,10 @@ run rtl --model rtl --input "$src/stimuli/default" --frames 10
 rcsv="$work/rtl/schedule.csv"
 expect "$timing_md" "$(fig "$rcsv" '(e[1,"capture"] - s[1,"capture"]) / 1000' "last active pixel $ms later")" "frame 1's capture"
 expect "$timing_md" "$(fig "$rcsv" 'e[1,"corner"] - s[1,"corner"]' '%.2f µs after the last pixel')" "frame 1's corner"
-expect "$timing_md" "$(fig "$rcsv" 's[1,"reference_down"] / 1000, s[2,"reference_down"] / 1000, (e[2,"reference_down"] - s[2,"reference_down"]) / 1000, e[2,"corner"] / 1000' "for frame 1 at %.1f ms (frame 0 needs only its mosaic), for frame 2 at %.1f ms, %.1f ms of PCI before frame 2's corners are ready at %.1f ms")" "the references' times"
-expect "$timing_md" "$(fig "$rcsv" '(s[2,"fetch"] - e[2,"corner"]) / 1000' "the reference arrives $ms after the corners")" "frame 2's wait"
+expect "$timing_md" "$(fig "$rcsv" 's[1,"reference_down"] / 1000' "for frame 1 at %.1f ms (frame 0 needs only its mosaic)")" "frame 1's command"
+expect "$timing_md" "$(fig "$rcsv" 's[2,"reference_down"] / 1000, e[2,"reference_down"] - s[2,"reference_down"]' "for frame 2 at %.1f ms, %.1f µs of PCI (the prediction alone")" "frame 2's command"
+expect "$timing_md" "$(fig "$rcsv" 'e[2,"corner"] / 1000' "before frame 2's corners are ready at %.1f ms")" "frame 2's corners"
+expect "$timing_md" "$(fig "$rcsv" '(s[2,"fetch"] - e[2,"corner"]) / 1000' "Frame 2's \`fetch\` starts $ms")" "frame 2's wait"
 expect "$timing_md" "$(fig "$rcsv" 'e[1,"capture"] / 1000, e[1,"match"] / 1000' "from the end of the field (%.1f ms) to %.1f ms")" "frame 1's fetch and match"
 expect "$timing_md" "$(fig "$rcsv" 'e[1,"pairs_up"] - s[1,"pairs_up"], (e[1,"image_up"] - s[1,"image_up"]) / 1000, (e[1,"image_up"] - 40000) / 1000' "%.0f µs and $ms after the last result; frame 1's results are at the host %.1f ms after its field began")" "frame 1's results at the host"
 expect "$timing_md" "$(fig "$rcsv" '(e[2,"image_up"] - 80000) / 1000, (e[last,"image_up"] - 40000 * last) / 1000, last' "frame 2's %.1f ms, and so on: %.1f ms for frame %d")" "the growing latency"
