@@ -28,7 +28,7 @@ uwme_add_gtest(test_ref_prefilter_prediction
   LIBS ${UWME_REF_TEST_LIBS})
 
 uwme_add_gtest(test_ref_timing_widths
-  SOURCES test_timing.cpp test_bit_widths.cpp
+  SOURCES test_timing.cpp test_bit_widths.cpp test_loop_schedule.cpp
   LIBS ${UWME_REF_TEST_LIBS})
 
 uwme_add_gtest(test_ref_criteria_harris
