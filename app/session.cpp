@@ -192,7 +192,10 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
   totals_.corners += row.corners;
   totals_.pairs += row.pairs;
   totals_.kept += row.kept;
-  totals_.corner_us += timing.corner_us;
+  if (!acc.dropped) {  // a broken field's "end of field" is not the detector's read-out
+    totals_.corner_us += timing.corner_us;
+    ++totals_.corner_frames;
+  }
   totals_.match_us += timing.match_us;
   totals_.pci_us += timing.pci_us;
   totals_.frame_us_sum += timing.frame_us;
@@ -322,7 +325,7 @@ void RunSession::finish(const std::string& model, double wall_s, bool interrupte
 
   const int matched = std::max(1, t.matched_frames);
   nlohmann::json st = {
-      {"corner", {{"us_per_frame", t.frames ? t.corner_us / t.frames : 0.0}}},
+      {"corner", {{"us_per_frame", t.corner_frames ? t.corner_us / t.corner_frames : 0.0}}},
       {"match",
        {{"us", t.match_us / matched}, {"points_per_frame", static_cast<double>(t.match_points) / matched}}},
       {"pci", {{"us", t.frames ? t.pci_us / t.frames : 0.0}}},

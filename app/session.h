@@ -121,7 +121,7 @@ class RunSession {
     double corner_end_us = -1, host_end_us = -1, capture_end_us = -1;
   };
   struct Totals {
-    int frames = 0, frames_budget_met = 0;
+    int frames = 0, frames_budget_met = 0, corner_frames = 0;
     long long corners = 0, pairs = 0, kept = 0, outside_window = 0;
     double corner_us = 0, match_us = 0, pci_us = 0, frame_us_sum = 0, frame_us_max = 0, host_wall_us = 0;
     host::HostCpuTime host_cpu;  // modelled, summed over the frames the host processed
