@@ -91,7 +91,13 @@ int stimuli_command(const std::filesystem::path& out, int frames, std::uint64_t 
       throw ConfigError(e.what());
     }
     const std::filesystem::path dir = scenes.size() == 1 ? out : out / scene;
-    st::write_sequence(st::generate_sequence(p), p, dir);
+    st::Sequence seq;
+    try {  // the trajectory's extent is known only once it is planned (e.g. too many frames)
+      seq = st::generate_sequence(p);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(e.what());
+    }
+    st::write_sequence(seq, p, dir);
     std::printf("%s: %d frames of scene '%s' (%d×%d, seed %llu) with gt.csv\n", dir.string().c_str(), p.frames,
                 scene.c_str(), p.width, p.height, static_cast<unsigned long long>(p.seed));
   }

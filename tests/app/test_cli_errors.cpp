@@ -542,3 +542,13 @@ TEST(CliErrors, InterruptedSweepResumesOnlyTheMissingPoints) {
   }
   EXPECT_EQ(uwme::test::read_csv_cells(out / "sweep.csv").size(), 7u);
 }
+
+// A sequence whose trajectory needs a seabed larger than the generator makes is the
+// user's parameter, not an internal error: one line naming it, exit status 2.
+TEST(CliErrors, AStimuliTrajectoryTooLongForTheSeabedIsAParameterError) {
+  const auto out = uwme::test::fresh_dir("uwme_cli_errors", "stimuli_too_long");
+  const CliResult r = run_uwme_sim("stimuli --out '" + out.string() + "' --frames 1000 --seed 1 --scene sand");
+  EXPECT_EQ(r.status, 2) << r.err;
+  expect_one_line_naming(r, {"frames", "too large a seabed"}, "stimuli --frames 1000");
+  EXPECT_FALSE(std::filesystem::exists(out / "frame_0000.png"));
+}
