@@ -388,7 +388,8 @@ std::size_t write_sweep_csv(const SweepSpec& s, const fs::path& out, const std::
   std::vector<std::string> header = {"point"};
   header.insert(header.end(), s.keys.begin(), s.keys.end());
   for (const char* c : {"status", "frames", "dropped", "cycles_per_point", "frame_us", "frame_us_max", "budget_met",
-                        "fps_max", "kept_pairs", "le", "dsp", "memory_bits", "fits_device", "timing_closure"})
+                        "fps_max", "kept_pairs", "le", "dsp", "memory_bits", "fits_device", "timing_closure",
+                        "deadline_misses", "sustained_fps", "steady_state"})
     header.emplace_back(c);
   if (quality) header.insert(header.end(), {"precision", "recall", "drift_percent"});
   const auto at = [](const nlohmann::json& j, std::initializer_list<const char*> path) {
@@ -446,6 +447,13 @@ std::size_t write_sweep_csv(const SweepSpec& s, const fs::path& out, const std::
     // Whether every checked clock is below its maximum (report.json "timing_closure").
     const nlohmann::json closed = at(r, {"timing_closure", "met"});
     row.push_back(closed.is_boolean() ? (closed.get<bool>() ? "1" : "0") : "");
+    // The schedule's verdicts (report.json "realtime", docs/timing.md).
+    const nlohmann::json misses = at(r, {"realtime", "deadline_misses"});
+    const nlohmann::json fps = at(r, {"realtime", "sustained_fps"});
+    const nlohmann::json steady = at(r, {"realtime", "steady_state"});
+    row.push_back(misses.is_number() ? std::to_string(misses.get<long long>()) : "");
+    row.push_back(fps.is_number() ? number(fps.get<double>()) : "");
+    row.push_back(steady.is_boolean() ? (steady.get<bool>() ? "1" : "0") : "");
     if (quality && r.contains("quality") && r["quality"].contains("ground_truth")) {
       const nlohmann::json& q = r["quality"]["ground_truth"];
       row.insert(row.end(), {number(q.value("precision", 0.0)), number(q.value("recall", 0.0)),

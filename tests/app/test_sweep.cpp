@@ -124,6 +124,18 @@ TEST(Sweep, ProductOfZippedListsOneRowPerPointAndResume) {
     EXPECT_TRUE(t.at("corner_detector").at("met").get<bool>());
     EXPECT_DOUBLE_EQ(t.at("corner_detector").at("clock_mhz").get<double>(), 8.0);
     EXPECT_DOUBLE_EQ(t.at("corner_detector").at("max_mhz").get<double>(), 87.07);
+    // The schedule's verdicts are the point's own (report.json "realtime"), and
+    // budget_met says that no frame of the point missed its deadline or was dropped.
+    const nlohmann::json& rt = report.at("realtime");
+    const int misses = column(h, "deadline_misses"), fps = column(h, "sustained_fps"), steady = column(h, "steady_state");
+    ASSERT_GE(misses, 0);
+    ASSERT_GE(fps, 0);
+    ASSERT_GE(steady, 0);
+    EXPECT_EQ(row[static_cast<std::size_t>(misses)], std::to_string(rt.at("deadline_misses").get<int>()));
+    EXPECT_DOUBLE_EQ(std::stod(row[static_cast<std::size_t>(fps)]), rt.at("sustained_fps").get<double>());
+    EXPECT_EQ(row[static_cast<std::size_t>(steady)], rt.at("steady_state").get<bool>() ? "1" : "0");
+    const bool all_on_time = rt.at("deadline_misses").get<int>() == 0 && rt.at("frames_dropped").get<int>() == 0;
+    EXPECT_EQ(row[static_cast<std::size_t>(column(h, "budget_met"))], all_on_time ? "1" : "0");
   }
   // The plots, when Debian's matplotlib is there to draw them.
   if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0) {
