@@ -102,16 +102,20 @@ int run_reference(const Config& cfg, const RunOptions& options, FrameSource& sou
   timing::LoopSchedule loop(loop_params(cfg));
   const ProgressLine progress(options.quiet || options.verbose, options.frames_to_run);
   session.begin();
-  int frames = 0;
+  int frames = 0, status = 0;
   for (int k = 0; max_frames == 0 || k < max_frames; ++k) {
-    if (const int sig = g_stop_signal.load()) return 128 + sig;
+    if (const int sig = g_stop_signal.load()) {
+      status = 128 + sig;
+      break;
+    }
     std::optional<cv::Mat> frame;
     FrameNotes notes;
     try {
       frame = source.next(&notes);
     } catch (const InputError& e) {
       error = e.what();
-      return 2;
+      status = 2;
+      break;
     }
     if (!frame) break;
     const ReferenceFrame rf = reference_frame(k, *frame, session.next_reference(), session, ti, loop);
@@ -121,8 +125,9 @@ int run_reference(const Config& cfg, const RunOptions& options, FrameSource& sou
     progress.update(k, session.frames());
     frames = k + 1;
   }
+  // The frames done so far, also after a bad frame or an interrupt.
   write_schedule_files(options.out, loop_schedule_entries(loop, frames), session.period_us(), session.frames());
-  return 0;
+  return status;
 }
 
 // A pixel clock too low for the pixel rate: the active line must fit the camera's line

@@ -13,6 +13,8 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <cctype>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -132,6 +134,11 @@ void expect_stops_at(const std::string& model, const fs::path& input, const fs::
   EXPECT_EQ(rep["sim"]["interrupted"], false) << what;
   EXPECT_NE(rep.value("error", "").find(file), std::string::npos) << what;
   EXPECT_TRUE(fs::exists(out / "mosaic.png")) << what;
+  // The schedule of the frames done, every model's (the reference model computes it).
+  std::set<std::string> scheduled;
+  for (const std::string& line : uwme::test::read_lines(out / "schedule.csv"))
+    if (!line.empty() && std::isdigit(static_cast<unsigned char>(line[0]))) scheduled.insert(line.substr(0, line.find(',')));
+  EXPECT_EQ(scheduled.size(), static_cast<std::size_t>(frames_before)) << what;
   const auto frames = column_of(out, "frame");
   for (int k = 0; k < static_cast<int>(frames.size()); ++k) EXPECT_EQ(frames[k], std::to_string(k)) << what;
   expect_no_temporaries(out);
