@@ -47,10 +47,17 @@ std::vector<KeySpec> make_table() {
                "Sampling (pixel) clock; 8 MHz gives 512 samples per 64 µs PAL line, 420 active (table 6.7). "
                "Every model rejects a clock too low for the pixel rate: video.width active pixels, the 1.65 µs "
                "front porch and 2 samples of sync must fit the line of 1 / (video.fps · video.lines_per_frame)."),
-      real_key("video.fps", "25", "frames/s", 1, 1000, "Frame rate; the frame period is the accelerator's time budget."),
+      real_key("video.fps", "25", "frames/s", 1, 1000,
+               "Frame rate (frames of two fields); the image period, 1 / (fps · video.fields), is the accelerator's "
+               "time budget."),
+      int_key("video.fields", "1", "fields", 1, 2,
+              "Fields of each camera frame the accelerator processes (thesis 6.3.2): 1 = field 1 only, one image "
+              "per frame (25 images/s, 40 ms period); 2 = every field is an image (50 fields/s, 20 ms period; the "
+              "fields alternate 313 and 312 lines in PAL). RTL: the field select passes both fields; every view's "
+              "real-time verdicts use the image period."),
       int_key("video.lines_per_frame", "625", "lines", 100, 10000,
               "Camera lines per frame of two fields (PAL: 625); the line period is 1 / (fps · lines), 64 µs for PAL. "
-              "The accelerator takes field 1 of every frame (RTL and TLM testbench)."),
+              "The accelerator takes field 1 of every frame, or every field with video.fields = 2."),
       int_key("video.active_lines", "288", "lines", 1, 5000,
               "Lines of a field's active window (PAL: 288); video.height of them are taken, every k-th when height = "
               "active_lines / k (table 6.7's 144). E.g. 640×480: lines_per_frame 1050, active_lines 480, pixel clock "

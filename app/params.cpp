@@ -83,19 +83,26 @@ timing::LoopParams loop_params(const Config& cfg) {
   p.pci_bytes_per_clock = cfg.get_double("pci.bytes_per_clock");
   p.pci_burst_bytes = cfg.get_i("pci.burst_bytes");
   p.n_points = cfg.get_i("corner.n_points");
-  // The camera of the SystemC testbench (testbench/pal_source.h): one field per frame of
-  // video.lines_per_frame lines, image row r on field line 23 + r · step, the active
-  // pixels ending a front porch before the line's end.
+  // The camera of the SystemC testbench (testbench/pal_source.h): frames of
+  // video.lines_per_frame lines, field 1 of ⌈lines / 2⌉ lines then field 2; one image in
+  // field 1 of each frame, or (video.fields = 2) one in every field; image row r on field
+  // line 23 + r · step, the active pixels ending a front porch before the line's end.
   const int lines = cfg.get_i("video.lines_per_frame");
   const double line_us = 1e6 / (cfg.get_double("video.fps") * lines);
   const timing::CameraLine line = timing::camera_line(pixel_hz, line_us, timing::kFrontPorchUs, p.width);
   const std::int64_t n = line.samples_per_line;
   const int step = std::max(1, cfg.get_i("video.active_lines") / p.height);
   p.camera.frame_samples = n * lines;
+  p.camera.field2_samples = n * ((lines + 1) / 2);
+  p.camera.fields = cfg.get_i("video.fields");
   p.camera.first_pixel_sample = n * timing::kFirstActiveLine + line.active_start + 1;
   p.camera.last_pixel_sample =
       n * (timing::kFirstActiveLine + std::int64_t{p.height - 1} * step) + line.active_start + p.width;
   return p;
+}
+
+double image_period_us(const Config& cfg) {
+  return 1e6 / (cfg.get_double("video.fps") * cfg.get_i("video.fields"));
 }
 
 ResourceInputs resource_inputs(const Config& cfg) {

@@ -17,6 +17,10 @@ host::HostParams host_params(const Config& cfg);
 timing::FrameTimingInputs timing_inputs(const Config& cfg);
 // The closed loop's clocks and camera timing for the reference model's schedule.
 timing::LoopParams loop_params(const Config& cfg);
+// The period of the images the accelerator processes, µs: 1e6 / (video.fps ·
+// video.fields), 40 ms for PAL with one field per frame, 20 ms with every field. The
+// real-time budget and deadlines use it (docs/timing.md).
+double image_period_us(const Config& cfg);
 // The resource model's inputs (docs/resources.md), on the thesis' EP1S25.
 ResourceInputs resource_inputs(const Config& cfg);
 // report.json "timing_closure" (docs/resources.md, "Timing closure"): per checked block

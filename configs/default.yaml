@@ -10,6 +10,8 @@ video:                  # one PAL field per frame (thesis 6.3.2, table 6.7)
   height: 288
   pixel_clock_mhz: 8
   fps: 25
+  fields: 1             # fields processed per frame: 1 = field 1 only (25 images/s, 40 ms);
+                        # 2 = every field (50 fields/s, 20 ms period)
   lines_per_frame: 625  # two fields; line period 1 / (fps · lines) = 64 µs
   active_lines: 288     # a field's active window
   resize: false

@@ -71,7 +71,7 @@ const LoopFrame& LoopSchedule::admit(int k) {
   if (it == frames_.end() || it->second.ref_ready < 0)
     throw std::logic_error("LoopSchedule::admit: no command for frame " + std::to_string(k));
   LoopFrame& f = it->second;
-  const Ps field_start = p_.pixel * (p_.camera.frame_samples * k);
+  const Ps field_start = p_.pixel * p_.camera.field_start_samples(k);
   f.capture_start = field_start + p_.pixel;
   f.capture_end = field_start + p_.pixel * p_.camera.last_pixel_sample;
   f.corner_end = f.capture_end + p_.pixel * corner_end_of_field_cycles(p_.n_points);

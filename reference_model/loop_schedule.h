@@ -21,12 +21,22 @@ using Ps = std::int64_t;  // picoseconds
 Ps period_ps(double hz);
 inline double us_of(Ps t) { return static_cast<double>(t) * 1e-6; }
 
-// The camera's field in pixel clocks from its start (the testbench's PAL source): the
-// field starts every `frame_samples`, its first active pixel is sampled at
-// `first_pixel_sample`, its last at `last_pixel_sample`.
+// The camera's fields in pixel clocks (the testbench's PAL source): a camera frame of two
+// fields starts every `frame_samples`, field 2 `field2_samples` after field 1 (PAL: 313
+// lines). `fields` = 1: image k is field 1 of frame k; 2: image k is field k mod 2 + 1 of
+// frame k / 2 (fields of 313 and 312 lines alternate). In every field the first active
+// pixel is sampled at `first_pixel_sample` from the field's start, the last at
+// `last_pixel_sample` (both fields have the same active lines from their vsync).
 struct LoopCamera {
   std::int64_t frame_samples = 0;
+  std::int64_t field2_samples = 0;
+  int fields = 1;
   std::int64_t first_pixel_sample = 0, last_pixel_sample = 0;
+  // Pixel clocks from the stream's start to image k's field start.
+  std::int64_t field_start_samples(int k) const {
+    if (fields != 2) return frame_samples * k;
+    return frame_samples * (k / 2) + (k % 2 == 1 ? field2_samples : 0);
+  }
 };
 
 struct LoopParams {
