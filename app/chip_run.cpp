@@ -20,6 +20,7 @@ tb::ChipTestbenchConfig chip_config(const Config& cfg) {
   a.height = cfg.get_i("video.height");
   a.algorithm = accelerator_params(cfg);
   a.max_points = std::max(256, a.algorithm.corner.n_points);
+  a.fields_per_frame = cfg.get_i("video.fields");
   a.sdram.cas_latency = cfg.get_i("memory.cas_latency");
   a.sdram.t_rcd = cfg.get_i("memory.t_rcd");
   a.sdram.t_rp = cfg.get_i("memory.t_rp");
@@ -54,7 +55,7 @@ void check_chip_config(const Config& cfg, const std::function<void(const tb::Chi
                                   "clock, not {}",
                                   bpc));
   if (std::fabs(cfg.get_double("video.fps") - 25.0) > 1e-9)
-    throw ConfigError("config key 'video.fps': the testbench is a PAL camera (25 frames/s, one field each)");
+    throw ConfigError("config key 'video.fps': the testbench is a PAL camera (25 frames/s of two fields)");
   // The camera (testbench/pal_source.h): the image in the field's active window, the
   // window in the field, the active line in the line.
   const int height = cfg.get_i("video.height"), active = cfg.get_i("video.active_lines");

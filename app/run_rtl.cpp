@@ -70,7 +70,9 @@ void register_rtl_model() {
       session.begin({vcd_path, gtkw});  // the new VCD stays when the folder is cleared
       session.add_output(vcd_path);
       session.add_output(gtkw);
-      const sc_core::sc_time period(1.0 / cfg.get_double("video.fps"), sc_core::SC_SEC);
+      // One image period (video.fields = 2: a field, 20 ms for PAL).
+      const sc_core::sc_time period(1.0 / (cfg.get_double("video.fps") * cfg.get_i("video.fields")),
+                                    sc_core::SC_SEC);
       window_start = period * static_cast<double>(cfg.get_int("trace.start_frame"));
       window_end = window_start + period * static_cast<double>(cfg.get_int("trace.frames"));
       sc_core::sc_spawn([vcd, window_start, window_end] {

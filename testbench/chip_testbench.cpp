@@ -22,7 +22,9 @@ PalSourceParams chip_video_params(const ChipTestbenchConfig& c) {
   p.width = c.accelerator.width;
   p.height = c.accelerator.height;
   p.clock_hz = c.clocks.pixel_hz;
-  p.fields_per_image = 2;  // one field per PAL frame is processed (25 images/s)
+  // One field per PAL frame is processed (25 images/s: the image in field 1), or every
+  // field (video.fields = 2: 50 images/s, an image in each field).
+  p.fields_per_image = c.accelerator.fields_per_frame == 2 ? 1 : 2;
   p.stop_when_done = false;
   return p;
 }

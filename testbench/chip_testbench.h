@@ -65,7 +65,8 @@ struct HostSignals {
 };
 
 // The PAL source's parameters in the chip testbench (either view of the camera):
-// one image field per PAL frame, the board's size and pixel clock.
+// one image field per PAL frame (or every field: video.fields = 2), the board's size and
+// pixel clock.
 PalSourceParams chip_video_params(const ChipTestbenchConfig& c);
 
 // The host driver's parameters: the board's host-RAM layout (either view's host_map(),

@@ -11,7 +11,6 @@ namespace uwme::tb {
 
 PalSourceLt::PalSourceLt(const sc_core::sc_module_name& name, const PalSourceParams& params)
     : sc_core::sc_module(name), params_(params), timing_(pal_timing(params)) {
-  if (params.fields_per_image != 2) throw std::invalid_argument("PalSourceLt: one image per PAL frame only");
   if (params.fault != PalFault::none) throw std::invalid_argument("PalSourceLt: video-timing faults are pin-level");
   SC_THREAD(run);
 }
@@ -20,6 +19,13 @@ void PalSourceLt::run() {
   const sc_core::sc_time t = sc_core::sc_time(1.0 / params_.clock_hz, sc_core::SC_SEC);
   const double n = timing_.samples_per_line;
   const double frame_samples = n * (timing_.lines_field1 + timing_.lines_field2);
+  // Image k's field start in pixel clocks, as the pin view sends it: field 1 of frame k
+  // (fields_per_image = 2), or field k mod 2 + 1 of frame k / 2 (1: every field; field 2
+  // starts lines_field1 lines after field 1, the fields alternate 313 and 312 lines).
+  auto field_start_samples = [&](int k) {
+    if (params_.fields_per_image == 2) return frame_samples * k;
+    return frame_samples * (k / 2) + (k % 2 == 1 ? n * timing_.lines_field1 : 0.0);
+  };
   tlm_utils::tlm_quantumkeeper qk;
   std::vector<std::uint8_t> line(static_cast<std::size_t>(params_.width));
   tlm::tlm_generic_payload trans;
@@ -27,7 +33,7 @@ void PalSourceLt::run() {
   trans.set_extension(&ext);
   for (int k = 0;; ++k) {
     // The image is taken at the start of its field, as the pin view takes it.
-    const sc_core::sc_time field_start = t * (frame_samples * k);
+    const sc_core::sc_time field_start = t * field_start_samples(k);
     if (field_start > sc_core::sc_time_stamp()) wait(field_start - sc_core::sc_time_stamp());
     qk.reset();
     cv::Mat frame;

@@ -5,8 +5,10 @@
 // (systemc_modules/common/video_line_lt.h), issued at the time of the row's last active
 // sample — the edge at which the pin view's last pixel of that row would be sampled — as
 // the initiator's local time under a quantum keeper.
-// Images go into field 1 of each PAL frame (25 images/s, fields_per_image = 2); faults
-// of the pin view are not modelled (a config error for the TLM view).
+// Images go into field 1 of each PAL frame (25 images/s, fields_per_image = 2) or into
+// every field (50 images/s, fields_per_image = 1: fields of 313 and 312 lines alternate,
+// with the active rows on the same lines from each field's vsync, as in the pin view);
+// faults of the pin view are not modelled (a config error for the TLM view).
 #include <functional>
 
 #include <opencv2/core.hpp>

@@ -63,6 +63,8 @@ void check_rtl_config(const AcceleratorConfig& c) {
                                 "reference model for it");
   if ((static_cast<long long>(c.width) * c.height) % 4 != 0)
     throw std::invalid_argument("video.width: width x height must be a multiple of 4 pixels (32-bit memory words)");
+  if (c.fields_per_frame != 1 && c.fields_per_frame != 2)
+    throw std::invalid_argument("video.fields: the field select passes field 1 (1) or every field (2)");
   if (c.algorithm.corner.n_points > c.max_points)
     throw std::invalid_argument("corner.n_points: the board's corner-list RAM holds at most " +
                                 std::to_string(c.max_points) + " points");
@@ -75,8 +77,9 @@ FieldSelect::FieldSelect(const sc_core::sc_module_name& name) : sc_core::sc_modu
 
 void FieldSelect::gate() {
   // field_i changes on the vsync edge (PAL source), so it already carries the new parity.
-  vsync_o.write(vsync_i.read() && !field_i.read());
-  active_o.write(active_i.read() && !field_i.read());
+  const bool pass = every_field_ || !field_i.read();
+  vsync_o.write(vsync_i.read() && pass);
+  active_o.write(active_i.read() && pass);
 }
 
 Accelerator::Accelerator(const sc_core::sc_module_name& name, const AcceleratorConfig& c)
@@ -107,6 +110,7 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, const AcceleratorC
 }
 
 void Accelerator::bind_field_select() {
+  field_select.set_every_field(config_.fields_per_frame == 2);
   field_select.vsync_i(vsync_i);
   field_select.field_i(field_i);
   field_select.active_i(active_i);

@@ -39,20 +39,26 @@ struct AcceleratorConfig {
   SdramParams sdram;
   PciParams pci;
   int max_points = 256;
+  int fields_per_frame = 1;  // fields of each PAL frame processed: 1 (field 1 only) or 2 (every field)
 };
 
-// Field select: the board processes one field per PAL frame (thesis 6.3.2, table 6.7):
-// vsync of field 2 (field_i = 1) is masked so that the corner detector and the frame
-// grabber see one field per 40 ms; active video of field 2 is masked too.
+// Field select (thesis 6.3.2, table 6.7). One field per PAL frame (the default): vsync of
+// field 2 (field_i = 1) is masked so that the corner detector and the frame grabber see
+// one field per 40 ms; active video of field 2 is masked too. Every field
+// (set_every_field(true), video.fields = 2): both parities pass, one field per 20 ms.
 class FieldSelect : public sc_core::sc_module {
  public:
   sc_core::sc_in<bool> vsync_i{"vsync_i"}, field_i{"field_i"}, active_i{"active_i"};
   sc_core::sc_out<bool> vsync_o{"vsync_o"}, active_o{"active_o"};
   UWME_SC_HAS_PROCESS(FieldSelect);
   explicit FieldSelect(const sc_core::sc_module_name& name);
+  // Before the simulation starts.
+  void set_every_field(bool every) { every_field_ = every; }
+  bool every_field() const { return every_field_; }
 
  private:
   void gate();
+  bool every_field_ = false;
 };
 
 class Accelerator : public sc_core::sc_module {
