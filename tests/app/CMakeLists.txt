@@ -52,6 +52,15 @@ if(UWME_WITH_SYSTEMC)
   add_dependencies(test_cli_tlm uwme-sim)
 endif()
 
+# video.fields = 2 (every field an image, 20 ms period) in every view the build has: the
+# camera's field timing, the views' agreement, the drops of a design that falls behind.
+uwme_add_gtest(test_cli_fields SOURCES test_cli_fields.cpp realtime_checks.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 900 LABELS program)
+target_compile_definitions(test_cli_fields PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
+if(UWME_WITH_SYSTEMC)
+  target_compile_definitions(test_cli_fields PRIVATE UWME_TEST_WITH_SYSTEMC)
+endif()
+add_dependencies(test_cli_fields uwme-sim)
+
 # `uwme-sim sweep` (reference model points: no SystemC needed).
 uwme_add_gtest(test_sweep SOURCES test_sweep.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 300 LABELS program)
 target_compile_definitions(test_sweep PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
