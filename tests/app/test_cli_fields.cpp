@@ -161,6 +161,44 @@ TEST(CliFields, EveryFieldInEveryViewFallsBehindTheSameWay) {
                                              50.0);
 }
 
+// 50 fields/s sustained: fewer points (40) at the matcher's 19 MHz (under the EP1S25's
+// 19.47 MHz at 15×15, report.json timing_closure) and 4 bytes per PCI clock. The loop of
+// a field from its corner list to the next field's reference on the board, from the
+// clocks: the first window fetch (≤ 316 fc clocks), matching, pairs and image up, the
+// host's modelled CPU time, the prediction and (on a reference switch) the reference
+// image down, each PCI block 4 clocks per 256-byte burst: 19.27 ms, under the 20 ms period.
+TEST(CliFields, FortyPointsAtNineteenMegahertzAndAWiderPciKeepUpWithEveryField) {
+  const std::string set = "--set video.fields=2 --set match.clock_mhz=19 --set corner.n_points=40 "
+                          "--set pci.bytes_per_clock=4";
+  constexpr int kRun = 30;
+  // A block: its registered start, then per 256-byte burst 4 clocks and the data at 4 bytes per clock.
+  auto pci_us = [](long long bytes) { return (1.0 + bytes / 4.0 + 4.0 * ((bytes + 255) / 256)) / 33.0; };
+  const long long image = 420 * 288;
+  const double match_us = (40 * 3389 + 37 - 1) / 19.0, fetch_us = 316 / 19.0;
+  std::map<std::string, RealtimeRun> runs;
+  for (const std::string& model : uwme::test::built_models()) {
+    SCOPED_TRACE(model);
+    runs[model] = uwme::test::run_realtime(model, kDefault, kRun, set, "fields2_fast");
+    const RealtimeRun& run = runs[model];
+    ASSERT_EQ(run.frames.size(), static_cast<std::size_t>(kRun));
+    uwme::test::expect_verdicts_follow_the_schedule(run);
+    EXPECT_TRUE(run.report["timing_closure"]["met"].get<bool>());
+    const double host_us = run.report["stages"]["host"]["model"]["us_per_frame"].get<double>();
+    const double loop_us = fetch_us + match_us + pci_us(4 + 12 * 40) + pci_us(image) + 1 / 33.0 + host_us +
+                           pci_us(72) + pci_us(image);
+    ASSERT_LT(loop_us, 20000.0);
+    EXPECT_TRUE(run.dropped.empty());
+    EXPECT_TRUE(run.missed.empty());
+    EXPECT_DOUBLE_EQ(run.report["realtime"]["sustained_fps"].get<double>(), 50.0);
+    // The tightest frames are those before a reference switch: their slack is what the
+    // loop leaves of the period (the PCI jobs' waits for a clock edge aside).
+    EXPECT_NEAR(run.report["realtime"]["slack_us"]["min"].get<double>(), 20000.0 - loop_us, 10.0);
+  }
+  for (const auto& [model, run] : runs)
+    for (std::size_t k = 0; k < run.frames.size(); ++k)
+      EXPECT_EQ(column(run, k, "status"), column(runs.at("reference"), k, "status")) << model << " field " << k;
+}
+
 // video.fields takes 1 or 2 only: one line naming the key, exit status 2, in every view.
 TEST(CliFields, ThreeFieldsIsAConfigError) {
   for (const std::string& model : uwme::test::built_models()) {
