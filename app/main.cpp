@@ -266,7 +266,7 @@ int main(int argc, char** argv) {
   sched->add_option("--out", sched_out, "Picture to write (PNG)")->required();
   sched->add_option("--from-frame", sched_from, "First frame drawn (default: the first in the file)");
   sched->add_option("--frames", sched_frames, "Number of frames drawn (default: to the last in the file)");
-  sched->add_option("--period-us", sched_period_us, "Frame period in µs (1e6 / video.fps)")->capture_default_str();
+  sched->add_option("--period-us", sched_period_us, "Frame period in µs (1e6 / (video.fps · video.fields))")->capture_default_str();
   sched->add_flag("--realtime", sched_realtime, "Draw frames.csv's latency and slack per frame instead (the long run)");
 
   // eval
