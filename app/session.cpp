@@ -241,18 +241,42 @@ double percentile(std::vector<double> v, double q) {
   const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
   return v[std::min(v.size() - 1, rank == 0 ? 0 : rank - 1)];
 }
-// The drift of the slack per frame over the run's second half: the median slack of its
-// last quarter less that of its third, over the frames between the quarters' middles.
-// Medians, so that the few frames late after a reference switch do not tilt it; a slack
-// that shrinks from frame to frame does.
-double slack_drift(const std::vector<RealtimePoint>& points, int offered) {
-  std::vector<double> third, fourth;
-  for (const RealtimePoint& p : points) {
-    if (p.dropped || p.frame < offered / 2) continue;
-    (p.frame < offered * 3 / 4 ? third : fourth).push_back(p.slack_us);
+// The slack's drift per frame over the run's second half: the least-squares slope over
+// the processed frames, and its standard error (the slack of a steady loop is not one
+// value: frames before a reference switch have less; over few frames the slope is
+// uncertain, and the error says by how much).
+struct Drift {
+  double slope = 0, stderr_ = 0;
+};
+Drift slack_drift(const std::vector<RealtimePoint>& points, int offered) {
+  std::vector<double> x, y;
+  for (const RealtimePoint& p : points)
+    if (!p.dropped && p.frame >= offered / 2) {
+      x.push_back(p.frame);
+      y.push_back(p.slack_us);
+    }
+  Drift d;
+  const std::size_t n = x.size();
+  if (n < 3) return d;
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    mx += x[i] / static_cast<double>(n);
+    my += y[i] / static_cast<double>(n);
   }
-  if (third.empty() || fourth.empty()) return 0.0;
-  return (percentile(fourth, 0.5) - percentile(third, 0.5)) / (offered / 4.0);
+  double sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sxx += (x[i] - mx) * (x[i] - mx);
+    sxy += (x[i] - mx) * (y[i] - my);
+  }
+  if (sxx == 0) return d;
+  d.slope = sxy / sxx;
+  double sse = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = y[i] - my - d.slope * (x[i] - mx);
+    sse += r * r;
+  }
+  d.stderr_ = std::sqrt(sse / static_cast<double>(n - 2) / sxx);
+  return d;
 }
 }  // namespace
 
@@ -263,13 +287,15 @@ nlohmann::json RunSession::realtime_json() const {
   for (const auto& [why, n] : rt.dropped_by_reason) dropped += n;
   const int processed = offered - dropped;
   const int on_time = processed - rt.misses;
-  // Steady state: over the run's second half no frame is dropped and the slack drifts by
-  // less than 1 µs per frame (1 ms over 1000 frames). A frame late after a reference
-  // switch, whose lateness does not grow, does not break it.
+  // Steady state: over the run's second half no frame is dropped and the slack does not
+  // drift: its slope is within 1 µs per frame (1 ms over 1000 frames) or within twice
+  // its standard error of zero. A frame late after a reference switch, whose lateness
+  // does not grow, does not break it; a loop falling behind (0.27 ms per frame and more)
+  // does, long before it drops.
   bool clean = true;
   for (const RealtimePoint& p : rt.points)
     if (p.frame >= offered / 2) clean = clean && !p.dropped;
-  const double drift = slack_drift(rt.points, offered);
+  const Drift drift = slack_drift(rt.points, offered);
   const double span_s = offered * period_us_ * 1e-6;
   return {{"period_us", period_us_},
           {"deadline", "the next frame's corner list ready: end of capture + corner read-out + one period"},
@@ -286,8 +312,9 @@ nlohmann::json RunSession::realtime_json() const {
           // Frames processed (and on time) per second of the camera's video.
           {"sustained_fps", span_s > 0 ? processed / span_s : 0.0},
           {"on_time_fps", span_s > 0 ? on_time / span_s : 0.0},
-          {"slack_slope_us_per_frame", drift},
-          {"steady_state", offered >= 4 && clean && std::fabs(drift) < 1.0},
+          {"slack_slope_us_per_frame", drift.slope},
+          {"slack_slope_stderr_us_per_frame", drift.stderr_},
+          {"steady_state", offered >= 4 && clean && std::fabs(drift.slope) < std::max(1.0, 2 * drift.stderr_)},
           {"pci_bytes_down_per_frame", offered ? static_cast<double>(rt.bytes_down) / offered : 0.0},
           {"pci_bytes_up_per_frame", offered ? static_cast<double>(rt.bytes_up) / offered : 0.0}};
 }

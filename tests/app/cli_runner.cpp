@@ -93,8 +93,9 @@ void expect_frames_equal_but_timing(const std::filesystem::path& a, const std::f
       const std::string& x = ca[k][static_cast<std::size_t>(c)];
       const std::string& y = cb[k][static_cast<std::size_t>(c)];
       ASSERT_EQ(x.empty(), y.empty()) << name << ", frame " << k - 1;
-      if (!x.empty())
+      if (!x.empty()) {
         EXPECT_NEAR(std::stod(x), std::stod(y), tolerance_us) << name << ", frame " << k - 1 << ": " << a << " vs " << b;
+      }
     }
   }
 }

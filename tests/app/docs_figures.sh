@@ -172,6 +172,31 @@ print("%d / %d in the frame memories and %d in the reference memory" % (m["frame
 ' "$work/rtl/report.json")"
 expect "$timing_md" "$misses" "the row misses of the 10-frame run"
 
+# The sweep of every field (configs/sweep_fields2.yaml): each row of the page's table is
+# what the sweep's points did (their drops, misses, steady state and timing closure).
+"$sim" sweep --config "$src/configs/sweep_fields2.yaml" --out "$work/sweep_fields2" --jobs 2 >"$work/sweep_fields2.log" 2>&1 \
+  || { cat "$work/sweep_fields2.log" >&2; die "uwme-sim sweep configs/sweep_fields2.yaml failed"; }
+while IFS= read -r row; do
+  grep -qxF -- "$row" "$src/$timing_md" || bad "$timing_md: the every-field sweep's row '$row' is not a line of the page"
+done < <(python3 - "$work/sweep_fields2/sweep.csv" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+def verdict(r):
+    if r["status"] != "ok": return "failed"
+    if int(r["dropped"]) > 0: return "drops"
+    m = int(r["deadline_misses"])
+    if m == 0 and r["steady_state"] == "1":
+        return "**keeps up**" if r["timing_closure"] == "1" else "keeps up"
+    return f"{m} late" + ("" if r["steady_state"] == "1" else ", falling behind")
+table = {}
+for r in rows:
+    key = (r["pci.bytes_per_clock"], r["match.arrays"], r["corner.n_points"])
+    table.setdefault(key, {})[r["match.clock_mhz"]] = verdict(r)
+for (pci, arrays, points), v in table.items():
+    print(f"| {pci} | {arrays} | {points} | {v['15']} | {v['19']} | {v['25']} |")
+PY
+)
+
 # ------------------------------------------------------------ docs/tlm.md
 # The matcher's stall counters of the two views with 4 lanes.
 run rtl4 --model rtl --input "$src/stimuli/default" --frames 10 --set match.arrays=4
