@@ -220,7 +220,6 @@ void RunSession::complete_pending(double next_ref_ready_us) {
     row.budget_met = *row.slack_us >= 0;
     realtime_.latency_us.push_back(*row.latency_us);
     realtime_.slack_us.push_back(*row.slack_us);
-    realtime_.slack_frame.push_back(row.frame);
     if (!row.budget_met) ++realtime_.misses;
   } else {
     row.budget_met = false;

@@ -109,7 +109,6 @@ class RunSession {
   // What the real-time verdicts are made of (report.json "realtime").
   struct Realtime {
     std::vector<double> latency_us, slack_us;  // processed frames, in order
-    std::vector<int> slack_frame;
     std::map<std::string, int> dropped_by_reason;
     int misses = 0;
     long long bytes_down = 0, bytes_up = 0;
