@@ -2,6 +2,7 @@
 # test_chip_sequence (4 frames of the default sequence against the reference model) is
 # the short one CI's sanitizer run takes (label smoke).
 foreach(t test_chip_sequence test_chip_table613 test_chip_clocks test_chip_formats test_chip_overrun
+    test_chip_kept_reference
     test_chip_watchdog)
   if(t STREQUAL test_chip_sequence)
     set(labels chip smoke)
