@@ -13,6 +13,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "app/chart_text.h"
 #include "app/input.h"
 
 namespace uwme::app {
@@ -107,32 +108,13 @@ RealtimePoint parse_row(const std::vector<std::string>& cells, const std::array<
 
 // ------------------------------------------------------------------------ drawing
 
-constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 constexpr double kAxisFont = 0.45, kLabelFont = 0.55, kTitleFont = 0.8;
 constexpr int kTop = 96, kGap = 44, kBottom = 52, kLeft = 84, kRight = 28;
 
-cv::Size text_size(const std::string& text, double scale, int thickness = 1) {
-  int baseline = 0;
-  return cv::getTextSize(text, kFont, scale, thickness, &baseline);
-}
-
-void put_text(cv::Mat& img, const std::string& text, cv::Point org, double scale, const cv::Scalar& colour,
-              int thickness = 1) {
-  cv::putText(img, text, org, kFont, scale, colour, thickness, cv::LINE_AA);
-}
-
-// A 1-2-5 step of at least `raw`.
-double nice_step(double raw) {
-  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
-  for (const double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * decade >= raw * (1 - 1e-9)) return m * decade;
-  return 10 * decade;
-}
-
-std::string format_step(double v, double step) {
-  const int decimals = step >= 1 ? 0 : static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
-  return fmt::format("{:.{}f}", v, decimals);
-}
+using chart::kFont;
+using chart::nice_step;
+using chart::put_text;
+using chart::text_size;
 
 // lo … hi holding the values, `always` and a margin of 6 % of the span on either side.
 std::pair<double, double> value_range(const std::vector<double>& values, std::initializer_list<double> always) {
@@ -157,7 +139,7 @@ void draw_panel_axes(cv::Mat& img, const cv::Rect& plot, double lo_us, double hi
     const int y = cvRound(y_of(ms * 1000.0));
     cv::line(img, {plot.x + 1, y}, {plot.x + plot.width - 1, y}, kGrid, 1);
     cv::line(img, {plot.x - 6, y}, {plot.x, y}, kText, 1);
-    const std::string label = format_step(ms, step);
+    const std::string label = chart::tick_label(ms, step);
     const cv::Size ts = text_size(label, kAxisFont);
     put_text(img, label, {plot.x - 10 - ts.width, y + ts.height / 2}, kAxisFont, kText);
   }

@@ -15,6 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "app/chart_text.h"
 #include "app/input.h"
 
 namespace uwme::app {
@@ -66,32 +67,13 @@ const std::map<std::string, cv::Scalar>& stage_colours() {
 }
 
 // Font sizes chosen for 1600 px wide pictures viewed scaled down on a page.
-constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 constexpr double kLaneFont = 0.55, kSmallFont = 0.45, kFrameFont = 0.5, kTitleFont = 0.8;
 constexpr int kTopMargin = 96, kBottomMargin = 64, kRightMargin = 28;
 
-cv::Size text_size(const std::string& text, double scale, int thickness = 1) {
-  int baseline = 0;
-  return cv::getTextSize(text, kFont, scale, thickness, &baseline);
-}
-
-void put_text(cv::Mat& img, const std::string& text, cv::Point org, double scale, const cv::Scalar& colour,
-              int thickness = 1) {
-  cv::putText(img, text, org, kFont, scale, colour, thickness, cv::LINE_AA);
-}
-
-// A 1-2-5 step of at least `raw`.
-double nice_step(double raw) {
-  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
-  for (const double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * decade >= raw * (1 - 1e-9)) return m * decade;
-  return 10 * decade;
-}
-
-std::string format_ms(double ms, double step_ms) {
-  const int decimals = step_ms >= 1 ? 0 : static_cast<int>(std::ceil(-std::log10(step_ms) - 1e-9));
-  return fmt::format("{:.{}f}", ms, decimals);
-}
+using chart::kFont;
+using chart::nice_step;
+using chart::put_text;
+using chart::text_size;
 
 std::string format_period(double us) { return fmt::format("{:g} ms", us / 1000.0); }
 
@@ -362,7 +344,7 @@ cv::Mat draw_schedule(const std::vector<ScheduleEntry>& entries, const ScheduleS
     const double t = i * step;  // ms, multiplied rather than summed so that labels stay exact
     const int x = cvRound(L.x_of(t * 1000.0));
     cv::line(img, {x, plot_bottom}, {x, plot_bottom + 6}, text_colour, 1);
-    const std::string label = format_ms(t, step);
+    const std::string label = chart::tick_label(t, step);
     const cv::Size ts = text_size(label, kSmallFont);
     if (x - ts.width / 2 > last_tick_right + 8 && x + ts.width / 2 < L.size.width) {
       put_text(img, label, {x - ts.width / 2, plot_bottom + 10 + ts.height + 4}, kSmallFont, text_colour);
