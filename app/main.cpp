@@ -17,7 +17,9 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -104,16 +106,35 @@ int stimuli_command(const std::filesystem::path& out, int frames, std::uint64_t 
   return 0;
 }
 
-// Draws schedule.csv (docs/schedule.md). `input` may be the run's output folder.
-int schedule_command(std::filesystem::path input, const std::filesystem::path& out, int from_frame, int frames,
-                     double period_us) {
-  namespace fs = std::filesystem;
-  // Checked here rather than by CLI11, whose range messages print DBL_MAX in full.
-  constexpr int kNotGiven = std::numeric_limits<int>::min();
+// `uwme-sim schedule`'s window of frames, for either picture: an option not given is
+// kNotGiven.
+constexpr int kNotGiven = std::numeric_limits<int>::min();
+// Checked here rather than by CLI11, whose range messages print DBL_MAX in full.
+void check_window_options(int from_frame, int frames, double period_us) {
   if (from_frame != kNotGiven && from_frame < 0)
     throw ConfigError(fmt::format("--from-frame {}: must be 0 or more", from_frame));
   if (frames != kNotGiven && frames < 1) throw ConfigError(fmt::format("--frames {}: must be 1 or more", frames));
   if (!(period_us > 0)) throw ConfigError(fmt::format("--period-us {}: must be positive", period_us));
+}
+// The first and last frame drawn (`frames` 0: up to the file's last); a selection past
+// the file's frames is a mistake, not an empty picture.
+std::pair<int, int> checked_window(const std::optional<int>& first_frame, int frames, int min_frame, int max_frame,
+                                   const std::filesystem::path& input) {
+  const int first = first_frame.value_or(min_frame);
+  const int last = frames > 0 ? first + frames - 1 : max_frame;
+  if (first > max_frame || last < min_frame) {
+    std::string selection = first_frame ? fmt::format("--from-frame {}", first) : "";
+    if (frames > 0) selection += fmt::format("{}--frames {}", selection.empty() ? "" : " ", frames);
+    throw ConfigError(fmt::format("{}: {} has frames {}-{}", selection, input.string(), min_frame, max_frame));
+  }
+  return {first, last};
+}
+
+// Draws schedule.csv (docs/schedule.md). `input` may be the run's output folder.
+int schedule_command(std::filesystem::path input, const std::filesystem::path& out, int from_frame, int frames,
+                     double period_us) {
+  namespace fs = std::filesystem;
+  check_window_options(from_frame, frames, period_us);
   if (fs::is_directory(input)) input /= "schedule.csv";
   const auto entries = uwme::app::read_schedule_csv(input);
   if (entries.empty()) throw InputError(fmt::format("{}: no entries", input.string()));
@@ -126,14 +147,7 @@ int schedule_command(std::filesystem::path input, const std::filesystem::path& o
   style.period_us = period_us;
   if (from_frame != kNotGiven) style.first_frame = from_frame;
   if (frames != kNotGiven) style.frames = frames;
-  // A selection past the file's frames is a mistake, not an empty picture.
-  const int first = style.first_frame.value_or(min_frame);
-  const int last = style.frames > 0 ? first + style.frames - 1 : max_frame;
-  if (first > max_frame || last < min_frame) {
-    std::string selection = style.first_frame ? fmt::format("--from-frame {}", first) : "";
-    if (style.frames > 0) selection += fmt::format("{}--frames {}", selection.empty() ? "" : " ", frames);
-    throw ConfigError(fmt::format("{}: {} has frames {}-{}", selection, input.string(), min_frame, max_frame));
-  }
+  const auto [first, last] = checked_window(style.first_frame, style.frames, min_frame, max_frame, input);
   cv::Mat picture;
   try {
     picture = uwme::app::draw_schedule(entries, style);
@@ -161,11 +175,7 @@ int schedule_command(std::filesystem::path input, const std::filesystem::path& o
 int realtime_command(std::filesystem::path input, const std::filesystem::path& out, int from_frame, int frames,
                      double period_us) {
   namespace fs = std::filesystem;
-  constexpr int kNotGiven = std::numeric_limits<int>::min();
-  if (from_frame != kNotGiven && from_frame < 0)
-    throw ConfigError(fmt::format("--from-frame {}: must be 0 or more", from_frame));
-  if (frames != kNotGiven && frames < 1) throw ConfigError(fmt::format("--frames {}: must be 1 or more", frames));
-  if (!(period_us > 0)) throw ConfigError(fmt::format("--period-us {}: must be positive", period_us));
+  check_window_options(from_frame, frames, period_us);
   if (fs::is_directory(input)) input /= "frames.csv";
   const auto points = uwme::app::read_realtime_csv(input);
   if (points.empty()) throw InputError(fmt::format("{}: no frames", input.string()));
@@ -176,13 +186,7 @@ int realtime_command(std::filesystem::path input, const std::filesystem::path& o
   style.period_us = period_us;
   if (from_frame != kNotGiven) style.first_frame = from_frame;
   if (frames != kNotGiven) style.frames = frames;
-  const int first = style.first_frame.value_or(min_frame);
-  const int last = style.frames > 0 ? first + style.frames - 1 : max_frame;
-  if (first > max_frame || last < min_frame) {
-    std::string selection = style.first_frame ? fmt::format("--from-frame {}", first) : "";
-    if (style.frames > 0) selection += fmt::format("{}--frames {}", selection.empty() ? "" : " ", frames);
-    throw ConfigError(fmt::format("{}: {} has frames {}-{}", selection, input.string(), min_frame, max_frame));
-  }
+  const auto [first, last] = checked_window(style.first_frame, style.frames, min_frame, max_frame, input);
   try {
     uwme::app::write_realtime_png(out, points, style);
   } catch (const std::invalid_argument& e) {
