@@ -25,6 +25,10 @@ LoopSchedule::LoopSchedule(const LoopParams& params) : p_(params) {
   command(0, 0, false, false);
 }
 
+std::int64_t LoopSchedule::block(std::int64_t bytes) const {
+  return std::llround(pci_block_clocks(bytes, p_.pci_bytes_per_clock, p_.pci_burst_bytes));
+}
+
 Ps LoopSchedule::next_pci_edge(Ps t) const { return (t + p_.pci - 1) / p_.pci * p_.pci; }
 
 Ps LoopSchedule::pci_job(Ps asked, std::int64_t clocks, Ps& end) {
@@ -43,9 +47,6 @@ void LoopSchedule::command(int k, Ps asked, bool has_reference, bool kept) {
     f.ref_ready = asked;
     return;
   }
-  auto block = [&](std::int64_t bytes) {
-    return std::llround(pci_block_clocks(bytes, p_.pci_bytes_per_clock, p_.pci_burst_bytes));
-  };
   // The prediction's nine words, then (unless the reference is kept) the reference image.
   Ps end = 0;
   const std::int64_t prediction = block(kPredictionBytes);
@@ -54,8 +55,9 @@ void LoopSchedule::command(int k, Ps asked, bool has_reference, bool kept) {
   f.pci_bytes_down = kPredictionBytes;
   if (!f.reference_kept) {
     const std::int64_t image = std::int64_t{p_.width} * p_.height;
-    pci_job(end, block(image), end);
-    f.pci_clocks += block(image);
+    const std::int64_t image_clocks = block(image);
+    pci_job(end, image_clocks, end);
+    f.pci_clocks += image_clocks;
     f.pci_bytes_down += image;
   }
   f.ref_down_end = end;
@@ -134,9 +136,6 @@ const LoopFrame& LoopSchedule::processed(int k, std::int64_t fetch_cycles, std::
   } else {
     list = f.release;
   }
-  auto block = [&](std::int64_t bytes) {
-    return std::llround(pci_block_clocks(bytes, p_.pci_bytes_per_clock, p_.pci_burst_bytes));
-  };
   const std::int64_t list_bytes = pair_list_bytes(static_cast<std::uint32_t>(pairs));
   const std::int64_t image = std::int64_t{p_.width} * p_.height;
   const std::int64_t pairs_clocks = block(list_bytes);

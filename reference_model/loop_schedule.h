@@ -93,6 +93,7 @@ class LoopSchedule {
   // once the bus is free; returns its start, sets the end.
   Ps pci_job(Ps asked, std::int64_t clocks, Ps& end);
   Ps next_pci_edge(Ps t) const;
+  std::int64_t block(std::int64_t bytes) const;  // one DMA block's PCI clocks (timing.h)
   void command(int k, Ps asked, bool has_reference, bool kept);
   void sequencer_start(LoopFrame& f);
   int lists_in_use(Ps at) const;
