@@ -12,9 +12,16 @@ HostSoftware::HostSoftware(HostParams params, cv::Size frame_size)
 void HostSoftware::first_frame(const cv::Mat& frame0) { controller_.start(frame0); }
 
 HostFrameResult HostSoftware::process(int frame, const cv::Mat& current, const std::vector<AcceleratorPair>& pairs) {
+  return process(frame, current, pairs, controller_.reference(), controller_.prediction());
+}
+
+HostFrameResult HostSoftware::process(int frame, const cv::Mat& current, const std::vector<AcceleratorPair>& pairs,
+                                      const ReferenceImage& matched, const Homography& predicted) {
   const auto t0 = std::chrono::steady_clock::now();
   HostFrameResult r;
-  r.reference = controller_.reference();
+  // A frame sent without a reference image (a lagging decision from a dropped first
+  // frame) is taken as matched against the current one: it has no pairs.
+  r.reference = matched.image.empty() ? controller_.reference() : matched;
   const std::size_t n = pairs.size();
 
   // Window check: is the predicted position far enough inside the reference?
@@ -23,7 +30,6 @@ HostFrameResult HostSoftware::process(int frame, const cv::Mat& current, const s
   r.similarity.assign(n, std::numeric_limits<double>::quiet_NaN());
   r.threshold = std::numeric_limits<double>::quiet_NaN();
   if (params_.window_margin_px >= 0 && !r.reference.image.empty()) {
-    const Homography predicted = controller_.prediction();  // unchanged since it was sent
     const double lo = params_.corr_half + params_.window_margin_px;
     const double hi_x = r.reference.image.cols - 1 - lo, hi_y = r.reference.image.rows - 1 - lo;
     for (std::size_t i = 0; i < n; ++i) {
@@ -90,7 +96,7 @@ HostFrameResult HostSoftware::process(int frame, const cv::Mat& current, const s
     }
     if (r.estimate) select_consistent(r, kept_pairs, kept_index, inliers);
   }
-  r.update = controller_.update(frame, current, r.estimate, r.kept_count);
+  r.update = controller_.update(frame, current, r.estimate, r.kept_count, &r.reference);
   r.host_wall_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

@@ -69,8 +69,13 @@ class HostSoftware {
 
   void first_frame(const cv::Mat& frame0);
   const ReferenceImage& reference() const { return controller_.reference(); }
-  Homography prediction() const { return controller_.prediction(); }
+  Homography prediction(int ahead = 1) const { return controller_.prediction(ahead); }
+  // Frame k against the reference and prediction the host sent for it: `matched` and
+  // `predicted` (the window check's); the first form takes reference() and prediction(),
+  // which are those when the host's decision does not lag.
   HostFrameResult process(int frame, const cv::Mat& current, const std::vector<AcceleratorPair>& pairs);
+  HostFrameResult process(int frame, const cv::Mat& current, const std::vector<AcceleratorPair>& pairs,
+                          const ReferenceImage& matched, const Homography& predicted);
   const MosaicController& controller() const { return controller_; }
   const HostParams& params() const { return params_; }
 

@@ -37,31 +37,38 @@ void MosaicController::start(const cv::Mat& frame0) {
   started_ = true;
 }
 
-Homography MosaicController::prediction() const {
+Homography MosaicController::prediction(int ahead) const {
   if (!params_.predict) return Homography::Identity();
   if (params_.predict_velocity) {
     const Homography step = prev_mHc_.inverse() * last_mHc_;  // frame k−1 -> frame k−2
-    const Homography ahead = last_mHc_ * step;
-    if (ahead.allFinite()) return normalised(ref_.mHr.inverse() * ahead);
+    Homography pose = last_mHc_;
+    for (int i = 0; i < ahead; ++i) pose = pose * step;
+    if (pose.allFinite()) return normalised(ref_.mHr.inverse() * pose);
   }
   return normalised(ref_.mHr.inverse() * last_mHc_);
 }
 
 FrameUpdate MosaicController::update(int frame, const cv::Mat& current,
-                                     const std::optional<Homography>& rHc_estimate, int kept_pairs) {
+                                     const std::optional<Homography>& rHc_estimate, int kept_pairs,
+                                     const ReferenceImage* matched) {
   if (!started_) throw std::logic_error("MosaicController::update before start");
   if (current.empty()) throw std::invalid_argument("MosaicController::update: empty frame");
+  // A frame matched against no image (its command said "no reference") keeps the motion.
+  const bool older = matched != nullptr && !matched->image.empty() &&
+                     (matched->frame != ref_.frame || matched->source != ref_.source ||
+                      matched->image.data != ref_.image.data);
+  const ReferenceImage& against = older ? *matched : ref_;
   FrameUpdate u;
   const bool usable = rHc_estimate.has_value() && is_valid(*rHc_estimate) &&
                       kept_pairs >= params_.min_pairs;
   if (usable) {
     u.rHc = normalised(*rHc_estimate);
-    u.mHc = normalised(ref_.mHr * u.rHc);
+    u.mHc = normalised(against.mHr * u.rHc);
     u.mosaic_updated = mosaic_.add(current, u.mHc);
     u.status = "ok";
   } else {
     u.mHc = last_mHc_;
-    u.rHc = normalised(ref_.mHr.inverse() * u.mHc);
+    u.rHc = normalised(against.mHr.inverse() * u.mHc);
     u.mosaic_updated = false;
     u.status = "few_pairs";
   }
@@ -70,7 +77,14 @@ FrameUpdate MosaicController::update(int frame, const cv::Mat& current,
   last_mHc_ = u.mHc;
   last_frame_ = frame;
 
-  u.overlap = overlap_fraction(u.rHc, current.size(), ref_.image.size());
+  u.overlap = overlap_fraction(u.rHc, current.size(), against.image.size());
+  // Does the newest reference (already decided for the next frame when the decision
+  // lags) still overlap this frame?
+  const double overlap_newest =
+      older ? overlap_fraction(normalised(ref_.mHr.inverse() * u.mHc), current.size(), ref_.image.size()) : u.overlap;
+  // Few kept pairs say the matched reference has stopped working: not news once it has
+  // been replaced.
+  const bool renew = usable && kept_pairs < params_.renew_below_kept && !older;
 
   switch (params_.mode) {
     case ReferenceMode::Previous:
@@ -79,7 +93,7 @@ FrameUpdate MosaicController::update(int frame, const cv::Mat& current,
       break;
     case ReferenceMode::Keyframe:
     case ReferenceMode::Mosaic:
-      if (u.overlap < params_.overlap_threshold || (usable && kept_pairs < params_.renew_below_kept)) {
+      if (overlap_newest < params_.overlap_threshold || renew) {
         cv::Mat img = params_.mode == ReferenceMode::Keyframe
                           ? grey_copy(current)
                           : mosaic_.cut(u.mHc, current.size(), grey_copy(current));

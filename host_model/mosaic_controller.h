@@ -59,7 +59,10 @@ class MosaicController {
 
   // A-priori rHc for the next frame (eq. 4.3): mHr⁻¹·mHc(k−1), h33 = 1, when
   // `predict`; the identity otherwise. Right after a reference switch this is I.
-  Homography prediction() const;
+  // `ahead` frames past the last one processed (2: the host's decision lags a frame,
+  // host.decision_lag): the same pose, or with predict_velocity the last frame-to-frame
+  // motion repeated `ahead` times.
+  Homography prediction(int ahead = 1) const;
 
   // One frame. With an estimate and kept_pairs ≥ min_pairs: mHc(k) = mHr·rHc(k), the
   // frame is added to the mosaic ("use first"), status "ok". Otherwise the previous
@@ -69,9 +72,12 @@ class MosaicController {
   //   Mosaic / Keyframe: if overlap_fraction(rHc(k)) < overlap_threshold, a new
   //   reference at frame k's pose — Mosaic: cut from the mosaic (fill = frame k's raw
   //   image), Keyframe: frame k's raw image; else unchanged.
+  // `matched`: the reference the frame was matched against, when that is no longer
+  // reference() (the host's decision lags a frame): rHc and mHc are relative to it, and
+  // the overlap rule then asks whether reference() still overlaps frame k.
   // Throws std::logic_error before start().
   FrameUpdate update(int frame, const cv::Mat& current, const std::optional<Homography>& rHc_estimate,
-                     int kept_pairs);
+                     int kept_pairs, const ReferenceImage* matched = nullptr);
 
   const Mosaic& mosaic() const { return mosaic_; }
   // mHc of a processed frame; throws std::out_of_range for an unknown frame.

@@ -161,7 +161,9 @@ TEST(HostController, PredictionIsTheChainedPreviousMotionAndIdentityAfterASwitch
 
 TEST(HostController, ConstantVelocityPredictionRepeatsTheLastMotion) {
   // 25 px per frame against reference frame 0: after frames 1 and 2, eq. 4.3 predicts
-  // frame 3 where frame 2 was (50 px), constant velocity one step further (75 px).
+  // frame 3 where frame 2 was (50 px), constant velocity one step further (75 px). Two
+  // frames ahead (frame 4, for a decision that lags a frame, host.decision_lag): 50 px,
+  // or the step twice (100 px).
   Sequence s;
   ASSERT_TRUE(s.ok());
   for (bool velocity : {false, true}) {
@@ -173,6 +175,36 @@ TEST(HostController, ConstantVelocityPredictionRepeatsTheLastMotion) {
     c.start(s.frame(0));
     for (int k = 1; k <= 2; ++k) c.update(k, s.frame(k), Sequence::mHc(k), 30);
     EXPECT_LT((c.prediction() - translation((velocity ? 3 : 2) * kStep, 0)).norm(), 1e-9) << velocity;
+    EXPECT_LT((c.prediction(2) - translation((velocity ? 4 : 2) * kStep, 0)).norm(), 1e-9) << velocity;
+  }
+}
+
+TEST(HostController, AFrameMatchedAgainstAnOlderReferenceIsPosedFromIt) {
+  // A lagging decision: frame 6 was matched against frame 0 (its command was decided
+  // after frame 4), while frame 5 has already made frame 5 the reference (keyframe,
+  // threshold 0.4: overlap 0.375 at j = 5). Frame 6's pose is mHr(0)·rHc; its overlap
+  // is with frame 0 (0.25); the newest reference (frame 5) still overlaps it by 0.875,
+  // so no new reference is taken.
+  Sequence s;
+  ASSERT_TRUE(s.ok());
+  ControllerParams p;
+  p.mode = ReferenceMode::Keyframe;
+  for (const bool with_matched : {true, false}) {
+    MosaicController c(p, {kW, kH});
+    c.start(s.frame(0));
+    const ReferenceImage frame0 = c.reference();
+    for (int k = 1; k <= 5; ++k) c.update(k, s.frame(k), Sequence::mHc(k), 50);
+    ASSERT_EQ(c.reference().frame, 5);
+    const FrameUpdate u = c.update(6, s.frame(6), Sequence::mHc(6), 50, with_matched ? &frame0 : nullptr);
+    if (!with_matched) {
+      // Without it the same estimate is read against frame 5's pose.
+      EXPECT_LT((u.mHc - Sequence::mHc(11)).norm(), 1e-9);
+      continue;
+    }
+    EXPECT_LT((u.mHc - Sequence::mHc(6)).norm(), 1e-9);
+    EXPECT_NEAR(u.overlap, 1.0 - 6 / 8.0, 1e-6);
+    EXPECT_FALSE(u.new_reference);
+    EXPECT_EQ(c.reference().frame, 5);
   }
 }
 
