@@ -161,6 +161,7 @@ tb::HostDriver::FrameDone ChipRun::frame_done() {
     reply.prediction = next.prediction;
     reply.keep_reference = next.keep_reference;
     reply.host_time = sc_core::sc_time(session_.last_host_cpu_us(), sc_core::SC_US);
+    reply.command_first = session_.command_before_host_work();
     return reply;
   };
 }

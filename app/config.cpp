@@ -170,6 +170,11 @@ std::vector<KeySpec> make_table() {
                "When the next reference is the image the board already has (the mosaic controller keeps I_r, thesis "
                "4.2.2), send only the prediction down and let the board keep its reference; false: the whole image "
                "goes down every frame."),
+      int_key("host.decision_lag", "0", "frames", 0, 1,
+              "0: the host decides frame k+1's reference and prediction from frame k, so the board waits for the "
+              "host's work on k; 1: from frame k−1 (frames 1 and 2 both from frame 0), sent as soon as frame k's "
+              "results are in host RAM, so the host works on frame k while the board matches k+1 "
+              "(docs/timing.md, \"The host one frame behind\")."),
       real_key("host.cpu_speedup", "60", "×", 1, 1e6,
                "Host CPU model: how much faster the host is than the thesis' AMD K7 1300 MHz of table 6.9 (0.34 s "
                "outlier rejection, 0.06 s motion estimation, 0.21 s mosaic per 420×288 frame). In the RTL and TLM "

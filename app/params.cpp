@@ -83,6 +83,7 @@ timing::LoopParams loop_params(const Config& cfg) {
   p.pci_bytes_per_clock = cfg.get_double("pci.bytes_per_clock");
   p.pci_burst_bytes = cfg.get_i("pci.burst_bytes");
   p.n_points = cfg.get_i("corner.n_points");
+  p.decision_lag = cfg.get_i("host.decision_lag");
   // The camera of the SystemC testbench (testbench/pal_source.h): frames of
   // video.lines_per_frame lines, field 1 of ⌈lines / 2⌉ lines then field 2; one image in
   // field 1 of each frame, or (video.fields = 2) one in every field; image row r on field

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <Eigen/Dense>
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
 
@@ -43,11 +44,13 @@ RunSession::RunSession(const Config& cfg, const std::filesystem::path& out_dir, 
       period_us_(image_period_us(cfg)),
       predict_(cfg.get_bool("host.predict")),
       keep_reference_(cfg.get_bool("host.keep_reference")),
+      decision_lag_(cfg.get_i("host.decision_lag")),
       quality_({cfg.get_double("quality.tolerance_px"), cfg.get_bool("quality.sift")},
                input.empty() ? std::vector<cv::Matx33d>{} : QualityMeter::ground_truth_of(input), size),
       cpu_frame_(host::HostCpuModel{cfg.get_double("host.cpu_speedup")}.frame_time(size)),
       cpu_speedup_(cfg.get_double("host.cpu_speedup")),
       out_dir_(out_dir) {
+  commands_[0] = NextReference{};  // frame 0 has no reference
   // Ground truth for only the first frames would rate those and say nothing of the rest.
   const std::size_t gt = quality_.ground_truth_frames();
   if (gt > 0 && frames_to_run > 0 && gt < static_cast<std::size_t>(frames_to_run))
@@ -73,27 +76,46 @@ void RunSession::describe_inputs(const FrameSource& source, const std::string& c
                                {"frames", quality_.ground_truth_frames()}};
 }
 
-void RunSession::decide_command() {
-  // The reference and prediction for the next frame. Search windows centred on
-  // rHc(k−1)·c (eq. 4.3); without prediction the identity, which projects every point
-  // onto itself. A reference equal to the one the board has stays there (thesis 4.2.2):
-  // only the prediction goes down.
-  NextReference next;
-  if (host_started_) {
-    next.has_reference = true;
-    next.image = host_.reference().image;
-    if (predict_) next.prediction = FixedHomography::from_double(row_major(host_.prediction()));
-    const cv::Mat& sent = command_.image;
-    next.keep_reference = keep_reference_ && command_.has_reference && sent.size() == next.image.size() &&
-                          sent.type() == next.image.type() && cv::norm(sent, next.image, cv::NORM_INF) == 0;
-    next.image = next.image.clone();  // the host may redraw its reference in place
+NextReference RunSession::next_reference() const {
+  const auto it = commands_.find(next_frame_);
+  return it == commands_.end() ? NextReference{} : it->second;
+}
+
+void RunSession::decide_command(int k) {
+  // The reference and prediction decided after frame k: for frame k+1 while the decision
+  // does not lag yet (k ≤ lag), for frame k+1+lag once it does (from k = lag on; at k = lag
+  // both). Search windows centred on rHc(k−1)·c (eq. 4.3) as many frames ahead; without
+  // prediction the identity, which projects every point onto itself. A reference equal to
+  // the one the board has stays there (thesis 4.2.2): only the prediction goes down.
+  std::vector<int> targets;
+  if (decision_lag_ == 0 || k <= decision_lag_) targets.push_back(k + 1);
+  if (decision_lag_ > 0 && k >= decision_lag_) targets.push_back(k + 1 + decision_lag_);
+  for (const int t : targets) {
+    NextReference next;
+    if (host_started_) {
+      next.has_reference = true;
+      next.reference = host_.reference();
+      next.predicted = host_.prediction(t - k);
+      next.image = next.reference.image;
+      if (predict_) next.prediction = FixedHomography::from_double(row_major(next.predicted));
+      const auto before = commands_.find(t - 1);
+      const NextReference none;
+      const NextReference& sent = before == commands_.end() ? none : before->second;
+      next.keep_reference = keep_reference_ && sent.has_reference && sent.image.size() == next.image.size() &&
+                            sent.image.type() == next.image.type() &&
+                            cv::norm(sent.image, next.image, cv::NORM_INF) == 0;
+      next.image = next.image.clone();  // the host may redraw its reference in place
+    }
+    commands_[t] = next;
   }
-  command_ = next;
 }
 
 void RunSession::host_frame(int k, const cv::Mat& image, const AcceleratorOutput& acc, FrameRow& row,
                             std::vector<PairFate>& fates) {
-  const host::HostFrameResult hr = host_.process(k, image, acc.pairs);
+  const auto command = commands_.find(k);
+  const host::HostFrameResult hr =
+      command == commands_.end() ? host_.process(k, image, acc.pairs)
+                                 : host_.process(k, image, acc.pairs, command->second.reference, command->second.predicted);
   if (viz_)
     for (std::size_t i = 0; i < acc.pairs.size(); ++i)
       fates.push_back(hr.kept[i] ? PairFate::Kept : hr.outside[i] ? PairFate::OutsideWindow : PairFate::Rejected);
@@ -137,7 +159,7 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
                               const FrameNotes& notes) {
   begin();
   // The frame before is complete now: this frame's command has arrived.
-  complete_pending(timing.ref_ready_us);
+  complete_pending(timing.ref_ready_us, timing.pci_bytes_down);
   totals_.converted_colour += notes.converted_colour;
   totals_.scaled_depth += notes.scaled_depth;
   totals_.resized += notes.resized;
@@ -159,7 +181,9 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
   } else {
     host_frame(k, image, acc, row, hr_fates);
   }
-  decide_command();
+  decide_command(k);
+  commands_.erase(commands_.begin(), commands_.upper_bound(k));  // frame k's is spent
+  next_frame_ = k + 1;
   // What the frame's status word does not say: the input's conversions and a frame
   // without corners (flat or saturated), e.g. "ok (converted from 16-bit)",
   // "few_pairs (no corners)". report.json counts the status words alone.
@@ -205,21 +229,25 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
   realtime_.bytes_up += timing.pci_bytes_up;
 }
 
-void RunSession::complete_pending(double next_ref_ready_us) {
+void RunSession::complete_pending(double next_ref_ready_us, long long next_down_bytes) {
   if (!pending_) return;
   PendingRow& p = *pending_;
   FrameRow& row = p.row;
-  // Frame k is on time when its results have been through the host and the board has
-  // the command for frame k+1 by the moment frame k+1's corner list is ready, one
-  // period after frame k's (docs/timing.md).
+  // Frame k is on time when the board has the command for frame k+1 by the moment frame
+  // k+1's corner list is ready, one period after frame k's, and the host has finished
+  // frame k by the moment the command it decides is due: that one, or with a lagging
+  // decision a period later (docs/timing.md).
   if (!p.dropped && p.host_end_us >= 0 && p.corner_end_us >= 0) {
-    const double done = std::max(p.host_end_us, next_ref_ready_us);
+    const double host_due = decision_lag_ == 0 ? p.host_end_us : p.host_end_us - decision_lag_ * period_us_;
+    const double done = std::max(host_due, next_ref_ready_us);
     const double deadline = p.corner_end_us + period_us_;
     row.latency_us = p.host_end_us - p.capture_end_us;
     row.slack_us = deadline - done;
     row.budget_met = *row.slack_us >= 0;
     realtime_.latency_us.push_back(*row.latency_us);
     realtime_.slack_us.push_back(*row.slack_us);
+    if (next_ref_ready_us < 0) realtime_.without_next = row.frame;
+    realtime_.next_down_bytes[row.frame] = next_down_bytes;
     if (!row.budget_met) ++realtime_.misses;
   } else {
     row.budget_met = false;
@@ -241,40 +269,49 @@ double percentile(std::vector<double> v, double q) {
   return v[std::min(v.size() - 1, rank == 0 ? 0 : rank - 1)];
 }
 // The slack's drift per frame over the run's second half: the least-squares slope over
-// the processed frames, and its standard error (the slack of a steady loop is not one
-// value: frames before a reference switch have less; over few frames the slope is
-// uncertain, and the error says by how much).
+// the processed frames, and its standard error. A steady loop's slack is not one value:
+// a frame whose next command brings the reference image has less than one whose next
+// command is the prediction alone, so each kind (the next command's bytes) has its own
+// level and the slope is common to all (over few frames the slope is uncertain, and the
+// error says by how much).
 struct Drift {
   double slope = 0, stderr_ = 0;
 };
-Drift slack_drift(const std::vector<RealtimePoint>& points, int offered) {
-  std::vector<double> x, y;
+// The last frame's slack, with no command after it, is not part of the loop's turn:
+// `skip` leaves it out.
+Drift slack_drift(const std::vector<RealtimePoint>& points, const std::map<int, long long>& next_down_bytes,
+                  int offered, int skip) {
+  std::vector<const RealtimePoint*> fit;
+  std::map<long long, int> kinds;  // the next command's bytes -> its level's column
   for (const RealtimePoint& p : points)
-    if (!p.dropped && p.frame >= offered / 2) {
-      x.push_back(p.frame);
-      y.push_back(p.slack_us);
+    if (!p.dropped && p.frame >= offered / 2 && p.frame != skip) {
+      fit.push_back(&p);
+      const auto b = next_down_bytes.find(p.frame);
+      kinds.emplace(b == next_down_bytes.end() ? -1 : b->second, 0);
     }
+  int column = 1;
+  for (auto& [bytes, c] : kinds) c = column++;
   Drift d;
-  const std::size_t n = x.size();
-  if (n < 3) return d;
-  double mx = 0, my = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    mx += x[i] / static_cast<double>(n);
-    my += y[i] / static_cast<double>(n);
+  const auto n = static_cast<Eigen::Index>(fit.size()), m = static_cast<Eigen::Index>(column);
+  if (n < m + 2) return d;
+  // slack = slope · frame + level(kind); the frame centred for conditioning.
+  const double mid = 0.5 * (fit.front()->frame + fit.back()->frame);
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(n, m);
+  Eigen::VectorXd y(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const RealtimePoint& p = *fit[static_cast<std::size_t>(i)];
+    const auto b = next_down_bytes.find(p.frame);
+    X(i, 0) = p.frame - mid;
+    X(i, kinds.at(b == next_down_bytes.end() ? -1 : b->second)) = 1.0;
+    y(i) = p.slack_us;
   }
-  double sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    sxx += (x[i] - mx) * (x[i] - mx);
-    sxy += (x[i] - mx) * (y[i] - my);
-  }
-  if (sxx == 0) return d;
-  d.slope = sxy / sxx;
-  double sse = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double r = y[i] - my - d.slope * (x[i] - mx);
-    sse += r * r;
-  }
-  d.stderr_ = std::sqrt(sse / static_cast<double>(n - 2) / sxx);
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(X);
+  if (qr.rank() < m) return d;  // one frame per kind or all frames equal: no slope to fit
+  const Eigen::VectorXd beta = qr.solve(y);
+  const double sse = (y - X * beta).squaredNorm();
+  const Eigen::MatrixXd cov = (X.transpose() * X).inverse() * (sse / static_cast<double>(n - m));
+  d.slope = beta(0);
+  d.stderr_ = std::sqrt(std::max(0.0, cov(0, 0)));
   return d;
 }
 }  // namespace
@@ -294,10 +331,13 @@ nlohmann::json RunSession::realtime_json() const {
   bool clean = true;
   for (const RealtimePoint& p : rt.points)
     if (p.frame >= offered / 2) clean = clean && !p.dropped;
-  const Drift drift = slack_drift(rt.points, offered);
+  const Drift drift = slack_drift(rt.points, rt.next_down_bytes, offered, rt.without_next);
   const double span_s = offered * period_us_ * 1e-6;
   return {{"period_us", period_us_},
-          {"deadline", "the next frame's corner list ready: end of capture + corner read-out + one period"},
+          {"deadline", decision_lag_ == 0
+                           ? "the next frame's corner list ready: end of capture + corner read-out + one period"
+                           : "the next frame's corner list ready: end of capture + corner read-out + one period; the "
+                             "host's work on the frame one period later (host.decision_lag = 1)"},
           {"frames_offered", offered},
           {"frames_processed", processed},
           {"frames_dropped", dropped},
@@ -343,7 +383,7 @@ void RunSession::write_viz(int k, const cv::Mat& image, const AcceleratorOutput&
 void RunSession::finish(const std::string& model, double wall_s, bool interrupted, const std::string& error,
                         const nlohmann::json& stages, const nlohmann::json& extra) {
   begin(begin_keep_);
-  complete_pending(-1);  // the last frame: no command follows it
+  complete_pending(-1, 0);  // the last frame: no command follows it
   const Totals& t = totals_;
   if (t.frames > 0 && host_started_) out_.write_mosaic(host_.controller().mosaic().image());
   nlohmann::json r;

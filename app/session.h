@@ -22,6 +22,7 @@
 #include "host_model/cpu_model.h"
 #include "host_model/host_software.h"
 #include "reference_model/accelerator.h"
+#include "reference_model/loop_schedule.h"
 #include "reference_model/prediction.h"
 #include "reference_model/timing.h"
 
@@ -48,7 +49,7 @@ struct AcceleratorOutput {
   std::string drop_reason;                   // why (the board's words, no comma): "video timing (…)"
 };
 
-// The reference for the next frame, as the host sends it.
+// The reference for a frame, as the host sends it.
 struct NextReference {
   bool has_reference = false;
   cv::Mat image;
@@ -56,6 +57,10 @@ struct NextReference {
   // The same image as the reference sent before: the board keeps it, only the prediction
   // goes down (thesis 4.2.2).
   bool keep_reference = false;
+  // What the host remembers of it, for the frame's own host work: the reference with
+  // its pose, and the prediction in floating point (the window check's).
+  host::ReferenceImage reference;
+  host::Homography predicted = host::Homography::Identity();
 };
 
 class RunSession {
@@ -74,9 +79,14 @@ class RunSession {
   void describe_inputs(const FrameSource& source, const std::string& config_file);
   void add_output(const std::filesystem::path& file) { extra_outputs_.push_back(file); }
 
-  // The reference and prediction the next frame is matched against (frame 0: none), as
-  // the host decided after the frame record_frame() last handled.
-  NextReference next_reference() const { return command_; }
+  // The reference and prediction the next frame (the one after the frame record_frame()
+  // last handled) is matched against (frame 0: none), as the host decided it: after the
+  // frame before (host.decision_lag = 0) or the one before that (1, from frame 3 on;
+  // timing::command_before_host_work).
+  NextReference next_reference() const;
+  // The host sends the next frame's command as soon as the last recorded frame's results
+  // are read, before its work on them, or after it.
+  bool command_before_host_work() const { return timing::command_before_host_work(next_frame_ - 1, decision_lag_); }
   // Frame k's results: host work, CSV rows (pairs.csv now; frames.csv's row once its
   // deadline is known: at the next frame's record_frame(), which brings that frame's
   // ref_ready_us, or at finish()).
@@ -113,6 +123,8 @@ class RunSession {
     int misses = 0;
     long long bytes_down = 0, bytes_up = 0;
     std::vector<RealtimePoint> points;  // every frame, in order (realtime.png)
+    int without_next = -1;  // the last frame, no command after it: its slack is the host's alone
+    std::map<int, long long> next_down_bytes;  // processed frame -> its next frame's command bytes
   };
   struct PendingRow {
     FrameRow row;
@@ -132,9 +144,10 @@ class RunSession {
 
   void host_frame(int k, const cv::Mat& image, const AcceleratorOutput& acc, FrameRow& row,
                   std::vector<PairFate>& fates);
-  void decide_command();
+  void decide_command(int k);
   // Frame k's row once the next command's arrival (-1: none comes) is known.
-  void complete_pending(double next_ref_ready_us);
+  // next_down_bytes: the next frame's command on PCI (the slack's level, see slack_drift).
+  void complete_pending(double next_ref_ready_us, long long next_down_bytes);
   nlohmann::json realtime_json() const;
   void write_viz(int k, const cv::Mat& image, const AcceleratorOutput& acc, const std::vector<PairFate>& fates,
                  const FrameTimingRow& timing, const std::string& status) const;
@@ -146,11 +159,15 @@ class RunSession {
   double period_us_;
   bool predict_;
   bool keep_reference_;  // host.keep_reference
+  int decision_lag_;     // host.decision_lag
   bool host_started_ = false;
   Totals totals_;
   Realtime realtime_;
   std::optional<PendingRow> pending_;
-  NextReference command_;  // the host's command for the next frame
+  // The host's commands by the frame they are for: the next frame's and (with a lagging
+  // decision) the one after; the frame being recorded's until it is done.
+  std::map<int, NextReference> commands_;
+  int next_frame_ = 0;  // the frame after the one record_frame() last handled
   QualityMeter quality_;
   host::HostCpuTime cpu_frame_;  // the CPU model's time of one frame (the same for every frame)
   double cpu_speedup_;

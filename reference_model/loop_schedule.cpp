@@ -156,7 +156,9 @@ const LoopFrame& LoopSchedule::host_done(int k, double host_us, bool next_has_re
   f.host_start = std::max(f.at_host, host_free_);
   f.host_end = f.host_start + static_cast<Ps>(std::floor(host_us * 1e6 + 0.5));
   host_free_ = f.host_end;
-  if (!last) command(k + 1, f.host_end, next_has_reference, next_reference_kept);
+  if (!last)
+    command(k + 1, command_before_host_work(k, p_.decision_lag) ? f.host_start : f.host_end, next_has_reference,
+            next_reference_kept);
   return f;
 }
 

@@ -46,7 +46,18 @@ struct LoopParams {
   double pci_bytes_per_clock = 1.0;
   int pci_burst_bytes = 256;
   int n_points = 100;  // SPE array: the end of field's read-out
+  // host.decision_lag: 0, the command for frame k+1 goes down when the host has
+  // finished frame k; 1, it was decided from frame k−1 and goes down as soon as the host
+  // has frame k's results (and has finished frame k−1), before its work on frame k
+  // (command_before_host_work).
+  int decision_lag = 0;
 };
+
+// Does the command for frame k+1 go down before the host's work on frame k? With a
+// decision lag L, once the host has known the motion for L frames (k > L): frames
+// 1 .. L+1 are decided as without lag, from the frame just before (a prediction from
+// frame 0 alone, two frames ahead, would have no motion at all to go on).
+inline bool command_before_host_work(int k, int decision_lag) { return decision_lag > 0 && k > decision_lag; }
 
 // One frame's schedule: every stage's start and end (-1: did not run).
 struct LoopFrame {
@@ -81,8 +92,9 @@ class LoopSchedule {
                              std::int64_t match_cycles, int corners, int pairs);
   // Frame k is dropped (admit said so): its memory and bank are freed, no results go up.
   const LoopFrame& dropped(int k);
-  // The host has had frame k's results for `host_us` of CPU time; then it sends the
-  // command for frame k + 1 (unless `last`: the stream has ended).
+  // The host has had frame k's results for `host_us` of CPU time; it sends the command
+  // for frame k + 1 (unless `last`: the stream has ended) after that, or with a lagging
+  // decision before it.
   const LoopFrame& host_done(int k, double host_us, bool next_has_reference, bool next_reference_kept,
                              bool last);
 

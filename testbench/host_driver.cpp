@@ -85,11 +85,13 @@ void HostDriver::run() {
       const ChipFrame f = read_frame(frames_out_);
       ++frames_out_;
       const HostReply reply = frame_done_(f);
+      // No reference for a frame that will not come.
+      auto next_frame_comes = [&] { return !(stream_ended_ && frames_out_ >= frames_in_); };
+      if (reply.command_first && next_frame_comes()) send_command(reply);
       const double t0 = sc_core::sc_time_stamp().to_seconds() * 1e6;
       if (reply.host_time > sc_core::SC_ZERO_TIME) wait(reply.host_time);  // the host at work
       intervals_.push_back({f.frame, t0, sc_core::sc_time_stamp().to_seconds() * 1e6});
-      // No reference for a frame that will not come.
-      if (!(stream_ended_ && frames_out_ >= frames_in_)) send_command(reply);
+      if (!reply.command_first && next_frame_comes()) send_command(reply);
     }
   }
   done_ = true;

@@ -7,7 +7,8 @@
 // Per finished frame it reads the pairs and the current image from RAM, hands them to
 // the host software (a callback: the code every model's run shares), lets the host's
 // modelled CPU time pass (HostReply::host_time), writes the next reference image and
-// prediction into RAM and toggles the command register. It ends the simulation when the
+// prediction into RAM and toggles the command register (with HostReply::command_first
+// the command goes before the host's time). It ends the simulation when the
 // video stream has ended and every frame that entered the board has come back; a
 // watchdog turns a board that stops finishing frames into an error.
 #pragma once
@@ -50,8 +51,11 @@ struct HostReply {
   bool keep_reference = false;
   FixedHomography prediction = FixedHomography::identity();
   // The host CPU's (modelled) time for this frame: the command goes down this much after
-  // the frame's results were read.
+  // the frame's results were read,
   sc_core::sc_time host_time = sc_core::SC_ZERO_TIME;
+  // or at once, before the host's work on the frame (a decision that lags a frame: the
+  // command was decided from the frame before, host.decision_lag).
+  bool command_first = false;
 };
 
 // When the host worked on a frame (simulated time, µs).

@@ -74,6 +74,7 @@ void expect_verdicts_follow_the_schedule(const RealtimeRun& run) {
   std::map<std::pair<int, std::string>, std::pair<double, double>> at;
   for (const auto& e : schedule) at[{e.frame, e.stage}] = {e.start_us, e.end_us};
   const double period = run.report["realtime"]["period_us"].get<double>();
+  const int lag = run.report["config"]["host"]["decision_lag"].get<int>();
   std::map<std::string, int> reasons;
   const int last = std::stoi(run.frames.back().at("frame"));
   for (const auto& row : run.frames) {
@@ -88,11 +89,12 @@ void expect_verdicts_follow_the_schedule(const RealtimeRun& run) {
       reasons[drop_reason_name(drop_reason_of_text(words))]++;
       continue;
     }
-    // docs/timing.md: deadline = frame k's corner list + one period; done = the host's
-    // result for k and the command for k + 1 on the board (its reference_down's end).
+    // docs/timing.md: deadline = frame k's corner list + one period; done = the command
+    // for k + 1 on the board (its reference_down's end) and the host's result for k, which
+    // a lagging decision (host.decision_lag = L) needs only L periods later.
     const double deadline = at.at({k, "corner"}).second + period;
     const double host_end = at.at({k, "host"}).second;
-    double done = host_end;
+    double done = host_end - lag * period;
     if (k < last && at.count({k + 1, "reference_down"})) done = std::max(done, at.at({k + 1, "reference_down"}).second);
     const double slack = std::stod(row.at("slack_us")), latency = std::stod(row.at("latency_us"));
     EXPECT_NEAR(slack, deadline - done, 1e-3) << "frame " << k;

@@ -118,3 +118,32 @@ TEST(LoopSchedule, AFrameWithoutItsCommandCannotBeAdmitted) {
 }
 
 }  // namespace
+
+// host.decision_lag = 1: frames 1 and 2 are decided as without lag (after the host's
+// work on frames 0 and 1); from frame 3 on, frame k+1's command leaves at the first PCI
+// edge once frame k's results are in host RAM and the host has finished frame k−1, and
+// the host's work on frame k follows it.
+TEST(LoopSchedule, ALaggingDecisionSendsTheCommandBeforeTheHostsWork) {
+  EXPECT_FALSE(uwme::timing::command_before_host_work(5, 0));
+  EXPECT_FALSE(uwme::timing::command_before_host_work(1, 1));
+  EXPECT_TRUE(uwme::timing::command_before_host_work(2, 1));
+  LoopParams p = pal_params();
+  p.decision_lag = 1;
+  LoopSchedule loop(p);
+  const double host_us = 10000.0;
+  for (int k = 0; k < 6; ++k) {
+    loop.admit(k);
+    loop.processed(k, 300, 99 * 3389, 100 * 3389 + 37, 100, 80);
+    const LoopFrame& f = loop.host_done(k, host_us, true, k >= 1, false);
+    const LoopFrame& next = loop.frame(k + 1);
+    // The host takes frame k when its image is up and frame k−1 is done.
+    const Ps host_free = k == 0 ? 0 : loop.frame(k - 1).host_end;
+    EXPECT_EQ(f.host_start, std::max(f.at_host, host_free)) << "frame " << k;
+    EXPECT_EQ(f.host_end - f.host_start, Ps{10000} * 1000 * 1000) << "frame " << k;
+    const Ps asked = k <= 1 ? f.host_end : f.host_start;
+    // The status registers hold for a PCI clock after the image is up; then the next edge.
+    const Ps first_edge = std::max((asked + 30302) / 30303 * 30303, f.image_up_end + 30303);
+    EXPECT_EQ(next.ref_down_start, first_edge) << "frame " << k + 1;
+    if (k >= 2) EXPECT_LT(next.ref_down_end, f.host_end) << "frame " << k + 1 << "'s command waits for nothing";
+  }
+}
