@@ -80,6 +80,7 @@ host:
   predict: true
   predict_velocity: false   # true: constant-velocity prediction instead of eq. 4.3's
   keep_reference: true  # a kept reference stays on the board: only the prediction goes down
+  decision_lag: 0       # 1: frame k+1's command decided from frame k-1, sent before the host works on k
   cpu_speedup: 60       # host CPU model: × the thesis' K7-1300 (table 6.9): 10.2 ms per frame
   reference: mosaic     # mosaic | keyframe | previous
   overlap_threshold: 0.4
