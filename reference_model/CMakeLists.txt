@@ -13,7 +13,8 @@ add_library(uwme_reference
   timing.cpp
   timing_closure.cpp
   loop_schedule.cpp
-  drop_reason.cpp)
+  drop_reason.cpp
+  texture_unit.cpp)
 target_include_directories(uwme_reference PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uwme_reference PUBLIC opencv_core opencv_imgproc PRIVATE fmt::fmt)
 # The kernels never read errno or floating-point exception flags; without them the

@@ -47,3 +47,8 @@ uwme_add_gtest(test_resources
 uwme_add_gtest(test_timing_closure
   SOURCES test_timing_closure.cpp
   LIBS ${UWME_REF_TEST_LIBS})
+
+# The board's texture unit against the host's floating-point texture rejection.
+uwme_add_gtest(test_ref_texture_unit
+  SOURCES test_texture_unit.cpp
+  LIBS ${UWME_REF_TEST_LIBS} uwme_host)
