@@ -42,34 +42,12 @@ void check_params(const TextureParams& p) {
 }  // namespace
 
 cv::Mat laws_kernel(LawsMask mask) {
-  switch (mask) {
-    case LawsMask::L3L3:
-      return (cv::Mat_<float>(1, 5) << 1, 4, 6, 4, 1);
-    case LawsMask::E3E3:
-      return (cv::Mat_<float>(1, 5) << 1, 0, -2, 0, 1);
-    case LawsMask::L5S5:
-      return (cv::Mat_<float>(5, 5) <<
-              -1, 0, 2, 0, -1,
-              -4, 0, 8, 0, -4,
-              -6, 0, 12, 0, -6,
-              -4, 0, 8, 0, -4,
-              -1, 0, 2, 0, -1);
-    case LawsMask::E5S5:
-      return (cv::Mat_<float>(5, 5) <<
-              -1, 0, 2, 0, -1,
-              -2, 0, 4, 0, -2,
-              0, 0, 0, 0, 0,
-              2, 0, -4, 0, 2,
-              1, 0, -2, 0, 1);
-    case LawsMask::E5L5:
-      return (cv::Mat_<float>(5, 5) <<
-              -1, -4, -6, -4, -1,
-              -2, -8, -12, -8, -2,
-              0, 0, 0, 0, 0,
-              2, 8, 12, 8, 2,
-              1, 4, 6, 4, 1);
-  }
-  throw std::invalid_argument("laws_kernel: unknown mask");
+  const LawsKernel k = laws_coefficients(mask);
+  if (laws_mask_is_row(mask)) return (cv::Mat_<float>(1, 5) << k[2][0], k[2][1], k[2][2], k[2][3], k[2][4]);
+  cv::Mat m(5, 5, CV_32F);
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j) m.at<float>(i, j) = static_cast<float>(k[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)]);
+  return m;
 }
 
 cv::Mat texture_energy(const cv::Mat& grey, const TextureOperator& op, int energy_window) {

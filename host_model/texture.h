@@ -13,13 +13,14 @@
 
 #include <opencv2/core.hpp>
 
+#include "reference_model/laws_masks.h"
+
 namespace uwme::host {
 
-// The masks of eq. 4.24, exactly as printed there: L3L3 = [1 4 6 4 1] and
-// E3E3 = [1 0 −2 0 1] are 1×5 (horizontal), L5S5, E5S5 and E5L5 are the printed 5×5
-// matrices. (Printed E5S5 is −E5ᵀ·S5; L5S5 = L5ᵀ·S5 and E5L5 = E5ᵀ·L5.)
-enum class LawsMask { L3L3, E3E3, L5S5, E5S5, E5L5 };
-enum class TextureStatistic { AbsMean, StdDev, PosMean, NegMean };
+// The masks of eq. 4.24 and the statistics, as reference_model/laws_masks.h defines them
+// for the host and the board's texture unit alike.
+using uwme::LawsMask;
+using uwme::TextureStatistic;
 
 struct TextureOperator {
   LawsMask mask;

@@ -15,15 +15,9 @@ namespace {
 __extension__ typedef __int128 i128;  // the model's 128-bit sums (widths checked)
 __extension__ typedef unsigned __int128 u128;
 
-// 1×5 masks in the middle row; the 5×5 ones as printed (eq. 4.24).
-constexpr TextureKernel kL3L3 = {{{0, 0, 0, 0, 0}, {0, 0, 0, 0, 0}, {1, 4, 6, 4, 1}, {0, 0, 0, 0, 0}, {0, 0, 0, 0, 0}}};
-constexpr TextureKernel kE3E3 = {{{0, 0, 0, 0, 0}, {0, 0, 0, 0, 0}, {1, 0, -2, 0, 1}, {0, 0, 0, 0, 0}, {0, 0, 0, 0, 0}}};
-constexpr TextureKernel kL5S5 = {
-    {{-1, 0, 2, 0, -1}, {-4, 0, 8, 0, -4}, {-6, 0, 12, 0, -6}, {-4, 0, 8, 0, -4}, {-1, 0, 2, 0, -1}}};
-constexpr TextureKernel kE5S5 = {
-    {{-1, 0, 2, 0, -1}, {-2, 0, 4, 0, -2}, {0, 0, 0, 0, 0}, {2, 0, -4, 0, 2}, {1, 0, -2, 0, 1}}};
-constexpr TextureKernel kE5L5 = {
-    {{-1, -4, -6, -4, -1}, {-2, -8, -12, -8, -2}, {0, 0, 0, 0, 0}, {2, 8, 12, 8, 2}, {1, 4, 6, 4, 1}}};
+constexpr TextureKernel kKernels[] = {laws_coefficients(LawsMask::L3L3), laws_coefficients(LawsMask::E3E3),
+                                     laws_coefficients(LawsMask::L5S5), laws_coefficients(LawsMask::E5S5),
+                                     laws_coefficients(LawsMask::E5L5)};
 
 std::vector<int> sample_offsets(int m, int s) {
   const int h = (m - 1) / 2;
@@ -80,14 +74,9 @@ int reflect101(int x, int n) {
 }
 
 const TextureKernel& texture_kernel(TextureMask mask) {
-  switch (mask) {
-    case TextureMask::L3L3: return kL3L3;
-    case TextureMask::E3E3: return kE3E3;
-    case TextureMask::L5S5: return kL5S5;
-    case TextureMask::E5S5: return kE5S5;
-    case TextureMask::E5L5: return kE5L5;
-  }
-  throw std::invalid_argument("texture unit: unknown mask");
+  const auto i = static_cast<std::size_t>(mask);
+  if (i >= std::size(kKernels)) throw std::invalid_argument("texture unit: unknown mask");
+  return kKernels[i];
 }
 
 int texture_kernel_gain(TextureMask mask) {

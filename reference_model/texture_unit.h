@@ -35,16 +35,14 @@
 
 #include <opencv2/core.hpp>
 
+#include "reference_model/laws_masks.h"
 #include "reference_model/prediction.h"
 
 namespace uwme {
 
-enum class TextureMask { L3L3, E3E3, L5S5, E5S5, E5L5 };
-enum class TextureStatistic { AbsMean, StdDev, PosMean, NegMean };
-
-// The mask's integer coefficients, row-major 5×5 (the 1×5 masks L3L3 and E3E3 in the
-// middle row): eq. 4.24 as printed.
-using TextureKernel = std::array<std::array<int, 5>, 5>;
+// The masks and statistics are the host's (reference_model/laws_masks.h).
+using TextureMask = LawsMask;
+using TextureKernel = LawsKernel;
 const TextureKernel& texture_kernel(TextureMask mask);
 // Σ|coefficient|: |F| ≤ this · 255.
 int texture_kernel_gain(TextureMask mask);

@@ -28,28 +28,25 @@ cv::Mat sample_image() {
   return small;
 }
 
-uwme::host::LawsMask host_mask(TextureMask m) {
-  return static_cast<uwme::host::LawsMask>(static_cast<int>(m));  // same order, checked below
-}
-uwme::host::TextureStatistic host_statistic(TextureStatistic s) {
-  return static_cast<uwme::host::TextureStatistic>(static_cast<int>(s));
-}
 
 TEST(TextureUnit, ReflectIsOpenCVsBorderReflect101) {
   for (int n : {1, 2, 5, 17})
     for (int x = -40; x < 60; ++x) EXPECT_EQ(uwme::reflect101(x, n), cv::borderInterpolate(x, n, cv::BORDER_REFLECT_101)) << x << " " << n;
 }
 
-TEST(TextureUnit, KernelsAreTheHostsMasks) {
-  for (TextureMask m : {TextureMask::L3L3, TextureMask::E3E3, TextureMask::L5S5, TextureMask::E5S5, TextureMask::E5L5}) {
-    const cv::Mat k = uwme::host::laws_kernel(host_mask(m));
-    const auto& ki = uwme::texture_kernel(m);
-    for (int i = 0; i < 5; ++i)
-      for (int j = 0; j < 5; ++j) {
-        const float host = k.rows == 1 ? (i == 2 ? k.at<float>(0, j) : 0.0f) : k.at<float>(i, j);
-        EXPECT_EQ(ki[i][j], static_cast<int>(host)) << uwme::host::to_string(host_mask(m)) << " " << i << "," << j;
-      }
-  }
+// Eq. 4.24's 5×5 masks are outer products of the 1×5 vectors L5 = [1 4 6 4 1],
+// E5 = [−1 −2 0 2 1], S5 = [−1 0 2 0 −1]: L5S5 = L5ᵀ·S5, E5L5 = E5ᵀ·L5, and the printed
+// E5S5 = −E5ᵀ·S5; L3L3 and E3E3 are the printed rows.
+TEST(TextureUnit, KernelsAreTheThesisMasks) {
+  const int l5[5] = {1, 4, 6, 4, 1}, e5[5] = {-1, -2, 0, 2, 1}, s5[5] = {-1, 0, 2, 0, -1};
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j) {
+      EXPECT_EQ(uwme::texture_kernel(TextureMask::L5S5)[i][j], l5[i] * s5[j]);
+      EXPECT_EQ(uwme::texture_kernel(TextureMask::E5L5)[i][j], e5[i] * l5[j]);
+      EXPECT_EQ(uwme::texture_kernel(TextureMask::E5S5)[i][j], -e5[i] * s5[j]);
+      EXPECT_EQ(uwme::texture_kernel(TextureMask::L3L3)[i][j], i == 2 ? l5[j] : 0);
+      EXPECT_EQ(uwme::texture_kernel(TextureMask::E3E3)[i][j], i == 2 ? (j == 2 ? -2 : (j % 2 == 0 ? 1 : 0)) : 0);
+    }
   EXPECT_EQ(uwme::texture_kernel_gain(TextureMask::L5S5), 64);
   EXPECT_EQ(uwme::texture_kernel_gain(TextureMask::E5L5), 96);
 }
@@ -67,7 +64,7 @@ TEST(TextureUnit, EnergiesAreTheHostsTimesTheWindowArea) {
       TextureUnitParams p;
       p.mask = m;
       p.statistic = st;
-      const cv::Mat e = uwme::host::texture_energy(img, {host_mask(m), host_statistic(st)}, p.energy_window);
+      const cv::Mat e = uwme::host::texture_energy(img, {m, st}, p.energy_window);
       const double w2 = p.energy_window * p.energy_window;
       for (const cv::Point& pt : points) {
         const auto board = uwme::texture_energies_at(img, pt, p);
@@ -76,7 +73,7 @@ TEST(TextureUnit, EnergiesAreTheHostsTimesTheWindowArea) {
         for (std::size_t i = 0; i < board.size(); ++i) {
           const double want = host[i] * w2;
           EXPECT_NEAR(static_cast<double>(board[i]), want, 1e-5 * std::max(1.0, want) + (st == TextureStatistic::StdDev ? 1.0 : 0.0))
-              << uwme::host::to_string(host_mask(m)) << " " << uwme::host::to_string(host_statistic(st)) << " at "
+              << uwme::host::to_string(m) << " " << uwme::host::to_string(st) << " at "
               << pt << ", sample " << i;
         }
       }
