@@ -12,6 +12,9 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "app/params.h"
+#include "reference_model/texture_unit.h"
+
 namespace uwme::app {
 
 namespace {
@@ -120,6 +123,11 @@ std::vector<KeySpec> make_table() {
       {"trace.scopes", KeyType::String, "*", "", 1, kUnbounded, {},
        "With --vcd: comma-separated globs of the hierarchical block names to trace, e.g. "
        "`tb.accelerator.matcher*,tb.accelerator.board`; `*` = every block."},
+      // --- partitioning: which tasks of the loop run on the board (docs/partitioning.md)
+      choice_key("partition.texture", "host", {"host", "board"},
+                 "Texture outlier rejection (thesis 4.4) on the host (floating point, host_model/texture.h) or on "
+                 "the board's texture unit (fixed point, reference_model/texture_unit.h; the thesis' 7.3 future "
+                 "work): then the pairs go up with their similarity and flags, and the host only uses them."),
       // --- host: which pairs can be right at all ---------------------------------------
       real_key("host.window_margin", "2", "px", -1, 100,
                "Pairs whose predicted position (eq. 4.3) lies less than this inside the part of the reference where "
@@ -391,6 +399,30 @@ void Config::validate() const {
       fail(where("host.outlier.subsample"), "host.outlier.subsample",
            fmt::format("expects an integer in [1, {}] or 'nine', got '{}'", m - 1, s));
   }
+  validate_partition();
+}
+
+void Config::validate_partition() const {
+  // The board's texture unit computes one operator in a 64-bit datapath (docs/texture_unit.md).
+  if (get_string("partition.texture") != "board") return;
+  auto where = [&](const std::string& key) {
+    const std::string& o = origin(key);
+    return o == "default" ? std::string() : o;
+  };
+  if (!get_bool("host.outlier.enabled"))
+    fail(where("partition.texture"), "partition.texture",
+         "board moves texture rejection to the board, but host.outlier.enabled is false: there is nothing to move");
+  if (get_string("host.outlier.combine") != "none")
+    fail(where("host.outlier.combine"), "host.outlier.combine",
+         fmt::format("the board's texture unit has one operator: '{}' needs partition.texture=host",
+                     get_string("host.outlier.combine")));
+  const TextureUnitGeometry g = texture_unit_geometry(texture_unit_params(*this));
+  if (!g.fits_64_bits)
+    fail(where("host.outlier.neighbourhood"), "host.outlier.neighbourhood",
+         fmt::format("with partition.texture=board the texture unit's variance needs {} bits (m = {}, w = {}, {} "
+                     "samples), above its 64-bit datapath",
+                     g.variance_bits, get_i("host.outlier.neighbourhood"), get_i("host.outlier.energy_window"),
+                     g.samples));
 }
 
 nlohmann::json Config::to_json() const {

@@ -66,6 +66,7 @@ class Config {
   std::string to_yaml() const;
 
  private:
+  void validate_partition() const;  // partition.*: what the board can take (validate())
   std::map<std::string, Value> values_;
   std::map<std::string, std::string> origins_;
   const Value& value(const std::string& key, KeyType expected) const;

@@ -33,6 +33,10 @@ struct FrameRow {
   // deadline minus the loop turn's end; none for a dropped frame. PCI bytes of the frame.
   std::optional<double> latency_us, slack_us;
   long long pci_bytes_down = 0, pci_bytes_up = 0;
+  // The board's texture unit (partition.texture = board; 0 otherwise): its compute clocks
+  // (memory clock). The host's time for the frame: the CPU model's and the measured one.
+  long long texture_cycles = 0;
+  double host_cpu_us = 0, host_wall_us = 0;
 };
 
 struct PairRow {

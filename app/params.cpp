@@ -54,6 +54,24 @@ host::HostParams host_params(const Config& cfg) {
   return h;
 }
 
+TextureUnitParams texture_unit_params(const Config& cfg) {
+  TextureUnitParams t;
+  t.mask = *host::parse_laws_mask(cfg.get_string("host.outlier.operator"));
+  t.statistic = *host::parse_texture_statistic(cfg.get_string("host.outlier.statistic"));
+  t.neighbourhood = cfg.get_i("host.outlier.neighbourhood");
+  const std::string& s = cfg.get_string("host.outlier.subsample");
+  t.subsample = s == "nine" ? 0 : std::atoi(s.c_str());
+  t.energy_window = cfg.get_i("host.outlier.energy_window");
+  t.epsilon_q16 = static_cast<std::int32_t>(
+      std::llround(cfg.get_double("host.outlier.epsilon") * (1 << kTextureEpsilonFractionBits)));
+  t.corr_half = (cfg.get_i("match.corr_window") - 1) / 2;
+  t.window_margin = cfg.get_double("host.window_margin");
+  t.window_check = t.window_margin >= 0;
+  return t;
+}
+
+bool texture_on_board(const Config& cfg) { return cfg.get_string("partition.texture") == "board"; }
+
 timing::FrameTimingInputs timing_inputs(const Config& cfg) {
   timing::FrameTimingInputs t;
   t.width = cfg.get_i("video.width");
@@ -68,6 +86,7 @@ timing::FrameTimingInputs timing_inputs(const Config& cfg) {
   t.array = *parse_array_kind(cfg.get_string("match.array"));
   t.arrays = cfg.get_i("match.arrays");
   t.n_points = cfg.get_i("corner.n_points");
+  t.texture_on_board = texture_on_board(cfg);
   return t;
 }
 
@@ -84,6 +103,7 @@ timing::LoopParams loop_params(const Config& cfg) {
   p.pci_burst_bytes = cfg.get_i("pci.burst_bytes");
   p.n_points = cfg.get_i("corner.n_points");
   p.decision_lag = cfg.get_i("host.decision_lag");
+  p.texture_on_board = texture_on_board(cfg);
   // The camera of the SystemC testbench (testbench/pal_source.h): frames of
   // video.lines_per_frame lines, field 1 of ⌈lines / 2⌉ lines then field 2; one image in
   // field 1 of each frame, or (video.fields = 2) one in every field; image row r on field

@@ -7,12 +7,17 @@
 #include "reference_model/accelerator.h"
 #include "reference_model/resources.h"
 #include "reference_model/loop_schedule.h"
+#include "reference_model/texture_unit.h"
 #include "reference_model/timing.h"
 
 namespace uwme::app {
 
 AcceleratorParams accelerator_params(const Config& cfg);
 host::HostParams host_params(const Config& cfg);
+// The board's texture unit (partition.texture = board): the host's texture keys, the
+// window check's (match.corr_window, host.window_margin).
+TextureUnitParams texture_unit_params(const Config& cfg);
+bool texture_on_board(const Config& cfg);
 // Frame-independent part of the timing inputs (sizes, clocks, windows).
 timing::FrameTimingInputs timing_inputs(const Config& cfg);
 // The closed loop's clocks and camera timing for the reference model's schedule.

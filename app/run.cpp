@@ -16,6 +16,7 @@
 #include "app/session.h"
 #include "reference_model/drop_reason.h"
 #include "reference_model/loop_schedule.h"
+#include "reference_model/texture_unit.h"
 
 namespace uwme::app {
 
@@ -37,6 +38,37 @@ struct ReferenceFrame {
   FrameTimingRow timing;
 };
 
+// The board's texture unit on a matched frame (partition.texture = board): its decision
+// for the host and its clocks, the compute's closed form and one memory clock per
+// fetched word (the SDRAM's own delays are the RTL's to measure).
+struct BoardTexture {
+  std::int64_t cycles = 0, fetch_words = 0;
+};
+BoardTexture board_texture(const cv::Mat& frame, const NextReference& ref, const RunSession& session,
+                           AcceleratorOutput& acc) {
+  const TextureUnitParams& tp = session.texture_unit();
+  std::vector<TextureUnitInput> in;
+  for (const host::AcceleratorPair& p : acc.pairs)
+    in.push_back({p.cx, p.cy, p.rx, p.ry, ref.prediction.project(p.cx, p.cy)});
+  const TextureUnitFrame tf = run_texture_unit(frame, ref.image, in, tp);
+  const TextureUnitGeometry g = texture_unit_geometry(tp);
+  BoardTexture out;
+  out.cycles = texture_frame_cycles(g, static_cast<int>(in.size()), tf.in_set);
+  host::BoardTextureDecision d;
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const TexturePairResult& r = tf.pairs[i];
+    d.outside.push_back(r.outside);
+    d.kept.push_back(r.kept);
+    d.similarity.push_back(r.outside ? std::nan("") : static_cast<double>(r.similarity) / kTextureSimilarityOne);
+    if (!r.outside)
+      out.fetch_words += texture_patch_words({in[i].cx, in[i].cy}, frame.cols, frame.rows, g.patch_half) +
+                         texture_patch_words({in[i].rx, in[i].ry}, ref.image.cols, ref.image.rows, g.patch_half);
+  }
+  d.threshold = tf.in_set == 0 ? -HUGE_VAL : static_cast<double>(tf.threshold) / kTextureSimilarityOne;
+  acc.texture = std::move(d);
+  return out;
+}
+
 ReferenceFrame reference_frame(int k, const cv::Mat& frame, const NextReference& ref, RunSession& session,
                                timing::FrameTimingInputs& ti, timing::LoopSchedule& loop) {
   ReferenceFrame out;
@@ -57,6 +89,8 @@ ReferenceFrame reference_frame(int k, const cv::Mat& frame, const NextReference&
     ti.load_words.push_back(timing::point_load_words(m.cx, m.sx, ti.corr_window, ti.search_window));
   ti.pairs_sent = static_cast<int>(acc.pairs.size());
   const timing::FrameTiming ft = timing::frame_timing(ti);
+  const BoardTexture texture = matching && ti.texture_on_board ? board_texture(frame, ref, session, acc)
+                                                                : BoardTexture{};
   std::int64_t fetch = 0;
   if (admitted.dropped) {
     FieldFate fate;
@@ -74,7 +108,8 @@ ReferenceFrame reference_frame(int k, const cv::Mat& frame, const NextReference&
       array = ti.arrays > 1 ? timing::lane_schedule(ti.load_words, per_point, ti.arrays, ti.corr_window).array_cycles
                             : (acc.corners - 1) * per_point;
     }
-    loop.processed(k, fetch, array, ft.match_cycles, ft.match_cycles > 0 ? acc.corners : 0, ti.pairs_sent);
+    loop.processed(k, fetch, array, ft.match_cycles, ft.match_cycles > 0 ? acc.corners : 0, ti.pairs_sent,
+                   texture.cycles + texture.fetch_words);
   }
   const timing::LoopFrame& lf = loop.frame(k);
   FrameTimingRow& t = out.timing;
@@ -83,7 +118,9 @@ ReferenceFrame reference_frame(int k, const cv::Mat& frame, const NextReference&
   t.corner_us = ft.corner_us;
   t.match_us = static_cast<double>(fetch + t.match_cycles) / ti.match_clock_mhz;
   t.pci_us = static_cast<double>(lf.pci_clocks) / ti.pci_clock_mhz;
-  t.frame_us = t.corner_us + t.match_us + t.pci_us;
+  t.texture_cycles = admitted.dropped ? 0 : texture.cycles;
+  t.texture_us = lf.texture_end < 0 ? 0.0 : timing::us_of(lf.texture_end - lf.last_result);
+  t.frame_us = t.corner_us + t.match_us + t.texture_us + t.pci_us;
   t.capture_end_us = timing::us_of(lf.capture_end);
   t.corner_end_us = timing::us_of(lf.corner_end);
   t.ref_ready_us = lf.ref_down_end < 0 ? -1.0 : timing::us_of(lf.ref_down_end);
@@ -152,6 +189,10 @@ void check_pixel_clock(const Config& cfg) {
 void check_model_can(const Config& cfg, const RunOptions& options, const std::string& model) {
   if (options.vcd && model != "rtl")
     throw ConfigError(fmt::format("--vcd: the {} model has no signals to trace (waveforms come from --model rtl)", model));
+  if (texture_on_board(cfg) && model != "reference")
+    throw ConfigError(fmt::format("config key 'partition.texture': board runs the texture unit in the reference "
+                                  "model only so far; the {} board has no texture unit yet (partition.texture=host)",
+                                  model));
   const std::string fault = cfg.get_string("testbench.fault");
   if (fault != "none" && model != "rtl")
     throw ConfigError(fmt::format("config key 'testbench.fault': {} is a pin-level video-timing fault, which only "

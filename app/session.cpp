@@ -28,6 +28,14 @@ double peak_rss_mb() {
 
 namespace {
 
+// The CPU model's time of one frame: without outlier rejection when the board's texture
+// unit does it (partition.texture = board).
+host::HostCpuTime host_cpu_time(const Config& cfg, cv::Size size) {
+  host::HostCpuTime t = host::HostCpuModel{cfg.get_double("host.cpu_speedup")}.frame_time(size);
+  if (texture_on_board(cfg)) t.outlier_us = 0;
+  return t;
+}
+
 std::array<double, 9> row_major(const host::Homography& h) {
   const host::Homography n = h / h(2, 2);
   return {n(0, 0), n(0, 1), n(0, 2), n(1, 0), n(1, 1), n(1, 2), n(2, 0), n(2, 1), n(2, 2)};
@@ -40,6 +48,7 @@ RunSession::RunSession(const Config& cfg, const std::filesystem::path& out_dir, 
     : cfg_(cfg),
       out_(out_dir),
       acc_(accelerator_params(cfg)),
+      texture_unit_(texture_unit_params(cfg)),
       host_(host_params(cfg), size),
       period_us_(image_period_us(cfg)),
       predict_(cfg.get_bool("host.predict")),
@@ -47,7 +56,7 @@ RunSession::RunSession(const Config& cfg, const std::filesystem::path& out_dir, 
       decision_lag_(cfg.get_i("host.decision_lag")),
       quality_({cfg.get_double("quality.tolerance_px"), cfg.get_bool("quality.sift")},
                input.empty() ? std::vector<cv::Matx33d>{} : QualityMeter::ground_truth_of(input), size),
-      cpu_frame_(host::HostCpuModel{cfg.get_double("host.cpu_speedup")}.frame_time(size)),
+      cpu_frame_(host_cpu_time(cfg, size)),
       cpu_speedup_(cfg.get_double("host.cpu_speedup")),
       out_dir_(out_dir) {
   commands_[0] = NextReference{};  // frame 0 has no reference
@@ -113,9 +122,11 @@ void RunSession::decide_command(int k) {
 void RunSession::host_frame(int k, const cv::Mat& image, const AcceleratorOutput& acc, FrameRow& row,
                             std::vector<PairFate>& fates) {
   const auto command = commands_.find(k);
+  const host::ReferenceImage& matched = command == commands_.end() ? host_.reference() : command->second.reference;
+  const host::Homography predicted = command == commands_.end() ? host_.prediction() : command->second.predicted;
   const host::HostFrameResult hr =
-      command == commands_.end() ? host_.process(k, image, acc.pairs)
-                                 : host_.process(k, image, acc.pairs, command->second.reference, command->second.predicted);
+      host_.process(k, image, acc.pairs, matched, predicted, acc.texture ? &*acc.texture : nullptr);
+  row.host_wall_us = hr.host_wall_us;
   if (viz_)
     for (std::size_t i = 0; i < acc.pairs.size(); ++i)
       fates.push_back(hr.kept[i] ? PairFate::Kept : hr.outside[i] ? PairFate::OutsideWindow : PairFate::Rejected);
@@ -198,6 +209,8 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
   row.frame_us = timing.frame_us;
   row.pci_bytes_down = timing.pci_bytes_down;
   row.pci_bytes_up = timing.pci_bytes_up;
+  row.texture_cycles = timing.texture_cycles;
+  row.host_cpu_us = last_host_cpu_us_;
   row.source = notes.source;
   sources_.push_back(notes.source);
   if (acc.dropped) {
@@ -221,6 +234,8 @@ void RunSession::record_frame(int k, const cv::Mat& image, const AcceleratorOutp
     ++totals_.corner_frames;
   }
   totals_.match_us += timing.match_us;
+  totals_.texture_us += timing.texture_us;
+  totals_.texture_cycles += timing.texture_cycles;
   totals_.pci_us += timing.pci_us;
   totals_.frame_us_sum += timing.frame_us;
   totals_.frame_us_max = std::max(totals_.frame_us_max, timing.frame_us);
@@ -409,8 +424,13 @@ void RunSession::finish(const std::string& model, double wall_s, bool interrupte
           {"estimate_us", t.host_cpu.estimate_us / matched},
           {"mosaic_us", t.host_cpu.mosaic_us / matched},
           {"us_per_frame", t.host_cpu.total_us() / matched}}}}}};
+  if (texture_on_board(cfg_))
+    st["texture"] = {{"where", "board"},
+                     {"cycles_per_frame", static_cast<double>(t.texture_cycles) / matched},
+                     {"us_per_frame", t.texture_us / matched}};
   if (stages.is_object()) st.merge_patch(stages);  // (a null patch would replace everything)
   r["stages"] = st;
+  r["partition"] = {{"texture", cfg_.get_string("partition.texture")}};
   r["sim"] = {{"model", model},
               {"frames", t.frames},
               {"simulated_us", t.frames * period_us_},

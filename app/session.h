@@ -23,6 +23,7 @@
 #include "host_model/host_software.h"
 #include "reference_model/accelerator.h"
 #include "reference_model/loop_schedule.h"
+#include "reference_model/texture_unit.h"
 #include "reference_model/prediction.h"
 #include "reference_model/timing.h"
 
@@ -39,12 +40,16 @@ struct FrameTimingRow {
   double ref_ready_us = -1;    // the command for this frame complete on the board
   double at_host_us = -1;      // the frame's results (or its drop) told to the host
   long long pci_bytes_down = 0, pci_bytes_up = 0;
+  long long texture_cycles = 0;  // the texture unit's compute clocks (partition.texture = board)
+  double texture_us = 0;         // its time, fetches included
 };
 
 // What the accelerator sent for one frame.
 struct AcceleratorOutput {
   int corners = 0;
   std::vector<host::AcceleratorPair> pairs;  // kept pairs, point order
+  // partition.texture = board: the texture unit's decision on every pair.
+  std::optional<host::BoardTextureDecision> texture;
   bool dropped = false;                      // no results: status dropped
   std::string drop_reason;                   // why (the board's words, no comma): "video timing (…)"
 };
@@ -113,6 +118,8 @@ class RunSession {
 
   const Config& config() const { return cfg_; }
   const AcceleratorParams& accelerator() const { return acc_; }
+  // The board's texture unit (partition.texture = board).
+  const TextureUnitParams& texture_unit() const { return texture_unit_; }
   double period_us() const { return period_us_; }
 
  private:
@@ -135,6 +142,8 @@ class RunSession {
     int frames = 0, frames_budget_met = 0, corner_frames = 0;
     long long corners = 0, pairs = 0, kept = 0, outside_window = 0;
     double corner_us = 0, match_us = 0, pci_us = 0, frame_us_sum = 0, frame_us_max = 0, host_wall_us = 0;
+    double texture_us = 0;
+    long long texture_cycles = 0;
     host::HostCpuTime host_cpu;  // modelled, summed over the frames the host processed
     long long match_points = 0;
     int matched_frames = 0;
@@ -155,6 +164,7 @@ class RunSession {
   const Config& cfg_;
   RunOutputs out_;
   AcceleratorParams acc_;
+  TextureUnitParams texture_unit_;
   host::HostSoftware host_;
   double period_us_;
   bool predict_;

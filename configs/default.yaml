@@ -59,6 +59,9 @@ trace:                  # with --vcd: which frames and blocks are recorded
   frames: 1
   scopes: "*"
 
+partition:              # which tasks of the loop run on the board (docs/partitioning.md)
+  texture: host         # host | board: texture rejection on the board's texture unit
+
 host:
   window_margin: 2      # px; pairs predicted outside the reference's window area are dropped
   outlier:              # Laws texture rejection (4.4, table 4.3)

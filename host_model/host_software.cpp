@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <stdexcept>
 
 namespace uwme::host {
 
@@ -15,59 +16,77 @@ HostFrameResult HostSoftware::process(int frame, const cv::Mat& current, const s
   return process(frame, current, pairs, controller_.reference(), controller_.prediction());
 }
 
+void HostSoftware::window_check(HostFrameResult& r, const std::vector<AcceleratorPair>& pairs,
+                                const Homography& predicted) const {
+  // Is the predicted position far enough inside the reference?
+  if (params_.window_margin_px < 0 || r.reference.image.empty()) return;
+  const double lo = params_.corr_half + params_.window_margin_px;
+  const double hi_x = r.reference.image.cols - 1 - lo, hi_y = r.reference.image.rows - 1 - lo;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const Eigen::Vector3d q = predicted * Eigen::Vector3d(pairs[i].cx, pairs[i].cy, 1.0);
+    const double x = q.x() / q.z(), y = q.y() / q.z();
+    if (!(x >= lo && x <= hi_x && y >= lo && y <= hi_y)) {  // (NaN: outside)
+      r.kept[i] = false;
+      r.outside[i] = true;
+      ++r.outside_count;
+    }
+  }
+}
+
+void HostSoftware::reject_by_texture(HostFrameResult& r, int frame, const cv::Mat& current,
+                                     const std::vector<AcceleratorPair>& pairs) {
+  // Texture outlier rejection (raw current image, reference as sent) of the rest: the
+  // threshold is taken over the pairs that can be right.
+  if (!params_.outlier_rejection || pairs.empty()) return;
+  std::vector<TexturePair> tp;
+  std::vector<std::size_t> index;
+  tp.reserve(pairs.size());
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    if (!r.kept[i]) continue;
+    tp.push_back({{pairs[i].cx, pairs[i].cy}, {pairs[i].rx, pairs[i].ry}});
+    index.push_back(i);
+  }
+  const ReferenceImage& ref = r.reference;
+  if (reference_energy_.frame != ref.frame || reference_energy_.source != ref.source ||
+      reference_energy_.data != ref.image.data) {
+    const bool from_current = ref.source == "frame" && current_energy_.frame == ref.frame;
+    reference_energy_ = {ref.frame, ref.source, ref.image.data,
+                         from_current ? current_energy_.maps : texture_energies(ref.image, params_.texture)};
+  }
+  current_energy_ = {frame, texture_energies(current, params_.texture)};
+  TextureDecision d = texture_reject(current_energy_.maps, reference_energy_.maps, tp, params_.texture);
+  for (std::size_t j = 0; j < index.size(); ++j) {
+    r.similarity[index[j]] = d.similarity[j];
+    r.kept[index[j]] = d.kept[j];
+  }
+  r.threshold = d.threshold;
+}
+
 HostFrameResult HostSoftware::process(int frame, const cv::Mat& current, const std::vector<AcceleratorPair>& pairs,
-                                      const ReferenceImage& matched, const Homography& predicted) {
+                                      const ReferenceImage& matched, const Homography& predicted,
+                                      const BoardTextureDecision* board) {
   const auto t0 = std::chrono::steady_clock::now();
   HostFrameResult r;
   // A frame sent without a reference image (a lagging decision from a dropped first
   // frame) is taken as matched against the current one: it has no pairs.
   r.reference = matched.image.empty() ? controller_.reference() : matched;
   const std::size_t n = pairs.size();
-
-  // Window check: is the predicted position far enough inside the reference?
   r.kept.assign(n, true);
   r.outside.assign(n, false);
   r.similarity.assign(n, std::numeric_limits<double>::quiet_NaN());
   r.threshold = std::numeric_limits<double>::quiet_NaN();
-  if (params_.window_margin_px >= 0 && !r.reference.image.empty()) {
-    const double lo = params_.corr_half + params_.window_margin_px;
-    const double hi_x = r.reference.image.cols - 1 - lo, hi_y = r.reference.image.rows - 1 - lo;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Vector3d q = predicted * Eigen::Vector3d(pairs[i].cx, pairs[i].cy, 1.0);
-      const double x = q.x() / q.z(), y = q.y() / q.z();
-      if (!(x >= lo && x <= hi_x && y >= lo && y <= hi_y)) {  // (NaN: outside)
-        r.kept[i] = false;
-        r.outside[i] = true;
-        ++r.outside_count;
-      }
-    }
-  }
-
-  // Texture outlier rejection (raw current image, reference as sent) of the rest: the
-  // threshold is taken over the pairs that can be right.
-  if (params_.outlier_rejection && n > 0) {
-    std::vector<TexturePair> tp;
-    std::vector<std::size_t> index;
-    tp.reserve(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!r.kept[i]) continue;
-      tp.push_back({{pairs[i].cx, pairs[i].cy}, {pairs[i].rx, pairs[i].ry}});
-      index.push_back(i);
-    }
-    const ReferenceImage& ref = r.reference;
-    if (reference_energy_.frame != ref.frame || reference_energy_.source != ref.source ||
-        reference_energy_.data != ref.image.data) {
-      const bool from_current = ref.source == "frame" && current_energy_.frame == ref.frame;
-      reference_energy_ = {ref.frame, ref.source, ref.image.data,
-                           from_current ? current_energy_.maps : texture_energies(ref.image, params_.texture)};
-    }
-    current_energy_ = {frame, texture_energies(current, params_.texture)};
-    TextureDecision d = texture_reject(current_energy_.maps, reference_energy_.maps, tp, params_.texture);
-    for (std::size_t j = 0; j < index.size(); ++j) {
-      r.similarity[index[j]] = d.similarity[j];
-      r.kept[index[j]] = d.kept[j];
-    }
-    r.threshold = d.threshold;
+  if (board != nullptr) {
+    // The board's texture unit has checked the windows and rejected by texture already.
+    if (board->kept.size() != n || board->outside.size() != n || board->similarity.size() != n)
+      throw std::invalid_argument("HostSoftware::process: the board's texture decision has another pair count");
+    r.similarity = board->similarity;
+    r.kept = board->kept;
+    r.outside = board->outside;
+    r.outside_count = static_cast<int>(std::count(r.outside.begin(), r.outside.end(), true));
+    r.threshold = board->threshold;
+  } else {
+    window_check(r, pairs, predicted);
+    reject_by_texture(r, frame, current, pairs);
   }
 
   std::vector<PointPair> kept_pairs;

@@ -49,6 +49,14 @@ struct AcceleratorPair {
   int score_fixed = 0;
 };
 
+// What the board's texture unit decided for a frame (partition.texture = board,
+// reference_model/texture_unit.h), per pair in the order the accelerator sent them.
+struct BoardTextureDecision {
+  std::vector<double> similarity;  // the unit's C as a fraction (2^-16 units); NaN when outside
+  std::vector<bool> kept, outside;
+  double threshold = 0;            // −infinity when no pair was in the set
+};
+
 struct HostFrameResult {
   ReferenceImage reference;          // what this frame was matched against
   std::vector<double> similarity;    // texture similarity per pair (NaN when rejection is off)
@@ -74,14 +82,20 @@ class HostSoftware {
   // `predicted` (the window check's); the first form takes reference() and prediction(),
   // which are those when the host's decision does not lag.
   HostFrameResult process(int frame, const cv::Mat& current, const std::vector<AcceleratorPair>& pairs);
+  // `board`: the texture unit's decision, which replaces the host's window check and
+  // texture rejection (the rest is the same code).
   HostFrameResult process(int frame, const cv::Mat& current, const std::vector<AcceleratorPair>& pairs,
-                          const ReferenceImage& matched, const Homography& predicted);
+                          const ReferenceImage& matched, const Homography& predicted,
+                          const BoardTextureDecision* board = nullptr);
   const MosaicController& controller() const { return controller_; }
   const HostParams& params() const { return params_; }
 
  private:
   // Keeps the texture-kept pairs that agree with the estimate (see the .cpp); inliers
   // is the start's verdict (all true after a DLT start).
+  void window_check(HostFrameResult& r, const std::vector<AcceleratorPair>& pairs, const Homography& predicted) const;
+  void reject_by_texture(HostFrameResult& r, int frame, const cv::Mat& current,
+                         const std::vector<AcceleratorPair>& pairs);
   void select_consistent(HostFrameResult& r, const std::vector<PointPair>& candidates,
                          const std::vector<std::size_t>& candidate_index, std::vector<bool> inliers) const;
 

@@ -114,7 +114,8 @@ const LoopFrame& LoopSchedule::dropped(int k) {
 }
 
 const LoopFrame& LoopSchedule::processed(int k, std::int64_t fetch_cycles, std::int64_t array_cycles,
-                                         std::int64_t match_cycles, int corners, int pairs) {
+                                         std::int64_t match_cycles, int corners, int pairs,
+                                         std::int64_t texture_cycles) {
   LoopFrame& f = frames_.at(k);
   if (f.dropped) throw std::logic_error("LoopSchedule::processed: frame " + std::to_string(k) + " was dropped");
   sequencer_start(f);
@@ -131,12 +132,16 @@ const LoopFrame& LoopSchedule::processed(int k, std::int64_t fetch_cycles, std::
       t += step * (corners - 1);
     }
     f.last_result = t + times(p_.compute, static_cast<double>(match_cycles - array_cycles));
-    sequencer_free_ = f.last_result;
     asked = f.last_result;
+    if (texture_cycles > 0) {  // the texture unit, on the memory clock, before the pairs go up
+      f.texture_end = f.last_result + p_.memory * texture_cycles;
+      asked = f.texture_end;
+    }
+    sequencer_free_ = asked;
   } else {
     list = f.release;
   }
-  const std::int64_t list_bytes = pair_list_bytes(static_cast<std::uint32_t>(pairs));
+  const std::int64_t list_bytes = pair_list_bytes(static_cast<std::uint32_t>(pairs), p_.texture_on_board);
   const std::int64_t image = std::int64_t{p_.width} * p_.height;
   const std::int64_t pairs_clocks = block(list_bytes);
   const std::int64_t image_clocks = block(image) + image_up_wait_clocks(p_.pci_bytes_per_clock);

@@ -51,6 +51,7 @@ struct LoopParams {
   // has frame k's results (and has finished frame k−1), before its work on frame k
   // (command_before_host_work).
   int decision_lag = 0;
+  bool texture_on_board = false;  // partition.texture = board: pair records of 16 bytes
 };
 
 // Does the command for frame k+1 go down before the host's work on frame k? With a
@@ -69,6 +70,7 @@ struct LoopFrame {
   Ps ref_down_start = -1, ref_down_end = -1;  // the command's DMA (prediction, image)
   Ps ref_ready = -1;                          // the board has the command for this frame
   Ps release = -1, first_start = -1, last_result = -1;
+  Ps texture_end = -1;  // the texture unit's decisions (partition.texture = board)
   Ps pairs_up_start = -1, pairs_up_end = -1, image_up_start = -1, image_up_end = -1;
   Ps at_host = -1;  // the status register tells the host (its results are in host RAM)
   Ps host_start = -1, host_end = -1;
@@ -88,8 +90,9 @@ class LoopSchedule {
   // `array_cycles` (first start to last start), `match_cycles` (first start to last
   // result), `corners` streamed into the address generator, `pairs` sent up.
   // match_cycles 0: not matched (no reference, no corners), only its results go up.
+  // texture_cycles: memory clocks of the texture unit after the last result (0: none).
   const LoopFrame& processed(int k, std::int64_t fetch_cycles, std::int64_t array_cycles,
-                             std::int64_t match_cycles, int corners, int pairs);
+                             std::int64_t match_cycles, int corners, int pairs, std::int64_t texture_cycles = 0);
   // Frame k is dropped (admit said so): its memory and bank are freed, no results go up.
   const LoopFrame& dropped(int k);
   // The host has had frame k's results for `host_us` of CPU time; it sends the command

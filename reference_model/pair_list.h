@@ -11,7 +11,15 @@ namespace uwme {
 
 constexpr std::uint32_t kPairCountBytes = 4;    // the list's header word: the count
 constexpr std::uint32_t kPairRecordBytes = 12;  // three 32-bit words per pair
+// With the texture unit on the board (partition.texture = board) a record has a fourth
+// word: the pair's texture similarity and its flags (docs/texture_unit.md).
+constexpr std::uint32_t kPairTextureWordBytes = 4;
+constexpr std::uint32_t pair_record_bytes(bool texture) {
+  return kPairRecordBytes + (texture ? kPairTextureWordBytes : 0);
+}
 // The pair list of `pairs` pairs: the count and the records (what the DMA sends up).
-constexpr std::uint32_t pair_list_bytes(std::uint32_t pairs) { return kPairCountBytes + kPairRecordBytes * pairs; }
+constexpr std::uint32_t pair_list_bytes(std::uint32_t pairs, bool texture = false) {
+  return kPairCountBytes + pair_record_bytes(texture) * pairs;
+}
 
 }  // namespace uwme

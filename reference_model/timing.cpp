@@ -12,7 +12,6 @@ namespace uwme::timing {
 std::int64_t ppe_latency_cycles(int corr_window) { return widths::sqrt_bits(corr_window) + kPpeExtraStages; }
 
 namespace {
-constexpr std::int64_t kPairBytes = kPairRecordBytes;   // one pair's record (pair_list.h)
 constexpr std::int64_t kHeaderBytes = kPairCountBytes;  // the pair count
 }  // namespace
 
@@ -59,7 +58,7 @@ std::int64_t image_up_wait_clocks(double bytes_per_clock) {
 std::int64_t pci_bytes(const FrameTimingInputs& in) {
   const std::int64_t image = std::int64_t{in.width} * in.height;
   const std::int64_t down = in.has_reference ? image + kPredictionBytes : 0;
-  const std::int64_t up = image + kHeaderBytes + kPairBytes * in.pairs_sent;
+  const std::int64_t up = image + kHeaderBytes + std::int64_t{pair_record_bytes(in.texture_on_board)} * in.pairs_sent;
   return down + up;
 }
 
@@ -76,7 +75,7 @@ FrameTiming frame_timing(const FrameTimingInputs& in) {
   }
   t.match_us = static_cast<double>(t.match_cycles) / in.match_clock_mhz;
   const std::int64_t image = std::int64_t{in.width} * in.height;
-  double clocks = pci_block_clocks(kHeaderBytes + kPairBytes * in.pairs_sent, in.pci_bytes_per_clock, in.pci_burst_bytes) +
+  double clocks = pci_block_clocks(kHeaderBytes + std::int64_t{pair_record_bytes(in.texture_on_board)} * in.pairs_sent, in.pci_bytes_per_clock, in.pci_burst_bytes) +
                   pci_block_clocks(image, in.pci_bytes_per_clock, in.pci_burst_bytes) +
                   static_cast<double>(image_up_wait_clocks(in.pci_bytes_per_clock));
   if (in.has_reference)

@@ -140,6 +140,7 @@ struct FrameTimingInputs {
   std::vector<std::int64_t> load_words;  // with arrays > 1: window words of each searched point
   bool has_reference = true;
   int pairs_sent = 0;
+  bool texture_on_board = false;     // partition.texture = board: 16-byte pair records
 };
 
 struct FrameTiming {

@@ -4,6 +4,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -75,7 +76,12 @@ std::vector<std::string> csv_without_columns(const std::filesystem::path& p, con
 }
 
 const std::vector<std::string>& timed_frame_columns() {
-  static const std::vector<std::string> columns = {"frame_us", "latency_us", "slack_us"};
+  static const std::vector<std::string> columns = {"frame_us", "latency_us", "slack_us", "host_wall_us"};
+  return columns;
+}
+
+const std::vector<std::string>& wall_clock_frame_columns() {
+  static const std::vector<std::string> columns = {"host_wall_us"};
   return columns;
 }
 
@@ -87,6 +93,8 @@ void expect_frames_equal_but_timing(const std::filesystem::path& a, const std::f
   const auto ca = read_csv_cells(a), cb = read_csv_cells(b);
   ASSERT_EQ(ca.size(), cb.size());
   for (const std::string& name : timed_frame_columns()) {
+    const auto& wall = wall_clock_frame_columns();
+    if (std::find(wall.begin(), wall.end(), name) != wall.end()) continue;
     const int c = csv_column(ca[0], name);
     ASSERT_GE(c, 0) << name;
     for (std::size_t k = 1; k < ca.size(); ++k) {

@@ -38,9 +38,11 @@ std::vector<std::string> csv_without_column(const std::filesystem::path& p, cons
 // The same without several columns (empty if one is missing).
 std::vector<std::string> csv_without_columns(const std::filesystem::path& p, const std::vector<std::string>& columns);
 
-// frames.csv's columns of elapsed time: the views agree on them within the first window
-// fetch's spread (docs/timing.md), not to the bit: frame_us, latency_us, slack_us.
+// frames.csv's columns of elapsed time: the views agree on frame_us, latency_us and
+// slack_us within the first window fetch's spread (docs/timing.md), not to the bit; the
+// host's measured time (host_wall_us, wall_clock_frame_columns) is the machine's.
 const std::vector<std::string>& timed_frame_columns();
+const std::vector<std::string>& wall_clock_frame_columns();
 // frames.csv of two runs without timed_frame_columns() are equal, and each timed cell of
 // a row is within `tolerance_us` of the other run's (both empty or both numbers).
 void expect_frames_equal_but_timing(const std::filesystem::path& a, const std::filesystem::path& b,

@@ -366,18 +366,19 @@ TEST(CliResults, TheContractIsWhatTheProgramWrites) {
   // in its table: both must be what runs of every model write.
   const fs::path dir = dir_for("contract");
   struct Run {
-    std::string model, args;
+    std::string model, args, name;
   };
-  std::vector<Run> runs = {{"reference", "--set quality.sift=true"}};
+  std::vector<Run> runs = {{"reference", "--set quality.sift=true", "reference"},
+                           {"reference", "--set partition.texture=board", "texture_board"}};
 #ifdef UWME_TEST_WITH_SYSTEMC
-  runs.push_back({"tlm", ""});
+  runs.push_back({"tlm", "", "tlm"});
   runs.push_back({"rtl", "--vcd " + q(dir / "rtl" / "w.vcd") +
                              " --set trace.scopes=tb.accelerator.matcher --set testbench.fault=short_line "
-                             "--set testbench.fault_frame=1"});
+                             "--set testbench.fault_frame=1", "rtl"});
 #endif
   const std::string doc = uwme::test::read_text(fs::path(UWME_SOURCE_DIR) / "docs" / "outputs.md");
   for (const Run& r : runs) {
-    const fs::path out = dir / r.model;
+    const fs::path out = dir / r.name;
     const CliResult c = run(r.model, kDefault, out, "--quiet --frames 3 " + r.args);
     ASSERT_EQ(c.status, 0) << r.model << ": " << c.err;
     for (const char* csv : {"frames.csv", "pairs.csv", "quality.csv", "schedule.csv"}) {
