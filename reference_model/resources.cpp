@@ -132,6 +132,157 @@ std::vector<Multiplier> ppe_multipliers(int n) {
 
 std::int64_t round_le(double v) { return static_cast<std::int64_t>(std::llround(v)); }
 
+// ---- Texture unit (on the board; reference_model/texture_unit.h) --------------------
+// docs/resources.md "Texture unit (on the board)": every term and its factor. The unit
+// streams one F position per memory clock over the (2G+1)² grid of a patch (the
+// closed-form clocks of texture_unit.h), so its datapath is one of each operator.
+constexpr int kTextureSimilarityBits = kTextureSimilarityFractionBits + 2;  // C ∈ [−2^16, 2^16]: 18 bits
+constexpr int kTextureResultFlags = 3;        // outside, zero_variance, kept
+constexpr int kTextureEpsilonBits = kTextureEpsilonFractionBits + 1;  // ε_q ∈ [0, 2^16]
+// Li's root, pipelined (the PPE's, fig. 6.9): B stages, stage j a (j+2)-bit
+// adder/subtracter, j−1 root bits and 2(B−j) radicand bits carried on.
+double pipelined_root_bits(int b) {
+  double bits = 0;
+  for (int j = 1; j <= b; ++j) bits += (j + 2) + (b - j) + 2 * (j - 1);
+  return bits;
+}
+// Li's root iterated, one root bit per clock (texture_unit.h: both roots in root_bits
+// clocks): one (B+2)-bit adder/subtracter, the (B+2)-bit remainder, the B-bit root, the
+// 2B-bit radicand shifted two bits per clock, the iteration counter.
+double iterative_root_bits(int b) { return (b + 2) + (b + 2) + b + 2 * b + bits_for(static_cast<std::uint64_t>(b)); }
+// A constant multiplier by c in shift-and-add: popcount(c) − 1 adders of `bits`.
+double constant_multiplier_bits(std::uint64_t c, int bits) {
+  return static_cast<double>(std::max(0, __builtin_popcountll(c) - 1)) * bits;
+}
+// One separable w×w running sum over the (2G+1)-wide F grid: each column's sum updated
+// by the new term and the one w rows back (an adder and a subtracter of column_bits),
+// the window sum by the new column sum and the one w columns back (an adder and a
+// subtracter of window_bits), the last w column sums in registers, the window sum's
+// register. Memory: the terms of the last w rows and the line of column sums.
+struct RunningSum {
+  int term_bits, column_bits, window_bits;
+};
+double running_sum_bits(const RunningSum& r, int w) {
+  return 2.0 * r.column_bits + static_cast<double>(w) * r.column_bits + 3.0 * r.window_bits;
+}
+std::int64_t running_sum_memory(const RunningSum& r, int w, int side) {
+  return static_cast<std::int64_t>(w) * side * r.term_bits + static_cast<std::int64_t>(side) * r.column_bits;
+}
+
+TextureUnitGeometry texture_geometry_on_board(const TextureUnitParams& p) {
+  const TextureUnitGeometry g = texture_unit_geometry(p);  // throws on parameters it refuses
+  if (!g.fits_64_bits)
+    throw std::invalid_argument("texture unit: variance of " + std::to_string(g.variance_bits) +
+                                " bits exceeds the 64-bit datapath (cannot go on the board)");
+  return g;
+}
+
+// The terms before the LE factors, and the multipliers.
+TextureUnitTerms texture_terms(const ResourceInputs& in, const TextureUnitGeometry& g,
+                               std::vector<Multiplier>& multipliers) {
+  const TextureUnitParams& p = in.texture;
+  const int w = p.energy_window;
+  const int side = 2 * g.f_half + 1;  // the F grid, 2G+1
+  const int patch_side = 2 * g.patch_half + 1;
+  const int per_axis = static_cast<int>(g.offsets.size());
+  const int b_n = bits_for(static_cast<std::uint64_t>(in.n_points));
+  const int b_w = bits_for(static_cast<std::uint64_t>(in.width)), b_h = bits_for(static_cast<std::uint64_t>(in.height));
+  const std::uint64_t f_max = g.f_max, w_u = static_cast<std::uint64_t>(w);
+  TextureUnitTerms t;
+
+  // F (eq. 4.24 by correlation): the pixel window of the mask's non-zero rows (5 pixels
+  // each), and the shift-and-add tree: one term per set bit of every |coefficient|,
+  // T − 1 adders of f_bits.
+  int rows = 0, terms = 0;
+  for (const auto& row : texture_kernel(p.mask)) {
+    bool used = false;
+    for (const int c : row) {
+      terms += __builtin_popcount(static_cast<unsigned>(std::abs(c)));
+      used = used || c != 0;
+    }
+    rows += used ? 1 : 0;
+  }
+  t.window_filter_bits += 5.0 * rows * kPixelBits + static_cast<double>(std::max(0, terms - 1)) * g.f_bits;
+
+  std::vector<RunningSum> sums;
+  if (p.statistic == TextureStatistic::StdDev) {
+    // ΣF (signed) and ΣF² over the window, then w²·ΣF² − (ΣF)² and its root (pipelined:
+    // an energy every s clocks); F² and (ΣF)² on multipliers of their own.
+    sums.push_back({g.f_bits, bits_for(w_u * f_max) + 1, g.energy_bits + 1});
+    sums.push_back({bits_for(f_max * f_max), bits_for(w_u * f_max * f_max), bits_for(w_u * w_u * f_max * f_max)});
+    const int radicand = bits_for(w_u * w_u * w_u * w_u * f_max * f_max);
+    t.arithmetic_bits += constant_multiplier_bits(w_u * w_u, radicand) + radicand + pipelined_root_bits((radicand + 1) / 2);
+    multipliers.push_back({g.f_bits, g.f_bits});
+    multipliers.push_back({g.energy_bits + 1, g.energy_bits + 1});
+  } else {
+    // |F|, max(F, 0) or max(−F, 0): a conditional negation or a clear, f_bits.
+    t.window_filter_bits += g.f_bits;
+    sums.push_back({g.f_bits - 1, bits_for(w_u * f_max), g.energy_bits});
+  }
+  for (const RunningSum& r : sums) {
+    t.window_filter_bits += running_sum_bits(r, w);
+    t.line_storage += running_sum_memory(r, w, side);
+  }
+
+  // Correlation (eq. 4.23 in the PPE's form), with the closed-form clocks of
+  // texture_unit.h (nothing between the reference patch's last sample and the roots):
+  // a's register, the five accumulators Σa, Σb, Σa², Σb², Σab, and the products of sums
+  // accumulated sample by sample — (Σa)² and (Σb)² as (Σ + x)² = Σ² + 2xΣ + x² (a 2Σ-bit
+  // pre-adder and accumulator each), Σa·Σb as Σ_i Σa·b_i (Σa is complete before the
+  // reference patch): 2Σ bits each.
+  const int sum = g.sum_bits;
+  t.accumulator_bits = g.energy_bits + 2.0 * sum + 3.0 * g.square_sum_bits + 2.0 * (2.0 * 2 * sum) + 2.0 * sum;
+  // Four multipliers, one product per clock each: x² (a² in the current patch, b² in the
+  // reference one), a·b, x·Σx (a·Σa, b·Σb: the squares' 2xΣ), Σa·b.
+  t.multiplier_bits = std::max(g.energy_bits, sum);
+  multipliers.insert(multipliers.begin(), {{g.energy_bits, g.energy_bits},
+                                           {g.energy_bits, g.energy_bits},
+                                           {sum, g.energy_bits},
+                                           {sum, g.energy_bits}});
+  t.multipliers = static_cast<int>(multipliers.size());
+
+  // Similarity: n·Σab, n·Σa², n·Σb² by the constant n; num, Da, Db; two roots, one bit
+  // per clock in parallel; the divisor √Da·√Db accumulated as √Db's bits appear (a 2B-bit
+  // adder and register: no multiplier); the divider (|num|, a (2B+1)-bit subtracter and
+  // remainder, quotient and saturation of kTextureDivideCycles bits, its counter).
+  const int v = g.variance_bits, b = g.root_bits;
+  t.arithmetic_bits += 3.0 * constant_multiplier_bits(static_cast<std::uint64_t>(g.samples), v);
+  t.arithmetic_bits += 3.0 * v + 1;
+  t.arithmetic_bits += 2.0 * iterative_root_bits(b);
+  t.arithmetic_bits += 2.0 * (2 * b);
+  t.arithmetic_bits += v + 2.0 * (2 * b + 1) + 2.0 * kTextureDivideCycles + bits_for(kTextureDivideCycles);
+  // Threshold (fig. 4.10): the rank pass (C_i's register, one comparator, i/j/rank
+  // counters), the two rank-equality comparators and s(lo), s(hi); ΣC and the mean's
+  // divider (subtracter and remainder of b_N + 1, the shifted sum/quotient, its counter);
+  // s(hi) − s(lo), q, mean + q; the threshold, the decision comparator, ε_q; the two
+  // products ε_q·(n−1) and frac·(s(hi) − s(lo)) by shift-and-add (an adder and a register
+  // each, one counter), within the rank pass and the mean's 32 clocks.
+  const int c = kTextureSimilarityBits;
+  t.arithmetic_bits += 2.0 * c + 5.0 * b_n + 2.0 * c + (c + b_n) + 2.0 * (b_n + 1) + (c + b_n) +
+                       bits_for(kTextureMeanCycles) + 3.0 * (c + 1) + 2.0 * c + kTextureEpsilonBits +
+                       2.0 * (kTextureEpsilonBits + b_n) + 2.0 * (kTextureEpsilonFractionBits + c + 1) +
+                       bits_for(kTextureEpsilonBits);
+
+  // Control: patch counters, the pixel's image coordinates and their reflection, the
+  // frame memory's word address; the F raster, the sample grid (step s, or h in the
+  // nine-points mode), the pair counter and the pair list's address, the vector's
+  // address; the window check (the predicted position, two comparators per axis).
+  const int step = p.subsample > 0 ? p.subsample : std::max(1, g.h);
+  const std::uint64_t frame_words = static_cast<std::uint64_t>((in.width + 3) / 4) * static_cast<std::uint64_t>(in.height);
+  t.control_bits = 2.0 * bits_for(static_cast<std::uint64_t>(patch_side)) + 2.0 * (b_w + 1) + 2.0 * (b_h + 1) +
+                   bits_for(frame_words) + 2.0 * bits_for(static_cast<std::uint64_t>(side)) +
+                   2.0 * bits_for(static_cast<std::uint64_t>(per_axis)) + bits_for(static_cast<std::uint64_t>(step)) +
+                   2.0 * b_n + bits_for(static_cast<std::uint64_t>(g.samples)) + 3.0 * (b_w + 1) + 3.0 * (b_h + 1);
+
+  // Memory: the two patches, the current vector, a similarity and the flags per pair.
+  t.patch_buffers = 2ll * patch_side * patch_side * kPixelBits;
+  t.energy_vector = static_cast<std::int64_t>(g.samples) * g.energy_bits;
+  t.similarities = static_cast<std::int64_t>(in.n_points) * kTextureSimilarityBits;
+  t.result_flags = static_cast<std::int64_t>(in.n_points) * kTextureResultFlags;
+  return t;
+}
+
+
 void add(BlockResources& to, const BlockResources& b) {
   to.le += b.le;
   to.dsp += b.dsp;
@@ -157,6 +308,12 @@ ResourceEstimate estimate_resources(const ResourceInputs& in) {
     throw std::invalid_argument("estimate_resources: inputs outside the modelled design (n " + std::to_string(n) +
                                 ", search " + std::to_string(in.search_window) + ")");
   ResourceEstimate r;
+  TextureUnitGeometry texture_geometry;
+  std::vector<Multiplier> texture_multipliers;
+  if (in.texture_on_board) {
+    texture_geometry = texture_geometry_on_board(in.texture);
+    r.texture_terms = texture_terms(in, texture_geometry, texture_multipliers);
+  }
   r.pes_per_array = in.array == ArrayKind::AB1 ? n : candidates;
 
   // LEs before the DSP budget.
@@ -186,13 +343,26 @@ ResourceEstimate estimate_resources(const ResourceInputs& in) {
   const Multiplier pixel_product{kPixelBits, kPixelBits};  // Ic², Ic·Ir, Ir² (8×8 unsigned)
   for (int k = 0; k < in.arrays; ++k)
     for (int j = 0; j < r.pes_per_array; ++j) place({pixel_product, pixel_product, pixel_product}, r.pe_array.dsp, pe_le);
+  // The texture unit last (added to the thesis' fit), one multiplier at a time.
+  if (in.texture_on_board) {
+    const TextureUnitTerms& t = r.texture_terms;
+    double texture_le = corner_scale * t.window_filter_bits + t.accumulator_bits + kPpeLePerBit * t.arithmetic_bits +
+                        t.control_bits;
+    const int before = r.multipliers_in_le;
+    for (const Multiplier& m : texture_multipliers) place({m}, r.texture_unit.dsp, texture_le);
+    r.texture_multipliers_in_le = r.multipliers_in_le - before;
+    r.texture_unit.le = round_le(texture_le);
+    r.texture_unit.memory_bits =
+        t.patch_buffers + t.line_storage + t.energy_vector + t.similarities + t.result_flags;
+  }
 
   r.corner_detector.le = round_le(corner_le);
   r.corner_detector.memory_bits = round_le(corner_memory_bits(in.width));
   r.spe_array.le = spe_le(in.n_points, in.p_bits, in.spe_mode);
   r.pe_array.le = round_le(pe_le);
   r.ppe.le = round_le(ppe_le);
-  for (const BlockResources* b : {&r.corner_detector, &r.spe_array, &r.pe_array, &r.ppe, &r.buffers}) add(r.total, *b);
+  for (const BlockResources* b : {&r.corner_detector, &r.spe_array, &r.pe_array, &r.ppe, &r.buffers, &r.texture_unit})
+    add(r.total, *b);
 
   // Our RTL's stores: WG1/WG2/WG3 (docs/rtl_corner_detector.md) and the matcher's two
   // banks of correlation + search window per array (matcher.h).

@@ -15,6 +15,7 @@
 
 #include "reference_model/array_kind.h"
 #include "reference_model/corner_detector.h"
+#include "reference_model/texture_unit.h"
 
 namespace uwme {
 
@@ -31,12 +32,38 @@ struct ResourceInputs {
   // DSP 9-bit elements the fitter may use; multipliers beyond them go into LEs, the PE
   // array's first (the thesis' 15×15 fit, table 6.15: 42 of 45). 0 = unlimited.
   int dsp_elements_available = 80;
+  // The board's texture unit (thesis 4.4 on the board, the future work of §7.3;
+  // reference_model/texture_unit.h), counted only when it is on the board: its mask,
+  // statistic, m, s and w give the widths (TextureUnitGeometry), W and H its patch
+  // addresses, N (n_points) the pairs whose similarity and flags it keeps. Off by default:
+  // every figure without it is the thesis' design's. docs/resources.md, "Texture unit".
+  bool texture_on_board = false;
+  TextureUnitParams texture{};
 };
 
 struct BlockResources {
   std::int64_t le = 0;
   std::int64_t dsp = 0;  // DSP 9-bit multiplier elements (8 per Stratix DSP block)
   std::int64_t memory_bits = 0;
+};
+
+// The texture unit's terms before the LE factors (docs/resources.md, "Texture unit (on
+// the board)"): structural bits per kind, the shared multipliers, the memory per store.
+struct TextureUnitTerms {
+  // Structural bits (1 per adder/subtracter/comparator bit or register bit), by the
+  // thesis block whose LE-per-bit factor they take:
+  double window_filter_bits = 0;  // pixel window, F adder tree, statistic, running sums (× s_cd, table 6.11)
+  double accumulator_bits = 0;    // Σa Σb Σa² Σb² Σab, (Σa)² (Σb)² Σa·Σb, a's register (× 1, table 6.14's PEs)
+  double arithmetic_bits = 0;     // n·Σ, num/Da/Db, two roots, divisor, divider, threshold (× 0.655, the PPE)
+  double control_bits = 0;        // counters, patch addresses, window check (× 1)
+  int multiplier_bits = 0;        // the widest operand of the correlation's multipliers: max(energy, sum)
+  int multipliers = 0;            // 4: x², a·b, x·Σx, Σa·b (+ 2 for std_dev: F², (ΣF)²)
+  // Memory bits per store.
+  std::int64_t patch_buffers = 0;     // 2 × (2H+1)² × 8
+  std::int64_t line_storage = 0;      // w rows of the statistic term + the column-sum line, over 2G+1
+  std::int64_t energy_vector = 0;     // n × energy_bits (the current point's vector)
+  std::int64_t similarities = 0;      // N × 18 (C in [−2^16, 2^16], Q1.16 and sign)
+  std::int64_t result_flags = 0;      // N × 3 (outside, zero_variance, kept)
 };
 
 struct ResourceEstimate {
@@ -46,8 +73,11 @@ struct ResourceEstimate {
   BlockResources pe_array;         // PEs (+ the AB1 Acc block, + array control) (table 6.14)
   BlockResources ppe;              // PPE + max block (table 6.14)
   BlockResources buffers;          // on-chip window buffers: none in the thesis' datapath
-  BlockResources total;            // table 6.15 "Total"
-  int multipliers_in_le = 0;       // multipliers the DSP budget pushed into LEs
+  BlockResources texture_unit;     // the board's texture unit; zero unless texture_on_board
+  BlockResources total;            // table 6.15 "Total" (+ the texture unit when on the board)
+  int multipliers_in_le = 0;       // multipliers the DSP budget pushed into LEs (all blocks)
+  int texture_multipliers_in_le = 0;  // of them, the texture unit's
+  TextureUnitTerms texture_terms;  // the texture unit's terms (zero unless on the board)
   int pes_per_array = 0;           // n (AB1) or (2p+1)−2α (Yang, AS1)
   // What our RTL stores where it differs (systemc_modules/corner_detector, matcher.h).
   struct {
@@ -65,7 +95,9 @@ struct DeviceCapacity {
 constexpr DeviceCapacity kEp1s25{"EP1S25F672", 25660, 80, 1944576};
 
 // Throws std::invalid_argument for inputs outside the modelled design (e.g. a search
-// window smaller than the correlation window).
+// window smaller than the correlation window; with the texture unit on the board, its
+// parameters refused by texture_unit_geometry or a configuration beyond its 64-bit
+// datapath, !fits_64_bits).
 ResourceEstimate estimate_resources(const ResourceInputs& in);
 
 // DSP 9-bit elements of one Stratix multiplier of `bits`-wide operands (signed widths):
