@@ -23,8 +23,15 @@
 //   - match.arrays: each array has its own PPE, so K arrays have the same critical path
 //     (assumption: the pixel streams broadcast to the arrays are registered at each
 //     array, and no derating for fan-out or a fuller device is applied).
-// The SDRAM controller (memory.clock_mhz) and the PCI interface (pci.clock_mhz) are not
-// checked: the thesis gives no maximum clock for them.
+//   - texture unit (memory.clock_mhz; only when ResourceInputs::texture_on_board): its
+//     longest single-cycle operator from TextureUnitGeometry — the divider's row, a
+//     (2·root_bits + 1)-bit subtracter whose borrow selects the remainder (one quotient
+//     bit per clock), 57 cells at the default — or a wider accumulator/subtracter of
+//     another configuration; scaled with the matcher's constant (the same kind of path,
+//     a divider row with no multiplier in the cycle: the multipliers' outputs are
+//     registered in the DSP blocks).
+// The SDRAM controller itself (memory.clock_mhz) and the PCI interface (pci.clock_mhz)
+// are not checked: the thesis gives no maximum clock for them.
 
 #include "reference_model/resources.h"
 
@@ -43,16 +50,19 @@ struct BlockClockLimit {
 struct ClockLimits {
   BlockClockLimit corner_detector;  // clocked at video.pixel_clock_mhz
   BlockClockLimit matcher;          // PE array(s) and PPE(s), clocked at match.clock_mhz
+  bool texture_on_board = false;    // ResourceInputs::texture_on_board
+  BlockClockLimit texture_unit;     // clocked at memory.clock_mhz; zero unless on the board
 };
 
 // Throws std::invalid_argument for inputs outside the modelled design (the same ones
-// estimate_resources refuses).
+// estimate_resources refuses, the texture unit's among them when it is on the board).
 ClockLimits clock_limits(const ResourceInputs& in);
 
 // The configured clocks of the checked blocks.
 struct ConfiguredClocks {
   double pixel_clock_mhz = 8;   // video.pixel_clock_mhz
   double match_clock_mhz = 15;  // match.clock_mhz
+  double memory_clock_mhz = 133.333333;  // memory.clock_mhz (the texture unit's clock)
 };
 
 struct BlockClosure {
@@ -62,6 +72,8 @@ struct BlockClosure {
 
 struct TimingClosure {
   BlockClosure corner_detector, matcher;
+  bool texture_checked = false;  // the texture unit is on the board (limits.texture_on_board)
+  BlockClosure texture_unit;     // checked only then
   bool met = false;  // every checked block met
 };
 
