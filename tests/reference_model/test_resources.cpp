@@ -9,7 +9,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -273,6 +278,289 @@ TEST(Resources, RejectsWhatIsNotTheDesign) {
   in = thesis_point();
   in.arrays = 0;
   EXPECT_THROW(estimate_resources(in), std::invalid_argument);
+}
+
+
+// ---- The board's texture unit (docs/resources.md "Texture unit (on the board)") -------
+// Every expected value below is worked out by hand from the formulas of that section and
+// the widths of docs/texture_unit.md, not copied from a run.
+
+ResourceInputs with_texture() {
+  ResourceInputs in = thesis_point();
+  in.texture_on_board = true;  // L5S5, abs_mean, m = 25, s = 2, w = 7 (TextureUnitParams{})
+  return in;
+}
+
+// The default's widths by hand: f_max = 64·255 = 16320 < 2^14 → f = 15 (signed);
+// energy_max = 49·16320 = 799680, 2^19 < it < 2^20 → e = 20; n = 13² = 169;
+// Σ: 169·799680 = 135145920, 2^27 < it < 2^28 → 28; Q: 169·799680² = 108073489305600,
+// 2^46 < it < 2^47 → 47; V: 169²·799680² = 18264419692646400, 2^54 < it < 2^55 → 55;
+// B = ⌈55/2⌉ = 28.
+constexpr int kF = 15, kE = 20, kSum = 28, kQ = 47, kV = 55, kB = 28, kN = 169;
+
+TEST(ResourcesTextureUnit, OffByDefaultTheOldFiguresExactly) {
+  // docs/resources.md's tables, typed in: without the unit nothing moves.
+  struct Row { ResourceInputs in; std::int64_t le, dsp, mem; int in_le; };
+  std::vector<Row> rows;
+  rows.push_back({thesis_point(), 13156, 78, 9352, 3});
+  ResourceInputs free = thesis_point();
+  free.dsp_elements_available = 0;
+  rows.push_back({free, 12734, 81, 9352, 0});
+  ResourceInputs ab1 = thesis_point();
+  ab1.array = ArrayKind::AB1;
+  rows.push_back({ab1, 14341, 78, 9352, 3});
+  ResourceInputs n200 = thesis_point();
+  n200.n_points = 200;
+  rows.push_back({n200, 20056, 78, 9352, 3});
+  ResourceInputs two = thesis_point();
+  two.arrays = 2;
+  rows.push_back({two, 25358, 80, 9352, 60});
+  rows.push_back({with_windows(7), 11324, 57, 9352, 0});
+  for (Row& row : rows) {
+    EXPECT_FALSE(row.in.texture_on_board);  // the default
+    row.in.texture.statistic = uwme::TextureStatistic::StdDev;  // its parameters do not matter when off
+    row.in.texture.neighbourhood = 101;
+    row.in.texture.subsample = 1;  // would not even fit the 64-bit datapath
+    const ResourceEstimate r = estimate_resources(row.in);
+    EXPECT_EQ(r.total.le, row.le);
+    EXPECT_EQ(r.total.dsp, row.dsp);
+    EXPECT_EQ(r.total.memory_bits, row.mem);
+    EXPECT_EQ(r.multipliers_in_le, row.in_le);
+    EXPECT_EQ(r.texture_unit.le, 0);
+    EXPECT_EQ(r.texture_unit.dsp, 0);
+    EXPECT_EQ(r.texture_unit.memory_bits, 0);
+    EXPECT_EQ(r.texture_multipliers_in_le, 0);
+    EXPECT_EQ(r.texture_terms.multipliers, 0);
+  }
+}
+
+TEST(ResourcesTextureUnit, DefaultTermsByHand) {
+  const ResourceEstimate r = estimate_resources(with_texture());
+  const uwme::TextureUnitTerms& t = r.texture_terms;
+  // Window filter: 5 rows × 5 pixels × 8; L5S5's |c| popcounts: rows ±1 0 2 0 ±1 (3
+  // terms), 4 0 8 0 4 (3), 6 0 12 0 6 (2+1+2), twice each outer pair → T = 18, 17 adders
+  // of 15; |F| 15; running sums: c_s = bits(7·16320 = 114240) = 17.
+  const double filter = 5 * 5 * 8 + 17 * kF + kF + (2 * 17 + 7 * 17 + 3 * kE);
+  EXPECT_DOUBLE_EQ(t.window_filter_bits, filter);
+  EXPECT_DOUBLE_EQ(filter, 683);
+  // Accumulators: e + 2Σ + 3Q + 2·(2·2Σ) + 2Σ.
+  EXPECT_DOUBLE_EQ(t.accumulator_bits, kE + 2 * kSum + 3 * kQ + 2 * (2 * 2 * kSum) + 2 * kSum);
+  // Arithmetic: 169 = 10101001b (popcount 4) → 3 adders of V per constant product, three
+  // of them; num/Da/Db; two roots 5B + 4 + bits(28) = 5; divisor 2·2B; divider
+  // V + 2(2B+1) + 36 + bits(18) = 5; threshold 335 + 11·bits(100) = 7.
+  const double arithmetic = 3 * 3 * kV + (3 * kV + 1) + 2 * (5 * kB + 4 + 5) + 2 * (2 * kB) +
+                            (kV + 2 * (2 * kB + 1) + 36 + 5) + (335 + 11 * 7);
+  EXPECT_DOUBLE_EQ(t.arithmetic_bits, arithmetic);
+  EXPECT_DOUBLE_EQ(arithmetic, 1693);
+  // Control: bits(35) = 6, bits(420) = 9, bits(288) = 9, bits(105·288 = 30240) = 15,
+  // bits(31) = 5, bits(13) = 4, bits(2) = 2, bits(100) = 7, bits(169) = 8.
+  EXPECT_DOUBLE_EQ(t.control_bits, 2 * 6 + 5 * (9 + 1) + 5 * (9 + 1) + 15 + 2 * 5 + 2 * 4 + 2 + 2 * 7 + 8);
+  EXPECT_EQ(t.multipliers, 4);
+  EXPECT_EQ(t.multiplier_bits, kSum);
+  // Memory: 2·35²·8; 7·31·14 + 31·17; 169·20; 100·18; 100·3.
+  EXPECT_EQ(t.patch_buffers, 2 * 35 * 35 * 8);
+  EXPECT_EQ(t.line_storage, 7 * 31 * 14 + 31 * 17);
+  EXPECT_EQ(t.energy_vector, kN * kE);
+  EXPECT_EQ(t.similarities, 100 * 18);
+  EXPECT_EQ(t.result_flags, 100 * 3);
+  EXPECT_EQ(r.texture_unit.memory_bits, 19600 + 3565 + 3380 + 1800 + 300);
+  // LEs: s_cd = 1658 / 2080 (S_cd at 420×288, P = 34: docs/resources.md); at the design
+  // point 80 − 78 = 2 DSP elements are left, each multiplier needs 8 (36×36 mode): all four
+  // in LEs, 2.2·(20·20 + 20·20 + 28·20 + 28·20).
+  const double logic = 1658.0 / 2080.0 * 683 + 497 + 0.655 * 1693 + 169;
+  const double le = logic + 2.2 * (2 * kE * kE + 2 * kSum * kE);
+  std::printf("  texture unit: %.1f LE (logic %.1f), 0 DSP, 28645 bits\n", le, logic);
+  EXPECT_EQ(r.texture_unit.le, std::llround(le));
+  EXPECT_EQ(r.texture_unit.le, 6543);
+  EXPECT_EQ(r.texture_unit.dsp, 0);
+  EXPECT_EQ(r.texture_multipliers_in_le, 4);
+  EXPECT_EQ(r.multipliers_in_le, 3 + 4);
+  // The thesis' blocks keep their fit; the totals add the unit; the EP1S25 holds it.
+  EXPECT_EQ(r.pe_array.le, 2452);
+  EXPECT_EQ(r.pe_array.dsp, 42);
+  EXPECT_EQ(r.total.le, 13156 + 6543);
+  EXPECT_EQ(r.total.dsp, 78);
+  EXPECT_EQ(r.total.memory_bits, 9352 + 28645);
+  EXPECT_LE(r.total.le, uwme::kEp1s25.le);
+  EXPECT_EQ(r.total.le, r.corner_detector.le + r.spe_array.le + r.pe_array.le + r.ppe.le + r.buffers.le +
+                            r.texture_unit.le);
+}
+
+TEST(ResourcesTextureUnit, DspBudget) {
+  // Unlimited: the four multipliers in DSP, 8 elements each; the PE array back to 45.
+  ResourceInputs in = with_texture();
+  in.dsp_elements_available = 0;
+  const ResourceEstimate u = estimate_resources(in);
+  EXPECT_EQ(u.texture_unit.dsp, 4 * 8);
+  EXPECT_EQ(u.texture_multipliers_in_le, 0);
+  EXPECT_EQ(u.texture_unit.le, std::llround(1658.0 / 2080.0 * 683 + 497 + 0.655 * 1693 + 169));  // 2319
+  EXPECT_EQ(u.total.dsp, 22 + 14 + 45 + 32);
+  // 7×7 / 13×13: 80 − 22 − 14 − 21 = 23 left: x² and a·b (8 each) in DSP, 16; the two
+  // 28×20 ones in LEs.
+  in = with_windows(7);
+  in.texture_on_board = true;
+  const ResourceEstimate s = estimate_resources(in);
+  EXPECT_EQ(s.texture_unit.dsp, 16);
+  EXPECT_EQ(s.texture_multipliers_in_le, 2);
+  EXPECT_EQ(s.texture_unit.le, std::llround(1658.0 / 2080.0 * 683 + 497 + 0.655 * 1693 + 169 + 2.2 * 2 * kSum * kE));
+  EXPECT_EQ(s.total.dsp, 57 + 16);
+}
+
+TEST(ResourcesTextureUnit, TermsMoveWithTheirInputs) {
+  const ResourceEstimate base = estimate_resources(with_texture());
+  // N: 21 bits of memory per pair; b_N = bits(N) enters control (2) and threshold (11).
+  ResourceInputs in = with_texture();
+  in.n_points = 200;  // bits(200) = 8, one more than bits(100)
+  const ResourceEstimate n200 = estimate_resources(in);
+  EXPECT_EQ(n200.texture_unit.memory_bits - base.texture_unit.memory_bits, 100 * (18 + 3));
+  EXPECT_DOUBLE_EQ(n200.texture_terms.control_bits - base.texture_terms.control_bits, 2);
+  EXPECT_DOUBLE_EQ(n200.texture_terms.arithmetic_bits - base.texture_terms.arithmetic_bits, 11);
+  // W: only the control (bits(640) = 10: five coordinate widths; ⌈640/4⌉·288 = 46080: 16).
+  in = with_texture();
+  in.width = 640;
+  const ResourceEstimate w640 = estimate_resources(in);
+  EXPECT_DOUBLE_EQ(w640.texture_terms.control_bits - base.texture_terms.control_bits, 5 + 1);
+  EXPECT_EQ(w640.texture_unit.memory_bits, base.texture_unit.memory_bits);
+  // std_dev: two more multipliers (F²: 15 bits, 2 elements; (ΣF)²: 21 bits, 8), two running
+  // sums, the radicand's arithmetic; its line storage: 7·31·15 + 31·18 (ΣF) and
+  // 7·31·bits(16320² = 266342400) = 28 + 31·bits(7·266342400) = 31 (ΣF²).
+  in = with_texture();
+  in.texture.statistic = uwme::TextureStatistic::StdDev;
+  in.dsp_elements_available = 0;
+  const ResourceEstimate sd = estimate_resources(in);
+  EXPECT_EQ(sd.texture_terms.multipliers, 6);
+  EXPECT_EQ(sd.texture_unit.dsp, 32 + 2 + 8);
+  EXPECT_EQ(sd.texture_terms.line_storage, 7 * 31 * 15 + 31 * 18 + 7 * 31 * 28 + 31 * 31);
+  EXPECT_GT(sd.texture_terms.window_filter_bits, base.texture_terms.window_filter_bits);
+  EXPECT_GT(sd.texture_terms.arithmetic_bits, base.texture_terms.arithmetic_bits);
+  // A mask with zero rows: E3E3 is one row of 1 0 −2 0 1 (T = 3: 2 adders of f = 11).
+  in = with_texture();
+  in.texture.mask = uwme::LawsMask::E3E3;
+  const ResourceEstimate e3 = estimate_resources(in);
+  // f_max = 1020 → 11; c_s = bits(7140) = 13; e = bits(49980) = 16.
+  EXPECT_DOUBLE_EQ(e3.texture_terms.window_filter_bits, 1 * 5 * 8 + 2 * 11 + 11 + (2 * 13 + 7 * 13 + 3 * 16));
+}
+
+TEST(ResourcesTextureUnit, RefusesWhatCannotGoOnTheBoard) {
+  // m = 75, s = 1: n = 75² = 5625, 5625·799680 ≥ 2^32 → 65 variance bits.
+  ResourceInputs in = with_texture();
+  in.texture.neighbourhood = 75;
+  in.texture.subsample = 1;
+  EXPECT_THROW(estimate_resources(in), std::invalid_argument);
+  in.texture.neighbourhood = 73;  // 5329·799680 < 2^32: fits
+  EXPECT_NO_THROW(estimate_resources(in));
+  in = with_texture();
+  in.texture.energy_window = 8;  // even
+  EXPECT_THROW(estimate_resources(in), std::invalid_argument);
+}
+
+// ---- docs/texture_unit.md against the model ------------------------------------------
+
+std::string read_page(const std::string& rel) {
+  std::ifstream f(std::string(UWME_SOURCE_DIR) + "/" + rel);
+  EXPECT_TRUE(f.good()) << rel;
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::string> cells(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string c;
+  std::getline(ss, c, '|');  // before the first bar
+  while (std::getline(ss, c, '|')) {
+    const auto b = c.find_first_not_of(' '), e = c.find_last_not_of(' ');
+    out.push_back(b == std::string::npos ? "" : c.substr(b, e - b + 1));
+  }
+  if (!out.empty() && out.back().empty()) out.pop_back();
+  return out;
+}
+
+TEST(TextureUnitDoc, WidthsTableMatchesTheGeometry) {
+  const std::string page = read_page("docs/texture_unit.md");
+  std::stringstream ss(page);
+  std::string line;
+  std::vector<std::string> header;
+  int rows = 0;
+  bool in_table = false;
+  const std::map<std::string, uwme::LawsMask> masks = {{"L3L3", uwme::LawsMask::L3L3}, {"E3E3", uwme::LawsMask::E3E3},
+                                                       {"L5S5", uwme::LawsMask::L5S5}, {"E5S5", uwme::LawsMask::E5S5},
+                                                       {"E5L5", uwme::LawsMask::E5L5}};
+  const std::map<std::string, uwme::TextureStatistic> stats = {{"abs_mean", uwme::TextureStatistic::AbsMean},
+                                                               {"std_dev", uwme::TextureStatistic::StdDev},
+                                                               {"pos_mean", uwme::TextureStatistic::PosMean},
+                                                               {"neg_mean", uwme::TextureStatistic::NegMean}};
+  while (std::getline(ss, line)) {
+    if (line.rfind("| configuration |", 0) == 0) {
+      header = cells(line);
+      in_table = true;
+      continue;
+    }
+    if (!in_table) continue;
+    if (line.rfind("|---", 0) == 0) continue;
+    if (line.rfind("|", 0) != 0) break;
+    const std::vector<std::string> c = cells(line);
+    ASSERT_EQ(c.size(), header.size()) << line;
+    std::stringstream cfg(c[0]);
+    std::string mask, stat, m, s, w;
+    cfg >> mask >> stat >> m >> s >> w;
+    uwme::TextureUnitParams p;
+    ASSERT_TRUE(masks.count(mask) && stats.count(stat)) << line;
+    p.mask = masks.at(mask);
+    p.statistic = stats.at(stat);
+    p.neighbourhood = std::stoi(m.substr(2));
+    p.subsample = std::stoi(s.substr(2));
+    p.energy_window = std::stoi(w.substr(2));
+    const uwme::TextureUnitGeometry g = uwme::texture_unit_geometry(p);
+    const std::map<std::string, std::string> expected = {
+        {"γ", std::to_string(uwme::texture_kernel_gain(p.mask))},
+        {"n", std::to_string(g.samples)},
+        {"f_max", std::to_string(g.f_max)},
+        {"f_bits", std::to_string(g.f_bits)},
+        {"energy_max", std::to_string(g.energy_max)},
+        {"energy_bits", std::to_string(g.energy_bits)},
+        {"sum_bits", std::to_string(g.sum_bits)},
+        {"square_sum_bits", std::to_string(g.square_sum_bits)},
+        {"variance_bits", std::to_string(g.variance_bits)},
+        {"root_bits", std::to_string(g.root_bits)},
+        {"fits_64_bits", g.fits_64_bits ? "yes" : "no"}};
+    for (std::size_t i = 1; i < header.size(); ++i) {
+      ASSERT_TRUE(expected.count(header[i])) << "unknown column " << header[i];
+      EXPECT_EQ(c[i], expected.at(header[i])) << c[0] << ": " << header[i];
+    }
+    ++rows;
+  }
+  EXPECT_GE(rows, 5) << "docs/texture_unit.md: no configurations table";
+}
+
+TEST(TextureUnitDoc, FiguresMatchTheModel) {
+  std::string page = read_page("docs/texture_unit.md");
+  for (char& ch : page)
+    if (ch == '\n') ch = ' ';
+  const uwme::TextureUnitGeometry g = uwme::texture_unit_geometry(uwme::TextureUnitParams{});
+  const ResourceEstimate r = estimate_resources(with_texture());
+  ResourceInputs free = with_texture();
+  free.dsp_elements_available = 0;
+  const ResourceEstimate u = estimate_resources(free);
+  const std::vector<std::string> figures = {
+      "**n = 169**",
+      std::to_string(uwme::texture_patch_cycles(g)) + " clocks",
+      std::to_string(uwme::texture_pair_cycles(g)) + " clocks",
+      std::to_string(uwme::texture_frame_cycles(g, 100, 100)) + " clocks",
+      "| " + std::to_string(r.texture_unit.le) + " LEs | " + std::to_string(r.texture_unit.dsp) + " | " +
+          std::to_string(r.texture_unit.memory_bits) + " bits |",
+      "| " + std::to_string(u.texture_unit.le) + " LEs | " + std::to_string(u.texture_unit.dsp) + " |",
+      "| " + std::to_string(r.total.le) + " LEs",
+      std::to_string(r.total.memory_bits) + " bits",
+      "**" + std::to_string(g.f_bits) + " bits**",
+      "**" + std::to_string(g.energy_bits) + " bits**",
+      "**" + std::to_string(g.sum_bits) + " bits**",
+      "**" + std::to_string(g.square_sum_bits) + " bits**",
+      "**" + std::to_string(g.variance_bits) + " bits**",
+      "**" + std::to_string(g.root_bits) + " bits**",
+  };
+  for (const std::string& f : figures) EXPECT_NE(page.find(f), std::string::npos) << "docs/texture_unit.md lacks '" << f << "'";
 }
 
 }  // namespace

@@ -100,4 +100,77 @@ TEST(TimingClosure, InputsOutsideTheModelAreRefused) {
   EXPECT_THROW(clock_limits(in), std::invalid_argument);
 }
 
+
+// ---- The board's texture unit (docs/resources.md "Texture unit: timing closure") ------
+// Default widths by hand (docs/texture_unit.md): root_bits = ⌈55/2⌉ = 28, so the divider's
+// row is 2·28 + 1 = 57 cells, longer than num's 56, the 2·28 = 56 of the products of sums
+// and the 47 of Σa²; f_max = 19.47 · 693 / 57 with the matcher's constant.
+TEST(TimingClosure, TextureUnitOffByDefaultChangesNothing) {
+  const ClockLimits l = clock_limits(ResourceInputs{});
+  EXPECT_FALSE(l.texture_on_board);
+  EXPECT_EQ(l.texture_unit.max_mhz, 0);
+  ConfiguredClocks clocks;
+  clocks.memory_clock_mhz = 1000;  // not checked without the unit
+  const TimingClosure t = check_timing_closure(l, clocks);
+  EXPECT_FALSE(t.texture_checked);
+  EXPECT_TRUE(t.met);
+  EXPECT_DOUBLE_EQ(l.corner_detector.max_mhz, 87.07);
+  EXPECT_DOUBLE_EQ(l.matcher.max_mhz, 19.47);
+}
+
+TEST(TimingClosure, TextureUnitMaximumByHand) {
+  ResourceInputs in;
+  in.texture_on_board = true;
+  const ClockLimits l = clock_limits(in);
+  EXPECT_TRUE(l.texture_on_board);
+  EXPECT_EQ(l.texture_unit.path_cells, 2 * 28 + 1);
+  EXPECT_NEAR(l.texture_unit.max_mhz, 19.47 * 693.0 / 57.0, 1e-9);
+  EXPECT_NEAR(l.texture_unit.max_mhz, 236.71, 0.005);
+  std::printf("  texture unit %6.2f MHz (%d cells: %s)\n", l.texture_unit.max_mhz, l.texture_unit.path_cells,
+              l.texture_unit.critical_path);
+  // The thesis' blocks do not move.
+  EXPECT_DOUBLE_EQ(l.corner_detector.max_mhz, 87.07);
+  EXPECT_DOUBLE_EQ(l.matcher.max_mhz, 19.47);
+  // Checked against the memory clock: the default 133.33 MHz is met, 240 MHz is not.
+  ConfiguredClocks clocks;  // 8, 15, 133.333333 MHz
+  TimingClosure t = check_timing_closure(l, clocks);
+  EXPECT_TRUE(t.texture_checked);
+  EXPECT_TRUE(t.texture_unit.met);
+  EXPECT_DOUBLE_EQ(t.texture_unit.clock_mhz, 133.333333);
+  EXPECT_TRUE(t.met);
+  clocks.memory_clock_mhz = 240;
+  t = check_timing_closure(l, clocks);
+  EXPECT_FALSE(t.texture_unit.met);
+  EXPECT_FALSE(t.met);
+  EXPECT_TRUE(t.corner_detector.met && t.matcher.met);
+  // The matcher's 30 MHz still fails on its own with the unit on.
+  clocks = ConfiguredClocks{8.0, 30.0};
+  EXPECT_FALSE(check_timing_closure(l, clocks).met);
+  EXPECT_TRUE(check_timing_closure(l, clocks).texture_unit.met);
+}
+
+TEST(TimingClosure, TextureUnitOtherConfigurations) {
+  ResourceInputs in;
+  in.texture_on_board = true;
+  // E3E3: γ = 4, energy_max = 49·1020 = 49980, n·energy_max = 8446620 < 2^23 → variance
+  // 2·23 + 1 = 47 bits (169² · 49980² = 7.13e13, 2^46 < it < 2^47), root 24, divider 49;
+  // sum_bits = 24 → 48; num 48.
+  in.texture.mask = uwme::LawsMask::E3E3;
+  EXPECT_EQ(clock_limits(in).texture_unit.path_cells, 49);
+  EXPECT_NEAR(clock_limits(in).texture_unit.max_mhz, 19.47 * 693.0 / 49.0, 1e-9);
+  // The widest that fits: m = 73, s = 1: n = 5329, 5329·799680 = 4261494720 < 2^32 →
+  // variance 64, root 32, divider 65 cells: 207.58 MHz, above any memory clock the
+  // configuration allows (≤ 200 MHz).
+  in.texture = uwme::TextureUnitParams{};
+  in.texture.neighbourhood = 73;
+  in.texture.subsample = 1;
+  const ClockLimits wide = clock_limits(in);
+  EXPECT_EQ(wide.texture_unit.path_cells, 65);
+  EXPECT_NEAR(wide.texture_unit.max_mhz, 19.47 * 693.0 / 65.0, 1e-9);
+  EXPECT_GT(wide.texture_unit.max_mhz, 200.0);
+  // One more (m = 75: 5625·799680 ≥ 2^32) cannot go on the board.
+  in.texture.neighbourhood = 75;
+  EXPECT_THROW(clock_limits(in), std::invalid_argument);
+}
+
 }  // namespace
