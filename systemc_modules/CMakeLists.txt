@@ -20,6 +20,7 @@ add_subdirectory(matcher)          # PE array (Yang), PPE, max block, window buf
 add_subdirectory(frame_buffer)     # SDRAM channel model and memory controller
 add_subdirectory(pci)              # PCI target / DMA model
 add_subdirectory(address_generator) # corner addresses -> search centres, window prefetch
+add_subdirectory(texture_unit)     # texture rejection of the matched pairs (thesis 4.4 in hardware)
 add_subdirectory(frame_grabber)    # PAL capture, dual-clock FIFO, double-buffered SDRAM writes
 add_subdirectory(board_protocol)   # the host protocol: host-memory map, prediction codec, drop reasons (no SystemC)
 add_subdirectory(board_controller) # frame sequencing, the crossings between the four clock domains

@@ -1,0 +1,7 @@
+# The board's texture unit (thesis 4.4 in hardware; the specification is
+# reference_model/texture_unit.h): patch fetches from the frame and reference memories,
+# Laws energies, similarity, the frame's threshold and the decisions.
+add_library(uwme_rtl_texture_unit STATIC texture_unit.cpp)
+# uwme_reference for the specification's kernels, evaluated on the patch the unit fetched
+# (its clocks are its own, counted edge by edge).
+target_link_libraries(uwme_rtl_texture_unit PUBLIC uwme_systemc_common uwme_rtl_clock uwme_reference)
