@@ -1,0 +1,9 @@
+# Texture unit tests (one simulating test per executable; see tests/systemc): the RTL
+# view against the reference model (values bit for bit, the closed-form clocks and
+# fetch words) on opencv-doc's aero1.jpg and on a pattern at the widths' bounds.
+uwme_add_systemc_test(test_texture_unit_rtl
+  SOURCES test_texture_unit_rtl.cpp
+  LIBS uwme_rtl_texture_unit uwme_rtl_frame_buffer uwme_reference opencv_imgcodecs
+  TIMEOUT 120)
+target_compile_definitions(test_texture_unit_rtl PRIVATE
+  UWME_OPENCV_SAMPLES_DIR="/usr/share/doc/opencv-doc/examples/data")

@@ -1,0 +1,366 @@
+// The texture unit's RTL view (systemc_modules/texture_unit/texture_unit.h) against the
+// reference model (reference_model/texture_unit.h): every output (similarity, kept,
+// outside, zero_variance, last, threshold) equal to run_texture_unit bit for bit, the
+// compute clocks equal to texture_frame_cycles, the words fetched equal to
+// texture_patch_words of both patches of every pair in the set, the whole time line
+// accounted for clock by clock. Benches, side by side in one elaboration:
+//   aero        aero1.jpg at 420×288 (a flat square pasted in) and a rotated, shifted copy
+//               as reference: pairs at the corners and borders, outside pairs, flat
+//               (zero-variance) pairs, an empty frame, a frame whose last pair is outside,
+//               a frame of outside pairs only; out_ready_i with back-pressure;
+//   gaps/awake  the same frames with idle clocks before each frame, sleeping and clocked
+//               on every edge: the same transfers at the same edges;
+//   bounds      the largest energy windows whose widths fit 64 bits with the default m
+//               and s (L5S5: w = 39, L3L3: w = 77) on 0/255 patterns that drive the
+//               energies to their largest, beside a flat half (the largest variances);
+//   odd         210×144 (a width that is not a multiple of 4) at odd pixel bases with
+//               3-word bursts: the same values, the words eq. 6.11 addresses.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "reference_model/texture_unit.h"
+#include "tests/systemc/texture_unit/texture_bench.h"
+
+namespace {
+
+using uwme::TextureUnitInput;
+using uwme::TextureUnitParams;
+using uwme::test::TextureBench;
+using Frames = std::vector<std::vector<TextureUnitInput>>;
+
+const sc_core::sc_time kMemPeriod(7.5, sc_core::SC_NS);
+
+cv::Mat aero(int w, int h) {
+  const cv::Mat img = cv::imread(std::string(UWME_OPENCV_SAMPLES_DIR) + "/aero1.jpg", cv::IMREAD_GRAYSCALE);
+  if (img.empty()) return img;
+  cv::Mat small;
+  cv::resize(img, small, {w, h}, 0, 0, cv::INTER_AREA);
+  return small;
+}
+
+// A rotation by 1° about the centre and a shift of (+3, −2) px.
+cv::Mat warp_matrix(const cv::Mat& img) {
+  cv::Mat m = cv::getRotationMatrix2D({img.cols / 2.0f, img.rows / 2.0f}, 1.0, 1.0);
+  m.at<double>(0, 2) += 3;
+  m.at<double>(1, 2) -= 2;
+  return m;
+}
+
+cv::Point map_point(const cv::Mat& m, cv::Point c, const cv::Size& size) {
+  const double x = m.at<double>(0, 0) * c.x + m.at<double>(0, 1) * c.y + m.at<double>(0, 2);
+  const double y = m.at<double>(1, 0) * c.x + m.at<double>(1, 1) * c.y + m.at<double>(1, 2);
+  return {std::clamp(static_cast<int>(std::lround(x)), 0, size.width - 1),
+          std::clamp(static_cast<int>(std::lround(y)), 0, size.height - 1)};
+}
+
+struct Scene {
+  cv::Mat cur, ref;
+  Frames frames;
+};
+
+// aero1 with a flat 70×70 square in both images (zero variance of both) and one in the
+// reference only (zero variance of the reference point).
+Scene aero_scene(int w, int h, int seed) {
+  Scene s;
+  s.cur = aero(w, h);
+  if (s.cur.empty()) return s;
+  const cv::Rect flat(w * 3 / 4 - 35, h * 3 / 4 - 35, 70, 70);
+  s.cur(flat).setTo(128);
+  const cv::Mat m = warp_matrix(s.cur);
+  cv::warpAffine(s.cur, s.ref, m, s.cur.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT_101);
+  const cv::Point ref_flat(w / 5, h * 3 / 4);
+  s.ref(cv::Rect(ref_flat.x - 35, ref_flat.y - 35, 70, 70)).setTo(90);
+  const cv::Size size = s.cur.size();
+  const cv::Point inside(w / 2, h / 2);  // a predicted position that passes the window check
+  auto pair = [&](cv::Point c, cv::Point predicted) {
+    const cv::Point r = map_point(m, c, size);
+    return TextureUnitInput{c.x, c.y, r.x, r.y, predicted};
+  };
+  auto own = [&](cv::Point c) { return pair(c, map_point(m, c, size)); };
+  std::mt19937 rng(static_cast<unsigned>(seed));
+  std::uniform_int_distribution<int> ux(20, w - 21), uy(20, h - 21);
+  // Frame 1: the four corners and the borders (computed: their prediction inside),
+  // the prediction's own outside pairs, flat pairs, random pairs.
+  std::vector<TextureUnitInput> f1;
+  for (const cv::Point c : {cv::Point(0, 0), cv::Point(w - 1, 0), cv::Point(0, h - 1), cv::Point(w - 1, h - 1),
+                            cv::Point(w / 2, 0), cv::Point(0, h / 2), cv::Point(w - 1, h / 3), cv::Point(3, 5),
+                            cv::Point(w - 4, h - 4), cv::Point(w / 3, h - 2)})
+    f1.push_back(pair(c, inside));
+  f1.push_back(own({4, h / 2}));      // outside: its prediction within α + margin of the border
+  f1.push_back(own({w / 2, h - 3}));
+  f1.push_back(own({flat.x + 35, flat.y + 35}));                            // both flat
+  f1.push_back({ref_flat.x + 5, ref_flat.y, ref_flat.x, ref_flat.y, inside});  // the reference flat
+  for (int i = 0; i < 12; ++i) f1.push_back(own({ux(rng), uy(rng)}));
+  for (int i = 0; i < 3; ++i) {  // wrong matches: a random reference point
+    const cv::Point c(ux(rng), uy(rng));
+    f1.push_back({c.x, c.y, ux(rng), uy(rng), inside});
+  }
+  s.frames.push_back(f1);
+  s.frames.push_back({});  // an empty frame
+  std::vector<TextureUnitInput> f3;
+  for (int i = 0; i < 8; ++i) f3.push_back(own({ux(rng), uy(rng)}));
+  f3.push_back(own({w - 2, 10}));  // the last pair outside
+  s.frames.push_back(f3);
+  s.frames.push_back({own({1, 1}), own({w - 2, h - 2})});  // nothing in the set
+  return s;
+}
+
+// The left half of a 0/255 pattern, 0 beyond: `stripes` two pixels wide (255, 255, 0, 0,
+// …), where L5S5 reaches the largest |F| an 8-bit image gives, 32·255 (its positive
+// coefficients on 255, its negative ones on 0), or all 255, where L3L3 reaches its bound
+// 16·255. The reference: the same for y < H/2, mirrored left-right below (the pattern
+// right, flat left).
+Scene bounds_scene(bool stripes) {
+  Scene s;
+  const int w = 420, h = 288;
+  s.cur = cv::Mat::zeros(h, w, CV_8UC1);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w / 2; ++x) s.cur.at<std::uint8_t>(y, x) = (stripes && ((x >> 1) & 1)) ? 0 : 255;
+  cv::flip(s.cur, s.ref, 1);
+  s.cur(cv::Rect(0, 0, w, h / 2)).copyTo(s.ref(cv::Rect(0, 0, w, h / 2)));
+  const cv::Point inside(w / 2, h / 2);
+  s.frames.push_back({
+      {100, 60, 100, 60, inside},      // in the pattern: every energy at its largest (zero variance)
+      {210, 60, 210, 60, inside},      // the edge, identical: C = +1
+      {210, 230, 209, 230, inside},    // the edge against its mirror: C near −1
+      {208, 200, 300, 210, inside},    // the edge against the reference's pattern
+      {0, 0, 0, 0, inside},            // a corner in the pattern
+      {212, 287, 207, 287, inside},    // the bottom border at the edge
+      {150, 140, 270, 150, inside},
+  });
+  return s;
+}
+
+uwme::rtl::TextureUnitConfig config_for(const Scene& s, const TextureUnitParams& p) {
+  uwme::rtl::TextureUnitConfig c;
+  c.texture = p;
+  c.width = s.cur.cols;
+  c.height = s.cur.rows;
+  return c;
+}
+
+struct Case {
+  std::string name;
+  Scene scene;
+  uwme::rtl::TextureUnitConfig cfg;
+  int gap = 0;
+  bool backpressure = false;
+  std::vector<uwme::TextureUnitFrame> expected;
+  std::unique_ptr<TextureBench> bench;
+};
+
+// eq. 6.11's words of one patch: per row of the clamped rectangle, from the word of its
+// first column to the word of its last (base + y·W + x, 4 pixels a word).
+std::uint64_t eq611_words(cv::Point p, const uwme::rtl::TextureUnitConfig& c, std::uint32_t base, int half) {
+  const int y0 = std::max(0, p.y - half), y1 = std::min(c.height - 1, p.y + half);
+  const int x0 = std::max(0, p.x - half), x1 = std::min(c.width - 1, p.x + half);
+  std::uint64_t words = 0;
+  for (int y = y0; y <= y1; ++y) {
+    const std::uint64_t row = base + static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(c.width);
+    words += ((row + static_cast<std::uint64_t>(x1)) >> 2) - ((row + static_cast<std::uint64_t>(x0)) >> 2) + 1;
+  }
+  return words;
+}
+
+// Every result against the reference model: in order, one per pair, the empty frame's
+// one marker, the frame's threshold with each.
+void check_values(const Case& k) {
+  SCOPED_TRACE(k.name);
+  const auto& got = k.bench->results;
+  std::size_t i = 0;
+  for (std::size_t f = 0; f < k.expected.size(); ++f) {
+    const uwme::TextureUnitFrame& ex = k.expected[f];
+    if (ex.pairs.empty()) {
+      ASSERT_LT(i, got.size());
+      EXPECT_TRUE(got[i].empty) << "frame " << f;
+      EXPECT_TRUE(got[i].last);
+      EXPECT_EQ(got[i].threshold, INT32_MIN);
+      ++i;
+      continue;
+    }
+    for (std::size_t j = 0; j < ex.pairs.size(); ++j, ++i) {
+      ASSERT_LT(i, got.size());
+      const auto& e = ex.pairs[j];
+      const auto& r = got[i];
+      EXPECT_EQ(r.similarity, e.similarity) << "frame " << f << " pair " << j;
+      EXPECT_EQ(r.kept, e.kept) << "frame " << f << " pair " << j;
+      EXPECT_EQ(r.outside, e.outside) << "frame " << f << " pair " << j;
+      EXPECT_EQ(r.zero_variance, e.zero_variance) << "frame " << f << " pair " << j;
+      EXPECT_EQ(r.threshold, ex.threshold) << "frame " << f << " pair " << j;
+      EXPECT_EQ(r.last, j + 1 == ex.pairs.size()) << "frame " << f << " pair " << j;
+      EXPECT_FALSE(r.empty);
+    }
+  }
+  EXPECT_EQ(i, got.size());
+  EXPECT_EQ(k.bench->dut.frames(), k.expected.size());
+}
+
+// The clocks: compute = Σ texture_frame_cycles; the words = both patches of every pair in
+// the set (texture_patch_words, or eq. 6.11's count at a width that is no multiple of 4).
+void check_clocks(const Case& k) {
+  SCOPED_TRACE(k.name);
+  const TextureBench& b = *k.bench;
+  const uwme::TextureUnitGeometry g = uwme::texture_unit_geometry(k.cfg.texture);
+  std::uint64_t cycles = 0, words_cur = 0, words_ref = 0, closed_words = 0;
+  for (std::size_t f = 0; f < k.expected.size(); ++f) {
+    const uwme::TextureUnitFrame& ex = k.expected[f];
+    cycles += static_cast<std::uint64_t>(
+        uwme::texture_frame_cycles(g, static_cast<int>(ex.pairs.size()), ex.in_set));
+    for (std::size_t j = 0; j < ex.pairs.size(); ++j) {
+      if (ex.pairs[j].outside) continue;
+      const TextureUnitInput& in = k.scene.frames[f][j];
+      words_cur += eq611_words({in.cx, in.cy}, k.cfg, k.cfg.cur_base, g.patch_half);
+      words_ref += eq611_words({in.rx, in.ry}, k.cfg, k.cfg.ref_base, g.patch_half);
+      closed_words += static_cast<std::uint64_t>(
+          uwme::texture_patch_words({in.cx, in.cy}, k.cfg.width, k.cfg.height, g.patch_half) +
+          uwme::texture_patch_words({in.rx, in.ry}, k.cfg.width, k.cfg.height, g.patch_half));
+    }
+  }
+  EXPECT_EQ(b.dut.compute_cycles(), cycles);
+  EXPECT_EQ(b.dut.fetch_words(), words_cur + words_ref);
+  EXPECT_EQ(b.cur_mem.read_words(), words_cur);
+  EXPECT_EQ(b.ref_mem.read_words(), words_ref);
+  const bool aligned = k.cfg.width % 4 == 0 && k.cfg.cur_base % 4 == 0 && k.cfg.ref_base % 4 == 0;
+  if (aligned) EXPECT_EQ(b.dut.fetch_words(), closed_words) << "texture_patch_words";
+  else EXPECT_NE(b.dut.fetch_words(), closed_words) << "eq. 6.11 words differ from the closed form here";
+  EXPECT_EQ(b.cur_mem.write_words() + b.ref_mem.write_words(), 0u);
+  std::printf("[%s] compute %llu clocks, stall %llu (fetch %llu), %llu words in %llu requests, %llu activations\n",
+              k.name.c_str(), static_cast<unsigned long long>(b.dut.compute_cycles()),
+              static_cast<unsigned long long>(b.dut.stall_cycles()), static_cast<unsigned long long>(b.dut.fetch_cycles()),
+              static_cast<unsigned long long>(b.dut.fetch_words()), static_cast<unsigned long long>(b.dut.requests()),
+              static_cast<unsigned long long>(b.dut.activations()));
+}
+
+// With the feeder always presenting its next item, every clock from the first input
+// transfer to the last result is a compute, stall or transfer clock of the unit.
+void check_time_line(const Case& k) {
+  SCOPED_TRACE(k.name);
+  const TextureBench& b = *k.bench;
+  ASSERT_FALSE(b.in_edges.empty());
+  ASSERT_FALSE(b.results.empty());
+  std::uint64_t empty_out = 0;
+  for (const auto& r : b.results) empty_out += r.empty;
+  const std::uint64_t span = b.results.back().edge - b.in_edges.front() + 1;
+  EXPECT_EQ(span, b.dut.compute_cycles() + b.dut.stall_cycles() + b.in_edges.size() + empty_out);
+}
+
+TEST(TextureUnitRtl, RefusesAConfigurationAbove64Bits) {
+  uwme::rtl::TextureUnitConfig c;
+  c.texture.energy_window = 41;  // m = 25, s = 2, L5S5: 65-bit variances
+  ASSERT_FALSE(uwme::texture_unit_geometry(c.texture).fits_64_bits);
+  try {
+    uwme::rtl::TextureUnit refused("refused", c);
+    ADD_FAILURE() << "constructed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("64 bits"), std::string::npos) << e.what();
+  }
+  c.texture.mask = uwme::TextureMask::L3L3;
+  c.texture.energy_window = 79;  // L3L3's first w above 64 bits
+  EXPECT_THROW(uwme::rtl::TextureUnit("refused_l3", c), std::invalid_argument);
+  c.texture.energy_window = 8;  // even: the reference model's own check
+  EXPECT_THROW(uwme::rtl::TextureUnit("even", c), std::invalid_argument);
+}
+
+TEST(TextureUnitRtl, MatchesTheReferenceModelBitForBit) {
+  std::vector<Case> cases;
+  const Scene a = aero_scene(420, 288, 11);
+  if (a.cur.empty()) GTEST_SKIP() << "opencv-doc's aero1.jpg not found in " << UWME_OPENCV_SAMPLES_DIR;
+  const TextureUnitParams def;
+  cases.push_back({"aero", a, config_for(a, def), 0, true, {}, nullptr});
+  cases.push_back({"gaps", a, config_for(a, def), 300, false, {}, nullptr});
+  cases.push_back({"awake", a, config_for(a, def), 300, false, {}, nullptr});
+  cases.back().cfg.sleep_when_idle = false;
+  // The largest energy windows whose widths fit 64 bits with the default m and s (w + 2
+  // does not: refused above), L5S5 and L3L3 (the weakest mask, the widest window).
+  TextureUnitParams big;
+  big.energy_window = 39;
+  const Scene s = bounds_scene(true);
+  cases.push_back({"bounds", s, config_for(s, big), 0, true, {}, nullptr});
+  TextureUnitParams big3;
+  big3.mask = uwme::TextureMask::L3L3;
+  big3.energy_window = 77;
+  const Scene s3 = bounds_scene(false);
+  cases.push_back({"bounds_l3", s3, config_for(s3, big3), 0, false, {}, nullptr});
+  const Scene o = aero_scene(210, 144, 5);
+  cases.push_back({"odd", o, config_for(o, def), 0, false, {}, nullptr});
+  cases.back().cfg.cur_base = 1000003;
+  cases.back().cfg.ref_base = 2000001;
+  cases.back().cfg.max_burst = 3;
+
+  // The patterns drive the energies to their largest: L3L3 to the width's bound, L5S5 to
+  // half of it (texture_unit_geometry's f_max, gain · 255, needs negative pixels there).
+  const uwme::TextureUnitGeometry gb = uwme::texture_unit_geometry(big), gb3 = uwme::texture_unit_geometry(big3);
+  ASSERT_TRUE(gb.fits_64_bits && gb3.fits_64_bits);
+  ASSERT_EQ(gb.variance_bits, 64);
+  ASSERT_EQ(gb3.variance_bits, 64);
+  for (const std::uint64_t e : uwme::texture_energies_at(s.cur, {100, 60}, big)) ASSERT_EQ(e, gb.energy_max / 2);
+  for (const std::uint64_t e : uwme::texture_energies_at(s3.cur, {100, 60}, big3)) ASSERT_EQ(e, gb3.energy_max);
+
+  sc_core::sc_clock mem("mem", kMemPeriod);
+  for (Case& k : cases) {
+    for (const auto& f : k.scene.frames)
+      k.expected.push_back(uwme::run_texture_unit(k.scene.cur, k.scene.ref, f, k.cfg.texture));
+    k.bench = std::make_unique<TextureBench>(("bench_" + k.name).c_str(), k.cfg, kMemPeriod);
+    k.bench->clk_i(mem);
+    k.bench->cur_mem.load_image(k.cfg.cur_base, k.scene.cur);
+    k.bench->ref_mem.load_image(k.cfg.ref_base, k.scene.ref);
+    k.bench->items = uwme::test::texture_items(k.scene.frames, k.gap);
+    k.bench->backpressure = k.backpressure;
+  }
+  auto all_done = [&] {
+    for (const Case& k : cases)
+      if (!k.bench->finished()) return false;
+    return true;
+  };
+  const sc_core::sc_time limit(100, sc_core::SC_MS);
+  while (!all_done() && sc_core::sc_time_stamp() < limit) sc_core::sc_start(sc_core::sc_time(0.2, sc_core::SC_MS));
+  ASSERT_TRUE(all_done());
+
+  for (const Case& k : cases) {
+    check_values(k);
+    check_clocks(k);
+    if (k.gap == 0) check_time_line(k);
+  }
+  // What the stimuli cover.
+  int zero = 0, outside = 0, kept = 0, rejected = 0;
+  for (const auto& r : cases[0].bench->results) {
+    zero += r.zero_variance;
+    outside += r.outside;
+    kept += r.kept;
+    rejected += !r.kept && !r.outside && !r.empty;
+  }
+  EXPECT_GE(zero, 2);
+  EXPECT_GE(outside, 5);
+  EXPECT_GT(kept, 10);
+  EXPECT_GT(rejected, 3);
+  EXPECT_GT(cases[0].bench->dut.stall_cycles(), cases[0].bench->dut.fetch_cycles()) << "back-pressure seen";
+  for (const int b : {3, 4}) {
+    const auto& bounds = cases[static_cast<std::size_t>(b)].expected[0].pairs;
+    EXPECT_TRUE(bounds[0].zero_variance) << cases[static_cast<std::size_t>(b)].name;
+    EXPECT_EQ(bounds[1].similarity, uwme::kTextureSimilarityOne) << cases[static_cast<std::size_t>(b)].name;
+    EXPECT_LT(bounds[2].similarity, -uwme::kTextureSimilarityOne / 2) << cases[static_cast<std::size_t>(b)].name;
+  }
+
+  // Sleeping moves no clock: the same transfers at the same edges as clocked on every edge.
+  const TextureBench& sleeping = *cases[1].bench;
+  const TextureBench& awake = *cases[2].bench;
+  EXPECT_EQ(sleeping.in_edges, awake.in_edges);
+  ASSERT_EQ(sleeping.results.size(), awake.results.size());
+  for (std::size_t i = 0; i < awake.results.size(); ++i) EXPECT_EQ(sleeping.results[i].edge, awake.results[i].edge) << i;
+  EXPECT_EQ(sleeping.dut.stall_cycles(), awake.dut.stall_cycles());
+  EXPECT_EQ(sleeping.dut.compute_cycles(), awake.dut.compute_cycles());
+  EXPECT_LT(sleeping.dut.activations() + 1000, awake.dut.activations());
+}
+
+}  // namespace
