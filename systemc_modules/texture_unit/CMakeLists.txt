@@ -5,3 +5,8 @@ add_library(uwme_rtl_texture_unit STATIC texture_unit.cpp)
 # uwme_reference for the specification's kernels, evaluated on the patch the unit fetched
 # (its clocks are its own, counted edge by edge).
 target_link_libraries(uwme_rtl_texture_unit PUBLIC uwme_systemc_common uwme_rtl_clock uwme_reference)
+
+# Loosely-timed TLM-2.0 view (texture_unit_lt.h): one message per frame from the board
+# controller, the patch rows read from the SdramLt memories, the closed-form clocks.
+add_library(uwme_tlm_texture_unit STATIC texture_unit_lt.cpp)
+target_link_libraries(uwme_tlm_texture_unit PUBLIC uwme_systemc_common uwme_reference)

@@ -7,3 +7,11 @@ uwme_add_systemc_test(test_texture_unit_rtl
   TIMEOUT 120)
 target_compile_definitions(test_texture_unit_rtl PRIVATE
   UWME_OPENCV_SAMPLES_DIR="/usr/share/doc/opencv-doc/examples/data")
+# The loosely-timed view with three SdramLt memories: reference values, closed-form
+# clocks, the memories' annotated time.
+uwme_add_systemc_test(test_texture_unit_lt
+  SOURCES test_texture_unit_lt.cpp
+  LIBS uwme_tlm_texture_unit uwme_tlm_frame_buffer uwme_reference opencv_imgcodecs
+  TIMEOUT 60)
+target_compile_definitions(test_texture_unit_lt PRIVATE
+  UWME_OPENCV_SAMPLES_DIR="/usr/share/doc/opencv-doc/examples/data")
