@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <climits>
+#include <cstdio>
 #include <cstring>
 #include <functional>
 #include <string>
@@ -153,6 +154,9 @@ TEST(TextureUnitLt, ReferenceValuesClosedFormClocksAndTheMemoriesTime) {
     if (k == 0) {
       EXPECT_GT(ex.in_set, 20);
     }
+    std::printf("[frame %zu] %zu pairs, %d in the set: compute %llu clocks, %llu words read in %.0f clocks\n", k,
+                ex.pairs.size(), ex.in_set, static_cast<unsigned long long>(f.compute_cycles),
+                static_cast<unsigned long long>(f.fetch_words), f.fetch_time / t);
   }
   EXPECT_TRUE(got[1].result.pairs.empty());
   EXPECT_EQ(got[1].result.threshold, INT32_MIN);
