@@ -207,7 +207,7 @@ nlohmann::json resources_json(const ResourceInputs& in, const ResourceEstimate& 
     return nlohmann::json{{"le", b.le}, {"dsp", b.dsp}, {"memory_bits", b.memory_bits}};
   };
   const DeviceCapacity& d = kEp1s25;
-  return {{"total", block(r.total)},
+  nlohmann::json out = {{"total", block(r.total)},
           {"corner_detector", block(r.corner_detector)},
           {"spe_array", block(r.spe_array)},
           {"pe_array", block(r.pe_array)},
@@ -230,6 +230,11 @@ nlohmann::json resources_json(const ResourceInputs& in, const ResourceEstimate& 
              {{"corner_line_fifos", r.rtl_memory_bits.corner_line_fifos},
               {"window_buffers", r.rtl_memory_bits.window_buffers},
               {"total", r.rtl_memory_bits.total}}}}}};
+  if (in.texture_on_board) {  // partition.texture = board: the texture unit is a block of the board
+    out["texture_unit"] = block(r.texture_unit);
+    out["model"]["texture_multipliers_in_le"] = r.texture_multipliers_in_le;
+  }
+  return out;
 }
 
 }  // namespace uwme::app

@@ -139,6 +139,8 @@ ResourceInputs resource_inputs(const Config& cfg) {
   r.array = a.match.array;
   r.arrays = a.match.arrays;
   r.dsp_elements_available = static_cast<int>(kEp1s25.dsp);
+  r.texture_on_board = texture_on_board(cfg);
+  r.texture = texture_unit_params(cfg);
   return r;
 }
 
