@@ -260,9 +260,13 @@ std::int64_t texture_frame_cycles(const TextureUnitGeometry& g, int pairs, int i
 }
 
 std::int64_t texture_patch_words(cv::Point p, int width, int height, int patch_half) {
+  // Pixel (x, y) is byte y·W + x of the memory (eq. 6.11), four to a word: with W not a
+  // multiple of 4 a row's first and last pixels fall in words of their own offsets.
   const int y0 = std::max(0, p.y - patch_half), y1 = std::min(height - 1, p.y + patch_half);
   const int x0 = std::max(0, p.x - patch_half), x1 = std::min(width - 1, p.x + patch_half);
-  return std::int64_t{y1 - y0 + 1} * (x1 / 4 - x0 / 4 + 1);
+  std::int64_t words = 0;
+  for (std::int64_t y = y0; y <= y1; ++y) words += (y * width + x1) / 4 - (y * width + x0) / 4 + 1;
+  return words;
 }
 
 }  // namespace uwme

@@ -138,7 +138,8 @@ std::int64_t texture_patch_cycles(const TextureUnitGeometry& g);
 std::int64_t texture_pair_cycles(const TextureUnitGeometry& g);
 std::int64_t texture_frame_cycles(const TextureUnitGeometry& g, int pairs, int in_set);
 // 32-bit words (four pixels) of one patch fetch: every image row of the patch, clamped
-// to the image, from the word of its first column to the word of its last.
+// to the image, from the word of its first pixel to the word of its last (pixel (x, y)
+// at byte y·W + x of its memory).
 std::int64_t texture_patch_words(cv::Point p, int width, int height, int patch_half);
 
 // reflect-101 of a coordinate into [0, n) (OpenCV's BORDER_REFLECT_101; n = 1: 0).

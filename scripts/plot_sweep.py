@@ -20,7 +20,7 @@ import sys
 # sweep.csv's measured columns (by name; every other column is a swept key).
 FIXED = {"point", "status", "frames", "dropped", "cycles_per_point", "frame_us", "frame_us_max", "budget_met",
          "fps_max", "kept_pairs", "le", "dsp", "memory_bits", "fits_device", "timing_closure",
-         "precision", "recall", "drift_percent"}
+         "deadline_misses", "sustained_fps", "steady_state", "precision", "recall", "drift_percent"}
 WINDOW_KEYS = ["match.corr_window", "match.search_window"]
 DEVICE = {"le": 25660, "dsp": 80}  # EP1S25F672, thesis table 6.11
 
@@ -96,6 +96,24 @@ def main(path):
     for i, (label, pts) in enumerate(series_of("frame_us_max", 1e-3).items()):
         ax.plot([p[0] for p in pts], [p[1] for p in pts], **style(i), label=label or "frame time")
     finish_frame_time_plot(fig, ax, x_label, "uwme-sim sweep: accelerator frame time", "frame_time.png")
+
+    if any(number(r.get("sustained_fps", "")) is not None for r in rows):
+        # Real time (report.json "realtime"): what the loop sustained and how many frames
+        # missed their deadline, the schedule's verdicts rather than a busy time.
+        fig, axes = plt.subplots(2, 1, figsize=(7, 7), dpi=110, sharex=True)
+        for ax, column, title in zip(axes, ["sustained_fps", "deadline_misses"],
+                                     ["frames processed per second of video", "deadline misses"]):
+            for i, (label, pts) in enumerate(series_of(column).items()):
+                ax.plot([p[0] for p in pts], [p[1] for p in pts], **style(i), label=label or column)
+            ax.set_ylabel(title)
+            ax.grid(True, alpha=0.3)
+        axes[0].axhline(25.0, color="red", linestyle="--", linewidth=1, label="25 frames/s (50 with video.fields = 2)")
+        axes[0].set_title("uwme-sim sweep: real time (docs/timing.md)")
+        axes[0].legend(fontsize=7)
+        axes[-1].set_xlabel(x_label)
+        fig.tight_layout()
+        fig.savefig(os.path.join(folder, "realtime.png"))
+        plt.close(fig)
 
     if not any(number(r.get("le", "")) is not None for r in rows):
         print("no resource columns in sweep.csv: no resources.png / pareto.png")

@@ -160,6 +160,10 @@ TEST(TextureUnit, ClocksAndFetchWordsAreTheClosedForms) {
   EXPECT_EQ(uwme::texture_patch_words({100, 100}, 420, 288, 17), 35 * 10);
   // At the corner: rows 0 … 22, columns 0 … 20 (words 0 … 5).
   EXPECT_EQ(uwme::texture_patch_words({3, 5}, 420, 288, 17), 23 * 6);
+  // 210 pixels a line (table 6.7): row y starts at byte 210·y, two bytes off a word every
+  // other row. Columns 83 … 117 of row 0 are bytes 83 … 117 (words 20 … 29, 10 words),
+  // of row 1 bytes 293 … 327 (words 73 … 81, 9 words): 18 rows of 10, 17 of 9.
+  EXPECT_EQ(uwme::texture_patch_words({100, 17}, 210, 144, 17), 18 * 10 + 17 * 9);
 }
 
 TEST(TextureUnit, TheWindowCheckIsTheHostsMargin) {
