@@ -64,7 +64,7 @@ BoardTexture board_texture(const cv::Mat& frame, const NextReference& ref, const
       out.fetch_words += texture_patch_words({in[i].cx, in[i].cy}, frame.cols, frame.rows, g.patch_half) +
                          texture_patch_words({in[i].rx, in[i].ry}, ref.image.cols, ref.image.rows, g.patch_half);
   }
-  d.threshold = tf.in_set == 0 ? -HUGE_VAL : static_cast<double>(tf.threshold) / kTextureSimilarityOne;
+  d.threshold = std::nan("");  // the board does not send its threshold up
   acc.texture = std::move(d);
   return out;
 }

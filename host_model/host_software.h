@@ -54,7 +54,7 @@ struct AcceleratorPair {
 struct BoardTextureDecision {
   std::vector<double> similarity;  // the unit's C as a fraction (2^-16 units); NaN when outside
   std::vector<bool> kept, outside;
-  double threshold = 0;            // −infinity when no pair was in the set
+  double threshold = 0;            // NaN: the board keeps its threshold (only the flags go up)
 };
 
 struct HostFrameResult {
