@@ -29,7 +29,10 @@ TextureUnitGeometry checked_geometry(const TextureUnitConfig& c) {
 }  // namespace
 
 TextureUnit::TextureUnit(const sc_core::sc_module_name& name, const TextureUnitConfig& config)
-    : sc_core::sc_module(name), config_(config), geom_(checked_geometry(config)) {
+    : sc_core::sc_module(name),
+      config_(config),
+      geom_(checked_geometry(config)),
+      dp_(config.texture, geom_, config.width, config.height) {
   // The poison of the patch buffer: a pattern no real fetch leaves behind by chance.
   poison_.create(config_.height, config_.width, CV_8UC1);
   for (int y = 0; y < poison_.rows; ++y)
@@ -78,14 +81,17 @@ void TextureUnit::step() {
       break;
     case State::Compute:
       ++compute_cycles_;
+      dp_.patch_clock(buffer_);  // F at one position, then the pipeline's stages
       if (--countdown_ == 0) finish_patch();
       break;
     case State::Similarity:
       ++compute_cycles_;
+      dp_.similarity_clock();  // a root bit of √Da and √Db, or a quotient bit
       if (--countdown_ == 0) finish_pair();
       break;
     case State::Threshold:
       ++compute_cycles_;
+      dp_.threshold_clock();  // a rank comparison, or a bit of the mean's quotient
       if (--countdown_ == 0) finish_threshold();
       break;
     case State::Output: output_step(); break;
@@ -117,7 +123,7 @@ void TextureUnit::accept_input() {
   Pair p;
   p.c = {static_cast<int>(cx), static_cast<int>(cy)};
   p.r = {static_cast<int>(rx), static_cast<int>(ry)};
-  p.result.outside = texture_outside({in_px_i.read(), in_py_i.read()}, config_.width, config_.height, config_.texture);
+  p.result.outside = dp_.outside(in_px_i.read(), in_py_i.read());
   pairs_.push_back(p);
   last_ = in_last_i.read();
   if (!p.result.outside) plan_fetch(0);  // else: neither fetched nor computed
@@ -159,6 +165,7 @@ void TextureUnit::fetch_step() {
   if (mem.rvalid.read()) take_word(mem.rdata.read());
   if (!req_ && outstanding_ == 0) {
     // Every word in: compute on the patch buffer from the next edge on.
+    dp_.begin_patch(patch_, patch_ == 0 ? pairs_.back().c : pairs_.back().r);
     countdown_ = texture_patch_cycles(geom_);
     state_ = State::Compute;
   }
@@ -187,9 +194,8 @@ void TextureUnit::take_word(std::uint32_t data) {
 }
 
 void TextureUnit::finish_patch() {
-  // The pipeline's last clock: the patch's n energies.
-  const Pair& p = pairs_.back();
-  energies_[patch_] = texture_energies_at(buffer_, patch_ == 0 ? p.c : p.r, config_.texture);
+  // The pipeline's last clock was this one: the patch's n energies are in the datapath's
+  // sample register (after the reference patch: num, Da, Db too).
   if (patch_ == 0) {
     plan_fetch(1);
   } else {
@@ -200,24 +206,24 @@ void TextureUnit::finish_patch() {
 
 void TextureUnit::finish_pair() {
   TexturePairResult& r = pairs_.back().result;
-  r.similarity = texture_similarity(energies_[0], energies_[1], &r.zero_variance);
+  r.similarity = dp_.similarity();  // the divider's last quotient bit was this clock
+  r.zero_variance = dp_.zero_variance();
   if (last_) begin_threshold();
   else state_ = State::Idle;
 }
 
 void TextureUnit::begin_threshold() {
-  std::int64_t in_set = 0;
-  for (const Pair& p : pairs_) in_set += p.result.outside ? 0 : 1;
+  std::vector<std::int32_t> set;  // the result memory's C of the pairs in the set
+  for (const Pair& p : pairs_)
+    if (!p.result.outside) set.push_back(p.result.similarity);
+  const auto in_set = static_cast<std::int64_t>(set.size());
+  dp_.begin_threshold(set);
   countdown_ = in_set * in_set + kTextureMeanCycles;
   state_ = State::Threshold;
 }
 
 void TextureUnit::finish_threshold() {
-  std::vector<std::int32_t> set;
-  for (const Pair& p : pairs_)
-    if (!p.result.outside) set.push_back(p.result.similarity);
-  threshold_ = texture_threshold(set, config_.texture.epsilon_q16);
-  for (Pair& p : pairs_) p.result.kept = !p.result.outside && p.result.similarity >= threshold_;
+  threshold_ = dp_.threshold();  // the mean divider's last clock was this one
   out_index_ = 0;
   state_ = State::Output;
 }
@@ -243,7 +249,9 @@ void TextureUnit::drive_outputs() {
   in_ready_o.write(in_ready_);
   out_valid_o.write(out_valid_);
   if (out_valid_) {
-    const TexturePairResult r = empty_frame_ ? TexturePairResult{} : pairs_[out_index_].result;
+    TexturePairResult r = empty_frame_ ? TexturePairResult{} : pairs_[out_index_].result;
+    // The decision pass: one comparator on the result being driven (fig. 4.10).
+    r.kept = !empty_frame_ && !r.outside && r.similarity >= threshold_;
     out_similarity_o.write(r.similarity);
     out_kept_o.write(r.kept);
     out_outside_o.write(r.outside);

@@ -20,9 +20,11 @@
 // clock per pair, each clock one result transfer on the output stream.
 //
 // Values: the patch buffer is the image region rebuilt from the words the unit received
-// (the rest of a W × H scratch image poisoned), evaluated with the reference model's
-// texture_energies_at / texture_similarity / texture_threshold / texture_outside: a word
-// fetched from the wrong address, or missing, gives a wrong similarity. Clocks are the
+// (the rest of a W × H scratch image poisoned); the unit's own datapath
+// (texture_datapath.h, stepped once per compute clock) computes on it F, the energies,
+// the similarity, the threshold and the window check — no reference-model kernel is
+// called: a word fetched from the wrong address, or missing, gives a wrong similarity,
+// and a datapath that departs from the specification a wrong value. Clocks are the
 // unit's own, counted edge by edge: fetch and compute never overlap (fetch, then
 // compute), so compute_cycles() is texture_frame_cycles exactly whatever the SDRAM does.
 //
@@ -67,6 +69,7 @@
 #include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
 #include "systemc_modules/frame_buffer/sdram_bus.h"
+#include "systemc_modules/texture_unit/texture_datapath.h"
 
 namespace uwme::rtl {
 
@@ -115,6 +118,8 @@ class TextureUnit : public sc_core::sc_module {
   std::uint64_t requests() const { return requests_; }
   std::uint64_t frames() const { return frames_; }
   std::uint64_t activations() const { return activations_; }          // process runs
+  // The largest |F|, energy, Da/Db and root the datapath's registers held so far.
+  const TextureDatapathPeaks& datapath_peaks() const { return dp_.peaks(); }
 
  private:
   enum class State { Idle, Fetch, Compute, Similarity, Threshold, Output };
@@ -146,6 +151,7 @@ class TextureUnit : public sc_core::sc_module {
   TextureUnitConfig config_;
   TextureUnitGeometry geom_;
   cv::Mat poison_, buffer_;     // the patch buffer: W × H, poisoned, the fetched words in it
+  TextureDatapath dp_;          // F grid, energies, similarity, threshold, window check
 
   State state_ = State::Idle;
   std::int64_t countdown_ = 0;
@@ -153,7 +159,6 @@ class TextureUnit : public sc_core::sc_module {
   bool last_ = false;           // the pair being processed is the frame's last
   bool empty_frame_ = false;
   std::vector<Pair> pairs_;     // the frame's pairs and results, in input order
-  std::vector<std::uint64_t> energies_[2];
   std::int32_t threshold_ = 0;
   std::size_t out_index_ = 0;
 
