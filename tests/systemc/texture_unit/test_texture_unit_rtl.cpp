@@ -14,7 +14,13 @@
 //               and s (L5S5: w = 39, L3L3: w = 77) on 0/255 patterns that drive the
 //               energies to their largest, beside a flat half (the largest variances);
 //   odd         210×144 (a width that is not a multiple of 4) at odd pixel bases with
-//               3-word bursts: the same values, the words eq. 6.11 addresses.
+//               3-word bursts: the same values, the words eq. 6.11 addresses;
+//   stddev, posmean, negmean  aero with the other statistics (StdDev: the energies' Li
+//               roots), E5S5/E5L5/E3E3, a window margin of 2.5 px (real bounds).
+// The datapath's registers: the largest |F|, energy, Da/Db and root the unit held are
+// within texture_unit_geometry's widths, reached at the bounds, and its largest energy
+// is the largest of the reference's energies of the pairs it computed (a datapath that
+// does not compute them holds none).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -29,6 +35,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "reference_model/bit_widths.h"
 #include "reference_model/texture_unit.h"
 #include "tests/systemc/texture_unit/texture_bench.h"
 #include "tests/systemc/texture_unit/texture_scenes.h"
@@ -157,6 +164,42 @@ void check_time_line(const Case& k) {
   EXPECT_EQ(span, b.dut.compute_cycles() + b.dut.stall_cycles() + b.in_edges.size() + empty_out);
 }
 
+// The datapath's registers within their widths (texture_unit_geometry), and its largest
+// energy the largest the reference gives for the patches it computed.
+void check_register_widths(const Case& k) {
+  SCOPED_TRACE(k.name);
+  const uwme::TextureUnitGeometry g = uwme::texture_unit_geometry(k.cfg.texture);
+  const uwme::rtl::TextureDatapathPeaks& pk = k.bench->dut.datapath_peaks();
+  using uwme::widths::bits_for;
+  EXPECT_GT(pk.f_abs, 0u);
+  EXPECT_LE(pk.f_abs, g.f_max);
+  EXPECT_LE(bits_for(pk.f_abs) + 1, g.f_bits);  // signed F
+  EXPECT_GT(pk.energy, 0u);
+  EXPECT_LE(pk.energy, g.energy_max);
+  EXPECT_LE(bits_for(pk.energy), g.energy_bits);
+  EXPECT_GT(pk.variance, 0u);
+  EXPECT_LE(bits_for(pk.variance), g.variance_bits);
+  EXPECT_GT(pk.root, 0u);
+  EXPECT_LE(bits_for(pk.root), g.root_bits);
+  EXPECT_LE(pk.root * pk.root, pk.variance);
+  std::uint64_t energy = 0;
+  for (std::size_t f = 0; f < k.expected.size(); ++f)
+    for (std::size_t j = 0; j < k.expected[f].pairs.size(); ++j) {
+      if (k.expected[f].pairs[j].outside) continue;
+      const TextureUnitInput& in = k.scene.frames[f][j];
+      for (const std::uint64_t e : uwme::texture_energies_at(k.scene.cur, {in.cx, in.cy}, k.cfg.texture))
+        energy = std::max(energy, e);
+      for (const std::uint64_t e : uwme::texture_energies_at(k.scene.ref, {in.rx, in.ry}, k.cfg.texture))
+        energy = std::max(energy, e);
+    }
+  EXPECT_EQ(pk.energy, energy);
+  std::printf("[%s] peaks |F| %llu (%d of %d bits), energy %llu (%d of %d), Da/Db %llu (%d of %d), root %llu (%d of %d)\n",
+              k.name.c_str(), static_cast<unsigned long long>(pk.f_abs), bits_for(pk.f_abs) + 1, g.f_bits,
+              static_cast<unsigned long long>(pk.energy), bits_for(pk.energy), g.energy_bits,
+              static_cast<unsigned long long>(pk.variance), bits_for(pk.variance), g.variance_bits,
+              static_cast<unsigned long long>(pk.root), bits_for(pk.root), g.root_bits);
+}
+
 TEST(TextureUnitRtl, RefusesAConfigurationAbove64Bits) {
   uwme::rtl::TextureUnitConfig c;
   c.texture.energy_window = 41;  // m = 25, s = 2, L5S5: 65-bit variances
@@ -199,6 +242,21 @@ TEST(TextureUnitRtl, MatchesTheReferenceModelBitForBit) {
   cases.back().cfg.cur_base = 1000003;
   cases.back().cfg.ref_base = 2000001;
   cases.back().cfg.max_burst = 3;
+  // The other statistics and masks (StdDev: Li's root in the energy stage), real bounds.
+  TextureUnitParams sd;
+  sd.statistic = uwme::TextureStatistic::StdDev;
+  sd.mask = uwme::TextureMask::E5S5;
+  sd.window_margin = 2.5;
+  cases.push_back({"stddev", a, config_for(a, sd), 0, false, {}, nullptr});
+  TextureUnitParams pos;
+  pos.statistic = uwme::TextureStatistic::PosMean;
+  pos.mask = uwme::TextureMask::E5L5;
+  cases.push_back({"posmean", a, config_for(a, pos), 0, false, {}, nullptr});
+  TextureUnitParams neg;
+  neg.statistic = uwme::TextureStatistic::NegMean;
+  neg.mask = uwme::TextureMask::E3E3;
+  neg.subsample = 0;  // the nine-points mode
+  cases.push_back({"negmean", a, config_for(a, neg), 0, false, {}, nullptr});
 
   // The patterns drive the energies to their largest: L3L3 to the width's bound, L5S5 to
   // half of it (texture_unit_geometry's f_max, gain · 255, needs negative pixels there).
@@ -232,7 +290,18 @@ TEST(TextureUnitRtl, MatchesTheReferenceModelBitForBit) {
   for (const Case& k : cases) {
     check_values(k);
     check_clocks(k);
+    check_register_widths(k);
     if (k.gap == 0) check_time_line(k);
+  }
+  // At the bounds the registers reach their widths (bounds_l3, a 0/255 pattern): L3L3's
+  // |F| and energies their largest; Da/Db within 6 bits of their 64 (the width's bound,
+  // n·Σa², is above Da's largest, n·Σa² − (Σa)²; 58 bits here) and the roots within 3.
+  {
+    const uwme::rtl::TextureDatapathPeaks& pk = cases[4].bench->dut.datapath_peaks();
+    EXPECT_EQ(pk.f_abs, gb3.f_max);
+    EXPECT_EQ(pk.energy, gb3.energy_max);
+    EXPECT_GE(uwme::widths::bits_for(pk.variance), gb3.variance_bits - 6);
+    EXPECT_GE(uwme::widths::bits_for(pk.root), gb3.root_bits - 3);
   }
   // What the stimuli cover.
   int zero = 0, outside = 0, kept = 0, rejected = 0;
