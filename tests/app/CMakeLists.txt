@@ -61,6 +61,11 @@ if(UWME_WITH_SYSTEMC)
 endif()
 add_dependencies(test_cli_fields uwme-sim)
 
+# partition.texture = board (the reference model's board): decisions, clocks, costs.
+uwme_add_gtest(test_cli_partition SOURCES test_cli_partition.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 300 LABELS program)
+target_compile_definitions(test_cli_partition PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
+add_dependencies(test_cli_partition uwme-sim)
+
 # `uwme-sim sweep` (reference model points: no SystemC needed).
 uwme_add_gtest(test_sweep SOURCES test_sweep.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 300 LABELS program)
 target_compile_definitions(test_sweep PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
