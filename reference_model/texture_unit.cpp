@@ -4,6 +4,7 @@
 #include <climits>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "reference_model/bit_widths.h"
 #include "reference_model/isqrt.h"
@@ -115,6 +116,17 @@ TextureUnitGeometry texture_unit_geometry(const TextureUnitParams& p) {
   g.root_bits = (g.variance_bits + 1) / 2;
   // The StdDev radicand w²·ΣF² is below w⁴·|F|max², far below the variance's bound.
   g.fits_64_bits = g.variance_bits <= 64;
+  return g;
+}
+
+TextureUnitGeometry buildable_texture_unit_geometry(const TextureUnitParams& p, int width, int height) {
+  TextureUnitGeometry g = texture_unit_geometry(p);  // throws for an invalid configuration
+  if (!g.fits_64_bits)
+    throw std::invalid_argument("texture unit: the configuration needs " + std::to_string(g.variance_bits) +
+                                "-bit variances, above the datapath's 64 bits (smaller m, w, a denser s or a "
+                                "weaker mask)");
+  if (width < g.patch_half + 1 || height < g.patch_half + 1)
+    throw std::invalid_argument("texture unit: image smaller than the patch's half size + 1");
   return g;
 }
 

@@ -85,6 +85,10 @@ struct TextureUnitGeometry {
   bool fits_64_bits = true;   // every intermediate within 64 bits (the datapath's limit)
 };
 TextureUnitGeometry texture_unit_geometry(const TextureUnitParams& p);
+// The geometry of a unit that is to be built (its RTL and TLM views): throws
+// std::invalid_argument when the configuration exceeds the 64-bit datapath or a
+// width × height image is no larger than the patch's half size.
+TextureUnitGeometry buildable_texture_unit_geometry(const TextureUnitParams& p, int width, int height);
 
 // The unit's decision on one pair.
 struct TexturePairResult {

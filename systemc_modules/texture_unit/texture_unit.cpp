@@ -12,13 +12,7 @@ namespace {
 constexpr const char* kMsg = "uwme/rtl/texture_unit";
 
 TextureUnitGeometry checked_geometry(const TextureUnitConfig& c) {
-  TextureUnitGeometry g = texture_unit_geometry(c.texture);  // throws for an invalid configuration
-  if (!g.fits_64_bits)
-    throw std::invalid_argument("texture unit: the configuration needs " + std::to_string(g.variance_bits) +
-                                "-bit variances, above the datapath's 64 bits (smaller m, w, a denser s or a "
-                                "weaker mask)");
-  if (c.width < g.patch_half + 1 || c.height < g.patch_half + 1)
-    throw std::invalid_argument("texture unit: image smaller than the patch's half size + 1");
+  TextureUnitGeometry g = buildable_texture_unit_geometry(c.texture, c.width, c.height);
   if (c.max_burst < 1) throw std::invalid_argument("texture unit: max_burst must be >= 1");
   if (c.max_pairs < 1) throw std::invalid_argument("texture unit: max_pairs must be >= 1");
   const std::uint64_t pixels = static_cast<std::uint64_t>(c.width) * static_cast<std::uint64_t>(c.height);

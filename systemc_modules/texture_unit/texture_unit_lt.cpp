@@ -9,20 +9,13 @@ namespace uwme::tlmv {
 
 namespace {
 constexpr const char* kMsg = "uwme/tlm/texture_unit";
-
-TextureUnitGeometry checked_geometry(const TextureUnitLtConfig& c) {
-  TextureUnitGeometry g = texture_unit_geometry(c.texture);  // throws for an invalid configuration
-  if (!g.fits_64_bits)
-    throw std::invalid_argument("texture unit: the configuration needs " + std::to_string(g.variance_bits) +
-                                "-bit variances, above the datapath's 64 bits");
-  if (c.width < g.patch_half + 1 || c.height < g.patch_half + 1)
-    throw std::invalid_argument("texture unit: image smaller than the patch's half size + 1");
-  return g;
-}
 }  // namespace
 
 TextureUnitLt::TextureUnitLt(const sc_core::sc_module_name& name, const TextureUnitLtConfig& config)
-    : sc_core::sc_module(name), config_(config), geom_(checked_geometry(config)), period_(period_of(config.clock_hz)) {
+    : sc_core::sc_module(name),
+      config_(config),
+      geom_(buildable_texture_unit_geometry(config.texture, config.width, config.height)),
+      period_(period_of(config.clock_hz)) {
   // The same poison as the RTL's patch buffer: what was not read shows.
   poison_.create(config_.height, config_.width, CV_8UC1);
   for (int y = 0; y < poison_.rows; ++y)
