@@ -371,11 +371,12 @@ const std::string& Config::get_string(const std::string& key) const {
 }
 const std::string& Config::origin(const std::string& key) const { return origins_.at(key); }
 
+std::string Config::where(const std::string& key) const {
+  const std::string& o = origin(key);
+  return o == "default" ? std::string() : o;
+}
+
 void Config::validate() const {
-  auto where = [&](const std::string& key) {
-    const std::string& o = origin(key);
-    return o == "default" ? std::string() : o;
-  };
   const int n = get_i("match.corr_window"), q = get_i("match.search_window");
   if (n % 2 == 0) fail(where("match.corr_window"), "match.corr_window", fmt::format("must be odd, got {}", n));
   if (q % 2 == 0) fail(where("match.search_window"), "match.search_window", fmt::format("must be odd, got {}", q));
@@ -405,10 +406,6 @@ void Config::validate() const {
 void Config::validate_partition() const {
   // The board's texture unit computes one operator in a 64-bit datapath (docs/texture_unit.md).
   if (get_string("partition.texture") != "board") return;
-  auto where = [&](const std::string& key) {
-    const std::string& o = origin(key);
-    return o == "default" ? std::string() : o;
-  };
   if (!get_bool("host.outlier.enabled"))
     fail(where("partition.texture"), "partition.texture",
          "board moves texture rejection to the board, but host.outlier.enabled is false: there is nothing to move");

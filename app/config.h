@@ -67,6 +67,8 @@ class Config {
 
  private:
   void validate_partition() const;  // partition.*: what the board can take (validate())
+  // The file a key's value came from, for an error message ("" for a default).
+  std::string where(const std::string& key) const;
   std::map<std::string, Value> values_;
   std::map<std::string, std::string> origins_;
   const Value& value(const std::string& key, KeyType expected) const;

@@ -55,17 +55,17 @@ host::HostParams host_params(const Config& cfg) {
 }
 
 TextureUnitParams texture_unit_params(const Config& cfg) {
+  // The host's texture keys as host_params reads them, for the board's unit.
+  const host::HostParams h = host_params(cfg);
   TextureUnitParams t;
-  t.mask = *host::parse_laws_mask(cfg.get_string("host.outlier.operator"));
-  t.statistic = *host::parse_texture_statistic(cfg.get_string("host.outlier.statistic"));
-  t.neighbourhood = cfg.get_i("host.outlier.neighbourhood");
-  const std::string& s = cfg.get_string("host.outlier.subsample");
-  t.subsample = s == "nine" ? 0 : std::atoi(s.c_str());
-  t.energy_window = cfg.get_i("host.outlier.energy_window");
-  t.epsilon_q16 = static_cast<std::int32_t>(
-      std::llround(cfg.get_double("host.outlier.epsilon") * (1 << kTextureEpsilonFractionBits)));
-  t.corr_half = (cfg.get_i("match.corr_window") - 1) / 2;
-  t.window_margin = cfg.get_double("host.window_margin");
+  t.mask = h.texture.op.mask;
+  t.statistic = h.texture.op.statistic;
+  t.neighbourhood = h.texture.neighbourhood;
+  t.subsample = h.texture.subsample;
+  t.energy_window = h.texture.energy_window;
+  t.epsilon_q16 = static_cast<std::int32_t>(std::llround(h.texture.epsilon * (1 << kTextureEpsilonFractionBits)));
+  t.corr_half = h.corr_half;
+  t.window_margin = h.window_margin_px;
   t.window_check = t.window_margin >= 0;
   return t;
 }

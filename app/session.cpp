@@ -253,7 +253,7 @@ void RunSession::complete_pending(double next_ref_ready_us, long long next_down_
   // frame k by the moment the command it decides is due: that one, or with a lagging
   // decision a period later (docs/timing.md).
   if (!p.dropped && p.host_end_us >= 0 && p.corner_end_us >= 0) {
-    const double host_due = decision_lag_ == 0 ? p.host_end_us : p.host_end_us - decision_lag_ * period_us_;
+    const double host_due = p.host_end_us - decision_lag_ * period_us_;
     const double done = std::max(host_due, next_ref_ready_us);
     const double deadline = p.corner_end_us + period_us_;
     row.latency_us = p.host_end_us - p.capture_end_us;
