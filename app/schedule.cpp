@@ -59,6 +59,7 @@ const std::map<std::string, cv::Scalar>& stage_colours() {
       {"reference_down", {233, 180, 86}}, // sky blue
       {"fetch", {66, 200, 230}},          // yellow
       {"match", {115, 158, 0}},           // bluish green
+      {"texture", {64, 64, 64}},          // near black (partition.texture = board)
       {"pairs_up", {167, 121, 204}},      // reddish purple
       {"image_up", {189, 103, 148}},      // purple
       {"host", {75, 86, 140}},            // brown
@@ -80,8 +81,8 @@ std::string format_period(double us) { return fmt::format("{:g} ms", us / 1000.0
 }  // namespace
 
 const std::vector<std::string>& schedule_stages() {
-  static const std::vector<std::string> stages = {"capture",  "corner",   "reference_down", "fetch",
-                                                  "match",    "pairs_up", "image_up",       "host"};
+  static const std::vector<std::string> stages = {"capture", "corner",   "reference_down", "fetch", "match",
+                                                  "texture", "pairs_up", "image_up",       "host"};
   return stages;
 }
 
@@ -403,6 +404,7 @@ std::vector<ScheduleEntry> loop_schedule_entries(const timing::LoopSchedule& loo
     if (f.first_start >= 0) {
       add(board, k, "fetch", f.release, f.first_start);
       add(board, k, "match", f.first_start, f.last_result);
+      add(board, k, "texture", f.last_result, f.texture_end);  // partition.texture = board
     }
     add(board, k, "pairs_up", f.pairs_up_start, f.pairs_up_end);
     add(board, k, "image_up", f.image_up_start, f.image_up_end);

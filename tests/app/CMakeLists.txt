@@ -62,7 +62,7 @@ endif()
 add_dependencies(test_cli_fields uwme-sim)
 
 # partition.texture = board (the reference model's board): decisions, clocks, costs.
-uwme_add_gtest(test_cli_partition SOURCES test_cli_partition.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 300 LABELS program)
+uwme_add_gtest(test_cli_partition SOURCES test_cli_partition.cpp realtime_checks.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 300 LABELS program)
 target_compile_definitions(test_cli_partition PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
 add_dependencies(test_cli_partition uwme-sim)
 

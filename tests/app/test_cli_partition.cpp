@@ -10,7 +10,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "app/schedule.h"
 #include "tests/app/cli_runner.h"
+#include "tests/app/realtime_checks.h"
 
 namespace fs = std::filesystem;
 
@@ -93,6 +95,29 @@ TEST(CliPartition, TheBoardsTextureUnitDecidesAsTheHostAndCostsItsClosedForm) {
             host.report["resources"]["total"]["le"].get<long long>() +
                 board.report["resources"]["texture_unit"]["le"].get<long long>());
   EXPECT_FALSE(host.report["resources"].contains("texture_unit"));
+}
+
+// With the unit on the board every verdict still follows the run's own schedule, and the
+// schedule shows the unit's stage between the last match result and the pairs going up.
+TEST(CliPartition, VerdictsFollowTheScheduleWithTheUnitsStage) {
+  const uwme::test::RealtimeRun run =
+      uwme::test::run_realtime("reference", kDefault, 30, "--set partition.texture=board", "texture_board");
+  uwme::test::expect_verdicts_follow_the_schedule(run);
+  const auto schedule = uwme::app::read_schedule_csv(run.out / "schedule.csv");
+  std::map<std::pair<int, std::string>, std::pair<double, double>> at;
+  for (const auto& e : schedule) at[{e.frame, e.stage}] = {e.start_us, e.end_us};
+  int frames = 0;
+  for (const auto& [key, span] : at) {
+    if (key.second != "texture") continue;
+    ++frames;
+    EXPECT_DOUBLE_EQ(span.first, at.at({key.first, "match"}).second) << "frame " << key.first;
+    // The pairs go up at the first PCI edge (33 MHz) after the unit's last decision.
+    const double up = at.at({key.first, "pairs_up"}).first;
+    EXPECT_GE(up, span.second) << "frame " << key.first;
+    EXPECT_LT(up - span.second, 1.0 / 33.0 + 1e-6) << "frame " << key.first;
+    EXPECT_GT(span.second - span.first, 900.0) << "frame " << key.first << ": ≥ 120 k clocks at 133 MHz";
+  }
+  EXPECT_EQ(frames, 29);  // every frame after the first is matched
 }
 
 TEST(CliPartition, WhatTheUnitCannotTakeIsRefusedByName) {

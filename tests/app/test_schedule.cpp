@@ -201,12 +201,13 @@ TEST(ScheduleChart, LanesFollowTheStageOrderAndAbsentStagesHaveNone) {
   EXPECT_EQ(img.size(), layout.size);
   for (const char* absent : {"corner", "reference_down", "fetch", "pairs_up", "image_up"})
     EXPECT_EQ(count_colour(img, schedule_stage_colour(absent)), 0) << absent;
-  // Fewer lanes, shorter picture: all eight stages take 8 lanes.
+  // Fewer lanes, shorter picture: all nine stages (texture with the unit on the board)
+  // take 9 lanes, 6 more than these 3.
   std::vector<ScheduleEntry> all;
   for (const auto& stage : uwme::app::schedule_stages()) all.push_back({0, stage, 0, 1000});
   const ScheduleLayout full = layout_schedule(all, {});
   EXPECT_EQ(full.lanes, uwme::app::schedule_stages());
-  EXPECT_EQ(full.size.height - layout.size.height, 5 * ScheduleStyle{}.lane_height);
+  EXPECT_EQ(full.size.height - layout.size.height, 6 * ScheduleStyle{}.lane_height);
 }
 
 TEST(ScheduleChart, BarsHaveTheirStageColourAndBackgroundAroundThem) {
