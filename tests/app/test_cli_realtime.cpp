@@ -105,7 +105,9 @@ TEST(CliRealtime, AHostOneFrameBehindMeetsEveryDeadline) {
     int overlapped = 0;
     for (int k = 0; k < 199; ++k) {
       const double down = at.at({k + 1, "reference_down"}).first, host_end = at.at({k, "host"}).second;
-      if (k <= 1) EXPECT_GE(down, host_end) << "frame " << k + 1 << "'s command before the host decided it";
+      if (k <= 1) {
+        EXPECT_GE(down, host_end) << "frame " << k + 1 << "'s command before the host decided it";
+      }
       if (k >= 2) {
         overlapped += at.at({k + 1, "reference_down"}).second < host_end;
         EXPECT_LT(down, at.at({k, "host"}).first + 1.0) << "frame " << k + 1 << "'s command waited for the host";

@@ -144,6 +144,8 @@ TEST(LoopSchedule, ALaggingDecisionSendsTheCommandBeforeTheHostsWork) {
     // The status registers hold for a PCI clock after the image is up; then the next edge.
     const Ps first_edge = std::max((asked + 30302) / 30303 * 30303, f.image_up_end + 30303);
     EXPECT_EQ(next.ref_down_start, first_edge) << "frame " << k + 1;
-    if (k >= 2) EXPECT_LT(next.ref_down_end, f.host_end) << "frame " << k + 1 << "'s command waits for nothing";
+    if (k >= 2) {
+      EXPECT_LT(next.ref_down_end, f.host_end) << "frame " << k + 1 << "'s command waits for nothing";
+    }
   }
 }
