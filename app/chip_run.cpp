@@ -13,6 +13,23 @@
 
 namespace uwme::app {
 
+namespace {
+
+// The texture unit's decision as its words came up (pair_record.h), for the host.
+host::BoardTextureDecision board_texture_decision(const std::vector<tb::ReceivedPair>& pairs) {
+  host::BoardTextureDecision d;
+  for (const tb::ReceivedPair& p : pairs) {
+    const rtl::PairTextureWord t = p.texture.value_or(rtl::PairTextureWord{});
+    d.outside.push_back(t.outside());
+    d.kept.push_back(t.kept());
+    d.similarity.push_back(t.outside() ? std::nan("") : static_cast<double>(t.similarity()) / kTextureSimilarityOne);
+  }
+  d.threshold = std::nan("");  // the board does not send its threshold up
+  return d;
+}
+
+}  // namespace
+
 tb::ChipTestbenchConfig chip_config(const Config& cfg) {
   tb::ChipTestbenchConfig c;
   rtl::AcceleratorConfig& a = c.accelerator;
@@ -21,6 +38,8 @@ tb::ChipTestbenchConfig chip_config(const Config& cfg) {
   a.algorithm = accelerator_params(cfg);
   a.max_points = std::max(256, a.algorithm.corner.n_points);
   a.fields_per_frame = cfg.get_i("video.fields");
+  a.texture_on_board = texture_on_board(cfg);
+  a.texture = texture_unit_params(cfg);
   a.sdram.cas_latency = cfg.get_i("memory.cas_latency");
   a.sdram.t_rcd = cfg.get_i("memory.t_rcd");
   a.sdram.t_rp = cfg.get_i("memory.t_rp");
@@ -134,6 +153,7 @@ tb::HostDriver::FrameDone ChipRun::frame_done() {
     acc.dropped = f.dropped;
     if (f.dropped) acc.drop_reason = m.drop_reason;
     for (const tb::ReceivedPair& p : f.pairs) acc.pairs.push_back({p.point, p.cx, p.cy, p.rx, p.ry, p.score});
+    if (chip_.accelerator.texture_on_board && !f.dropped) acc.texture = board_texture_decision(f.pairs);
     FrameTimingRow t;
     t.corner_cycles = static_cast<long long>(m.corner_cycles);
     t.match_cycles = static_cast<long long>(m.match_cycles);
@@ -143,7 +163,9 @@ tb::HostDriver::FrameDone ChipRun::frame_done() {
     // Counted PCI clocks at the nominal frequency (the simulated time also holds the
     // time resolution's rounding of the 30.303 ns period, 0.12 clock per image).
     t.pci_us = static_cast<double>(m.pci_clocks) / (chip_.clocks.pci_hz / 1e6);
-    t.frame_us = t.corner_us + t.match_us + t.pci_us;
+    t.texture_cycles = static_cast<long long>(m.texture_cycles);
+    t.texture_us = m.texture_start_us < 0 ? 0.0 : m.texture_end_us - m.last_result_us;
+    t.frame_us = t.corner_us + t.match_us + t.texture_us + t.pci_us;
     t.capture_end_us = m.capture_end_us;
     t.corner_end_us = m.corner_end_us;
     t.ref_ready_us = m.ref_down_end_us;
@@ -237,6 +259,7 @@ void ChipRun::write_schedule(const std::map<int, rtl::FrameMonitor>& monitors,
       add(k, "fetch", m.release_us, m.first_start_us);
       add(k, "match", m.first_start_us, m.last_result_us);
     }
+    if (m.texture_start_us >= 0) add(k, "texture", m.last_result_us, m.texture_end_us);  // partition.texture = board
     if (m.image_up_end_us > 0) {
       add(k, "pairs_up", m.pairs_up_start_us, m.pairs_up_end_us);
       add(k, "image_up", m.image_up_start_us, m.image_up_end_us);

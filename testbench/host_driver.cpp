@@ -53,7 +53,9 @@ ChipFrame HostDriver::read_frame(int k) {
     const std::uint32_t a = m.pair_record(i);
     rtl::PairRecord rec;
     rec.w = {word(a), word(a + 4), word(a + 8)};
-    f.pairs.push_back({rec.point(), rec.cx(), rec.cy(), rec.rx(), rec.ry(), rec.score()});
+    ReceivedPair p{rec.point(), rec.cx(), rec.cy(), rec.rx(), rec.ry(), rec.score(), std::nullopt};
+    if (m.texture) p.texture = rtl::PairTextureWord{word(a + board::kPairRecordBytes)};
+    f.pairs.push_back(p);
   }
   f.image.create(params_.height, params_.width, CV_8UC1);
   for (int y = 0; y < params_.height; ++y)

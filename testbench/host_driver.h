@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,8 @@ struct ReceivedPair {
   int point = 0;
   int cx = 0, cy = 0, rx = 0, ry = 0;
   std::int32_t score = 0;
+  // The board's texture decision (its record's fourth word), with the unit on the board.
+  std::optional<rtl::PairTextureWord> texture;
 };
 
 struct ChipFrame {

@@ -20,6 +20,7 @@
 #include <systemc>
 
 #include "reference_model/accelerator.h"
+#include "reference_model/texture_unit.h"
 #include "systemc_modules/board_controller/board_controller.h"
 #include "systemc_modules/accelerator/memory_switch.h"
 #include "systemc_modules/address_generator/address_generator.h"
@@ -40,6 +41,10 @@ struct AcceleratorConfig {
   PciParams pci;
   int max_points = 256;
   int fields_per_frame = 1;  // fields of each PAL frame processed: 1 (field 1 only) or 2 (every field)
+  // The texture unit on the board (partition.texture = board): after a frame's last match
+  // result it decides every pair, and the records go up with its word (pair_record.h).
+  bool texture_on_board = false;
+  TextureUnitParams texture;
 };
 
 // Field select (thesis 6.3.2, table 6.7). One field per PAL frame (the default): vsync of

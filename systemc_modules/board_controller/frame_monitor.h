@@ -26,6 +26,10 @@ struct FrameMonitor {
   double capture_start_us = 0, capture_end_us = 0, corner_end_us = 0;
   double release_us = 0, first_start_us = 0, last_result_us = 0;
   double ref_down_start_us = -1, ref_down_end_us = -1;
+  // The texture unit (partition.texture = board): its compute clocks (texture_frame_cycles),
+  // the memory clocks it waited for its patches, and its stage (start -1: none).
+  std::uint64_t texture_cycles = 0, texture_fetch_cycles = 0;
+  double texture_start_us = -1, texture_end_us = -1;
   double pairs_up_start_us = 0, pairs_up_end_us = 0, image_up_start_us = 0, image_up_end_us = 0;
   double pci_us = 0;                 // the same, as simulated time (in the time resolution's grid)
   std::uint64_t pci_clocks = 0;      // PCI clocks of the frame's DMA jobs, each from its start edge to done

@@ -9,7 +9,8 @@
 // ---- Host memory (the PciDma's host buffer) -----------------------------------------
 //   prediction (0):   9 × int64 little endian, the prediction rHc(k−1) in Q39.24 (eq. 4.3)
 //   reference (128):  W·H bytes, the reference image, after a 128-byte header
-//   pairs:            4-byte count, then N_max records of 12 bytes (pair_record.h)
+//   pairs:            4-byte count, then N_max records of 12 bytes (pair_record.h), of
+//                     16 with the texture unit on the board (its decision word)
 //   image:            W·H bytes, the current image
 // The thesis fixes no layout; this one starts every block after the header on a 64-byte
 // boundary (a host cache line), so no two blocks share a line.
@@ -41,7 +42,8 @@ static_assert(kPredictionAddr + kPredictionBytes <= kHeaderBytes, "the predictio
 constexpr std::uint32_t align(std::uint32_t addr) { return (addr + kAlignment - 1) & ~(kAlignment - 1); }
 using uwme::pair_list_bytes;  // the count and the records of `pairs` pairs (what the DMA sends up)
 
-// Where each block lies, for a W×H frame and a pair RAM of max_points records.
+// Where each block lies, for a W×H frame and a pair RAM of max_points records (of 16
+// bytes with the texture unit on the board, `texture`).
 struct HostMemoryMap {
   std::uint32_t frame_bytes = 0;  // W·H, one byte per pixel
   std::uint32_t prediction = kPredictionAddr;
@@ -49,16 +51,20 @@ struct HostMemoryMap {
   std::uint32_t pairs = 0;
   std::uint32_t image = 0;
   std::uint32_t total = 0;        // the host buffer's size in bytes
+  bool texture = false;           // records carry the texture unit's word (pair_record.h)
+  std::uint32_t record_bytes = kPairRecordBytes;
 
   constexpr HostMemoryMap() = default;
-  constexpr HostMemoryMap(int width, int height, int max_points)
+  constexpr HostMemoryMap(int width, int height, int max_points, bool texture_on_board = false)
       : frame_bytes(static_cast<std::uint32_t>(width) * static_cast<std::uint32_t>(height)),
         pairs(align(kHeaderBytes + frame_bytes)),
-        image(align(pairs + pair_list_bytes(static_cast<std::uint32_t>(max_points)))),
-        total(align(image + frame_bytes)) {}
+        image(align(pairs + pair_list_bytes(static_cast<std::uint32_t>(max_points), texture_on_board))),
+        total(align(image + frame_bytes)),
+        texture(texture_on_board),
+        record_bytes(pair_record_bytes(texture_on_board)) {}
 
   // The i-th pair record (0-based) of the list at `pairs`.
-  constexpr std::uint32_t pair_record(std::uint32_t i) const { return pairs + kPairCountBytes + kPairRecordBytes * i; }
+  constexpr std::uint32_t pair_record(std::uint32_t i) const { return pairs + kPairCountBytes + record_bytes * i; }
 };
 
 // ---- Little-endian words in host RAM (the PC is little endian, PCI is too) ------------

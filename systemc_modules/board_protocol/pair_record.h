@@ -4,6 +4,10 @@
 // decodes it): three little-endian words
 //   w[0] = cx | cy << 16,  w[1] = rx | ry << 16,  w[2] = score[21:0] | point << 22
 // (the PPE's 22-bit two's-complement score; the point's index in the corner list).
+// With the texture unit on the board (partition.texture = board) a fourth word follows,
+// the unit's decision on the pair (PairTextureWord):
+//   w[3] = similarity[17:0] | kept << 18 | outside << 19 | zero_variance << 20
+// (C in Q1.16, two's complement, |C| ≤ 2^16; 0 for a pair outside the window check).
 #include <array>
 #include <cstdint>
 
@@ -25,6 +29,21 @@ struct PairRecord {
   int ry() const { return static_cast<int>(w[1] >> 16); }
   std::int32_t score() const { return static_cast<std::int32_t>((w[2] & 0x3FFFFFu) ^ 0x200000u) - 0x200000; }
   int point() const { return static_cast<int>(w[2] >> 22); }
+};
+
+struct PairTextureWord {
+  std::uint32_t w = 0;
+
+  static PairTextureWord encode(std::int32_t similarity, bool kept, bool outside, bool zero_variance) {
+    PairTextureWord t;
+    t.w = (static_cast<std::uint32_t>(similarity) & 0x3FFFFu) | (static_cast<std::uint32_t>(kept) << 18) |
+          (static_cast<std::uint32_t>(outside) << 19) | (static_cast<std::uint32_t>(zero_variance) << 20);
+    return t;
+  }
+  std::int32_t similarity() const { return static_cast<std::int32_t>((w & 0x3FFFFu) ^ 0x20000u) - 0x20000; }
+  bool kept() const { return ((w >> 18) & 1u) != 0; }
+  bool outside() const { return ((w >> 19) & 1u) != 0; }
+  bool zero_variance() const { return ((w >> 20) & 1u) != 0; }
 };
 
 }  // namespace uwme::rtl

@@ -96,7 +96,7 @@ inline void expect_equal_to_reference(const ChipRun& run, const uwme::Accelerato
     std::vector<uwme::tb::ReceivedPair> expected;
     for (std::size_t i = 0; i < ex.matches.size(); ++i) {
       const uwme::MatchResult& m = ex.matches[i];
-      if (m.kept) expected.push_back({static_cast<int>(i), m.cx, m.cy, m.rx, m.ry, m.score});
+      if (m.kept) expected.push_back({static_cast<int>(i), m.cx, m.cy, m.rx, m.ry, m.score, std::nullopt});
     }
     EXPECT_EQ(f.pairs.size(), expected.size());
     for (std::size_t i = 0; i < std::min(expected.size(), f.pairs.size()); ++i) {

@@ -50,7 +50,7 @@ TEST(ChipKeptReference, OnlyThePredictionGoesDownAndTheBoardMatchesAgainstTheIma
     for (std::size_t i = 0; i < ex.matches.size(); ++i)
       if (ex.matches[i].kept) {
         const uwme::MatchResult& m = ex.matches[i];
-        expected.push_back({static_cast<int>(i), m.cx, m.cy, m.rx, m.ry, m.score});
+        expected.push_back({static_cast<int>(i), m.cx, m.cy, m.rx, m.ry, m.score, std::nullopt});
       }
     ASSERT_EQ(f.pairs.size(), expected.size());
     for (std::size_t i = 0; i < expected.size(); ++i)
