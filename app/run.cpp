@@ -89,8 +89,10 @@ ReferenceFrame reference_frame(int k, const cv::Mat& frame, const NextReference&
     ti.load_words.push_back(timing::point_load_words(m.cx, m.sx, ti.corr_window, ti.search_window));
   ti.pairs_sent = static_cast<int>(acc.pairs.size());
   const timing::FrameTiming ft = timing::frame_timing(ti);
-  const BoardTexture texture = matching && ti.texture_on_board ? board_texture(frame, ref, session, acc)
-                                                                : BoardTexture{};
+  // As the boards: a frame whose list has no corner is not matched, and not decided.
+  const BoardTexture texture = matching && ti.texture_on_board && acc.corners > 0
+                                   ? board_texture(frame, ref, session, acc)
+                                   : BoardTexture{};
   std::int64_t fetch = 0;
   if (admitted.dropped) {
     FieldFate fate;
@@ -189,9 +191,10 @@ void check_pixel_clock(const Config& cfg) {
 void check_model_can(const Config& cfg, const RunOptions& options, const std::string& model) {
   if (options.vcd && model != "rtl")
     throw ConfigError(fmt::format("--vcd: the {} model has no signals to trace (waveforms come from --model rtl)", model));
-  if (texture_on_board(cfg) && model != "reference")
+  if (texture_on_board(cfg) && model == "rtl")
     throw ConfigError(fmt::format("config key 'partition.texture': board runs the texture unit in the reference "
-                                  "model only so far; the {} board has no texture unit yet (partition.texture=host)",
+                                  "and tlm models only so far; the {} board has no texture unit yet "
+                                  "(partition.texture=host)",
                                   model));
   const std::string fault = cfg.get_string("testbench.fault");
   if (fault != "none" && model != "rtl")

@@ -16,7 +16,7 @@ rtl::PciParams pci_params(const AcceleratorLtConfig& c) {
   rtl::PciParams p = c.board.pci;
   // Room for the host RAM layout (board_protocol.h).
   p.host_bytes =
-      std::max<std::size_t>(p.host_bytes, board::HostMemoryMap(c.board.width, c.board.height, c.board.max_points).total);
+      std::max<std::size_t>(p.host_bytes, board::HostMemoryMap(c.board.width, c.board.height, c.board.max_points, c.board.texture_on_board).total);
   return p;
 }
 
@@ -29,7 +29,17 @@ BoardControllerLtParams board_params(const AcceleratorLtConfig& c) {
   p.memory_hz = c.board.sdram.clock_hz;
   p.pci_hz = c.board.pci.clock_hz;
   p.pci_bytes_per_clock = c.board.pci.bytes_per_clock;
+  p.texture_on_board = c.board.texture_on_board;
   return p;
+}
+
+TextureUnitLtConfig texture_unit_config(const AcceleratorLtConfig& c) {
+  TextureUnitLtConfig t;
+  t.texture = c.board.texture;
+  t.width = c.board.width;
+  t.height = c.board.height;
+  t.clock_hz = c.board.sdram.clock_hz;  // the unit runs on the memory clock
+  return t;
 }
 
 const AcceleratorLtConfig& checked(const AcceleratorLtConfig& c) {
@@ -81,6 +91,15 @@ AcceleratorLt::AcceleratorLt(const sc_core::sc_module_name& name, const Accelera
   board.done_frames_o(done_frames_o);
   board.done_dropped_o(done_dropped_o);
   board.done_pairs_o(done_pairs_o);
+  // The texture unit (partition.texture = board): the board sends it each matched frame's
+  // pairs; it reads the frame's memory and the reference memory.
+  if (config.board.texture_on_board) {
+    texture_unit = std::make_unique<TextureUnitLt>("texture_unit", texture_unit_config(config));
+    board.texture.bind(texture_unit->frame);
+    texture_unit->cur_mem.bind(frame_memory0.socket);
+    texture_unit->cur_mem.bind(frame_memory1.socket);
+    texture_unit->ref_mem.bind(reference_memory.socket);
+  }
 }
 
 }  // namespace uwme::tlmv

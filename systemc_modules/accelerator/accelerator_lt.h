@@ -9,12 +9,15 @@
 //   board ─match─▶ matcher ─windows─▶ address_generator ─DMI─▶ frame_memory0/1, reference_memory
 //   board ─ag_control─▶ address_generator                              (memory select, prediction)
 //   board ─dma─▶ pci ◀─▶ host RAM; board ─up_mem0/1, ld_mem (DMI)─▶ the memories
+//   board ─texture─▶ texture_unit ─cur_mem, ref_mem─▶ frame_memory0/1, reference_memory
+//                                                      (partition.texture = board only)
 //
 // Host registers (cmd_toggle_i, cmd_has_ref_i) and status registers (done_*) are the
 // RTL's signals, bound to the board controller, so testbench/host_driver.h drives both
 // views unchanged.
 #include <cstdint>
 #include <map>
+#include <memory>
 
 #include <systemc>
 #include <tlm>
@@ -27,6 +30,7 @@
 #include "systemc_modules/frame_grabber/frame_grabber_lt.h"
 #include "systemc_modules/matcher/matcher_lt.h"
 #include "systemc_modules/pci/pci_dma_lt.h"
+#include "systemc_modules/texture_unit/texture_unit_lt.h"
 
 namespace uwme::tlmv {
 
@@ -53,6 +57,7 @@ class AcceleratorLt : public sc_core::sc_module {
   MatcherLt matcher;
   BoardControllerLt board;
   PciDmaLt pci;
+  std::unique_ptr<TextureUnitLt> texture_unit;  // null unless config.board.texture_on_board
 
   // The host RAM layout, the same as the RTL board's (board_protocol.h).
   const board::HostMemoryMap& host_map() const { return board.host_map(); }

@@ -14,4 +14,5 @@ target_link_libraries(uwme_rtl_board_controller PUBLIC
 # the PCI job queue, the host registers and the per-frame monitors.
 add_library(uwme_tlm_board_controller STATIC board_controller_lt.cpp)
 target_link_libraries(uwme_tlm_board_controller PUBLIC
-  uwme_tlm_frame_grabber uwme_tlm_corner_detector uwme_tlm_address_generator uwme_tlm_matcher uwme_board_protocol)
+  uwme_tlm_frame_grabber uwme_tlm_corner_detector uwme_tlm_address_generator uwme_tlm_matcher uwme_tlm_texture_unit
+  uwme_board_protocol)

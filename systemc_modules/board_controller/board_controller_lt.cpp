@@ -11,7 +11,7 @@ namespace uwme::tlmv {
 BoardControllerLt::BoardControllerLt(const sc_core::sc_module_name& name, const BoardControllerLtParams& params)
     : sc_core::sc_module(name),
       params_(params),
-      host_map_(params.width, params.height, params.max_points),
+      host_map_(params.width, params.height, params.max_points, params.texture_on_board),
       t_pix_(period_of(params.pixel_hz)),
       t_mem_(period_of(params.memory_hz)),
       t_pci_(period_of(params.pci_hz)) {
@@ -176,10 +176,36 @@ void BoardControllerLt::match_frame(Pending& p, rtl::FrameMonitor& mon) {
   mon.match_cycles = f.match_cycles;
   mon.array_cycles = f.array_cycles;
   mon.array_schedule_cycles = static_cast<double>(f.cycles_per_point);
-  encode_pairs(p.frame, f.results, mon);
+  const std::vector<rtl::PairTextureWord> words =
+      params_.texture_on_board ? decide_texture(p, f.results, mon) : std::vector<rtl::PairTextureWord>{};
+  encode_pairs(p.frame, f.results, words, mon);
 }
 
-void BoardControllerLt::encode_pairs(int frame, const std::vector<MatchResult>& results, rtl::FrameMonitor& mon) {
+std::vector<rtl::PairTextureWord> BoardControllerLt::decide_texture(const Pending& p,
+                                                                    const std::vector<MatchResult>& results,
+                                                                    rtl::FrameMonitor& mon) {
+  // The kept pairs in record order, each with the search window's centre before clamping
+  // (the address generator's projection of the point with the frame's prediction).
+  const FixedHomography prediction = board::decode_prediction(predictions_[p.frame].data());
+  std::vector<TextureUnitInput> in;
+  for (const MatchResult& r : results)
+    if (r.kept) in.push_back({r.cx, r.cy, r.rx, r.ry, prediction.project(r.cx, r.cy)});
+  TextureFrameLt t;
+  t.pairs = &in;
+  t.memory = p.memory;
+  sc_core::sc_time zero = sc_core::SC_ZERO_TIME;
+  mon.texture_start_us = us(sc_core::sc_time_stamp());
+  send(texture, t, zero);  // returns at the last decision
+  mon.texture_end_us = us(sc_core::sc_time_stamp());
+  mon.texture_cycles = t.compute_cycles;
+  std::vector<rtl::PairTextureWord> words;
+  for (const TexturePairResult& r : t.result.pairs)
+    words.push_back(rtl::PairTextureWord::encode(r.outside ? 0 : r.similarity, r.kept, r.outside, r.zero_variance));
+  return words;
+}
+
+void BoardControllerLt::encode_pairs(int frame, const std::vector<MatchResult>& results,
+                                     const std::vector<rtl::PairTextureWord>& texture, rtl::FrameMonitor& mon) {
   // The pair RAM's records (pair_record.h) after the count, as the DMA lays them out.
   std::vector<std::uint8_t> records(board::kPairCountBytes, 0);
   std::uint32_t count = 0;
@@ -192,6 +218,10 @@ void BoardControllerLt::encode_pairs(int frame, const std::vector<MatchResult>& 
     for (std::uint32_t w : rec.w) {
       records.resize(records.size() + 4);
       board::store_word(&records[records.size() - 4], w);
+    }
+    if (params_.texture_on_board) {  // the texture unit's word (pair_record.h)
+      records.resize(records.size() + 4);
+      board::store_word(&records[records.size() - 4], texture.at(count - 1).w);
     }
   }
   board::store_word(records.data(), count);

@@ -11,7 +11,10 @@
 //                 the reference memory (or the host said "none"): selects the frame's
 //                 memory and loads the prediction registers in the address generator
 //                 (ag_control), sends the list to the matcher (match) and writes the
-//                 kept pairs as pair records (pair_record.h);
+//                 kept pairs as pair records (pair_record.h); with the texture unit on
+//                 the board (texture_on_board) it then sends them, each with its
+//                 predicted search-window centre, to the texture unit (texture) and
+//                 appends its decision word to each record;
 //   PCI thread    one DMA job at a time on `dma`, in the order they were asked for (the
 //                 RTL's job queue): prediction + reference down after a host command,
 //                 pair records + current image up after a frame's last result; each
@@ -40,6 +43,7 @@
 #include "systemc_modules/corner_detector/corner_detector_lt.h"
 #include "systemc_modules/frame_grabber/frame_grabber_lt.h"
 #include "systemc_modules/matcher/matcher_lt.h"
+#include "systemc_modules/texture_unit/texture_unit_lt.h"
 
 namespace uwme::tlmv {
 
@@ -48,6 +52,7 @@ struct BoardControllerLtParams {
   int max_points = 256;                 // the pair RAM's records (the host-memory map)
   double pixel_hz = 8.0e6, memory_hz = 400.0e6 / 3.0, pci_hz = 33.0e6;
   int pci_bytes_per_clock = 1;
+  bool texture_on_board = false;        // partition.texture = board: `texture` is bound
 };
 
 class BoardControllerLt : public sc_core::sc_module {
@@ -56,6 +61,8 @@ class BoardControllerLt : public sc_core::sc_module {
   tlm_utils::simple_target_socket<BoardControllerLt> field_status{"field_status"}, corner_list{"corner_list"};
   Initiator grabber_control{"grabber_control"}, ag_control{"ag_control"}, match{"match"}, dma{"dma"},
       up_mem0{"up_mem0"}, up_mem1{"up_mem1"}, ld_mem{"ld_mem"};
+  // The texture unit (TextureFrameLt), bound only with texture_on_board.
+  tlm_utils::simple_initiator_socket_optional<BoardControllerLt> texture{"texture"};
   // Host registers: the RTL board's command and status signals.
   sc_core::sc_in<bool> cmd_toggle_i{"cmd_toggle_i"}, cmd_has_ref_i{"cmd_has_ref_i"}, cmd_keep_ref_i{"cmd_keep_ref_i"};
   sc_core::sc_out<std::uint32_t> done_frames_o{"done_frames_o"}, done_pairs_o{"done_pairs_o"};
@@ -95,7 +102,11 @@ class BoardControllerLt : public sc_core::sc_module {
   void match_thread();
   // Matches frame p, the pair records into pair_records_.
   void match_frame(Pending& p, rtl::FrameMonitor& mon);
-  void encode_pairs(int frame, const std::vector<MatchResult>& results, rtl::FrameMonitor& mon);
+  // The texture unit's decision on the kept pairs of frame p (in record order).
+  std::vector<rtl::PairTextureWord> decide_texture(const Pending& p, const std::vector<MatchResult>& results,
+                                                   rtl::FrameMonitor& mon);
+  void encode_pairs(int frame, const std::vector<MatchResult>& results, const std::vector<rtl::PairTextureWord>& texture,
+                    rtl::FrameMonitor& mon);
   void release_memory(int memory);
   void queue(Job job, int frame, int memory = 0);
   void pci_thread();

@@ -52,6 +52,14 @@ if(UWME_WITH_SYSTEMC)
   add_dependencies(test_cli_tlm uwme-sim)
 endif()
 
+# partition.texture = board in the three views: the same pairs and frames.
+if(UWME_WITH_SYSTEMC)
+  uwme_add_gtest(test_cli_partition_views SOURCES test_cli_partition_views.cpp cli_runner.cpp LIBS uwme_app
+                 TIMEOUT 900 LABELS program)
+  target_compile_definitions(test_cli_partition_views PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
+  add_dependencies(test_cli_partition_views uwme-sim)
+endif()
+
 # video.fields = 2 (every field an image, 20 ms period) in every view the build has: the
 # camera's field timing, the views' agreement, the drops of a design that falls behind.
 uwme_add_gtest(test_cli_fields SOURCES test_cli_fields.cpp realtime_checks.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 900 LABELS program)
