@@ -45,10 +45,12 @@ ViewRun run_view(const std::string& model, const std::string& name, const fs::pa
   return v;
 }
 
-// Runs the three views and compares them; returns the reference model's run.
-ViewRun expect_views_agree(const std::string& name, const fs::path& input, const std::string& options) {
+// Runs the three views and compares them; the reference model's run into *reference.
+void expect_views_agree(const std::string& name, const fs::path& input, const std::string& options,
+                        ViewRun* reference = nullptr) {
   SCOPED_TRACE(name + ": " + options);
   const ViewRun ref = run_view("reference", name, input, options);
+  if (reference != nullptr) *reference = ref;
   const ViewRun tlm = run_view("tlm", name, input, options);
   const ViewRun rtl = run_view("rtl", name, input, options);
 
@@ -89,7 +91,6 @@ ViewRun expect_views_agree(const std::string& name, const fs::path& input, const
     EXPECT_EQ(v->report["resources"]["texture_unit"], ref.report["resources"]["texture_unit"]);
     EXPECT_EQ(v->report["stages"]["texture"]["cycles_per_frame"], ref.report["stages"]["texture"]["cycles_per_frame"]);
   }
-  return ref;
 }
 
 TEST(CliPartitionViews, TheDefaultSequenceIsDecidedAlikeInTheThreeViews) {
@@ -100,7 +101,9 @@ TEST(CliPartitionViews, AKeyframeReferenceKeptOnTheBoardIsDecidedAlike) {
   const fs::path seq = uwme::test::fresh_dir("partition_views", "rocks");
   const auto g = run_uwme_sim("stimuli --out '" + seq.string() + "' --scene rocks --seed 5 --frames 12");
   ASSERT_EQ(g.status, 0) << g.err;
-  const ViewRun ref = expect_views_agree("keyframe", seq, "--set host.reference=keyframe");
+  ViewRun ref;
+  expect_views_agree("keyframe", seq, "--set host.reference=keyframe", &ref);
+  ASSERT_GT(ref.frames.size(), 1u);
   // The reference stayed on the board: commands of the prediction alone, nine int64
   // (Q39.24) words, went down for the frames after it.
   const int down = uwme::test::csv_column(ref.frames[0], "pci_bytes_down");
