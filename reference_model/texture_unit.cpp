@@ -271,6 +271,34 @@ std::int64_t texture_frame_cycles(const TextureUnitGeometry& g, int pairs, int i
   return std::int64_t{in_set} * texture_pair_cycles(g) + std::int64_t{in_set} * in_set + kTextureMeanCycles + pairs;
 }
 
+std::int64_t texture_first_fetch_cycles(std::int64_t words) { return words + kTextureFirstFetchOverheadCycles; }
+
+TextureStageClocks texture_stage_clocks(const TextureUnitGeometry& g, const std::vector<TextureUnitInput>& in,
+                                        const TextureUnitFrame& out, int width, int height) {
+  if (out.pairs.size() != in.size())
+    throw std::invalid_argument("texture_stage_clocks: " + std::to_string(out.pairs.size()) + " results for " +
+                                std::to_string(in.size()) + " pairs");
+  TextureStageClocks c;
+  const auto pairs = static_cast<int>(in.size());
+  int in_set = 0, first = -1;
+  for (int i = 0; i < pairs; ++i) {
+    if (out.pairs[static_cast<std::size_t>(i)].outside) continue;
+    if (first < 0) first = i;
+    ++in_set;
+  }
+  c.compute = texture_frame_cycles(g, pairs, in_set);
+  if (pairs == 0) {
+    c.other = kTextureEmptyMarkerCycles;
+  } else if (first < 0) {
+    c.other = pairs;  // every transfer before the threshold, nothing fetched
+  } else {
+    const TextureUnitInput& p = in[static_cast<std::size_t>(first)];
+    c.other = first + 1;
+    c.first_fetch = texture_first_fetch_cycles(texture_patch_words({p.cx, p.cy}, width, height, g.patch_half));
+  }
+  return c;
+}
+
 std::int64_t texture_patch_words(cv::Point p, int width, int height, int patch_half) {
   // Pixel (x, y) is byte y·W + x of the memory (eq. 6.11), four to a word: with W not a
   // multiple of 4 a row's first and last pixels fall in words of their own offsets.

@@ -125,7 +125,8 @@ bool texture_outside(cv::Point predicted, int width, int height, const TextureUn
 TextureUnitFrame run_texture_unit(const cv::Mat& current, const cv::Mat& reference,
                                   const std::vector<TextureUnitInput>& pairs, const TextureUnitParams& params);
 
-// The unit's clocks (memory clock), its fetches aside (their time is the SDRAM's):
+// The unit's compute clocks (memory clock), its fetches aside (texture_stage_clocks adds
+// the one fetch that is not hidden):
 //   a patch       (2G+1)² F positions, one per clock, + kTextureFillCycles of pipeline
 //                 (F, its statistic term, the window sum, the sample);
 //   a pair        the current patch, the reference patch, then the similarity: both
@@ -145,6 +146,42 @@ std::int64_t texture_frame_cycles(const TextureUnitGeometry& g, int pairs, int i
 // to the image, from the word of its first pixel to the word of its last (pixel (x, y)
 // at byte y·W + x of its memory).
 std::int64_t texture_patch_words(cv::Point p, int width, int height, int patch_half);
+
+// The stage on a frame, the fetch double-buffered (as the matcher's window buffers, thesis
+// 6.2.6): a fetch engine fills one of two patch buffers while the compute engine works on
+// the other, in the order cur_0, ref_0, cur_1, ref_1, … over the pairs of the set, and
+// takes the next pair from the input stream when it needs one. When every fetch after the
+// frame's first patch (and every input transfer after the first pair of the set) is done
+// before the compute engine needs it, results are taken at once and the pairs come one
+// per clock, the stage is
+//   other         the input transfers up to the first pair of the set, its own included
+//                 (no pair in the set: every pair's; an empty frame: its input and output
+//                 markers, kTextureEmptyMarkerCycles),
+//   first_fetch   the first patch of the set, which nothing hides,
+//   compute       texture_frame_cycles, back to back.
+// Otherwise the RTL is the truth (its fetch_wait_cycles() shows the stall).
+struct TextureStageClocks {
+  std::int64_t compute = 0;      // texture_frame_cycles
+  std::int64_t first_fetch = 0;  // texture_first_fetch_cycles(words of the first in-set pair's current patch); 0 if none in the set
+  std::int64_t other = 0;        // input transfers before the first fetch, markers, hand-overs
+  std::int64_t total() const { return compute + first_fetch + other; }
+};
+constexpr int kTextureEmptyMarkerCycles = 2;
+// The first patch's fetch, in memory clocks from the clock after its pair's input transfer
+// to its last word: its words (one per clock) + the request, CAS latency and the SDRAM's
+// row openings (a 420-pixel image row is 105 words: a new SDRAM row every 2–3 patch rows,
+// tRCD, or tRP + tRCD in a bank's other row) on the default SDRAM
+// (systemc_modules/frame_buffer/sdram.h), measured on the RTL: 81 clocks for a whole
+// 35×35 patch (the default) of a 420×288 image on an idle memory, and for the most
+// positions; 75–96 over positions and refreshes, fewer for a patch clamped at the border
+// (fewer rows: 33 for 18×18 at a corner), more for a larger patch (165 for 67×67);
+// docs/texture_unit.md.
+constexpr std::int64_t kTextureFirstFetchOverheadCycles = 81;
+std::int64_t texture_first_fetch_cycles(std::int64_t words);
+// `out` the frame's decisions (run_texture_unit on `in`); width × height the image size
+// (the current image at a word-aligned pixel base: texture_patch_words).
+TextureStageClocks texture_stage_clocks(const TextureUnitGeometry& g, const std::vector<TextureUnitInput>& in,
+                                        const TextureUnitFrame& out, int width, int height);
 
 // reflect-101 of a coordinate into [0, n) (OpenCV's BORDER_REFLECT_101; n = 1: 0).
 int reflect101(int x, int n);
