@@ -56,8 +56,9 @@ void TextureUnit::on_clock() {
   ++activations_;
   step();
   drive_outputs();
-  // Sleep: waiting for a pair that is not there (no transfer possible at the next edge).
-  if (config_.sleep_when_idle && state_ == State::Idle && !in_valid_i.read()) {
+  // Sleep: between frames, waiting for a pair that is not there (no transfer possible at
+  // the next edge).
+  if (config_.sleep_when_idle && !in_frame_ && fetch_state_ == FetchState::Take && !in_valid_i.read()) {
     clocked_ = false;
     demand_.set(false);
     next_trigger(in_valid_i.value_changed_event());
@@ -65,43 +66,47 @@ void TextureUnit::on_clock() {
 }
 
 void TextureUnit::step() {
-  if (state_ != State::Fetch) check_no_read_data();
-  switch (state_) {
-    case State::Idle: accept_input(); break;
-    case State::Fetch:
-      ++stall_cycles_;
-      ++fetch_cycles_;
-      fetch_step();
-      break;
-    case State::Compute:
-      ++compute_cycles_;
-      dp_.patch_clock(buffer_);  // F at one position, then the pipeline's stages
-      if (--countdown_ == 0) finish_patch();
-      break;
-    case State::Similarity:
-      ++compute_cycles_;
-      dp_.similarity_clock();  // a root bit of √Da and √Db, or a quotient bit
-      if (--countdown_ == 0) finish_pair();
-      break;
-    case State::Threshold:
-      ++compute_cycles_;
-      dp_.threshold_clock();  // a rank comparison, or a bit of the mean's quotient
-      if (--countdown_ == 0) finish_threshold();
-      break;
-    case State::Output: output_step(); break;
+  const BufferState before[2] = {buffer_state_[0], buffer_state_[1]};
+  fetch_engine();
+  if (in_frame_) {  // this edge is one of the frame's stage (its first transfer included)
+    ++stage_cycles_;
+    ++clocks_.stage;
   }
+  compute_engine(before);
 }
 
 void TextureUnit::check_no_read_data() {
   if (cur_mem.rvalid.read() || ref_mem.rvalid.read()) SC_REPORT_ERROR(kMsg, "unexpected read data");
 }
 
+cv::Point TextureUnit::point_of(int k) const {
+  const Pair& p = pairs_[static_cast<std::size_t>(set_[static_cast<std::size_t>(k / 2)])];
+  return k % 2 == 0 ? p.c : p.r;
+}
+
+// ---- Fetch engine ---------------------------------------------------------------------
+
+void TextureUnit::fetch_engine() {
+  if (fetch_state_ != FetchState::Fetch) check_no_read_data();
+  switch (fetch_state_) {
+    case FetchState::Take: accept_input(); break;
+    case FetchState::Fetch:
+      ++fetch_cycles_;
+      fetch_step();
+      break;
+    case FetchState::WaitBuffer: next_fetch(); break;
+    case FetchState::Done: break;
+  }
+}
+
 void TextureUnit::accept_input() {
   if (!(in_ready_ && in_valid_i.read())) return;
+  in_frame_ = true;
   if (in_empty_i.read()) {
     if (!pairs_.empty()) SC_REPORT_ERROR(kMsg, "an empty-frame marker after pairs of the frame");
     empty_frame_ = pairs_.empty();
-    begin_threshold();
+    frame_ended_ = true;
+    fetch_state_ = FetchState::Done;
     return;
   }
   const std::uint32_t cx = in_cx_i.read(), cy = in_cy_i.read(), rx = in_rx_i.read(), ry = in_ry_i.read();
@@ -118,18 +123,27 @@ void TextureUnit::accept_input() {
   p.c = {static_cast<int>(cx), static_cast<int>(cy)};
   p.r = {static_cast<int>(rx), static_cast<int>(ry)};
   p.result.outside = dp_.outside(in_px_i.read(), in_py_i.read());
+  if (!p.result.outside) set_.push_back(static_cast<int>(pairs_.size()));  // else: neither fetched nor computed
   pairs_.push_back(p);
-  last_ = in_last_i.read();
-  if (!p.result.outside) plan_fetch(0);  // else: neither fetched nor computed
-  else if (last_) begin_threshold();
+  frame_ended_ = in_last_i.read();
+  next_fetch();
 }
 
-void TextureUnit::plan_fetch(int patch) {
+void TextureUnit::next_fetch() {
+  if (fetch_patch_ < patches()) {
+    if (buffer_state_[fetch_patch_ % 2] == BufferState::Free) plan_fetch();
+    else fetch_state_ = FetchState::WaitBuffer;  // the compute engine still on its patch
+  } else {
+    fetch_state_ = frame_ended_ ? FetchState::Done : FetchState::Take;
+  }
+}
+
+void TextureUnit::plan_fetch() {
   // The patch rectangle clamped to the image; per row its words w0 … w1 (eq. 6.11), in
   // bursts of at most max_burst words.
-  patch_ = patch;
-  const cv::Point p = patch == 0 ? pairs_.back().c : pairs_.back().r;
-  const std::uint32_t base = patch == 0 ? config_.cur_base : config_.ref_base;
+  const int side = fetch_patch_ % 2;
+  const cv::Point p = point_of(fetch_patch_);
+  const std::uint32_t base = side == 0 ? config_.cur_base : config_.ref_base;
   const int hp = geom_.patch_half;
   const int y0 = std::max(0, p.y - hp), y1 = std::min(config_.height - 1, p.y + hp);
   const int x0 = std::max(0, p.x - hp), x1 = std::min(config_.width - 1, p.x + hp);
@@ -141,14 +155,15 @@ void TextureUnit::plan_fetch(int patch) {
     for (std::uint32_t w = w0; w <= w1; ++w) pending_.push_back(w);
     for (std::uint32_t w = w0; w <= w1; w += max_burst) bursts_.push_back({w, std::min(max_burst, w1 - w + 1)});
   }
-  poison_.copyTo(buffer_);
+  poison_.copyTo(buffer_[side]);
+  buffer_state_[side] = BufferState::Filling;
   req_ = true;  // the first burst, seen by the memory from the next edge on
-  state_ = State::Fetch;
+  fetch_state_ = FetchState::Fetch;
 }
 
 void TextureUnit::fetch_step() {
   SdramMasterPorts& mem = memory();
-  SdramMasterPorts& other = patch_ == 0 ? ref_mem : cur_mem;
+  SdramMasterPorts& other = fetch_patch_ % 2 == 0 ? ref_mem : cur_mem;
   if (other.rvalid.read()) SC_REPORT_ERROR(kMsg, "unexpected read data");
   if (req_ && mem.ack.read()) {  // the request transfer at this edge
     outstanding_ += bursts_.front().len;
@@ -158,10 +173,10 @@ void TextureUnit::fetch_step() {
   }
   if (mem.rvalid.read()) take_word(mem.rdata.read());
   if (!req_ && outstanding_ == 0) {
-    // Every word in: compute on the patch buffer from the next edge on.
-    dp_.begin_patch(patch_, patch_ == 0 ? pairs_.back().c : pairs_.back().r);
-    countdown_ = texture_patch_cycles(geom_);
-    state_ = State::Compute;
+    // Every word in: the compute engine may start on it from the next edge on.
+    buffer_state_[fetch_patch_ % 2] = BufferState::Full;
+    ++fetch_patch_;
+    next_fetch();
   }
 }
 
@@ -174,36 +189,102 @@ void TextureUnit::take_word(std::uint32_t data) {
   pending_.pop_front();
   --outstanding_;
   ++fetch_words_;
+  if (fetch_patch_ == 0) ++clocks_.first_fetch_words;
   // Its four lanes into the patch buffer at their image positions (lane 0 = bits 7..0).
-  const std::uint32_t base = patch_ == 0 ? config_.cur_base : config_.ref_base;
+  const int side = fetch_patch_ % 2;
+  const std::uint32_t base = side == 0 ? config_.cur_base : config_.ref_base;
   const std::uint64_t pixels = static_cast<std::uint64_t>(config_.width) * static_cast<std::uint64_t>(config_.height);
   for (std::uint32_t lane = 0; lane < 4; ++lane) {
     const std::uint64_t a = 4ull * word + lane;
     if (a < base || a - base >= pixels) continue;
     const std::uint64_t i = a - base;
-    buffer_.at<std::uint8_t>(static_cast<int>(i / static_cast<std::uint64_t>(config_.width)),
-                             static_cast<int>(i % static_cast<std::uint64_t>(config_.width))) =
+    buffer_[side].at<std::uint8_t>(static_cast<int>(i / static_cast<std::uint64_t>(config_.width)),
+                                   static_cast<int>(i % static_cast<std::uint64_t>(config_.width))) =
         static_cast<std::uint8_t>(data >> (8 * lane));
+  }
+}
+
+// ---- Compute engine -------------------------------------------------------------------
+
+void TextureUnit::compute_engine(const BufferState (&before)[2]) {
+  switch (compute_state_) {
+    case ComputeState::Wait:
+      if (!in_frame_) break;  // between frames: not a stage clock
+      // A clock of the stage without compute: waiting for a patch whose fetch was under
+      // way at this edge (the one that ends at this edge included), or for a pair.
+      if (compute_patch_ < patches() && before[compute_patch_ % 2] == BufferState::Filling) {
+        ++fetch_wait_cycles_;
+        ++clocks_.fetch_wait;
+        if (compute_patch_ == 0) {
+          ++first_fetch_cycles_;
+          ++clocks_.first_fetch;
+        }
+      } else {
+        ++input_wait_cycles_;
+        ++clocks_.input_wait;
+      }
+      next_compute();
+      break;
+    case ComputeState::Patch:
+      ++compute_cycles_;
+      ++clocks_.compute;
+      dp_.patch_clock(buffer_[compute_patch_ % 2]);  // F at one position, then the pipeline's stages
+      if (--countdown_ == 0) finish_patch();
+      break;
+    case ComputeState::Similarity:
+      ++compute_cycles_;
+      ++clocks_.compute;
+      dp_.similarity_clock();  // a root bit of √Da and √Db, or a quotient bit
+      if (--countdown_ == 0) finish_pair();
+      break;
+    case ComputeState::Threshold:
+      ++compute_cycles_;
+      ++clocks_.compute;
+      dp_.threshold_clock();  // a rank comparison, or a bit of the mean's quotient
+      if (--countdown_ == 0) finish_threshold();
+      break;
+    case ComputeState::Output: output_step(); break;
+  }
+}
+
+void TextureUnit::next_compute() {
+  if (compute_patch_ < patches()) {
+    const int side = compute_patch_ % 2;
+    if (buffer_state_[side] != BufferState::Full) {
+      compute_state_ = ComputeState::Wait;
+      return;
+    }
+    buffer_state_[side] = BufferState::Busy;
+    dp_.begin_patch(side, point_of(compute_patch_));
+    countdown_ = texture_patch_cycles(geom_);
+    compute_state_ = ComputeState::Patch;  // its first clock is the next edge
+  } else if (frame_ended_) {
+    begin_threshold();
+  } else {
+    compute_state_ = ComputeState::Wait;  // the next pair not taken yet
   }
 }
 
 void TextureUnit::finish_patch() {
   // The pipeline's last clock was this one: the patch's n energies are in the datapath's
-  // sample register (after the reference patch: num, Da, Db too).
-  if (patch_ == 0) {
-    plan_fetch(1);
+  // sample register (after the reference patch: num, Da, Db too); its buffer is free.
+  const int side = compute_patch_ % 2;
+  buffer_state_[side] = BufferState::Free;
+  ++compute_patch_;
+  if (side == 0) {
+    next_compute();
   } else {
     countdown_ = geom_.root_bits + kTextureDivideCycles;
-    state_ = State::Similarity;
+    compute_state_ = ComputeState::Similarity;
   }
 }
 
 void TextureUnit::finish_pair() {
-  TexturePairResult& r = pairs_.back().result;
+  const int k = compute_patch_ / 2 - 1;  // the set's pair whose patches were the last two
+  TexturePairResult& r = pairs_[static_cast<std::size_t>(set_[static_cast<std::size_t>(k)])].result;
   r.similarity = dp_.similarity();  // the divider's last quotient bit was this clock
   r.zero_variance = dp_.zero_variance();
-  if (last_) begin_threshold();
-  else state_ = State::Idle;
+  next_compute();
 }
 
 void TextureUnit::begin_threshold() {
@@ -213,33 +294,45 @@ void TextureUnit::begin_threshold() {
   const auto in_set = static_cast<std::int64_t>(set.size());
   dp_.begin_threshold(set);
   countdown_ = in_set * in_set + kTextureMeanCycles;
-  state_ = State::Threshold;
+  compute_state_ = ComputeState::Threshold;
 }
 
 void TextureUnit::finish_threshold() {
   threshold_ = dp_.threshold();  // the mean divider's last clock was this one
   out_index_ = 0;
-  state_ = State::Output;
+  compute_state_ = ComputeState::Output;
 }
 
 void TextureUnit::output_step() {
   if (!out_valid_) return;
   if (!out_ready_i.read()) {
-    ++stall_cycles_;
+    ++output_stall_cycles_;
+    ++clocks_.output_stall;
     return;
   }
-  if (!empty_frame_) ++compute_cycles_;  // the decision pass: one clock per pair
-  if (empty_frame_ || ++out_index_ == pairs_.size()) {
-    ++frames_;
-    pairs_.clear();
-    empty_frame_ = false;
-    state_ = State::Idle;
+  if (!empty_frame_) {  // the decision pass: one clock per pair
+    ++compute_cycles_;
+    ++clocks_.compute;
   }
+  if (empty_frame_ || ++out_index_ == pairs_.size()) finish_frame();
+}
+
+void TextureUnit::finish_frame() {
+  clocks_.empty = empty_frame_;
+  frame_clocks_.push_back(clocks_);
+  clocks_ = TextureFrameClocks{};
+  ++frames_;
+  pairs_.clear();
+  set_.clear();
+  in_frame_ = frame_ended_ = empty_frame_ = false;
+  fetch_patch_ = compute_patch_ = 0;
+  fetch_state_ = FetchState::Take;  // the next frame's first pair from the next edge on
+  compute_state_ = ComputeState::Wait;
 }
 
 void TextureUnit::drive_outputs() {
-  in_ready_ = state_ == State::Idle;
-  out_valid_ = state_ == State::Output;
+  in_ready_ = fetch_state_ == FetchState::Take;
+  out_valid_ = compute_state_ == ComputeState::Output;
   in_ready_o.write(in_ready_);
   out_valid_o.write(out_valid_);
   if (out_valid_) {
@@ -254,9 +347,9 @@ void TextureUnit::drive_outputs() {
     out_empty_o.write(empty_frame_);
     threshold_o.write(empty_frame_ ? INT32_MIN : threshold_);
   }
-  const bool fetching = state_ == State::Fetch && req_;
-  cur_mem.req.write(fetching && patch_ == 0);
-  ref_mem.req.write(fetching && patch_ == 1);
+  const bool fetching = fetch_state_ == FetchState::Fetch && req_;
+  cur_mem.req.write(fetching && fetch_patch_ % 2 == 0);
+  ref_mem.req.write(fetching && fetch_patch_ % 2 == 1);
   if (fetching) {
     memory().addr.write(bursts_.front().word);
     memory().burst.write(bursts_.front().len);

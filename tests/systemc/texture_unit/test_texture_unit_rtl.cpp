@@ -67,6 +67,7 @@ struct Case {
   bool backpressure = false;
   std::vector<uwme::TextureUnitFrame> expected;
   std::unique_ptr<TextureBench> bench;
+  bool hidden = true;  // every fetch after a frame's first behind the compute (false: a stall expected)
 };
 
 // eq. 6.11's words of one patch: per row of the clamped rectangle, from the word of its
@@ -144,24 +145,111 @@ void check_clocks(const Case& k) {
   if (aligned) EXPECT_EQ(b.dut.fetch_words(), closed_words) << "texture_patch_words";
   else EXPECT_NE(b.dut.fetch_words(), closed_words) << "eq. 6.11 words differ from the closed form here";
   EXPECT_EQ(b.cur_mem.write_words() + b.ref_mem.write_words(), 0u);
-  std::printf("[%s] compute %llu clocks, stall %llu (fetch %llu), %llu words in %llu requests, %llu activations\n",
-              k.name.c_str(), static_cast<unsigned long long>(b.dut.compute_cycles()),
-              static_cast<unsigned long long>(b.dut.stall_cycles()), static_cast<unsigned long long>(b.dut.fetch_cycles()),
+  std::printf("[%s] stage %llu clocks: compute %llu, stall %llu (fetch wait %llu, first fetches %llu); fetch engine "
+              "%llu clocks, %llu words in %llu requests, %llu activations\n",
+              k.name.c_str(), static_cast<unsigned long long>(b.dut.stage_cycles()),
+              static_cast<unsigned long long>(b.dut.compute_cycles()),
+              static_cast<unsigned long long>(b.dut.stall_cycles()),
+              static_cast<unsigned long long>(b.dut.fetch_wait_cycles()),
+              static_cast<unsigned long long>(b.dut.first_fetch_cycles()),
+              static_cast<unsigned long long>(b.dut.fetch_cycles()),
               static_cast<unsigned long long>(b.dut.fetch_words()), static_cast<unsigned long long>(b.dut.requests()),
               static_cast<unsigned long long>(b.dut.activations()));
 }
 
-// With the feeder always presenting its next item, every clock from the first input
-// transfer to the last result is a compute, stall or transfer clock of the unit.
+// Every clock of a frame's stage is a compute clock, a wait of the compute engine (for a
+// patch, a pair or out_ready_i) or the empty frame's output marker; with the feeder
+// always presenting its next item the frames' stages follow one another without a gap.
 void check_time_line(const Case& k) {
   SCOPED_TRACE(k.name);
   const TextureBench& b = *k.bench;
   ASSERT_FALSE(b.in_edges.empty());
   ASSERT_FALSE(b.results.empty());
-  std::uint64_t empty_out = 0;
-  for (const auto& r : b.results) empty_out += r.empty;
-  const std::uint64_t span = b.results.back().edge - b.in_edges.front() + 1;
-  EXPECT_EQ(span, b.dut.compute_cycles() + b.dut.stall_cycles() + b.in_edges.size() + empty_out);
+  const auto& fc = b.dut.frame_clocks();
+  ASSERT_EQ(fc.size(), k.expected.size());
+  std::uint64_t stage = 0, empty_out = 0;
+  for (std::size_t f = 0; f < fc.size(); ++f) {
+    const uwme::rtl::TextureFrameClocks& c = fc[f];
+    EXPECT_EQ(c.stage, c.compute + c.fetch_wait + c.input_wait + c.output_stall + (c.empty ? 1u : 0u)) << f;
+    stage += c.stage;
+    empty_out += c.empty;
+  }
+  EXPECT_EQ(b.dut.stage_cycles(), stage);
+  EXPECT_EQ(b.dut.stall_cycles(),
+            b.dut.fetch_wait_cycles() + b.dut.input_wait_cycles() + b.dut.output_stall_cycles());
+  EXPECT_EQ(b.dut.stage_cycles(), b.dut.compute_cycles() + b.dut.stall_cycles() + empty_out);
+  if (k.gap == 0) {
+    EXPECT_EQ(b.results.back().edge - b.in_edges.front() + 1, stage);
+  }
+}
+
+// The first patch's fetch as measured (from the clock after its pair's transfer to its
+// last word) less texture_first_fetch_cycles of its words, for a whole patch at the
+// default geometry on a 420-pixel-wide image: the spread docs/texture_unit.md gives
+// (the SDRAM rows the patch crosses, the rows left open, a refresh on the way). A patch
+// clamped at the border crosses fewer rows: below the closed form, never below its words
+// + the CAS latency.
+constexpr std::int64_t kFirstFetchSpreadLo = -6, kFirstFetchSpreadHi = 15;
+
+// The stage against the closed form (texture_stage_clocks): exact but for the first
+// patch's fetch, which is measured, and the results' back-pressure; every later fetch
+// hidden (no wait for a patch beyond the first).
+void check_stage(const Case& k) {
+  SCOPED_TRACE(k.name);
+  const TextureBench& b = *k.bench;
+  const uwme::TextureUnitGeometry g = uwme::texture_unit_geometry(k.cfg.texture);
+  const auto& fc = b.dut.frame_clocks();
+  ASSERT_EQ(fc.size(), k.expected.size());
+  const bool aligned = k.cfg.width % 4 == 0 && k.cfg.cur_base % 4 == 0;
+  for (std::size_t f = 0; f < fc.size(); ++f) {
+    SCOPED_TRACE("frame " + std::to_string(f));
+    const uwme::TextureStageClocks closed =
+        uwme::texture_stage_clocks(g, k.scene.frames[f], k.expected[f], k.cfg.width, k.cfg.height);
+    const uwme::rtl::TextureFrameClocks& c = fc[f];
+    EXPECT_EQ(c.compute, static_cast<std::uint64_t>(closed.compute));
+    EXPECT_EQ(c.input_wait, static_cast<std::uint64_t>(closed.other - (c.empty ? 1 : 0)));
+    if (k.hidden) {
+      EXPECT_EQ(c.stage - c.first_fetch - c.output_stall, static_cast<std::uint64_t>(closed.compute + closed.other));
+      EXPECT_EQ(c.fetch_wait, c.first_fetch) << "a fetch after the first not hidden";
+    } else {  // the stall shows, and is the whole difference from the closed form
+      EXPECT_EQ(c.stage - c.fetch_wait - c.output_stall, static_cast<std::uint64_t>(closed.compute + closed.other));
+      if (closed.first_fetch > 0 && k.expected[f].in_set > 1) {
+        EXPECT_GT(c.fetch_wait, c.first_fetch);
+      }
+    }
+    if (!k.backpressure) {
+      EXPECT_EQ(c.output_stall, 0u);
+    }
+    EXPECT_EQ(c.first_fetch > 0, closed.first_fetch > 0);
+    if (closed.first_fetch == 0) continue;
+    const std::size_t first = static_cast<std::size_t>(closed.other - 1);  // the first pair of the set
+    ASSERT_FALSE(k.expected[f].pairs[first].outside);
+    const TextureUnitInput& in = k.scene.frames[f][first];
+    EXPECT_EQ(c.first_fetch_words, eq611_words({in.cx, in.cy}, k.cfg, k.cfg.cur_base, g.patch_half));
+    const auto measured = static_cast<std::int64_t>(c.first_fetch);
+    const std::int64_t closed_fetch =
+        aligned ? closed.first_fetch : uwme::texture_first_fetch_cycles(static_cast<std::int64_t>(c.first_fetch_words));
+    const int hp = g.patch_half;
+    const bool whole = in.cx >= hp && in.cy >= hp && in.cx + hp < k.cfg.width && in.cy + hp < k.cfg.height;
+    if (g.patch_half == uwme::texture_unit_geometry(TextureUnitParams{}).patch_half && k.cfg.width == 420) {
+      if (whole) {
+        EXPECT_GE(measured - closed_fetch, kFirstFetchSpreadLo);
+      }
+      EXPECT_LE(measured - closed_fetch, kFirstFetchSpreadHi);
+      // The constant's case: a whole patch, the unit's first fetch on idle memories.
+      if (whole && f == 0) {
+        EXPECT_EQ(measured, closed_fetch) << "kTextureFirstFetchOverheadCycles";
+      }
+    }
+    EXPECT_GE(measured, static_cast<std::int64_t>(c.first_fetch_words) + uwme::rtl::SdramParams{}.cas_latency);
+    std::printf("[%s] frame %zu: stage %llu = compute %lld + other %lld + first fetch %llu (%llu words, overhead %lld; "
+                "closed form %lld)%s\n",
+                k.name.c_str(), f, static_cast<unsigned long long>(c.stage), static_cast<long long>(closed.compute),
+                static_cast<long long>(closed.other), static_cast<unsigned long long>(c.first_fetch),
+                static_cast<unsigned long long>(c.first_fetch_words),
+                static_cast<long long>(measured) - static_cast<long long>(c.first_fetch_words),
+                static_cast<long long>(closed_fetch), c.output_stall ? " + results' back-pressure" : "");
+  }
 }
 
 // The datapath's registers within their widths (texture_unit_geometry), and its largest
@@ -257,6 +345,28 @@ TEST(TextureUnitRtl, MatchesTheReferenceModelBitForBit) {
   neg.mask = uwme::TextureMask::E3E3;
   neg.subsample = 0;  // the nine-points mode
   cases.push_back({"negmean", a, config_for(a, neg), 0, false, {}, nullptr});
+  // The first fetch at the default: one pair a frame, its current point's patch whole
+  // (35×35) anywhere inside the image, the memories as the frames before left them.
+  Scene sweep = a;
+  sweep.frames.clear();
+  {
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<int> ux(17, 420 - 18), uy(17, 288 - 18);
+    const cv::Mat m = uwme::test::warp_matrix(a.cur);
+    for (int i = 0; i < 48; ++i) {
+      const cv::Point c(ux(rng), uy(rng)), r = uwme::test::map_point(m, c, a.cur.size());
+      sweep.frames.push_back({{c.x, c.y, r.x, r.y, {210, 144}}});
+    }
+  }
+  cases.push_back({"sweep", sweep, config_for(sweep, def), 0, false, {}, nullptr});
+  // A small window (m = 3, w = 3: a 9×9 patch, 28 compute clocks, ≈ 30 words): the fetch
+  // is not hidden, and the unit says so (fetch_wait_cycles() beyond the first fetches).
+  TextureUnitParams small;
+  small.neighbourhood = 3;
+  small.energy_window = 3;
+  small.subsample = 1;
+  cases.push_back({"small", a, config_for(a, small), 0, false, {}, nullptr});
+  cases.back().hidden = false;
 
   // The patterns drive the energies to their largest: L3L3 to the width's bound, L5S5 to
   // half of it (texture_unit_geometry's f_max, gain · 255, needs negative pixels there).
@@ -291,7 +401,8 @@ TEST(TextureUnitRtl, MatchesTheReferenceModelBitForBit) {
     check_values(k);
     check_clocks(k);
     check_register_widths(k);
-    if (k.gap == 0) check_time_line(k);
+    check_time_line(k);
+    check_stage(k);
   }
   // At the bounds the registers reach their widths (bounds_l3, a 0/255 pattern): L3L3's
   // |F| and energies their largest; Da/Db within 6 bits of their 64 (the width's bound,
@@ -302,6 +413,14 @@ TEST(TextureUnitRtl, MatchesTheReferenceModelBitForBit) {
     EXPECT_EQ(pk.energy, gb3.energy_max);
     EXPECT_GE(uwme::widths::bits_for(pk.variance), gb3.variance_bits - 6);
     EXPECT_GE(uwme::widths::bits_for(pk.root), gb3.root_bits - 3);
+  }
+  // The small window's stall, reported.
+  {
+    const TextureBench& sm = *cases[cases.size() - 1].bench;
+    EXPECT_GT(sm.dut.fetch_wait_cycles(), sm.dut.first_fetch_cycles()) << "the stall of a fetch not hidden";
+    std::printf("[small] fetch wait %llu clocks, %llu of them first fetches\n",
+                static_cast<unsigned long long>(sm.dut.fetch_wait_cycles()),
+                static_cast<unsigned long long>(sm.dut.first_fetch_cycles()));
   }
   // What the stimuli cover.
   int zero = 0, outside = 0, kept = 0, rejected = 0;
@@ -315,7 +434,7 @@ TEST(TextureUnitRtl, MatchesTheReferenceModelBitForBit) {
   EXPECT_GE(outside, 5);
   EXPECT_GT(kept, 10);
   EXPECT_GT(rejected, 3);
-  EXPECT_GT(cases[0].bench->dut.stall_cycles(), cases[0].bench->dut.fetch_cycles()) << "back-pressure seen";
+  EXPECT_GT(cases[0].bench->dut.output_stall_cycles(), 0u) << "back-pressure seen";
   for (const int b : {3, 4}) {
     const auto& bounds = cases[static_cast<std::size_t>(b)].expected[0].pairs;
     EXPECT_TRUE(bounds[0].zero_variance) << cases[static_cast<std::size_t>(b)].name;
