@@ -41,24 +41,35 @@ void TextureUnitLt::run_frame(tlm::tlm_generic_payload& trans, sc_core::sc_time&
   const std::vector<TextureUnitInput>& pairs = *f->pairs;
   f->result = TextureUnitFrame{};
   f->result.pairs.resize(pairs.size());
-  f->compute_cycles = f->transfer_cycles = f->fetch_words = 0;
+  f->fetch_words = 0;
   f->fetch_time = sc_core::SC_ZERO_TIME;
   qk_.reset();
   qk_.inc(delay);
   f->first_pair = qk_.get_current_time();
+  // The time: the RTL's double-buffered schedule, its closed form (which needs only the
+  // window check's decisions).
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+    f->result.pairs[i].outside = texture_outside(pairs[i].predicted, config_.width, config_.height, config_.texture);
+  const TextureStageClocks c = texture_stage_clocks(geom_, pairs, f->result, config_.width, config_.height);
+  f->compute_cycles = static_cast<std::uint64_t>(c.compute);
+  f->first_fetch_cycles = static_cast<std::uint64_t>(c.first_fetch);
+  f->transfer_cycles = static_cast<std::uint64_t>(c.other);
+  f->stage_cycles = static_cast<std::uint64_t>(c.total());
+  // The transfers up to the first pair of the set and its first patch, then pair by pair
+  // (the later fetches behind the compute: each pair's rows read at its start), then the
+  // threshold and the decision pass.
+  advance(c.other + c.first_fetch);
   std::vector<std::int32_t> set;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
-    qk_.inc(period_);  // the input transfer
-    ++f->transfer_cycles;
     TexturePairResult& r = f->result.pairs[i];
-    r.outside = texture_outside(pairs[i].predicted, config_.width, config_.height, config_.texture);
     if (r.outside) continue;  // neither fetched nor computed
     run_pair(*f, pairs[i], r);
     set.push_back(r.similarity);
-  }
-  if (pairs.empty()) {
-    qk_.inc(period_ * 2.0);  // the empty frame's input and output markers
-    f->transfer_cycles += 2;
+    advance(texture_pair_cycles(geom_));
+    if (qk_.need_sync()) {
+      qk_.sync();
+      ++syncs_;
+    }
   }
   // The threshold (one comparator ranks the set, the mean's divider), then the decision
   // pass, one clock per pair.
@@ -66,7 +77,7 @@ void TextureUnitLt::run_frame(tlm::tlm_generic_payload& trans, sc_core::sc_time&
   f->result.in_set = static_cast<int>(in_set);
   f->result.threshold = texture_threshold(set, config_.texture.epsilon_q16);
   for (TexturePairResult& r : f->result.pairs) r.kept = !r.outside && r.similarity >= f->result.threshold;
-  advance(in_set * in_set + kTextureMeanCycles + static_cast<std::int64_t>(pairs.size()), *f);
+  advance(c.compute - in_set * texture_pair_cycles(geom_));
   qk_.sync();
   ++syncs_;
   ++frames_;
@@ -75,21 +86,11 @@ void TextureUnitLt::run_frame(tlm::tlm_generic_payload& trans, sc_core::sc_time&
 
 void TextureUnitLt::run_pair(TextureFrameLt& f, const TextureUnitInput& in, TexturePairResult& r) {
   const std::vector<std::uint64_t> a = read_patch(cur_, "cur_mem", config_.cur_base, {in.cx, in.cy}, f);
-  advance(texture_patch_cycles(geom_), f);
   const std::vector<std::uint64_t> b = read_patch(ref_mem[0], "ref_mem", config_.ref_base, {in.rx, in.ry}, f);
-  advance(texture_patch_cycles(geom_), f);
   r.similarity = texture_similarity(a, b, &r.zero_variance);
-  advance(geom_.root_bits + kTextureDivideCycles, f);
-  if (qk_.need_sync()) {
-    qk_.sync();
-    ++syncs_;
-  }
 }
 
-void TextureUnitLt::advance(std::int64_t clocks, TextureFrameLt& f) {
-  qk_.inc(period_ * static_cast<double>(clocks));
-  f.compute_cycles += static_cast<std::uint64_t>(clocks);
-}
+void TextureUnitLt::advance(std::int64_t clocks) { qk_.inc(period_ * static_cast<double>(clocks)); }
 
 std::vector<std::uint64_t> TextureUnitLt::read_patch(tlm::tlm_fw_transport_if<>* mem, const char* name,
                                                      std::uint32_t base, cv::Point p, TextureFrameLt& f) {
@@ -110,13 +111,14 @@ std::vector<std::uint64_t> TextureUnitLt::read_patch(tlm::tlm_fw_transport_if<>*
     trans.set_data_length(static_cast<unsigned int>(row_.size()));
     trans.set_streaming_width(static_cast<unsigned int>(row_.size()));
     trans.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+    // Issued at the frame's local time; the annotation is the memory's time for the row,
+    // kept in fetch_time, not on the time line (the stage's closed form has the fetch).
     sc_core::sc_time d = qk_.get_local_time();
     const sc_core::sc_time before = d;
     mem->b_transport(trans, d);
     if (trans.is_response_error())
       SC_REPORT_ERROR(kMsg, (std::string(name) + ": " + trans.get_response_string()).c_str());
     f.fetch_time += d - before;
-    qk_.set(d);
     f.fetch_words += w1 - w0 + 1;
     for (std::size_t k = 0; k < row_.size(); ++k) {
       const std::uint64_t a = 4 * w0 + k;

@@ -11,13 +11,16 @@
 // b_transport per patch row (the row's words, as the RTL's bursts read them: the patch
 // rectangle clamped to the image, eq. 6.11 addressing), rebuilds each image region from
 // the bytes read and evaluates the reference model's kernels on it, as the RTL does.
-// Time, as the RTL takes it (fetch, then compute, never overlapping), in memory clocks:
-//   each patch row's read        as SdramLt annotates it;
-//   compute                      texture_frame_cycles (the patches, the similarities, the
-//                                threshold and the decision pass);
-//   transfers                    one clock per input transfer (a pair, or the empty
-//                                frame's marker) and one for the empty frame's output
-//                                marker: the clocks the RTL spends in neither.
+// Time, as the RTL takes it (a fetch engine fills one patch buffer while the compute
+// engine works on the other, texture_unit.h), in memory clocks: the stage's closed form
+// texture_stage_clocks(...).total() — the input transfers up to the first pair of the set
+// (an empty frame: its two markers), the first patch's fetch
+// (texture_first_fetch_cycles), and texture_frame_cycles (the patches, the similarities,
+// the threshold and the decision pass), every later fetch behind the compute. The rows'
+// reads are issued at the frame's local time and their annotated delays summed in
+// fetch_time, not added to it (as the TLM matcher takes timing::first_fetch_cycles for
+// its windows): the time equals the reference model's closed form exactly, which the RTL
+// meets but for its measured first fetch (docs/texture_unit.md).
 // The local time advances pair by pair under a quantum keeper, synchronised at the
 // quantum and at the last result.
 #include <cstdint>
@@ -48,10 +51,14 @@ struct TextureFrameLt : Message<TextureFrameLt> {
   const std::vector<TextureUnitInput>* pairs = nullptr;  // in: the frame's pairs (may be empty)
   int memory = 0;                    // in: the cur_mem binding holding the current image
   TextureUnitFrame result;           // out: per pair in input order, the threshold, in_set
-  std::uint64_t compute_cycles = 0;  // out: memory clocks, texture_frame_cycles
-  std::uint64_t transfer_cycles = 0; // out: memory clocks of the stream transfers (above)
+  // out, memory clocks (TextureStageClocks): the stage, first input transfer -> last result,
+  // = compute_cycles + first_fetch_cycles + transfer_cycles, the frame's time.
+  std::uint64_t stage_cycles = 0;
+  std::uint64_t compute_cycles = 0;      // texture_frame_cycles
+  std::uint64_t first_fetch_cycles = 0;  // texture_first_fetch_cycles of the first pair of the set (0: none)
+  std::uint64_t transfer_cycles = 0;     // the input transfers up to the first fetch, the empty frame's markers
   std::uint64_t fetch_words = 0;     // out: words read (both patches of every pair in the set)
-  sc_core::sc_time fetch_time;       // out: the patch reads' time as the memories annotated it
+  sc_core::sc_time fetch_time;       // out: the patch reads' time as the memories annotated it (not the frame's: hidden)
   sc_core::sc_time first_pair;       // out: when the frame started (the first input transfer)
 };
 
@@ -75,7 +82,7 @@ class TextureUnitLt : public sc_core::sc_module {
   // The patch of p from memory `mem` into buffer_, row by row; its energies.
   std::vector<std::uint64_t> read_patch(tlm::tlm_fw_transport_if<>* mem, const char* name, std::uint32_t base,
                                         cv::Point p, TextureFrameLt& f);
-  void advance(std::int64_t clocks, TextureFrameLt& f);  // compute clocks on the local time
+  void advance(std::int64_t clocks);  // memory clocks on the local time
 
   TextureUnitLtConfig config_;
   TextureUnitGeometry geom_;

@@ -1,9 +1,10 @@
 // The texture unit's loosely-timed view (systemc_modules/texture_unit/texture_unit_lt.h)
 // with three SdramLt memories: the values of run_texture_unit bit for bit, the compute
 // clocks of texture_frame_cycles, the words of texture_patch_words, the frame memory the
-// message selects, and the time: (compute + transfer clocks) · T plus the patch rows'
-// reads as SdramLt annotates them (a twin SdramLt per memory given the same row reads,
-// in the same order, from the closed form's patch rectangles).
+// message selects, the patch rows' reads as SdramLt annotates them (a twin SdramLt per
+// memory given the same row reads, in the same order, from the closed form's patch
+// rectangles), and the time: the stage's closed form texture_stage_clocks(...).total() · T
+// exactly (the double-buffered fetch: only the first patch's is on the time line).
 #include <gtest/gtest.h>
 
 #include <climits>
@@ -146,16 +147,22 @@ TEST(TextureUnitLt, ReferenceValuesClosedFormClocksAndTheMemoriesTime) {
     EXPECT_EQ(f.result.in_set, ex.in_set);
     EXPECT_EQ(f.compute_cycles,
               static_cast<std::uint64_t>(uwme::texture_frame_cycles(g, static_cast<int>(ex.pairs.size()), ex.in_set)));
-    EXPECT_EQ(f.transfer_cycles, ex.pairs.empty() ? 2u : ex.pairs.size());
+    // The time: the stage's closed form (the double-buffered fetch), exactly.
+    const uwme::TextureStageClocks stage = uwme::texture_stage_clocks(g, a.frames[k], ex, cfg.width, cfg.height);
+    EXPECT_EQ(f.stage_cycles, static_cast<std::uint64_t>(stage.total()));
+    EXPECT_EQ(f.compute_cycles, static_cast<std::uint64_t>(stage.compute));
+    EXPECT_EQ(f.first_fetch_cycles, static_cast<std::uint64_t>(stage.first_fetch));
+    EXPECT_EQ(f.transfer_cycles, static_cast<std::uint64_t>(stage.other));
     EXPECT_EQ(f.fetch_words, words);
-    EXPECT_EQ(f.fetch_time, t * static_cast<double>(clocks));
+    EXPECT_EQ(f.fetch_time, t * static_cast<double>(clocks));  // the memories' time, hidden
     EXPECT_EQ(f.first_pair, start[k]);
-    EXPECT_EQ(end[k] - start[k], t * static_cast<double>(f.compute_cycles + f.transfer_cycles) + f.fetch_time);
+    EXPECT_EQ(end[k] - start[k], t * static_cast<double>(stage.total()));
     if (k == 0) {
       EXPECT_GT(ex.in_set, 20);
     }
-    std::printf("[frame %zu] %zu pairs, %d in the set: compute %llu clocks, %llu words read in %.0f clocks\n", k,
-                ex.pairs.size(), ex.in_set, static_cast<unsigned long long>(f.compute_cycles),
+    std::printf("[frame %zu] %zu pairs, %d in the set: stage %llu clocks (compute %llu), %llu words read in %.0f clocks\n",
+                k, ex.pairs.size(), ex.in_set, static_cast<unsigned long long>(f.stage_cycles),
+                static_cast<unsigned long long>(f.compute_cycles),
                 static_cast<unsigned long long>(f.fetch_words), f.fetch_time / t);
   }
   EXPECT_TRUE(got[1].result.pairs.empty());
