@@ -2,8 +2,11 @@
 // reference model (reference_model/texture_unit.h): every output (similarity, kept,
 // outside, zero_variance, last, threshold) equal to run_texture_unit bit for bit, the
 // compute clocks equal to texture_frame_cycles, the words fetched equal to
-// texture_patch_words of both patches of every pair in the set, the whole time line
-// accounted for clock by clock. Benches, side by side in one elaboration:
+// texture_patch_words of both patches of every pair in the set, every clock of a frame's
+// stage accounted for, and the stage equal to texture_stage_clocks' closed form but for
+// the measured first fetch (every later fetch hidden behind the compute: no wait for a
+// patch beyond the first), that first fetch within its documented spread of
+// texture_first_fetch_cycles. Benches, side by side in one elaboration:
 //   aero        aero1.jpg at 420×288 (a flat square pasted in) and a rotated, shifted copy
 //               as reference: pairs at the corners and borders, outside pairs, flat
 //               (zero-variance) pairs, an empty frame, a frame whose last pair is outside,
@@ -16,7 +19,11 @@
 //   odd         210×144 (a width that is not a multiple of 4) at odd pixel bases with
 //               3-word bursts: the same values, the words eq. 6.11 addresses;
 //   stddev, posmean, negmean  aero with the other statistics (StdDev: the energies' Li
-//               roots), E5S5/E5L5/E3E3, a window margin of 2.5 px (real bounds).
+//               roots), E5S5/E5L5/E3E3, a window margin of 2.5 px (real bounds);
+//   sweep       one pair a frame at random positions, its current patch whole: the first
+//               fetch at the default (the first frame's is kTextureFirstFetchOverheadCycles');
+//   small       m = 3, w = 3: a fetch longer than a patch's compute, not hidden — the
+//               stall reported in fetch_wait_cycles(), the values unchanged.
 // The datapath's registers: the largest |F|, energy, Da/Db and root the unit held are
 // within texture_unit_geometry's widths, reached at the bounds, and its largest energy
 // is the largest of the reference's energies of the pairs it computed (a datapath that
