@@ -147,8 +147,8 @@ std::int64_t texture_frame_cycles(const TextureUnitGeometry& g, int pairs, int i
 // at byte y·W + x of its memory).
 std::int64_t texture_patch_words(cv::Point p, int width, int height, int patch_half);
 
-// The stage on a frame, the fetch double-buffered (as the matcher's window buffers, thesis
-// 6.2.6): a fetch engine fills one of two patch buffers while the compute engine works on
+// The stage on a frame, the fetch double-buffered (as the matcher's window buffers): a
+// fetch engine fills one of two patch buffers while the compute engine works on
 // the other, in the order cur_0, ref_0, cur_1, ref_1, … over the pairs of the set, and
 // takes the next pair from the input stream when it needs one. When every fetch after the
 // frame's first patch (and every input transfer after the first pair of the set) is done

@@ -3,8 +3,8 @@
 // specification, values and clocks, is reference_model/texture_unit.h; this block is
 // checked against it bit for bit (tests/systemc/texture_unit/).
 //
-// Two engines share one clocked process (the matcher's window buffers, thesis 6.2.6: the
-// next windows load while the array works on the current ones):
+// Two engines share one clocked process, as the matcher's double-buffered window buffers
+// (matcher.h: the next point's windows load while the array works on the current ones):
 //   fetch engine    takes the frame's pairs from the input stream one by one, when it
 //                   needs one; for each pair whose predicted position passes the window
 //                   check it reads the current point's patch from the frame memory
