@@ -38,6 +38,19 @@ AddressGenerator::AddressGenerator(const sc_core::sc_module_name& name, const Ad
   SC_METHOD(on_fc_clock);
   sensitive << clk_i.pos();
   dont_initialize();
+  if (params_.keep_predicted) {
+    predicted = std::make_unique<PredictedCentrePorts>();
+    predicted_.assign(static_cast<std::size_t>(params_.corner_fifo_depth), {0, 0});
+    SC_METHOD(read_predicted);
+    sensitive << predicted->point_i << predicted_written_;
+  }
+}
+
+void AddressGenerator::read_predicted() {
+  const std::uint32_t i = predicted->point_i.read();
+  const auto& e = i < predicted_.size() ? predicted_[i] : predicted_.front();
+  predicted->px_o.write(e.first);
+  predicted->py_o.write(e.second);
 }
 
 void AddressGenerator::add_window(bool ref, std::uint32_t base, int x0, int y0, int side) {
@@ -79,6 +92,17 @@ void AddressGenerator::plan_point() {
       px = static_cast<int>(std::clamp(div_round(X, Wh), -kLimit, kLimit));
       py = static_cast<int>(std::clamp(div_round(Y, Wh), -kLimit, kLimit));
     }
+  }
+  if (params_.keep_predicted) {
+    // The unclamped centre for the texture unit's window check, saturated (see the header).
+    if (point_index_ < predicted_.size())
+    {
+      predicted_[point_index_] = {std::clamp(px, -1, W), std::clamp(py, -1, H)};
+      predicted_written_.notify(sc_core::SC_ZERO_TIME);  // the read port follows a write to its entry
+    }
+    else
+      SC_REPORT_ERROR(kMsg, "more points in a frame than the predicted-centre register file holds");
+    point_index_ = point_last_ ? 0 : point_index_ + 1;
   }
   // Clamp: the whole (2p+1)² window inside the image.
   cx_ = x;

@@ -51,6 +51,19 @@
 //   before the frame's first corner and holds them for the frame. predict_i = 0: no
 //   prediction, each search window is centred on its point.
 //
+// Predicted centres (keep_predicted, with the texture unit on the board, thesis 4.4 in
+// hardware): each point's search-window centre BEFORE clamp_search_centre is kept in a
+// point-indexed register file (corner_fifo_depth entries, point = its index in the
+// frame's corner list), written at the point's projection; the board's memory side reads
+// it by a pair record's point index after the frame's last result (the texture unit's
+// window check takes the unclamped centre). Each coordinate is stored saturated to
+// [−1, W] (x) and [−1, H] (y): the window check compares against bounds inside
+// [0, W−1] × [0, H−1], so saturation never changes its outcome and an entry takes
+// bits(W)+1 + bits(H)+1 bits (20 at 420×288) instead of the projection's 26 + 26.
+// Read port: pred_point_i (an index), pred_px_o / pred_py_o, asynchronous (the register
+// file's multiplexer; stable while the fetch pipeline is idle). Without keep_predicted
+// the ports and the file do not exist.
+//
 // Idle: the fetch pipeline sleeps while it has nothing to do or waits for FIFO room
 // (until corner_valid_i / the read pointer changes); the load pipeline sleeps outside
 // a frame (until the write pointer changes) and while a start command waits for the
@@ -63,6 +76,7 @@
 #include <array>
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <vector>
 
 #include "reference_model/mncc.h"
@@ -84,6 +98,13 @@ struct AddressGeneratorParams {
   int project_latency = 40;         // memory clocks for address split + projection
                                     // (3 MACs, sequential 64/32 divider, clamp)
   bool sleep_when_idle = true;      // see "Idle" (false: both processes run on every edge)
+  bool keep_predicted = false;      // the predicted-centre register file and its read port
+};
+
+// The predicted-centre register file's read port (see "Predicted centres").
+struct PredictedCentrePorts {
+  sc_core::sc_in<std::uint32_t> point_i{"pred_point_i"};
+  sc_core::sc_out<std::int32_t> px_o{"pred_px_o"}, py_o{"pred_py_o"};
 };
 
 class AddressGenerator : public sc_core::sc_module {
@@ -110,6 +131,9 @@ class AddressGenerator : public sc_core::sc_module {
   sc_core::sc_out<std::uint16_t> search_cx_o{"search_cx_o"}, search_cy_o{"search_cy_o"};
   sc_core::sc_in<bool> ready_i{"ready_i"};
   sc_core::sc_out<bool> frame_done_o{"frame_done_o"};
+
+  // The predicted-centre read port; null without params.keep_predicted.
+  std::unique_ptr<PredictedCentrePorts> predicted;
 
   // Clock-domain crossing: the FIFO pointers (binary here, Gray in hardware).
   sc_core::sc_signal<std::uint32_t> cdc_wptr{"cdc_wptr"}, cdc_rptr{"cdc_rptr"};
@@ -163,6 +187,7 @@ class AddressGenerator : public sc_core::sc_module {
   void take_word(std::deque<Pending>& pend, std::uint32_t& outstanding, std::uint32_t data);
   bool sequence_point();         // the point sequencer; true: blocked on FIFO room
   bool issue_burst();
+  void read_predicted();         // the register file's read port (combinational)
   void add_window(bool ref, std::uint32_t base, int x0, int y0, int side);
   std::uint32_t fifo_used_mem() const { return wptr_ - rptr_sync_[1]; }
 
@@ -179,6 +204,9 @@ class AddressGenerator : public sc_core::sc_module {
   int countdown_ = 0;
   std::uint32_t point_addr_ = 0;
   bool point_last_ = false;
+  std::uint32_t point_index_ = 0;             // the point's index in the frame's corner list
+  std::vector<std::pair<std::int32_t, std::int32_t>> predicted_;  // the predicted-centre register file
+  sc_core::sc_event predicted_written_;
   int cx_ = 0, cy_ = 0, sx_ = 0, sy_ = 0;
   std::deque<Burst> bursts_;
   std::deque<Pending> pend_cur_, pend_ref_;   // descriptors of every planned word, in order
