@@ -5,7 +5,7 @@ add_library(uwme_rtl_accelerator STATIC
   memory_switch.cpp)
 target_link_libraries(uwme_rtl_accelerator PUBLIC
   uwme_rtl_corner_detector uwme_rtl_frame_grabber uwme_rtl_frame_buffer uwme_rtl_address_generator
-  uwme_rtl_matcher uwme_rtl_pci uwme_rtl_board_controller uwme_board_protocol)
+  uwme_rtl_matcher uwme_rtl_pci uwme_rtl_board_controller uwme_board_protocol uwme_rtl_texture_unit)
 
 # The accelerator board, loosely-timed TLM-2.0 view (accelerator_lt.h): the netlist of
 # the blocks' LT views (uwme_rtl_accelerator for the shared configuration and its checks).

@@ -28,6 +28,7 @@ AddressGeneratorParams ag_params(const AcceleratorConfig& c) {
   p.height = c.height;
   p.max_burst = c.sdram.max_burst;
   p.corner_fifo_depth = c.max_points;
+  p.keep_predicted = c.texture_on_board;  // the texture unit's window check takes the unclamped centre
   return p;
 }
 
@@ -43,7 +44,28 @@ BoardParams board_params(const AcceleratorConfig& c) {
   p.height = c.height;
   p.max_points = c.max_points;
   p.burst_words = c.sdram.max_burst;
+  p.texture_on_board = c.texture_on_board;
   return p;
+}
+
+TextureUnitConfig texture_params(const AcceleratorConfig& c) {
+  TextureUnitConfig t;
+  t.texture = c.texture;
+  t.width = c.width;
+  t.height = c.height;
+  t.max_burst = c.sdram.max_burst;
+  t.max_pairs = c.max_points;
+  return t;
+}
+
+int switch_masters(const AcceleratorConfig& c) {
+  return static_cast<int>(c.texture_on_board ? kMastersWithTexture : kMasters);
+}
+
+std::vector<bool> switch_sinks(const AcceleratorConfig& c) {
+  std::vector<bool> sink = {true, true, false, false, false, false};  // the grabber's ports cannot wait
+  sink.resize(static_cast<std::size_t>(switch_masters(c)), false);
+  return sink;
 }
 
 PciParams pci_params(const AcceleratorConfig& c, std::uint32_t host_bytes) {
@@ -68,6 +90,8 @@ void check_rtl_config(const AcceleratorConfig& c) {
   if (c.algorithm.corner.n_points > c.max_points)
     throw std::invalid_argument("corner.n_points: the board's corner-list RAM holds at most " +
                                 std::to_string(c.max_points) + " points");
+  // The texture unit's datapath and patch (its constructor checks the same).
+  if (c.texture_on_board) buildable_texture_unit_geometry(c.texture, c.width, c.height);
 }
 
 FieldSelect::FieldSelect(const sc_core::sc_module_name& name) : sc_core::sc_module(name) {
@@ -89,13 +113,18 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, const AcceleratorC
       frame_memory0("frame_memory0", c.sdram),
       frame_memory1("frame_memory1", c.sdram),
       reference_memory("reference_memory", c.sdram),
-      memory_switch("memory_switch", kMasters, kSlaves, {true, true, false, false, false, false}),
+      memory_switch("memory_switch", switch_masters(c), kSlaves, switch_sinks(c)),
       address_generator("address_generator", ag_params(c)),
       matcher("matcher", matcher_params(c)),
       board("board", board_params(c), address_generator, matcher),
       pci("pci", pci_params(c, board.host_map().total)),
-      config_(c) {
+      config_(c),
+      m_bus("m_", switch_masters(c)) {
   check_rtl_config(c);
+  if (c.texture_on_board) {
+    texture_unit = std::make_unique<TextureUnit>("texture_unit", texture_params(c));
+    texture_sig = std::make_unique<BoardTextureSignals>();
+  }
   const std::uint32_t initial_sel[kSlaves] = {kGrabber0, kGrabber1, kLoader};
   sel.init(kSlaves, [&](const char* n, std::size_t i) { return new sig<std::uint32_t>(n, initial_sel[i]); });
 
@@ -107,6 +136,7 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, const AcceleratorC
   bind_matcher();
   bind_board();
   bind_pci();
+  if (texture_unit) bind_texture_unit();
 }
 
 void Accelerator::bind_field_select() {
@@ -275,6 +305,41 @@ void Accelerator::bind_board() {
   board.done_dropped_o(done_dropped_o);
   board.done_pairs_o(done_pairs_o);
   board.set_latency_probe([this] { return static_cast<std::uint64_t>(corner_detector.latency_cycles()); });
+}
+
+void Accelerator::bind_texture_unit() {
+  // Texture unit (memory domain): streams from and to the board's memory side, its reads
+  // through the switch; the board reads the address generator's predicted centres.
+  TextureUnit& t = *texture_unit;
+  BoardTextureSignals& s = *texture_sig;
+  board.texture->bind(s);
+  address_generator.predicted->point_i(s.pred_point_o);
+  address_generator.predicted->px_o(s.pred_px_i);
+  address_generator.predicted->py_o(s.pred_py_i);
+  t.clk_i(mclk_i);
+  t.in_valid_i(s.valid_o);
+  t.in_ready_o(s.ready_i);
+  t.in_cx_i(s.cx_o);
+  t.in_cy_i(s.cy_o);
+  t.in_rx_i(s.rx_o);
+  t.in_ry_i(s.ry_o);
+  t.in_px_i(s.px_o);
+  t.in_py_i(s.py_o);
+  t.in_last_i(s.last_o);
+  t.in_empty_i(s.empty_o);
+  t.cur_mem.bind(m_bus[kTextureCurrent]);
+  t.ref_mem.bind(m_bus[kTextureReference]);
+  t.out_valid_o(s.res_valid_i);
+  t.out_ready_i(s.res_ready_o);
+  t.out_similarity_o(s.similarity_i);
+  t.out_kept_o(s.kept_i);
+  t.out_outside_o(s.outside_i);
+  t.out_zero_variance_o(s.zero_variance_i);
+  t.out_last_o(s.res_last_i);
+  t.out_empty_o(s.res_empty_i);
+  t.threshold_o(s.threshold);
+  board.set_texture_probes([this] { return texture_unit->compute_cycles(); },
+                           [this] { return texture_unit->fetch_cycles(); });
 }
 
 void Accelerator::bind_pci() {

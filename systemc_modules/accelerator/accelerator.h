@@ -31,6 +31,7 @@
 #include "systemc_modules/frame_grabber/frame_grabber.h"
 #include "systemc_modules/matcher/matcher.h"
 #include "systemc_modules/pci/pci_dma.h"
+#include "systemc_modules/texture_unit/texture_unit.h"
 
 namespace uwme::rtl {
 
@@ -90,6 +91,11 @@ class Accelerator : public sc_core::sc_module {
   Matcher matcher;
   BoardController board;
   PciDma pci;
+  // The texture unit (memory clock), with config.texture_on_board only: its pair and
+  // result streams to the board's memory side, its cur_/ref_ read ports on the memory
+  // switch (masters kTextureCurrent, kTextureReference), selected by the board in the
+  // frame's texture phase only.
+  std::unique_ptr<TextureUnit> texture_unit;
 
  private:
   // The wiring, one block at a time (the blocks' ports in the order of fig. 6.1).
@@ -101,6 +107,7 @@ class Accelerator : public sc_core::sc_module {
   void bind_matcher();
   void bind_board();
   void bind_pci();
+  void bind_texture_unit();
 
   AcceleratorConfig config_;
 
@@ -117,7 +124,7 @@ class Accelerator : public sc_core::sc_module {
       current_valid{"current_valid"}, previous_valid{"previous_valid"}, writing_buffer{"writing_buffer"},
       ready_field{"ready_field"};
   // Switch master side (index = SwitchMaster) and slave side (index = SwitchSlave).
-  SdramBuses m_bus{"m_", kMasters};  // masters <-> switch: m_req_<m> .. m_rdata_<m> (sdram_bus.h)
+  SdramBuses m_bus;                  // masters <-> switch: m_req_<m> .. m_rdata_<m> (sdram_bus.h)
   SdramBuses s_bus{"s_", kSlaves};   // switch <-> SDRAMs: s_req_<s> .. s_rdata_<s>
   sc_core::sc_vector<sig<std::uint32_t>> sel{"sel"};  // created with the switch's initial selection
   // Board -> address generator corner port.
@@ -143,6 +150,8 @@ class Accelerator : public sc_core::sc_module {
   sig<std::uint32_t> dma_host_addr{"dma_host_addr"}, dma_len{"dma_len"};
   sig<std::uint32_t> down_data{"down_data"}, up_data{"up_data"};
   sig<bool> down_valid{"down_valid"}, down_ready{"down_ready"}, up_valid{"up_valid"}, up_ready{"up_ready"};
+  // Board <-> texture unit, board <-> address generator's predicted centres (texture_on_board).
+  std::unique_ptr<BoardTextureSignals> texture_sig;
 };
 
 // The AcceleratorConfig the board is built from, checked: throws std::invalid_argument

@@ -17,15 +17,17 @@ BoardController::BoardController(const sc_core::sc_module_name& name, const Boar
                                  const AddressGenerator& ag, const Matcher& matcher)
     : sc_core::sc_module(name),
       params_(checked(params)),
-      host_map_(params_.width, params_.height, params_.max_points),
+      host_map_(params_.width, params_.height, params_.max_points, params_.texture_on_board),
       list_ram_(2 * static_cast<std::size_t>(params_.max_points)),
       pair_ram_(static_cast<std::size_t>(params_.max_points)),
+      texture_ram_(params_.texture_on_board ? static_cast<std::size_t>(params_.max_points) : 0),
       down_fifo_(params_.fifo_depth),
       up_fifo_(params_.fifo_depth),
       pixel_side("pixel_side", params_.max_points, list_ram_, log_),
-      memory_side("memory_side", params_, {list_ram_, down_fifo_, up_fifo_, log_}, ag, matcher),
+      memory_side("memory_side", params_, {list_ram_, down_fifo_, up_fifo_, log_, pair_ram_, texture_ram_}, ag, matcher),
       matcher_side("matcher_side", pair_ram_, log_),
-      pci_side("pci_side", params_, host_map_, {pair_ram_, down_fifo_, up_fifo_, log_}) {
+      pci_side("pci_side", params_, host_map_, {pair_ram_, texture_ram_, down_fifo_, up_fifo_, log_}) {
+  if (params_.texture_on_board) texture = std::make_unique<BoardTexturePorts>();
   bind_pixel_side();
   bind_memory_side();
   bind_matcher_side();
@@ -93,6 +95,7 @@ void BoardController::bind_memory_side() {
   m.result_pairs_o(result_pairs);
   m.down_rptr_gray_o(down_rptr_gray);
   m.up_wptr_gray_o(up_wptr_gray);
+  if (texture) m.texture->bind(*texture);
 }
 
 void BoardController::bind_matcher_side() {

@@ -15,9 +15,13 @@
 //  fc domain     the matcher's results are collected; kept pairs go into the pair RAM
 //                as 3-word PCI records; after the last point's result the match toggle
 //                flips.
-//  memory domain the results toggle flips to the PCI side.
+//  memory domain with the texture unit on the board (partition.texture = board): the
+//                texture phase (memory_side.h): the kept pairs through the unit, its
+//                words into the texture-word RAM (memory -> PCI, quasi-static);
+//                then the results toggle flips to the PCI side.
 //  PCI domain    DMA up: the pair records (one header word = count, then per pair
-//                cx|cy<<16, rx|ry<<16, score[21:0]|point<<22), then the current image,
+//                cx|cy<<16, rx|ry<<16, score[21:0]|point<<22, and with the texture unit
+//                its word from the texture-word RAM), then the current image,
 //                read from memory m by the uploader through a dual-clock FIFO; memory m
 //                goes back to the frame grabber; done_frames_o counts the frame
 //                (the host's interrupt).
@@ -59,6 +63,7 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 
 #include <systemc>
 
@@ -70,6 +75,7 @@
 #include "systemc_modules/board_controller/memory_side.h"
 #include "systemc_modules/board_controller/pci_side.h"
 #include "systemc_modules/board_controller/pixel_side.h"
+#include "systemc_modules/board_controller/texture_ports.h"
 #include "systemc_modules/board_protocol/board_protocol.h"
 #include "systemc_modules/frame_buffer/sdram_bus.h"
 #include "systemc_modules/matcher/matcher.h"
@@ -135,6 +141,9 @@ class BoardController : public sc_core::sc_module {
   // The prediction registers to the address generator (memory domain; Q39.24, eq. 4.3).
   sc_core::sc_vector<sc_core::sc_out<std::int64_t>> ag_prediction_o{"ag_prediction_o", board::kPredictionWords};
   sc_core::sc_out<bool> ag_predict_o{"ag_predict_o"};
+  // The texture unit's streams and the address generator's predicted-centre read port
+  // (memory domain; texture_ports.h); null without params.texture_on_board.
+  std::unique_ptr<BoardTexturePorts> texture;
 
   // Crossings between the domain modules (each written by one domain, read by another
   // through Synchronisers; the registers beside a toggle are quasi-static).
@@ -177,6 +186,11 @@ class BoardController : public sc_core::sc_module {
   FrameMonitor& monitor(int frame) { return log_.frames[frame]; }
   std::uint64_t corner_latency_cycles() const { return log_.corner_latency; }
   void set_latency_probe(std::function<std::uint64_t()> latency) { log_.latency_probe = std::move(latency); }
+  // The texture unit's cumulative compute_cycles() and fetch_cycles() (its frames' monitors).
+  void set_texture_probes(std::function<std::uint64_t()> compute, std::function<std::uint64_t()> fetch) {
+    log_.texture_compute_probe = std::move(compute);
+    log_.texture_fetch_probe = std::move(fetch);
+  }
   std::uint64_t mem_activations() const { return memory_side.activations(); }
   std::uint64_t pci_activations() const { return pci_side.activations(); }
 
@@ -192,6 +206,7 @@ class BoardController : public sc_core::sc_module {
   // The crossing primitives (cdc.h) between the domain modules, and the monitors.
   CornerListRam list_ram_;
   PairRam pair_ram_;
+  TextureRam texture_ram_;  // memory -> PCI: the texture unit's word per record (texture_on_board)
   CdcFifo down_fifo_, up_fifo_;
   FrameMonitorLog log_;
 

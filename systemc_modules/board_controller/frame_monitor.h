@@ -47,6 +47,9 @@ struct FrameMonitorLog {
   // that frame's monitor when its match toggle arrives.
   double first_start_us = 0, last_start_us = 0, last_result_us = 0;
   double fclk_period_us = 0;  // the matcher clock's (its cycle counts), from the matcher side
+  // The texture unit's cumulative counters (its compute_cycles() and fetch_cycles()), with
+  // the unit on the board; the memory side takes each frame's share.
+  std::function<std::uint64_t()> texture_compute_probe, texture_fetch_probe;
 };
 
 }  // namespace uwme::rtl

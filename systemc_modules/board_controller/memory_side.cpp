@@ -16,6 +16,7 @@ BoardMemorySide::BoardMemorySide(const sc_core::sc_module_name& name, const Boar
       shared_(shared),
       ag_(ag),
       matcher_(matcher) {
+  if (params_.texture_on_board) texture = std::make_unique<BoardTexturePorts>();
   SC_METHOD(on_memory);
   sensitive << mclk_i.pos();
   dont_initialize();
@@ -29,6 +30,10 @@ void BoardMemorySide::start_of_simulation() {
         &up_bursts_gray_i.value_changed_event(), &frame_ready_i.value_changed_event(),
         &writing_buffer_i.value_changed_event()})
     wake_ |= *e;
+  if (texture) {  // the texture phase sleeps while it waits for the unit
+    wake_ |= texture->ready_i.value_changed_event();
+    wake_ |= texture->res_valid_i.value_changed_event();
+  }
 }
 
 void BoardMemorySide::on_memory() {
@@ -137,6 +142,9 @@ void BoardMemorySide::sequence() {
     case Phase::Match:
       if (match_sync_.value() != match_seen_) end_match();
       break;
+    case Phase::Texture:
+      texture_step();
+      break;
   }
 }
 
@@ -190,8 +198,116 @@ void BoardMemorySide::stream_corners() {
 void BoardMemorySide::end_match() {
   match_seen_ = match_sync_.value();
   record_match(shared_.log.frames[cur_.frame]);
+  if (texture) {
+    begin_texture(match_pairs_i.read());
+    return;
+  }
   sel_o[kReferenceMemory].write(kLoader);
   finish_frame(match_pairs_i.read());
+}
+
+void BoardMemorySide::begin_texture(std::uint32_t pairs) {
+  // Both memories to the texture unit: the address generator is idle (its last fetch came
+  // before the last start) and the loader waits while the reference memory is not its own.
+  sel_o[static_cast<std::size_t>(cur_.memory)].write(kTextureCurrent);
+  sel_o[kReferenceMemory].write(kTextureReference);
+  tx_pairs_ = pairs;
+  tx_sent_ = tx_taken_ = 0;
+  tx_valid_ = tx_finishing_ = false;
+  pred_for_ = -1;
+  if (tx_pairs_ > 0) {  // the first record's point index to the register file's read port
+    texture->pred_point_o.write(static_cast<std::uint32_t>(shared_.pair_ram.read(0).point()));
+    pred_for_ = 0;
+    pred_age_ = 0;
+  }
+  tx_res_ready_ = true;
+  texture->res_ready_o.write(true);
+  phase_ = Phase::Texture;
+}
+
+void BoardMemorySide::texture_step() {
+  BoardTexturePorts& t = *texture;
+  FrameMonitor& mon = shared_.log.frames[cur_.frame];
+  if (tx_finishing_) {
+    end_texture();
+    return;
+  }
+  if (pred_age_ < 2) ++pred_age_;
+  // Transfers at this edge: an input the unit took, a result it gave.
+  if (tx_valid_ && t.ready_i.read()) {
+    if (tx_sent_++ == 0) mon.texture_start_us = now_us();
+    tx_valid_ = false;
+  }
+  if (tx_res_ready_ && t.res_valid_i.read()) {
+    if (!t.res_empty_i.read() && tx_taken_ < shared_.texture_ram.size())
+      shared_.texture_ram.write(tx_taken_++, PairTextureWord::encode(t.similarity_i.read(), t.kept_i.read(),
+                                                                      t.outside_i.read(), t.zero_variance_i.read()));
+    if (t.res_last_i.read()) {
+      mon.texture_end_us = now_us();
+      tx_finishing_ = true;
+      tx_res_ready_ = false;
+    }
+  }
+  // The next input: a record with the centre its point index read (one edge after the
+  // index was driven), or for a frame without pairs the empty marker, one transfer.
+  const std::uint32_t inputs = std::max<std::uint32_t>(tx_pairs_, 1);
+  if (!tx_valid_ && tx_sent_ < inputs) {
+    if (tx_pairs_ == 0) {
+      t.empty_o.write(true);
+      t.last_o.write(true);
+      tx_valid_ = true;
+    } else if (pred_for_ == static_cast<std::int64_t>(tx_sent_) && pred_age_ >= 1) {
+      const PairRecord r = shared_.pair_ram.read(tx_sent_);
+      t.cx_o.write(static_cast<std::uint32_t>(r.cx()));
+      t.cy_o.write(static_cast<std::uint32_t>(r.cy()));
+      t.rx_o.write(static_cast<std::uint32_t>(r.rx()));
+      t.ry_o.write(static_cast<std::uint32_t>(r.ry()));
+      t.px_o.write(t.pred_px_i.read());
+      t.py_o.write(t.pred_py_i.read());
+      t.last_o.write(tx_sent_ + 1 == tx_pairs_);
+      t.empty_o.write(false);
+      tx_valid_ = true;
+      if (tx_sent_ + 1 < tx_pairs_) {  // the next record's index, read while this one waits
+        t.pred_point_o.write(static_cast<std::uint32_t>(shared_.pair_ram.read(tx_sent_ + 1).point()));
+        pred_for_ = tx_sent_ + 1;
+        pred_age_ = 0;
+      }
+    }
+  }
+  t.valid_o.write(tx_valid_);
+  t.res_ready_o.write(tx_res_ready_);
+}
+
+void BoardMemorySide::end_texture() {
+  // The clock after the last result: the unit counted that transfer at the same edge.
+  FrameMonitor& mon = shared_.log.frames[cur_.frame];
+  const FrameMonitorLog& log = shared_.log;
+  if (log.texture_compute_probe) {
+    const std::uint64_t c = log.texture_compute_probe();
+    mon.texture_cycles = c - tx_compute_seen_;
+    tx_compute_seen_ = c;
+  }
+  if (log.texture_fetch_probe) {
+    const std::uint64_t f = log.texture_fetch_probe();
+    mon.texture_fetch_cycles = f - tx_fetch_seen_;
+    tx_fetch_seen_ = f;
+  }
+  tx_finishing_ = false;
+  texture->empty_o.write(false);
+  // As after matching without the unit: the frame memory waits for the uploader.
+  sel_o[static_cast<std::size_t>(cur_.memory)].write(kAgCurrent);
+  sel_o[kReferenceMemory].write(kLoader);
+  finish_frame(tx_pairs_);
+}
+
+bool BoardMemorySide::texture_waiting() const {
+  // Nothing can happen before the unit changes in_ready_o or out_valid_o.
+  if (tx_finishing_) return false;
+  const BoardTexturePorts& t = *texture;
+  const std::uint32_t inputs = std::max<std::uint32_t>(tx_pairs_, 1);
+  const bool input_waits = tx_valid_ && !t.ready_i.read();
+  const bool all_in = !tx_valid_ && tx_sent_ == inputs;
+  return (input_waits || all_in) && !t.res_valid_i.read();
 }
 
 void BoardMemorySide::record_match(FrameMonitor& mon) {
@@ -222,8 +338,8 @@ bool BoardMemorySide::can_sleep() const {
                        down_wptr_sync_.settled(down_wptr_gray_i.read()) && up_rptr_sync_.settled(up_rptr_gray_i.read());
   const bool loader_idle = !ld_busy_ && !loader_can_issue();
   const bool uploader_idle = !up_active_ || (!up_req_ && up_in_flight_ == 0 && !upload_can_issue());
-  const bool sequencer_idle =
-      phase_ == Phase::Match || (phase_ == Phase::Idle && (lists_.empty() || ready_has_ref_.empty()));
+  const bool sequencer_idle = phase_ == Phase::Match || (phase_ == Phase::Texture && texture_waiting()) ||
+                              (phase_ == Phase::Idle && (lists_.empty() || ready_has_ref_.empty()));
   return settled && loader_idle && uploader_idle && sequencer_idle && !ref_pending_ && !frame_ready_i.read();
 }
 

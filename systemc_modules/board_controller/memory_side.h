@@ -7,6 +7,15 @@
 //     generator, drives the prediction registers to it and streams the corner list into
 //     its corner port; after the matcher's last result (match toggle from the fc
 //     domain) writes the result registers and flips the results toggle to the PCI domain.
+//   Texture phase (params.texture_on_board; thesis 4.4 in hardware): between the match
+//     toggle and the results toggle the frame memory and the reference SDRAM are switched
+//     to the texture unit (the address generator is idle: its last fetch came before the
+//     last start), the frame's kept pairs are streamed from the pair RAM (quasi-static once
+//     the match toggle has crossed) into the unit, each with its unclamped predicted
+//     centre read from the address generator's register file by the record's point index
+//     (a frame without pairs sends the unit's in_empty marker), and every result goes into
+//     the texture-word RAM in record order. The next frame's matching waits for its end.
+//     Frames without matching (no reference, dropped) have no texture phase.
 //   Loader: PCI down FIFO -> reference SDRAM, bursts of at most burst_words.
 //   Uploader: frame SDRAM -> PCI up FIFO when the PCI domain asks for the image (image
 //     toggle); then the frame memory goes back to the grabber.
@@ -17,6 +26,7 @@
 #include <array>
 #include <cstdint>
 #include <deque>
+#include <memory>
 
 #include <systemc>
 
@@ -24,7 +34,9 @@
 #include "systemc_modules/board_controller/board_params.h"
 #include "systemc_modules/board_controller/cdc.h"
 #include "systemc_modules/board_controller/frame_monitor.h"
+#include "systemc_modules/board_controller/matcher_side.h"
 #include "systemc_modules/board_controller/pixel_side.h"
+#include "systemc_modules/board_controller/texture_ports.h"
 #include "systemc_modules/board_protocol/board_protocol.h"
 #include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
@@ -75,12 +87,16 @@ class BoardMemorySide : public sc_core::sc_module {
   sc_core::sc_out<bool> result_dropped_o{"result_dropped_o"};
   sc_core::sc_out<std::uint32_t> result_pairs_o{"result_pairs_o"};
   sc_core::sc_out<std::uint32_t> down_rptr_gray_o{"down_rptr_gray_o"}, up_wptr_gray_o{"up_wptr_gray_o"};
+  // The texture unit and the predicted-centre read port; null without params.texture_on_board.
+  std::unique_ptr<BoardTexturePorts> texture;
 
   struct Shared {  // the crossing primitives and the monitors, owned by the board wrapper
     const CornerListRam& list_ram;
     CdcFifo& down_fifo;
     CdcFifo& up_fifo;
     FrameMonitorLog& log;
+    const PairRam& pair_ram;   // read in the texture phase
+    TextureRam& texture_ram;   // written in the texture phase
   };
   UWME_SC_HAS_PROCESS(BoardMemorySide);
   // ag, matcher: read for the frame monitors only (instrumentation).
@@ -104,7 +120,7 @@ class BoardMemorySide : public sc_core::sc_module {
     int memory;
     bool ok;
   };
-  enum class Phase { Idle, Stream, Match };
+  enum class Phase { Idle, Stream, Match, Texture };
 
   static double now_us() { return sc_core::sc_time_stamp().to_seconds() * 1e6; }
   void start_of_simulation() override;
@@ -117,6 +133,10 @@ class BoardMemorySide : public sc_core::sc_module {
   void stream_corners();
   void end_match();
   void record_match(FrameMonitor& mon);
+  void begin_texture(std::uint32_t pairs);
+  void texture_step();
+  void end_texture();
+  bool texture_waiting() const;
   bool can_sleep() const;
   void loader();
   void uploader();
@@ -166,6 +186,14 @@ class BoardMemorySide : public sc_core::sc_module {
   std::uint32_t up_next_ = 0, up_received_ = 0, up_in_flight_ = 0;
   bool up_req_ = false;
   int result_memory_ = 0;                // the frame memory of the frame whose results went to PCI
+  // Texture phase.
+  std::uint32_t tx_pairs_ = 0;            // the frame's pair records (match_pairs)
+  std::uint32_t tx_sent_ = 0, tx_taken_ = 0;  // input transfers, results taken
+  bool tx_valid_ = false, tx_res_ready_ = false;
+  bool tx_finishing_ = false;             // last result taken: the unit's counters are read at the next edge
+  std::int64_t pred_for_ = -1;            // the record whose point index is on pred_point_o
+  int pred_age_ = 0;                      // edges since pred_point_o was written (the read is valid after one)
+  std::uint64_t tx_compute_seen_ = 0, tx_fetch_seen_ = 0;  // the unit's cumulative counters at the last frame
 };
 
 }  // namespace uwme::rtl

@@ -200,10 +200,12 @@ void BoardPciSide::start_next_job() {
       if (t0 >= 0) dma_t0_ = t0;
       break;
     }
-    case Job::UpPairs:
-      start_dma(true, host_map_.pairs, board::pair_list_bytes(pci_pairs_));
-      frames[pci_frame_].pci_bytes_up += board::pair_list_bytes(pci_pairs_);
+    case Job::UpPairs: {
+      const std::uint32_t bytes = board::pair_list_bytes(pci_pairs_, params_.texture_on_board);
+      start_dma(true, host_map_.pairs, bytes);
+      frames[pci_frame_].pci_bytes_up += bytes;
       break;
+    }
     case Job::UpImage:
       start_dma(true, host_map_.image, frame_bytes_);
       frames[pci_frame_].pci_bytes_up += frame_bytes_;
@@ -225,11 +227,19 @@ void BoardPciSide::drive_streams() {
   down_wptr_gray_o.write(to_gray(down.wptr()));
   down_bursts_gray_o.write(to_gray(down_pushed_ / burst));
   if (job_ == Job::UpPairs) {
-    // The pair list: one header word (the count), then three words per record.
-    const std::uint32_t words = 1 + 3 * pci_pairs_;
+    // The pair list: one header word (the count), then three words per record (four with
+    // the texture unit: its word from the texture-word RAM).
+    const std::uint32_t per = params_.texture_on_board ? 4 : 3;
+    const std::uint32_t words = 1 + per * pci_pairs_;
     up_valid_ = job_index_ < words;
-    if (up_valid_)
-      up_data_o.write(job_index_ == 0 ? pci_pairs_ : shared_.pair_ram.read((job_index_ - 1) / 3).w[(job_index_ - 1) % 3]);
+    if (up_valid_) {
+      std::uint32_t word = pci_pairs_;
+      if (job_index_ > 0) {
+        const std::uint32_t record = (job_index_ - 1) / per, k = (job_index_ - 1) % per;
+        word = k < 3 ? shared_.pair_ram.read(record).w[k] : shared_.texture_ram.read(record).w;
+      }
+      up_data_o.write(word);
+    }
   } else if (job_ == Job::UpImage) {
     up_valid_ = up.available(from_gray(up_wptr_sync_.value())) > 0;
     if (up_valid_) up_data_o.write(up.front());

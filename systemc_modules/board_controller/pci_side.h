@@ -16,6 +16,7 @@
 #include "systemc_modules/board_controller/cdc.h"
 #include "systemc_modules/board_controller/frame_monitor.h"
 #include "systemc_modules/board_controller/matcher_side.h"
+#include "systemc_modules/board_controller/texture_ports.h"
 #include "systemc_modules/board_protocol/board_protocol.h"
 #include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
@@ -64,6 +65,7 @@ class BoardPciSide : public sc_core::sc_module {
 
   struct Shared {  // the crossing primitives and the monitors, owned by the board wrapper
     const PairRam& pair_ram;
+    const TextureRam& texture_ram;  // with params.texture_on_board: the fourth word of each record
     CdcFifo& down_fifo;
     CdcFifo& up_fifo;
     FrameMonitorLog& log;
