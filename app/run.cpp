@@ -189,7 +189,7 @@ void check_pixel_clock(const Config& cfg) {
 void check_model_can(const Config& cfg, const RunOptions& options, const std::string& model) {
   if (options.vcd && model != "rtl")
     throw ConfigError(fmt::format("--vcd: the {} model has no signals to trace (waveforms come from --model rtl)", model));
-  if (texture_on_board(cfg) && model != "reference")
+  if (texture_on_board(cfg) && model != "reference" && model != "rtl")
     throw ConfigError(fmt::format("config key 'partition.texture': board runs the texture unit in the reference "
                                   "model only so far; the {} board has no texture unit yet (partition.texture=host)",
                                   model));
