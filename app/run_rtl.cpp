@@ -91,7 +91,17 @@ void register_rtl_model() {
       gtkw.replace_extension(".gtkw");
       rtl::tracing::GtkwOptions go;
       go.timestart = rtl::tracing::to_vcd_units(window_start);
-      rtl::tracing::write_gtkw(gtkw, vcd_path, trace_index, go);
+      // With the texture unit on the board, one more group: the unit's ports and the
+      // board's texture-phase signals (its streams, the predicted-centre read port).
+      const rtl::tracing::TraceIndex gtkw_index =
+          !bench.accelerator.config().texture_on_board
+              ? trace_index
+              : rtl::tracing::with_group(trace_index, "texture unit", [](const rtl::tracing::TracedSignal& s) {
+                  const std::string leaf = s.name.substr(s.name.rfind('.') + 1);
+                  return s.name.find(".texture_unit.") != std::string::npos || leaf.rfind("tx_", 0) == 0 ||
+                         leaf.rfind("pred_", 0) == 0;
+                });
+      rtl::tracing::write_gtkw(gtkw, vcd_path, gtkw_index, go);
       extra["trace"] = {{"vcd", vcd_path.string()},
                         {"gtkw", gtkw.string()},
                         {"signals", trace_index.signal_count()},

@@ -189,6 +189,15 @@ void TraceIndex::add(const std::string& module_name, const std::string& signal_n
   entry->signals.push_back(TracedSignal{signal_name, width});
 }
 
+TraceIndex with_group(const TraceIndex& index, const std::string& group,
+                      const std::function<bool(const TracedSignal&)>& select) {
+  TraceIndex out = index;
+  for (const TracedModule& m : index.modules())
+    for (const TracedSignal& s : m.signals)
+      if (select(s)) out.add(group, s.name, s.width);
+  return out;
+}
+
 std::size_t TraceIndex::signal_count() const {
   std::size_t n = 0;
   for (const TracedModule& m : modules_) n += m.signals.size();

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -139,6 +140,12 @@ class TraceIndex {
  private:
   std::vector<TracedModule> modules_;
 };
+
+// A copy of index with one more group at its end, named `group`, of the traced signals
+// `select` accepts (each stays in its module's group too): e.g. a block's ports beside
+// the signals of the blocks that talk to it. Without any selected signal, no group.
+TraceIndex with_group(const TraceIndex& index, const std::string& group,
+                      const std::function<bool(const TracedSignal&)>& select);
 
 // The name SystemC's VCD writer gives a traced object: '[' and ']' become '(' and ')'
 // (so that viewers do not read them as bit ranges); dots still separate scopes.
