@@ -4,6 +4,7 @@
 // chip_testbench_lt.h, the default configuration, no frames) and lists every module,
 // process and TLM socket in the testbench (camera, board, host), one per line, as
 //   <kind> <name>
+// (the RTL board with its optional texture unit, partition.texture = board),
 // e.g. "sc_module accelerator.corner_detector", "sc_method_process accelerator.board.on_pixel",
 // names relative to the testbench (without the watchdog messages' leading "tb."),
 // parents before their children; the first line is "board <name>", the board's name
@@ -49,7 +50,10 @@ int sc_main(int argc, char* argv[]) {
   const std::string view = argv[1];
   if (view != "rtl" && view != "tlm") return usage();
 
-  const uwme::tb::ChipTestbenchConfig config;  // the default board (docs/config.md's defaults)
+  // The default board (docs/config.md's defaults); the RTL one with every optional block
+  // (the texture unit, partition.texture = board), so that the picture draws it.
+  uwme::tb::ChipTestbenchConfig config;
+  if (view == "rtl") config.accelerator.texture_on_board = true;
   auto no_frames = [](cv::Mat&) { return false; };
   auto no_reply = [](const uwme::tb::ChipFrame&) { return uwme::tb::HostReply{}; };
   std::unique_ptr<sc_core::sc_module> bench;
