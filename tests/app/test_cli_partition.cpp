@@ -120,6 +120,20 @@ TEST(CliPartition, VerdictsFollowTheScheduleWithTheUnitsStage) {
   EXPECT_EQ(frames, 29);  // every frame after the first is matched
 }
 
+// The RTL board's texture unit gives the reference model's decisions: the same pairs.csv,
+// the same frames.csv but for the timed columns, in which the RTL's patch reads take the
+// SDRAM's time (about 1.3 clocks per word) against the reference's one clock per word.
+TEST(CliPartition, TheRtlBoardsTextureUnitDecidesAsTheReferenceModel) {
+  const fs::path rtl = uwme::test::fresh_dir("partition", "rtl_board"), ref = uwme::test::fresh_dir("partition", "ref_board");
+  const std::string common = " --quiet --frames 3 --set partition.texture=board --input " + kDefault.string();
+  const auto r = uwme::test::run_uwme_sim("run --model rtl --out " + rtl.string() + common);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto q = uwme::test::run_uwme_sim("run --model reference --out " + ref.string() + common);
+  ASSERT_EQ(q.status, 0) << q.err;
+  EXPECT_EQ(uwme::test::read_text(rtl / "pairs.csv"), uwme::test::read_text(ref / "pairs.csv"));
+  uwme::test::expect_frames_equal_but_timing(rtl / "frames.csv", ref / "frames.csv", 250.0);
+}
+
 TEST(CliPartition, WhatTheUnitCannotTakeIsRefusedByName) {
   const fs::path out = uwme::test::fresh_dir("partition", "refused");
   const std::string base = "run --model reference --input " + kDefault.string() + " --out " + out.string() +
