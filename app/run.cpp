@@ -39,10 +39,10 @@ struct ReferenceFrame {
 };
 
 // The board's texture unit on a matched frame (partition.texture = board): its decision
-// for the host and its clocks, the compute's closed form and one memory clock per
-// fetched word (the SDRAM's own delays are the RTL's to measure).
+// for the host and its stage, the closed form of the unit's clocks with its patch fetches
+// double-buffered behind the compute (texture_stage_clocks: the first fetch shows).
 struct BoardTexture {
-  std::int64_t cycles = 0, fetch_words = 0;
+  std::int64_t compute_cycles = 0, stage_cycles = 0;
 };
 BoardTexture board_texture(const cv::Mat& frame, const NextReference& ref, const RunSession& session,
                            AcceleratorOutput& acc) {
@@ -51,22 +51,17 @@ BoardTexture board_texture(const cv::Mat& frame, const NextReference& ref, const
   for (const host::AcceleratorPair& p : acc.pairs)
     in.push_back({p.cx, p.cy, p.rx, p.ry, ref.prediction.project(p.cx, p.cy)});
   const TextureUnitFrame tf = run_texture_unit(frame, ref.image, in, tp);
-  const TextureUnitGeometry g = texture_unit_geometry(tp);
-  BoardTexture out;
-  out.cycles = texture_frame_cycles(g, static_cast<int>(in.size()), tf.in_set);
+  const TextureStageClocks clocks =
+      texture_stage_clocks(texture_unit_geometry(tp), in, tf, frame.cols, frame.rows);
   host::BoardTextureDecision d;
-  for (std::size_t i = 0; i < in.size(); ++i) {
-    const TexturePairResult& r = tf.pairs[i];
+  for (const TexturePairResult& r : tf.pairs) {
     d.outside.push_back(r.outside);
     d.kept.push_back(r.kept);
     d.similarity.push_back(r.outside ? std::nan("") : static_cast<double>(r.similarity) / kTextureSimilarityOne);
-    if (!r.outside)
-      out.fetch_words += texture_patch_words({in[i].cx, in[i].cy}, frame.cols, frame.rows, g.patch_half) +
-                         texture_patch_words({in[i].rx, in[i].ry}, ref.image.cols, ref.image.rows, g.patch_half);
   }
   d.threshold = std::nan("");  // the board does not send its threshold up
   acc.texture = std::move(d);
-  return out;
+  return {clocks.compute, clocks.total()};
 }
 
 ReferenceFrame reference_frame(int k, const cv::Mat& frame, const NextReference& ref, RunSession& session,
@@ -111,7 +106,7 @@ ReferenceFrame reference_frame(int k, const cv::Mat& frame, const NextReference&
                             : (acc.corners - 1) * per_point;
     }
     loop.processed(k, fetch, array, ft.match_cycles, ft.match_cycles > 0 ? acc.corners : 0, ti.pairs_sent,
-                   texture.cycles + texture.fetch_words);
+                   texture.stage_cycles);
   }
   const timing::LoopFrame& lf = loop.frame(k);
   FrameTimingRow& t = out.timing;
@@ -120,7 +115,7 @@ ReferenceFrame reference_frame(int k, const cv::Mat& frame, const NextReference&
   t.corner_us = ft.corner_us;
   t.match_us = static_cast<double>(fetch + t.match_cycles) / ti.match_clock_mhz;
   t.pci_us = static_cast<double>(lf.pci_clocks) / ti.pci_clock_mhz;
-  t.texture_cycles = admitted.dropped ? 0 : texture.cycles;
+  t.texture_cycles = admitted.dropped ? 0 : texture.compute_cycles;
   t.texture_us = lf.texture_end < 0 ? 0.0 : timing::us_of(lf.texture_end - lf.last_result);
   t.frame_us = t.corner_us + t.match_us + t.texture_us + t.pci_us;
   t.capture_end_us = timing::us_of(lf.capture_end);
@@ -191,11 +186,6 @@ void check_pixel_clock(const Config& cfg) {
 void check_model_can(const Config& cfg, const RunOptions& options, const std::string& model) {
   if (options.vcd && model != "rtl")
     throw ConfigError(fmt::format("--vcd: the {} model has no signals to trace (waveforms come from --model rtl)", model));
-  if (texture_on_board(cfg) && model == "rtl")
-    throw ConfigError(fmt::format("config key 'partition.texture': board runs the texture unit in the reference "
-                                  "and tlm models only so far; the {} board has no texture unit yet "
-                                  "(partition.texture=host)",
-                                  model));
   const std::string fault = cfg.get_string("testbench.fault");
   if (fault != "none" && model != "rtl")
     throw ConfigError(fmt::format("config key 'testbench.fault': {} is a pin-level video-timing fault, which only "

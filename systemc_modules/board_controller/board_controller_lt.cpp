@@ -198,6 +198,7 @@ std::vector<rtl::PairTextureWord> BoardControllerLt::decide_texture(const Pendin
   send(texture, t, zero);  // returns at the last decision
   mon.texture_end_us = us(sc_core::sc_time_stamp());
   mon.texture_cycles = t.compute_cycles;
+  mon.texture_fetch_cycles = t.first_fetch_cycles;  // the fetch the compute waits for
   std::vector<rtl::PairTextureWord> words;
   for (const TexturePairResult& r : t.result.pairs)
     words.push_back(rtl::PairTextureWord::encode(r.outside ? 0 : r.similarity, r.kept, r.outside, r.zero_variance));
