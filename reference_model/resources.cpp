@@ -279,6 +279,8 @@ TextureUnitTerms texture_terms(const ResourceInputs& in, const TextureUnitGeomet
   t.energy_vector = static_cast<std::int64_t>(g.samples) * g.energy_bits;
   t.similarities = static_cast<std::int64_t>(in.n_points) * kTextureSimilarityBits;
   t.result_flags = static_cast<std::int64_t>(in.n_points) * kTextureResultFlags;
+  t.predicted_centres = static_cast<std::int64_t>(in.n_points) * ((b_w + 1) + (b_h + 1));
+  t.decision_words = static_cast<std::int64_t>(in.n_points) * (kTextureSimilarityBits + kTextureResultFlags);
   return t;
 }
 
@@ -353,7 +355,8 @@ ResourceEstimate estimate_resources(const ResourceInputs& in) {
     r.texture_multipliers_in_le = r.multipliers_in_le - before;
     r.texture_unit.le = round_le(texture_le);
     r.texture_unit.memory_bits =
-        t.patch_buffers + t.line_storage + t.energy_vector + t.similarities + t.result_flags;
+        t.patch_buffers + t.line_storage + t.energy_vector + t.similarities + t.result_flags + t.predicted_centres +
+        t.decision_words;
   }
 
   r.corner_detector.le = round_le(corner_le);

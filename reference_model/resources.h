@@ -64,6 +64,11 @@ struct TextureUnitTerms {
   std::int64_t energy_vector = 0;     // n × energy_bits (the current point's vector)
   std::int64_t similarities = 0;      // N × 18 (C in [−2^16, 2^16], Q1.16 and sign)
   std::int64_t result_flags = 0;      // N × 3 (outside, zero_variance, kept)
+  // What the board adds around the unit (docs/architecture.md, "The texture phase"):
+  std::int64_t predicted_centres = 0; // N × (bits(W)+1 + bits(H)+1): the address generator's
+                                      // unclamped search centres, saturated to [−1, W] × [−1, H]
+  std::int64_t decision_words = 0;    // N × 21: the board's texture-word RAM (similarity and flags
+                                      // per pair record, read by the PCI side)
 };
 
 struct ResourceEstimate {

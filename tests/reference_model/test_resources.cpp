@@ -363,13 +363,17 @@ TEST(ResourcesTextureUnit, DefaultTermsByHand) {
   EXPECT_EQ(t.energy_vector, kN * kE);
   EXPECT_EQ(t.similarities, 100 * 18);
   EXPECT_EQ(t.result_flags, 100 * 3);
-  EXPECT_EQ(r.texture_unit.memory_bits, 19600 + 3565 + 3380 + 1800 + 300);
+  // The board around it: the predicted centres, (bits(420)+1) + (bits(288)+1) = 20 bits
+  // per point (saturated to [−1, W] × [−1, H]); the texture-word RAM, 18 + 3 per pair.
+  EXPECT_EQ(t.predicted_centres, 100 * 20);
+  EXPECT_EQ(t.decision_words, 100 * 21);
+  EXPECT_EQ(r.texture_unit.memory_bits, 19600 + 3565 + 3380 + 1800 + 300 + 2000 + 2100);
   // LEs: s_cd = 1658 / 2080 (S_cd at 420×288, P = 34: docs/resources.md); at the design
   // point 80 − 78 = 2 DSP elements are left, each multiplier needs 8 (36×36 mode): all four
   // in LEs, 2.2·(20·20 + 20·20 + 28·20 + 28·20).
   const double logic = 1658.0 / 2080.0 * 683 + 497 + 0.655 * 1693 + 169;
   const double le = logic + 2.2 * (2 * kE * kE + 2 * kSum * kE);
-  std::printf("  texture unit: %.1f LE (logic %.1f), 0 DSP, 28645 bits\n", le, logic);
+  std::printf("  texture unit: %.1f LE (logic %.1f), 0 DSP, 32745 bits\n", le, logic);
   EXPECT_EQ(r.texture_unit.le, std::llround(le));
   EXPECT_EQ(r.texture_unit.le, 6543);
   EXPECT_EQ(r.texture_unit.dsp, 0);
@@ -380,7 +384,7 @@ TEST(ResourcesTextureUnit, DefaultTermsByHand) {
   EXPECT_EQ(r.pe_array.dsp, 42);
   EXPECT_EQ(r.total.le, 13156 + 6543);
   EXPECT_EQ(r.total.dsp, 78);
-  EXPECT_EQ(r.total.memory_bits, 9352 + 28645);
+  EXPECT_EQ(r.total.memory_bits, 9352 + 32745);
   EXPECT_LE(r.total.le, uwme::kEp1s25.le);
   EXPECT_EQ(r.total.le, r.corner_detector.le + r.spe_array.le + r.pe_array.le + r.ppe.le + r.buffers.le +
                             r.texture_unit.le);
@@ -408,19 +412,21 @@ TEST(ResourcesTextureUnit, DspBudget) {
 
 TEST(ResourcesTextureUnit, TermsMoveWithTheirInputs) {
   const ResourceEstimate base = estimate_resources(with_texture());
-  // N: 21 bits of memory per pair; b_N = bits(N) enters control (2) and threshold (11).
+  // N: per pair 21 bits of the unit's results, 20 of the predicted centre, 21 of the
+  // board's texture word; b_N = bits(N) enters control (2) and threshold (11).
   ResourceInputs in = with_texture();
   in.n_points = 200;  // bits(200) = 8, one more than bits(100)
   const ResourceEstimate n200 = estimate_resources(in);
-  EXPECT_EQ(n200.texture_unit.memory_bits - base.texture_unit.memory_bits, 100 * (18 + 3));
+  EXPECT_EQ(n200.texture_unit.memory_bits - base.texture_unit.memory_bits, 100 * ((18 + 3) + 20 + 21));
   EXPECT_DOUBLE_EQ(n200.texture_terms.control_bits - base.texture_terms.control_bits, 2);
   EXPECT_DOUBLE_EQ(n200.texture_terms.arithmetic_bits - base.texture_terms.arithmetic_bits, 11);
-  // W: only the control (bits(640) = 10: five coordinate widths; ⌈640/4⌉·288 = 46080: 16).
+  // W: the control (bits(640) = 10: five coordinate widths; ⌈640/4⌉·288 = 46080: 16) and
+  // one bit more of every predicted centre's x.
   in = with_texture();
   in.width = 640;
   const ResourceEstimate w640 = estimate_resources(in);
   EXPECT_DOUBLE_EQ(w640.texture_terms.control_bits - base.texture_terms.control_bits, 5 + 1);
-  EXPECT_EQ(w640.texture_unit.memory_bits, base.texture_unit.memory_bits);
+  EXPECT_EQ(w640.texture_unit.memory_bits, base.texture_unit.memory_bits + 100);
   // std_dev: two more multipliers (F²: 15 bits, 2 elements; (ΣF)²: 21 bits, 8), two running
   // sums, the radicand's arithmetic; its line storage: 7·31·15 + 31·18 (ΣF) and
   // 7·31·bits(16320² = 266342400) = 28 + 31·bits(7·266342400) = 31 (ΣF²).
