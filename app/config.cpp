@@ -174,6 +174,10 @@ std::vector<KeySpec> make_table() {
       choice_key("host.reference", "mosaic", {"mosaic", "keyframe", "previous"},
                  "Next reference image: cut from the mosaic when the overlap falls below the threshold (the thesis' "
                  "controller), the raw image of the frame last added (same rule), or always the previous frame."),
+      choice_key("host.mosaic_blend", "first", {"first", "last"},
+                 "Where frames overlap, the mosaic (mosaic.png, and the references cut from it) shows the first "
+                 "frame that covered a pixel (the thesis' \"use first\", eq. 4.1) or the last: the seabed at the "
+                 "latest scale, light and turbidity the camera saw it with."),
       bool_key("host.keep_reference", "true",
                "When the next reference is the image the board already has (the mosaic controller keeps I_r, thesis "
                "4.2.2), send only the prediction down and let the board keep its reference; false: the whole image "

@@ -46,6 +46,8 @@ host::HostParams host_params(const Config& cfg) {
   h.refine_sigma = cfg.get_double("host.refine_sigma");
   h.controller.mode = *host::parse_reference_mode(cfg.get_string("host.reference"));
   h.controller.overlap_threshold = cfg.get_double("host.overlap_threshold");
+  h.controller.blend = cfg.get_string("host.mosaic_blend") == "last" ? host::MosaicBlend::UseLast
+                                                                       : host::MosaicBlend::UseFirst;
   h.controller.predict = cfg.get_bool("host.predict");
   h.controller.predict_velocity = cfg.get_bool("host.predict_velocity");
   h.controller.min_pairs = cfg.get_i("host.min_pairs");

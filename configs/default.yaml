@@ -86,6 +86,7 @@ host:
   decision_lag: 0       # 1: frame k+1's command decided from frame k-1, sent before the host works on k
   cpu_speedup: 60       # host CPU model: × the thesis' K7-1300 (table 6.9): 10.2 ms per frame
   reference: mosaic     # mosaic | keyframe | previous
+  mosaic_blend: first   # first (the thesis: "use first") | last (each frame overwrites its footprint)
   overlap_threshold: 0.4
   renew_kept_fraction: 0.5  # also a new reference when fewer than this fraction of N pairs are kept
 

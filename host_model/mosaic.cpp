@@ -109,8 +109,8 @@ void footprint(const cv::Mat& frame, const Homography& inv, const cv::Rect& box,
 // Use first: the footprint's mosaic pixels that no earlier frame wrote get the frame's
 // bilinear sample (only those are sampled: most of a frame overlaps the last one).
 template <typename T>
-std::int64_t write_unwritten(const cv::Mat& frame, const Homography& inv, const cv::Rect& box, const cv::Rect& tight,
-                             const cv::Mat& hit, cv::Point offset, cv::Mat& image, cv::Mat& written) {
+std::int64_t write_footprint(const cv::Mat& frame, const Homography& inv, const cv::Rect& box, const cv::Rect& tight,
+                             const cv::Mat& hit, cv::Point offset, bool overwrite, cv::Mat& image, cv::Mat& written) {
   const double xmax = frame.cols - 0.5, ymax = frame.rows - 0.5;
   std::int64_t n = 0;
   double x = 0, y = 0;
@@ -121,11 +121,11 @@ std::int64_t write_unwritten(const cv::Mat& frame, const Homography& inv, const 
     T* irow = image.ptr<T>(mv);
     for (int u = tight.x; u < tight.x + tight.width; ++u) {
       const int mu = box.x + u + offset.x;
-      if (!hrow[u] || wrow[mu]) continue;
+      if (!hrow[u] || (wrow[mu] && !overwrite)) continue;
       pre_image(inv, box.x + u, box.y + v, xmax, ymax, x, y);
       irow[mu] = round_to<T>(bilinear_clamped<T>(frame, x, y));
+      n += wrow[mu] == 0;  // pixels written for the first time
       wrow[mu] = 255;
-      ++n;
     }
   }
   return n;
@@ -237,9 +237,10 @@ bool Mosaic::add(const cv::Mat& frame_in, const Homography& mHc) {
     if (have.width > max_side_ || have.height > max_side_) return false;
   }
   grow_to(tight0);
+  const bool overwrite = blend_ == MosaicBlend::UseLast;
   pixels_written_ += type == CV_8U
-                         ? write_unwritten<unsigned char>(frame, inv, box, tight, hit, offset_, image_, written_)
-                         : write_unwritten<float>(frame, inv, box, tight, hit, offset_, image_, written_);
+                         ? write_footprint<unsigned char>(frame, inv, box, tight, hit, offset_, overwrite, image_, written_)
+                         : write_footprint<float>(frame, inv, box, tight, hit, offset_, overwrite, image_, written_);
   return true;
 }
 

@@ -12,16 +12,23 @@
 
 namespace uwme::host {
 
+// Which frame a mosaic pixel shows where frames overlap: the first that covered it (the
+// thesis' "use first", eq. 4.1), or the last (each frame overwrites its footprint, so the
+// mosaic, and a reference cut from it, shows the seabed as the camera saw it last: at its
+// latest scale, light and turbidity).
+enum class MosaicBlend { UseFirst, UseLast };
+
 class Mosaic {
  public:
   // Largest canvas side accepted; a frame whose footprint would need more (a wild
   // homography) is not added. 0 = no limit.
-  explicit Mosaic(int max_canvas_side = 16384) : max_side_(max_canvas_side) {}
+  explicit Mosaic(int max_canvas_side = 16384, MosaicBlend blend = MosaicBlend::UseFirst)
+      : max_side_(max_canvas_side), blend_(blend) {}
 
   // Warps `frame` (single channel; the first frame fixes the mosaic's type) with mHc
   // (frame → frame-0 coordinates), bilinearly, over the bounding box of its footprint
   // and writes the mosaic pixels inside the footprint that no earlier frame wrote
-  // ("use first"). The footprint of a frame is the set of mosaic pixels whose
+  // ("use first"), or all of them (MosaicBlend::UseLast). The footprint of a frame is the set of mosaic pixels whose
   // pre-image x = mHc⁻¹·X lies in [−0.5, w−0.5) × [−0.5, h−0.5) (the frame's pixel
   // area); samples outside [0, w−1] × [0, h−1] clamp to the edge pixels.
   // Returns false (mosaic unchanged) if the footprint is unbounded or non-finite (the
@@ -50,6 +57,7 @@ class Mosaic {
   std::int64_t pixels_written_ = 0;
   int type_ = -1;  // CV_8U or CV_32F, fixed by the first frame
   int max_side_;
+  MosaicBlend blend_;
 };
 
 // Overlap used by the mosaic controller (thesis 4.2.2: "below a given threshold, e.g.

@@ -25,7 +25,7 @@ MosaicController::MosaicController(ControllerParams params, cv::Size frame_size)
 
 void MosaicController::start(const cv::Mat& frame0) {
   if (frame0.empty()) throw std::invalid_argument("MosaicController::start: empty frame");
-  mosaic_ = Mosaic();
+  mosaic_ = Mosaic(16384, params_.blend);
   poses_.clear();
   const Homography id = Homography::Identity();
   mosaic_.add(frame0, id);

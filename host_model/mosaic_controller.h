@@ -28,6 +28,9 @@ struct ControllerParams {
   // Mosaic / Keyframe: also a new reference when a usable frame kept fewer pairs than
   // this (the reference has stopped working for matching, whatever the overlap); 0: off.
   int renew_below_kept = 0;
+  // Where frames overlap, the mosaic keeps the first frame's pixels (the thesis) or the
+  // last's; a reference cut from the mosaic follows.
+  MosaicBlend blend = MosaicBlend::UseFirst;
 };
 
 struct ReferenceImage {

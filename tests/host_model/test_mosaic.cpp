@@ -1,4 +1,4 @@
-// Use-first mosaic, cut-out and overlap (thesis 4.2.2, eq. 4.1).
+// Use-first and use-last mosaic, cut-out and overlap (thesis 4.2.2, eq. 4.1).
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -51,6 +51,33 @@ TEST(HostMosaic, UseFirstWritesEachPixelOnce) {
   // Adding the same frame again writes nothing.
   ASSERT_TRUE(m.add(b, translation(40, 30)));
   EXPECT_EQ(m.pixels_written(), 13000);
+}
+
+TEST(HostMosaic, UseLastOverwritesTheOverlap) {
+  Mosaic m(16384, MosaicBlend::UseLast);
+  const cv::Mat a(80, 100, CV_8U, cv::Scalar(50)), b(80, 100, CV_8U, cv::Scalar(200));
+  ASSERT_TRUE(m.add(a, Homography::Identity()));
+  ASSERT_TRUE(m.add(b, translation(40, 30)));
+  // The same union as with use-first, counted once per pixel ...
+  EXPECT_EQ(m.pixels_written(), 2 * 8000 - 60 * 50);
+  EXPECT_EQ(cv::countNonZero(m.written()), m.pixels_written());
+  // ... but the 60×50 overlap shows b, the last frame; a only where b did not reach.
+  EXPECT_EQ(m.image().at<unsigned char>(50, 70), 200);  // inside both
+  EXPECT_EQ(m.image().at<unsigned char>(30, 40), 200);  // b's top-left corner
+  EXPECT_EQ(m.image().at<unsigned char>(29, 40), 50);   // just above b
+  EXPECT_EQ(m.image().at<unsigned char>(30, 39), 50);   // just left of b
+  int ones = 0, twos = 0;
+  for (int y = 0; y < 110; ++y)
+    for (int x = 0; x < 140; ++x) {
+      if (!m.written().at<unsigned char>(y, x)) continue;
+      ones += m.image().at<unsigned char>(y, x) == 50;
+      twos += m.image().at<unsigned char>(y, x) == 200;
+    }
+  EXPECT_EQ(ones, 8000 - 3000);
+  EXPECT_EQ(twos, 8000);
+  // A cut at b's pose is b again.
+  const cv::Mat cut = m.cut(translation(40, 30), b.size(), cv::Mat());
+  EXPECT_EQ(cv::countNonZero(cut != 200), 0);
 }
 
 TEST(HostMosaic, CanvasGrowsWithNegativeOffsets) {
