@@ -3,6 +3,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <regex>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -67,6 +69,49 @@ TEST(Config, QualityYamlChangesOnlyTheDocumentedKeys) {
     if (quality.origin(spec.key) != "default") changed.push_back(spec.key);
   EXPECT_EQ(changed, (std::vector<std::string>{"corner.p_bits", "host.outlier.enabled", "host.homography",
                                                "host.refine_sigma", "host.predict_velocity"}));
+}
+
+TEST(Config, ThesisYamlIsTheThesisAsPublished) {
+  // configs/thesis.yaml: the design point of table 6.15 and the host of chapter 4.
+  Config thesis;
+  thesis.load_yaml_file(std::string(UWME_SOURCE_DIR) + "/configs/thesis.yaml");
+  EXPECT_EQ(thesis.get_int("video.width"), 420);  // table 6.7
+  EXPECT_EQ(thesis.get_int("video.height"), 288);
+  EXPECT_DOUBLE_EQ(thesis.get_double("video.pixel_clock_mhz"), 8.0);
+  EXPECT_EQ(thesis.get_int("corner.n_points"), 100);  // table 6.12
+  EXPECT_EQ(thesis.get_int("corner.lambda"), 1000);
+  EXPECT_EQ(thesis.get_int("corner.p_bits"), 34);  // table 6.2 / 6.12, saturating
+  EXPECT_EQ(thesis.get_int("match.corr_window"), 15);  // table 6.13's design point
+  EXPECT_EQ(thesis.get_int("match.search_window"), 29);
+  EXPECT_EQ(thesis.get_string("match.array"), "yang");
+  EXPECT_DOUBLE_EQ(thesis.get_double("match.clock_mhz"), 15.0);
+  EXPECT_DOUBLE_EQ(thesis.get_double("pci.clock_mhz"), 33.0);  // §6.3.4
+  EXPECT_EQ(thesis.get_string("partition.texture"), "host");
+  // The host: texture rejection (L5S5 abs_mean, m = 25, s = 2, w = 7, ε = 0.1), one DLT,
+  // no window check, the mosaic controller's overlap rule at 40 %, use first.
+  EXPECT_TRUE(thesis.get_bool("host.outlier.enabled"));
+  EXPECT_EQ(thesis.get_string("host.outlier.operator"), "L5S5");
+  EXPECT_EQ(thesis.get_int("host.outlier.neighbourhood"), 25);
+  EXPECT_DOUBLE_EQ(thesis.get_double("host.outlier.epsilon"), 0.1);
+  EXPECT_EQ(thesis.get_string("host.homography"), "dlt");
+  EXPECT_DOUBLE_EQ(thesis.get_double("host.refine_px"), 0.0);
+  EXPECT_DOUBLE_EQ(thesis.get_double("host.window_margin"), -1.0);
+  EXPECT_FALSE(thesis.get_bool("host.predict_velocity"));
+  EXPECT_EQ(thesis.get_string("host.reference"), "mosaic");
+  EXPECT_DOUBLE_EQ(thesis.get_double("host.overlap_threshold"), 0.4);
+  EXPECT_DOUBLE_EQ(thesis.get_double("host.renew_kept_fraction"), 0.0);
+  EXPECT_EQ(thesis.get_string("host.mosaic_blend"), "first");
+  EXPECT_NO_THROW(thesis.validate());
+  // Where the default departs from the thesis (docs/quality.md, "What changed the
+  // figures"): the host's window check, residual refinement and renewal by matching success.
+  const Config builtin;
+  const nlohmann::json t = thesis.to_json(), b = builtin.to_json();
+  std::vector<std::string> departs;
+  for (const auto& spec : uwme::app::config_keys()) {
+    const nlohmann::json::json_pointer at("/" + std::regex_replace(spec.key, std::regex("\\."), "/"));
+    if (t.at(at) != b.at(at)) departs.push_back(spec.key);
+  }
+  EXPECT_EQ(departs, (std::vector<std::string>{"host.window_margin", "host.refine_px", "host.renew_kept_fraction"}));
 }
 
 TEST(Config, DefaultsAreTheThesisDesignPoint) {
