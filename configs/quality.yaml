@@ -14,3 +14,8 @@ host:
                         # afford it, table 6.9; ours can) ...
   refine_sigma: 0       # ... and every pair is judged against it at the accuracy asked for
                         # (host.refine_px = 2 px = quality.tolerance_px)
+  overlap_threshold: 0.9  # a new reference while 90 % still overlap: the seabed is not a plane,
+                          # and over a long baseline the corners' best homography drifts from
+                          # the camera's motion (docs/quality.md, Sparus II)
+  mosaic_blend: last    # references cut from the mosaic show the seabed as last seen: at the
+                        # current scale, not at frame 0's

@@ -55,7 +55,8 @@ TEST(Config, DefaultYamlSetsEveryKeyToTheTableDefault) {
 
 TEST(Config, QualityYamlChangesOnlyTheDocumentedKeys) {
   // configs/quality.yaml (docs/quality.md): the P width, constant-velocity prediction,
-  // and the consensus host (RANSAC start, tolerance gate, no texture rejection).
+  // the consensus host (RANSAC start, tolerance gate, no texture rejection), and
+  // references renewed at 90 % overlap, cut from a use-last mosaic.
   Config quality;
   quality.load_yaml_file(std::string(UWME_SOURCE_DIR) + "/configs/quality.yaml");
   EXPECT_NO_THROW(quality.validate());
@@ -64,11 +65,14 @@ TEST(Config, QualityYamlChangesOnlyTheDocumentedKeys) {
   EXPECT_FALSE(quality.get_bool("host.outlier.enabled"));
   EXPECT_EQ(quality.get_string("host.homography"), "ransac");
   EXPECT_DOUBLE_EQ(quality.get_double("host.refine_sigma"), 0.0);
+  EXPECT_DOUBLE_EQ(quality.get_double("host.overlap_threshold"), 0.9);
+  EXPECT_EQ(quality.get_string("host.mosaic_blend"), "last");
   std::vector<std::string> changed;
   for (const auto& spec : uwme::app::config_keys())
     if (quality.origin(spec.key) != "default") changed.push_back(spec.key);
   EXPECT_EQ(changed, (std::vector<std::string>{"corner.p_bits", "host.outlier.enabled", "host.homography",
-                                               "host.refine_sigma", "host.predict_velocity"}));
+                                               "host.refine_sigma", "host.predict_velocity", "host.mosaic_blend",
+                                               "host.overlap_threshold"}));
 }
 
 TEST(Config, ThesisYamlIsTheThesisAsPublished) {
