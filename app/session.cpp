@@ -28,11 +28,13 @@ double peak_rss_mb() {
 
 namespace {
 
-// The CPU model's time of one frame: without outlier rejection when the board's texture
-// unit does it (partition.texture = board).
+// The CPU model's time of one frame: without outlier rejection when the host does none,
+// because the board's texture unit does it (partition.texture = board) or because it is
+// off (host.outlier.enabled = false). The estimate keeps table 6.9's time whatever the
+// estimator (the thesis timed its DLT; host_wall_us measures the one configured).
 host::HostCpuTime host_cpu_time(const Config& cfg, cv::Size size) {
   host::HostCpuTime t = host::HostCpuModel{cfg.get_double("host.cpu_speedup")}.frame_time(size);
-  if (texture_on_board(cfg)) t.outlier_us = 0;
+  if (texture_on_board(cfg) || !cfg.get_bool("host.outlier.enabled")) t.outlier_us = 0;
   return t;
 }
 
