@@ -15,6 +15,8 @@ void check_input(const cv::Mat& grey, const CornerParams& params) {
   if (grey.type() != CV_8UC1) throw std::invalid_argument("corner detector: expects an 8-bit grey image");
   if (params.n_points <= 0) throw std::invalid_argument("corner detector: n_points must be positive");
   if (params.p_bits < 1 || params.p_bits > 63) throw std::invalid_argument("corner detector: p_bits out of range");
+  if (params.p_format == PFormat::Float && p_float_fields(params.p_bits).mantissa_bits < 1)
+    throw std::invalid_argument("corner detector: p_bits too small for the float P format");
 }
 
 // Ranking of the SPE array: larger P first, earlier raster address on a tie.
@@ -44,12 +46,31 @@ Corner corner_at(std::uint64_t p, std::uint32_t address, int width) {
 
 int effective_corner_margin(const CornerParams& params) { return std::max(params.margin, 3); }
 
-std::uint64_t cornerness(std::int64_t a, std::int64_t b, std::int64_t c, int lambda, int p_bits) {
+std::uint64_t pack_cornerness(std::uint64_t p_full, int p_bits, PFormat format) {
+  if (format == PFormat::Saturate) return std::min(p_full, (std::uint64_t{1} << p_bits) - 1);
+  const PFloatFields f = p_float_fields(p_bits);
+  if (f.mantissa_bits < 1) throw std::invalid_argument("pack_cornerness: p_bits too small for the float P format");
+  const int shift = std::max(0, widths::bits_for(p_full) - f.mantissa_bits);  // leading-one detector
+  if (shift > f.max_shift) throw std::invalid_argument("pack_cornerness: P wider than the full width (table 6.1)");
+  return (static_cast<std::uint64_t>(shift) << f.mantissa_bits) | (p_full >> shift);
+}
+
+std::uint64_t unpack_cornerness(std::uint64_t packed, int p_bits, PFormat format) {
+  if (format == PFormat::Saturate) return packed;
+  const PFloatFields f = p_float_fields(p_bits);
+  const int shift = static_cast<int>(packed >> f.mantissa_bits);
+  return (packed & ((std::uint64_t{1} << f.mantissa_bits) - 1)) << shift;
+}
+
+std::uint64_t cornerness_full(std::int64_t a, std::int64_t b, std::int64_t c, int lambda) {
   if (a <= lambda) return 0;                                  // eq. 6.4: a > λ
   const std::int64_t p = (a - lambda) * (c - lambda) - b * b;  // eq. 6.3 (fits 48 bits, table 6.1)
   if (p <= 0) return 0;                                       // eq. 6.4: P > 0
-  const std::uint64_t limit = (std::uint64_t{1} << p_bits) - 1;
-  return std::min(static_cast<std::uint64_t>(p), limit);      // saturating P register
+  return static_cast<std::uint64_t>(p);
+}
+
+std::uint64_t cornerness(std::int64_t a, std::int64_t b, std::int64_t c, int lambda, int p_bits, PFormat format) {
+  return pack_cornerness(cornerness_full(a, b, c, lambda), p_bits, format);  // the P register
 }
 
 CornernessMaps compute_cornerness_maps(const cv::Mat& grey, const CornerParams& params) {
@@ -94,9 +115,10 @@ CornernessMaps compute_cornerness_maps(const cv::Mat& grey, const CornerParams& 
       m.a[at(x, y)] = a;
       m.b[at(x, y)] = b;
       m.c[at(x, y)] = c;
-      m.p[at(x, y)] = cornerness(a, b, c, params.lambda, params.p_bits);
+      m.p[at(x, y)] = cornerness(a, b, c, params.lambda, params.p_bits, params.p_format);
     }
-  // 3×3 non-maximum suppression: keep a candidate whose P is not below any neighbour.
+  // 3×3 non-maximum suppression: keep a candidate whose P is not below any neighbour
+  // (the packed value, as the P line FIFOs hold it).
   for (int y = 3; y + 3 < h; ++y)
     for (int x = 3; x + 3 < w; ++x) {
       const std::uint64_t p = m.p[at(x, y)];
@@ -191,8 +213,18 @@ void cornerness_row(int y, int w, const CornerParams& params, Workspace& ws) {
   column_sum(ws.xx[up].data(), ws.xx[mid].data(), ws.xx[dn].data(), w, ws.col_xx.data());
   column_sum(ws.xy[up].data(), ws.xy[mid].data(), ws.xy[dn].data(), w, ws.col_xy.data());
   column_sum(ws.yy[up].data(), ws.yy[mid].data(), ws.yy[dn].data(), w, ws.col_yy.data());
-  cornerness(ws.col_xx.data(), ws.col_xy.data(), ws.col_yy.data(), w, params.lambda,
-             static_cast<double>((std::uint64_t{1} << params.p_bits) - 1), ws.p[y % 3].data());
+  const bool saturate = params.p_format == PFormat::Saturate;
+  // Float: the full-width P (never above 2^F, table 6.1), packed below.
+  const double limit = saturate ? static_cast<double>((std::uint64_t{1} << params.p_bits) - 1)
+                                : static_cast<double>(std::uint64_t{1} << widths::cornerness_full_bits());
+  double* p = ws.p[y % 3].data();
+  cornerness(ws.col_xx.data(), ws.col_xy.data(), ws.col_yy.data(), w, params.lambda, limit, p);
+  if (saturate) return;
+  // Below 2^M the packed value is P itself; only larger P need the leading-one shift.
+  const double exact = static_cast<double>(std::uint64_t{1} << p_float_fields(params.p_bits).mantissa_bits);
+  for (int x = 2; x + 2 < w; ++x)
+    if (p[x] >= exact)
+      p[x] = static_cast<double>(pack_cornerness(static_cast<std::uint64_t>(p[x]), params.p_bits, PFormat::Float));
 }
 
 }  // namespace

@@ -417,3 +417,234 @@ TEST(CornerDetector, IntermediateMagnitudesFitTable61) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------------------------
+// PFormat::Float (corner.p_format = float): the leading-one normalised P register.
+namespace {
+
+constexpr int kFullBits = 48;  // table 6.1: P of eq. 6.3 for 8-bit pixels
+
+// Pack by the header's definition, written out independently: the M leading bits of P
+// and the right shift that keeps them, exponent above mantissa.
+std::uint64_t pack_by_hand(std::uint64_t p, int mantissa_bits) {
+  int shift = 0;
+  while ((p >> shift) >= (std::uint64_t{1} << mantissa_bits)) ++shift;
+  return (static_cast<std::uint64_t>(shift) << mantissa_bits) | (p >> shift);
+}
+
+// P values spread over every magnitude up to 2^48, with runs of neighbours.
+std::vector<std::uint64_t> log_uniform_p(int count, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<std::uint64_t> v;
+  for (int i = 0; i < count; ++i) {
+    const int bits = static_cast<int>(rng() % (kFullBits + 1));
+    const std::uint64_t p = bits == 0 ? 0 : (rng() & ((std::uint64_t{1} << bits) - 1)) | (std::uint64_t{1} << (bits - 1));
+    v.push_back(p);
+    if (p > 0) v.push_back(p - 1);
+    v.push_back(p + 1 < (std::uint64_t{1} << kFullBits) ? p + 1 : p);
+  }
+  for (int k = 0; k < kFullBits; ++k) {  // every power of two and its neighbours
+    const std::uint64_t t = std::uint64_t{1} << k;
+    v.insert(v.end(), {t - 1, t, t + 1});
+  }
+  v.push_back((std::uint64_t{1} << kFullBits) - 1);
+  return v;
+}
+
+}  // namespace
+
+TEST(CornerDetector, FloatFieldWidthsFollowFromTheFullWidth) {
+  // Worked by hand: p_bits = 34 needs shifts up to 48 − 29 = 19, 5 bits (4 bits hold
+  // 15 < 48 − 30 = 18); 24 → shifts 0..29 in 5 bits; 40 → 0..12 in 4 bits; 47 → 0..3 in
+  // 2 bits; 48 holds the full P (no exponent).
+  struct Want { int p_bits, e, m, shift; };
+  for (const Want& w : {Want{34, 5, 29, 19}, Want{24, 5, 19, 29}, Want{30, 5, 25, 23}, Want{40, 4, 36, 12},
+                        Want{47, 2, 45, 3}, Want{48, 0, 48, 0}, Want{7, 6, 1, 47}}) {
+    const PFloatFields f = p_float_fields(w.p_bits);
+    EXPECT_EQ(f.exponent_bits, w.e) << w.p_bits;
+    EXPECT_EQ(f.mantissa_bits, w.m) << w.p_bits;
+    EXPECT_EQ(f.max_shift, w.shift) << w.p_bits;
+  }
+  EXPECT_EQ(widths::cornerness_full_bits(), kFullBits);
+  // For every width: E holds the largest shift, and E − 1 bits would not (the smallest).
+  for (int b = 7; b <= 63; ++b) {
+    const PFloatFields f = p_float_fields(b);
+    ASSERT_EQ(f.exponent_bits + f.mantissa_bits, b);
+    ASSERT_GE(f.mantissa_bits, 1);
+    ASSERT_EQ(f.max_shift, std::max(0, kFullBits - f.mantissa_bits)) << b;
+    ASSERT_LE(f.max_shift, (1 << f.exponent_bits) - 1) << b;
+    if (f.exponent_bits > 0) {
+      ASSERT_GT(std::max(0, kFullBits - (f.mantissa_bits + 1)), (1 << (f.exponent_bits - 1)) - 1) << b;
+    }
+  }
+  EXPECT_LT(p_float_fields(6).mantissa_bits, 1);  // too narrow: refused
+  CornerParams prm;
+  prm.p_format = PFormat::Float;
+  prm.p_bits = 6;
+  EXPECT_THROW(detect_corners(cv::Mat(40, 40, CV_8UC1, cv::Scalar(0)), prm), std::invalid_argument);
+}
+
+TEST(CornerDetector, FloatPackingIsExactBelowTheMantissaAndFitsPBits) {
+  for (int bits : {34, 24, 30, 40, 47, 48}) {
+    const PFloatFields f = p_float_fields(bits);
+    const std::uint64_t exact = std::uint64_t{1} << f.mantissa_bits;
+    for (std::uint64_t p : {std::uint64_t{0}, std::uint64_t{1}, std::uint64_t{1000}, exact / 2, exact - 2, exact - 1})
+      EXPECT_EQ(pack_cornerness(p, bits, PFormat::Float), p) << bits << " bits, P " << p;
+    for (std::uint64_t p : log_uniform_p(20000, static_cast<unsigned>(bits))) {
+      const std::uint64_t q = pack_cornerness(p, bits, PFormat::Float);
+      ASSERT_EQ(q, pack_by_hand(p, f.mantissa_bits)) << bits << " bits, P " << p;
+      ASSERT_LT(q, std::uint64_t{1} << bits) << bits << " bits, P " << p;
+      if (p < exact) {
+        ASSERT_EQ(q, p);
+      }
+      // unpack: the P it stands for, truncated by at most the shifted-out bits.
+      const std::uint64_t lo = unpack_cornerness(q, bits, PFormat::Float);
+      const int shift = static_cast<int>(q >> f.mantissa_bits);
+      ASSERT_LE(lo, p);
+      ASSERT_LT(p - lo, std::uint64_t{1} << shift);
+    }
+  }
+  // The thesis' 34 bits, by hand: 2^29 is the first shifted value (e = 1, mantissa
+  // 2^28), the largest P keeps 29 ones at e = 19.
+  EXPECT_EQ(pack_cornerness(std::uint64_t{1} << 29, 34, PFormat::Float), (std::uint64_t{1} << 29) | (std::uint64_t{1} << 28));
+  EXPECT_EQ(pack_cornerness((std::uint64_t{1} << 48) - 1, 34, PFormat::Float),
+            (std::uint64_t{19} << 29) | ((std::uint64_t{1} << 29) - 1));
+  // Saturate is min(P, 2^p_bits − 1), as before.
+  EXPECT_EQ(pack_cornerness(std::uint64_t{1} << 40, 34, PFormat::Saturate), kSat34);
+  EXPECT_EQ(pack_cornerness(12345, 34, PFormat::Saturate), 12345u);
+  // cornerness() is the packing of the full-width P.
+  const std::int64_t big = (std::int64_t{1} << 23) - 1;
+  EXPECT_EQ(cornerness_full(big, 0, big, 1000), static_cast<std::uint64_t>((big - 1000) * (big - 1000)));
+  EXPECT_EQ(cornerness(big, 0, big, 1000, 34, PFormat::Float),
+            pack_by_hand(static_cast<std::uint64_t>((big - 1000) * (big - 1000)), 29));
+  EXPECT_EQ(cornerness(500, 0, 500, 1000, 34, PFormat::Float), 0u);  // eq. 6.4 as before
+}
+
+TEST(CornerDetector, FloatPackingIsMonotonicAndTiesOnlyOnEqualLeadingBits) {
+  for (int bits : {34, 24, 40}) {
+    const int m = p_float_fields(bits).mantissa_bits;
+    std::vector<std::uint64_t> p = log_uniform_p(20000, 77u + static_cast<unsigned>(bits));
+    std::sort(p.begin(), p.end());
+    for (std::size_t i = 1; i < p.size(); ++i) {
+      const std::uint64_t a = pack_cornerness(p[i - 1], bits, PFormat::Float);
+      const std::uint64_t b = pack_cornerness(p[i], bits, PFormat::Float);
+      ASSERT_LE(a, b) << bits << " bits: P " << p[i - 1] << " < " << p[i];
+      // Equal packed values only for P that agree in their M leading bits (the same
+      // shift and the same bits above it).
+      const int sa = std::max(0, widths::bits_for(p[i - 1]) - m), sb = std::max(0, widths::bits_for(p[i]) - m);
+      const bool same_leading = sa == sb && (p[i - 1] >> sa) == (p[i] >> sb);
+      ASSERT_EQ(a == b, same_leading) << bits << " bits: P " << p[i - 1] << ", " << p[i];
+    }
+  }
+}
+
+namespace {
+
+// The brute force of detect_corners for the float format: P of the independent OpenCV
+// maps at the full width, packed, NMS (dilate) on the packed map, stable sort.
+std::vector<BfCorner> float_best_n(const cv::Mat& img, const CornerParams& prm) {
+  CvCornerness cv = cv_cornerness(img, prm.lambda, kFullBits);
+  for (int y = 0; y < cv.h; ++y)
+    for (int x = 0; x < cv.w; ++x) {
+      double& v = cv.p.at<double>(y, x);
+      v = static_cast<double>(pack_by_hand(static_cast<std::uint64_t>(v), p_float_fields(prm.p_bits).mantissa_bits));
+    }
+  cv::Mat dil;
+  cv::dilate(cv.p, dil, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+  cv.is_max = cv::Mat::zeros(cv.h, cv.w, CV_8U);
+  for (int y = 3; y < cv.h - 3; ++y)
+    for (int x = 3; x < cv.w - 3; ++x) {
+      const double v = cv.p.at<double>(y, x);
+      cv.is_max.at<std::uint8_t>(y, x) = (v > 0 && v == dil.at<double>(y, x)) ? 1 : 0;
+    }
+  return best_n_stable(survivors_raster(cv, prm.margin), prm.n_points);
+}
+
+// Squares of falling contrast from the bottom of the image up (the strongest last in
+// raster order), each corner's P far above 2^34: a saturating 34-bit P makes them one
+// plateau, ranked by raster order. Faint noise makes the four corners of a square
+// differ (a clean square's are equal by symmetry).
+cv::Mat plateau_image() {
+  cv::Mat m(288, 420, CV_8UC1, cv::Scalar(0));
+  for (int k = 0; k < 12; ++k) {
+    const int gx = k % 4, gy = 2 - k / 4;  // k = 0 at the bottom row
+    const int x0 = 40 + gx * 90, y0 = 40 + gy * 80;
+    cv::rectangle(m, cv::Rect(x0, y0, 24, 24), cv::Scalar(235 - 10 * k), cv::FILLED);
+  }
+  cv::Mat noise(m.size(), CV_8UC1);
+  cv::RNG rng(5);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 16);
+  return m + noise;
+}
+
+}  // namespace
+
+TEST(CornerDetector, FloatDetectorIsTheBruteForceOnThePackedMaps) {
+  std::vector<cv::Mat> imgs = test_images();
+  imgs.push_back(tie_image());
+  imgs.push_back(plateau_image());
+  for (size_t i = 0; i < imgs.size(); ++i) {
+    for (int bits : {34, 24}) {
+      CornerParams prm;
+      prm.p_format = PFormat::Float;
+      prm.p_bits = bits;
+      prm.n_points = 100;
+      const std::string what = "image " + std::to_string(i) + ", " + std::to_string(bits) + " bits";
+      // The maps: P = the packing of the full-width P, at every pixel.
+      const CornernessMaps maps = compute_cornerness_maps(imgs[i], prm);
+      CornerParams full = prm;
+      full.p_format = PFormat::Saturate;
+      full.p_bits = kFullBits;
+      const CornernessMaps maps48 = compute_cornerness_maps(imgs[i], full);
+      for (size_t k = 0; k < maps.p.size(); ++k)
+        ASSERT_EQ(maps.p[k], pack_by_hand(maps48.p[k], p_float_fields(bits).mantissa_bits)) << what << " pixel " << k;
+      expect_same_corners(detect_corners(imgs[i], prm), float_best_n(imgs[i], prm), imgs[i].cols, what);
+      prm.spe_mode = SpeMode::TimeShared;
+      expect_same_corners(detect_corners(imgs[i], prm), float_best_n(imgs[i], prm), imgs[i].cols, what + " ts");
+    }
+  }
+}
+
+TEST(CornerDetector, FloatBreaksTheSaturatedPlateau) {
+  const cv::Mat img = plateau_image();
+  CornerParams sat;
+  sat.n_points = 20;
+  CornerParams flt = sat;
+  flt.p_format = PFormat::Float;
+  CornerParams full = sat;
+  full.p_bits = kFullBits;
+  const auto s = detect_corners(img, sat);
+  const auto f = detect_corners(img, flt);
+  const auto w = detect_corners(img, full);
+  ASSERT_EQ(s.size(), 20u);
+  ASSERT_EQ(f.size(), 20u);
+  // Saturated: one plateau of 2^34 − 1, ranked by raster order alone.
+  for (size_t i = 0; i < s.size(); ++i) {
+    EXPECT_EQ(s[i].p, kSat34) << i;
+    if (i > 0) {
+      EXPECT_LT(s[i - 1].address, s[i].address) << i;
+    }
+  }
+  // Float: the same P register width, P values that differ, ranked by P, not raster order.
+  int distinct = 1, out_of_raster = 0;
+  for (size_t i = 1; i < f.size(); ++i) {
+    EXPECT_GE(f[i - 1].p, f[i].p) << i;
+    distinct += f[i].p != f[i - 1].p;
+    out_of_raster += f[i].address < f[i - 1].address;
+    EXPECT_LT(f[i].p, std::uint64_t{1} << 34);
+  }
+  EXPECT_GE(distinct, 15);
+  EXPECT_GT(out_of_raster, 0);
+  int shared = 0;
+  for (const Corner& c : f)
+    shared += std::count_if(s.begin(), s.end(), [&](const Corner& o) { return o.address == c.address; });
+  EXPECT_LT(shared, 20) << "the N best differ";
+  // The strongest square (k = 0, bottom row, last in raster order) leads; and the
+  // order is the full-width P's (no two of these share their 29 leading bits).
+  EXPECT_GE(f[0].y, 200);
+  ASSERT_EQ(w.size(), f.size());
+  for (size_t i = 0; i < f.size(); ++i) {
+    EXPECT_EQ(f[i].address, w[i].address) << i;
+    EXPECT_EQ(f[i].p, pack_cornerness(w[i].p, 34, PFormat::Float)) << i;
+  }
+}
