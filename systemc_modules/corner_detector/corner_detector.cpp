@@ -33,6 +33,10 @@ CornerDetector::CornerDetector(const sc_core::sc_module_name& name, const Corner
     throw std::invalid_argument("uwme::rtl::CornerDetector: p_bits out of range");
   margin_ = effective_corner_margin(params_.corner);
   p_limit_ = (std::uint64_t{1} << params_.corner.p_bits) - 1;
+  p_float_ = params_.corner.p_format == PFormat::Float;
+  p_fields_ = p_float_fields(params_.corner.p_bits);
+  if (p_float_ && p_fields_.mantissa_bits < 1)
+    throw std::invalid_argument("uwme::rtl::CornerDetector: p_bits too small for the float P format");
   time_shared_ = params_.corner.spe_mode == SpeMode::TimeShared;
   const int n = params_.corner.n_points;
   const int elements = time_shared_ ? (n + 1) / 2 : n;
@@ -305,7 +309,8 @@ CornerDetector::SpeEntry CornerDetector::compare_entry() const {
   return s;
 }
 
-// COMPARE (NMS) from the WG3 window: P ≥ each neighbour and P > 0.
+// COMPARE (NMS) from the WG3 window: P ≥ each neighbour and P > 0, on the values the
+// P line FIFOs hold (p_bits: saturated or packed).
 void CornerDetector::compare_stage(std::uint32_t e) {
   const int w = w_, h = h_;
   const auto& win = wg3_.win;
@@ -333,7 +338,25 @@ void CornerDetector::compare_stage(std::uint32_t e) {
   if (probes_.nms) probes_.nms(c.x, c.y, p, is_max, lat);
 }
 
-// P from SUMS (eq. 6.3/6.4), saturated to p_bits.
+// The P register's input in PFormat::Float from the full-width difference v (< 2^F):
+// a leading-one detector (priority encoder from bit F−1 down) gives the shift e, an
+// E-stage log-shifter (stage k shifts by 2^k, largest first) the M-bit mantissa; packed
+// exponent-major, (e << M) | mantissa, so that every compare after it orders as P.
+std::uint64_t CornerDetector::normalise_p(std::uint64_t v) const {
+  const int m = p_fields_.mantissa_bits;
+  int lead = -1;  // leading-one detector
+  for (int i = widths::cornerness_full_bits() - 1; i >= m && lead < 0; --i)
+    if ((v >> i) & 1u) lead = i;
+  const int e = lead < 0 ? 0 : lead + 1 - m;  // no one at or above bit M: held exactly
+  std::uint64_t x = v;
+  for (int k = p_fields_.exponent_bits - 1; k >= 0; --k)  // log-shifter
+    if ((e >> k) & 1) x >>= (1u << k);
+  return (static_cast<std::uint64_t>(e) << m) | x;
+}
+
+// P from SUMS (eq. 6.3/6.4), into p_bits: saturated, or normalised (p_format). The
+// normaliser sits in the P stage's cycle after the difference, so the latency (eq. 6.13)
+// is the same for both formats.
 void CornerDetector::cornerness_stage() {
   std::uint64_t p = 0;
   if (sums_r_.t.valid) {
@@ -341,7 +364,8 @@ void CornerDetector::cornerness_stage() {
     const std::int64_t a = sums_r_.a, b = sums_r_.b, c = sums_r_.c;
     if (a > lambda) {
       const std::int64_t v = (a - lambda) * (c - lambda) - b * b;  // ≤ 48 bits (table 6.1)
-      if (v > 0) p = std::min(static_cast<std::uint64_t>(v), p_limit_);
+      const auto full = static_cast<std::uint64_t>(v);
+      if (v > 0) p = p_float_ ? normalise_p(full) : std::min(full, p_limit_);
     }
     if (probes_.cornerness) probes_.cornerness(sums_r_.t.x, sums_r_.t.y, sums_r_.a, sums_r_.b, sums_r_.c, p);
   }

@@ -8,6 +8,8 @@
 //
 //   pixel_i ─► IN ─► WG1 (2 line FIFOs of W + 3×3) ─► PREWITT ─► PRODUCTS
 //           ─► WG2 (over the products) ─► SUMS ─► P ─► WG3 (over P) ─► COMPARE (NMS)
+//           (P: the full-width eq. 6.3 saturated, or normalised to exponent and mantissa,
+//           into p_bits; WG3, NMS and the SPE array work on that p_bits-bit value)
 //           ─► SPE array (N elements, or (N+1)/2 time-shared ones)
 //
 // Each window generator spans 2W + 3 enables from the capture of its window's first
@@ -95,7 +97,7 @@ inline std::string describe_field_status(std::uint32_t status) {
 struct CornerDetectorParams {
   int width = 420;   // W, active pixels per line (8 ≤ W ≤ 65535)
   int height = 288;  // H, active lines per field (8 ≤ H ≤ 65535, W·H < 2^32)
-  CornerParams corner;  // λ, N, margin, p_bits (≤ 63), SPE mode
+  CornerParams corner;  // λ, N, margin, p_bits (≤ 63), SPE mode, P format
   // Sleep while no clock can change anything (see "Sleeping" in the header comment):
   // false = clocked on every pixel clock (the reference the twin tests compare with).
   bool sleep_when_idle = true;
@@ -125,7 +127,7 @@ class CornerDetector : public sc_core::sc_module {
   // Corner list, best first, one per clock after the field.
   sc_core::sc_out<bool> corner_valid_o{"corner_valid_o"};
   sc_core::sc_out<std::uint32_t> corner_addr_o{"corner_addr_o"};  // y·W + x (eq. 6.11)
-  sc_core::sc_out<std::uint64_t> corner_p_o{"corner_p_o"};        // P, p_bits (34) bits
+  sc_core::sc_out<std::uint64_t> corner_p_o{"corner_p_o"};        // P register, p_bits (34) bits (p_format)
   sc_core::sc_out<bool> corner_last_o{"corner_last_o"};           // with the last entry
   sc_core::sc_out<bool> field_done_o{"field_done_o"};             // list complete (also if empty)
   sc_core::sc_out<std::uint32_t> corner_count_o{"corner_count_o"};  // entries emitted, valid with field_done_o
@@ -173,7 +175,7 @@ class CornerDetector : public sc_core::sc_module {
   };
   struct Pix { std::uint8_t v = 0; Tag t; };
   struct Prod { std::int32_t xx = 0, xy = 0, yy = 0; Tag t; };  // 20-bit products
-  struct Pval { std::uint64_t p = 0; Tag t; };                    // p_bits-bit P
+  struct Pval { std::uint64_t p = 0; Tag t; };                    // p_bits-bit P (saturated or packed)
 
   // Fig. 6.3: two line FIFOs of W elements and nine registers. push() is one clock
   // enable: the row inputs are the new element and the two FIFO outputs.
@@ -227,6 +229,7 @@ class CornerDetector : public sc_core::sc_module {
   SpeEntry compare_entry() const;  // the COMPARE register as the SPE array's input
   void compare_stage(std::uint32_t enable);
   void cornerness_stage();
+  std::uint64_t normalise_p(std::uint64_t v) const;  // PFormat::Float: leading-one detector + shifter
   void sums_stage();
   void products_stage();
   void prewitt_stage();
@@ -239,6 +242,8 @@ class CornerDetector : public sc_core::sc_module {
   CornerDetectorProbes probes_;
   int w_ = 0, h_ = 0, margin_ = 3;
   std::uint64_t p_limit_ = 0;
+  bool p_float_ = false;  // p_format == Float
+  PFloatFields p_fields_;
   bool time_shared_ = false;
 
   // Control.

@@ -1,18 +1,21 @@
 # RTL corner detector: one simulating test per executable (several DUTs side by side).
 set(UWME_CD_TEST_LIBS uwme_rtl_corner_detector uwme_reference opencv_imgcodecs opencv_imgproc opencv_core)
 
-# Corner lists of consecutive fields = uwme::detect_corners, 7 configurations.
-uwme_add_systemc_test(test_rtl_corner_detector_fields
-  SOURCES test_rtl_corner_detector_fields.cpp
-  LIBS ${UWME_CD_TEST_LIBS}
-  TIMEOUT 120)
-
-# Latency (eq. 6.13) measured for W = 420 and W = 210 side by side; internal taps
-# (Prewitt, sums, P, NMS) = uwme::compute_cornerness_maps at every pixel.
-uwme_add_systemc_test(test_rtl_corner_detector_latency
-  SOURCES test_rtl_corner_detector_latency.cpp
-  LIBS ${UWME_CD_TEST_LIBS}
-  TIMEOUT 120)
+# Corner lists of consecutive fields = uwme::detect_corners, 10 configurations; and
+# latency (eq. 6.13) measured for W = 420 and W = 210 side by side, internal taps
+# (Prewitt, sums, P, NMS) = uwme::compute_cornerness_maps at every pixel. Each built
+# once per P format (corner.p_format): saturate, and float (the _float executables).
+foreach(test fields latency)
+  uwme_add_systemc_test(test_rtl_corner_detector_${test}
+    SOURCES test_rtl_corner_detector_${test}.cpp
+    LIBS ${UWME_CD_TEST_LIBS}
+    TIMEOUT 120)
+  uwme_add_systemc_test(test_rtl_corner_detector_${test}_float
+    SOURCES test_rtl_corner_detector_${test}.cpp
+    LIBS ${UWME_CD_TEST_LIBS}
+    TIMEOUT 120)
+  target_compile_definitions(test_rtl_corner_detector_${test}_float PRIVATE UWME_CD_P_FORMAT_FLOAT=1)
+endforeach()
 
 # Field protocol: a vsync during the drain / read-out is reported and drops that field.
 uwme_add_systemc_test(test_rtl_corner_detector_protocol

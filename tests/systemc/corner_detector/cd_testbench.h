@@ -20,10 +20,19 @@
 
 namespace uwme::rtl::test {
 
-// A detector configuration of the tests' tables.
+// The P format of the executable: the tests that compare with the reference model are
+// built twice, once per format (UWME_CD_P_FORMAT_FLOAT=1: PFormat::Float).
+#if defined(UWME_CD_P_FORMAT_FLOAT) && UWME_CD_P_FORMAT_FLOAT
+constexpr PFormat kTestPFormat = PFormat::Float;
+#else
+constexpr PFormat kTestPFormat = PFormat::Saturate;
+#endif
+
+// A detector configuration of the tests' tables (P format: kTestPFormat).
 inline CornerDetectorParams detector_params(int w, int h, int n, SpeMode mode, int lambda, int margin,
                                             int p_bits = 34) {
   CornerDetectorParams p;
+  p.corner.p_format = kTestPFormat;
   p.width = w;
   p.height = h;
   p.corner.n_points = n;

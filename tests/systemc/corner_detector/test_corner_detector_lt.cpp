@@ -40,6 +40,14 @@ TEST(CornerDetectorLt, TheReferenceListAtTheLastLineWithTheRtlsCycles) {
   test::Recorder<CornerListLt> board("board");
   grabber.socket.bind(detector.video);
   detector.list.bind(board.socket);
+  // The same detector with the float P format (corner.p_format): it passes it on.
+  uwme::AcceleratorParams params_float = params;
+  params_float.corner.p_format = uwme::PFormat::Float;
+  CornerDetectorLt detector_float("detector_float", params_float, kW, kH);
+  test::Initiator grabber_float("grabber_float");
+  test::Recorder<CornerListLt> board_float("board_float");
+  grabber_float.socket.bind(detector_float.video);
+  detector_float.list.bind(board_float.socket);
   sc_core::sc_start(sc_core::SC_ZERO_TIME);
 
   const cv::Mat img = field_image();
@@ -65,6 +73,18 @@ TEST(CornerDetectorLt, TheReferenceListAtTheLastLineWithTheRtlsCycles) {
     EXPECT_EQ(list.corners[i].y, expected[i].y) << i;
     EXPECT_EQ(list.corners[i].p, expected[i].p) << i;
   }
+  uwme::CornerParams ref_float = ref;
+  ref_float.p_format = uwme::PFormat::Float;
+  const std::vector<uwme::Corner> expected_float = uwme::detect_corners(img, ref_float);
+  const std::vector<uwme::Corner> got_float = detector_float.detect(img);
+  ASSERT_EQ(got_float.size(), expected_float.size());
+  bool differs = false;
+  for (std::size_t i = 0; i < expected_float.size(); ++i) {
+    EXPECT_EQ(got_float[i].address, expected_float[i].address) << i;
+    EXPECT_EQ(got_float[i].p, expected_float[i].p) << i;
+    differs = differs || got_float[i].p != expected[i].p;
+  }
+  EXPECT_TRUE(differs) << "the float format gives other P than the saturating one";
   EXPECT_EQ(list.image, 3);
   EXPECT_EQ(list.last_pixel, last);
   EXPECT_EQ(board.at[0], last);

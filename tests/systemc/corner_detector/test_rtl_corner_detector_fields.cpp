@@ -2,7 +2,8 @@
 // different configurations (N, SPE mode, λ, margin, p_bits, image size, gaps in the
 // active video) run side by side in one simulation, each fed a sequence of real and
 // synthetic fields; every emitted list (addresses, P, order) must equal
-// uwme::detect_corners on the same image.
+// uwme::detect_corners on the same image. Built once per P format (cd_testbench.h,
+// kTestPFormat): saturating P, and the leading-one normalised one.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -162,6 +163,17 @@ TEST(RtlCornerDetector, CornerListsOfConsecutiveFieldsEqualTheReference) {
   // The lists are not trivial: real fields give N corners, the checkerboard ties.
   EXPECT_EQ(ptrs[0]->sink.fields.at(0).corners.size(), 100u);
   EXPECT_EQ(ptrs[0]->sink.fields.back().corners.size(), 0u);
+  // The format is exercised: saturated entries, or float entries with a shift (e > 0).
+  int beyond = 0;
+  for (const Lane* l : ptrs)
+    for (const auto& f : l->sink.fields)
+      for (const Corner& c : f.corners) {
+        const int bits = l->params.corner.p_bits;
+        beyond += kTestPFormat == PFormat::Saturate ? c.p == (std::uint64_t{1} << bits) - 1
+                                                    : (c.p >> p_float_fields(bits).mantissa_bits) > 0;
+      }
+  std::cout << beyond << " entries " << (kTestPFormat == PFormat::Saturate ? "saturated" : "shifted") << "\n";
+  EXPECT_GT(beyond, 100);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // RTL corner detector: latency (eq. 6.13) measured in simulation for W = 420 (8 MHz)
 // and W = 210 (4 MHz) side by side, and the internal taps (Prewitt, sums, P, NMS) of
-// three fields compared with uwme::compute_cornerness_maps at every pixel.
+// three fields compared with uwme::compute_cornerness_maps at every pixel. Built once
+// per P format (cd_testbench.h, kTestPFormat): the latency is the same for both.
 //
 // Latency, measured twice, never computed from the formula:
 //  - by the testbench: the number of active clock edges (clock enables) from the edge on
@@ -120,6 +121,7 @@ std::vector<cv::Mat> frames(int w, int h) {
 
 TEST(RtlCornerDetector, LatencyIsMeasuredAs3x2WPlus3Plus5AndTapsEqualTheMaps) {
   CornerDetectorParams p420;  // 420×288, N = 100, λ = 1000, margin 14
+  p420.corner.p_format = kTestPFormat;
   CornerDetectorParams p210 = p420;
   p210.width = 210;
   p210.height = 144;
