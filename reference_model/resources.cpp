@@ -45,7 +45,7 @@ constexpr int kGradientBits = kPixelBits + 3;  // Ix, Iy: 3-pixel sums (10 bits)
 // Products Ix², Ix·Iy (signed, one bit more), Iy² (table 6.1: 20 bits).
 constexpr int kProductsBits = 2 * widths::prewitt_product_bits() + widths::prewitt_product_bits() + 1;
 
-double corner_structural_bits(int width, int height, int p_bits) {
+double corner_structural_bits(int width, int height, int p_bits, PFormat format) {
   const int sum = widths::window_sum_bits();        // a, b, c: 24 bits (table 6.1)
   const int full = widths::cornerness_full_bits();  // P before saturation: 48 bits
   double bits = 0;
@@ -56,11 +56,34 @@ double corner_structural_bits(int width, int height, int p_bits) {
   bits += 9.0 * kProductsBits;                                      // window registers over the products
   bits += 3.0 * 8 * sum;                                            // a, b, c: 8 adders each (eq. 6.2)
   bits += 2.0 * (sum + 1) + (full + 1) + sum;                       // a−λ, c−λ, the final difference, a > λ (eq. 6.3/6.4)
-  bits += p_bits + (full - p_bits);                                 // saturation 48 → P bits (table 6.2)
+  bits += p_format_logic(p_bits, format).total();                   // 48 → P bits (table 6.2): saturation or float
   bits += 9.0 * p_bits + 8.0 * p_bits;                              // window over P, 8 comparators (NMS)
   bits += 2.0 * (bits_for(static_cast<std::uint64_t>(width)) + bits_for(static_cast<std::uint64_t>(height)));  // x, y, margins
   return bits;
 }
+
+}  // namespace
+
+PFormatLogic p_format_logic(int p_bits, PFormat format) {
+  const int full = widths::cornerness_full_bits();
+  PFormatLogic l;
+  if (format == PFormat::Saturate) {
+    l.saturation_bits = p_bits + (full - p_bits);  // P all-ones multiplexers + the upper bits' OR
+    return l;
+  }
+  const PFloatFields f = p_float_fields(p_bits);
+  l.encoder_bits = full;  // OR scan over the full width
+  for (int j = 0; j < f.exponent_bits; ++j) {
+    int lines = 0;  // shifts 1..max_shift with bit j set
+    for (int e = 1; e <= f.max_shift; ++e) lines += (e >> j) & 1;
+    l.encoder_bits += lines > 1 ? (lines - 1 + 2) / 3 : 0;
+  }
+  for (int k = 0; k < f.exponent_bits; ++k)
+    l.shifter_bits += std::min(full, f.mantissa_bits + (1 << k) - 1);
+  return l;
+}
+
+namespace {
 
 std::vector<Multiplier> corner_multipliers() {
   const int sum = widths::window_sum_bits();
@@ -309,6 +332,9 @@ ResourceEstimate estimate_resources(const ResourceInputs& in) {
       in.n_points < 1 || in.p_bits < 1 || in.p_bits > widths::cornerness_full_bits() || in.width < 8 || in.height < 8)
     throw std::invalid_argument("estimate_resources: inputs outside the modelled design (n " + std::to_string(n) +
                                 ", search " + std::to_string(in.search_window) + ")");
+  if (in.p_format == PFormat::Float && p_float_fields(in.p_bits).mantissa_bits < 1)
+    throw std::invalid_argument("estimate_resources: p_bits " + std::to_string(in.p_bits) +
+                                " too small for the float P format");
   ResourceEstimate r;
   TextureUnitGeometry texture_geometry;
   std::vector<Multiplier> texture_multipliers;
@@ -319,9 +345,10 @@ ResourceEstimate estimate_resources(const ResourceInputs& in) {
   r.pes_per_array = in.array == ArrayKind::AB1 ? n : candidates;
 
   // LEs before the DSP budget.
-  const double corner_scale =
-      kCornerTableLe / corner_structural_bits(kCornerTableWidth, kCornerTableHeight, kCornerTablePBits);
-  double corner_le = corner_scale * corner_structural_bits(in.width, in.height, in.p_bits);
+  // Calibrated on table 6.11's saturating 34-bit P.
+  const double corner_scale = kCornerTableLe / corner_structural_bits(kCornerTableWidth, kCornerTableHeight,
+                                                                      kCornerTablePBits, PFormat::Saturate);
+  double corner_le = corner_scale * corner_structural_bits(in.width, in.height, in.p_bits, in.p_format);
   double pe_le = in.arrays * (kPeArrayControlLe + pe_array_structural_bits(in.array, n, candidates));
   double ppe_le = in.arrays * (kPpeFixedLe + kPpeLePerBit * ppe_structural_bits(n));
 

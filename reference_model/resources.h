@@ -25,6 +25,7 @@ struct ResourceInputs {
   int n_points = 100;         // N (corner.n_points)
   int p_bits = 34;            // P register width (corner.p_bits; table 6.12)
   SpeMode spe_mode = SpeMode::Full;  // corner.spe
+  PFormat p_format = PFormat::Saturate;  // corner.p_format: the logic in front of the P register
   int corr_window = 15;       // n = 2α+1 (match.corr_window)
   int search_window = 29;     // 2p+1 (match.search_window)
   ArrayKind array = ArrayKind::Yang;  // match.array
@@ -98,6 +99,23 @@ struct DeviceCapacity {
   std::int64_t le, dsp, memory_bits;
 };
 constexpr DeviceCapacity kEp1s25{"EP1S25F672", 25660, 80, 1944576};
+
+// Structural bits of the logic between eq. 6.3's full-width difference (F = 48 bits,
+// table 6.1) and the p_bits-bit P register (docs/resources.md, "P format"):
+//   Saturate  the overflow OR of the F − P upper bits and P all-ones multiplexers: F
+//   Float     a priority encoder over the full width (an OR scan from the top, one LE per
+//             bit, F; then each exponent bit j the OR of the one-hot lines whose shift has
+//             bit j set, ⌈(k_j − 1)/3⌉ 4-input LUTs for k_j lines) and a log-shifter of E
+//             stages, largest shift first, stage k a row of 2:1 multiplexers as wide as
+//             the bits the smaller shifts still need, min(F, M + 2^k − 1)
+// (E, M from p_float_fields). They take the corner detector's LE per structural bit.
+struct PFormatLogic {
+  int saturation_bits = 0;  // Saturate
+  int encoder_bits = 0;     // Float: leading-one scan + exponent encoder
+  int shifter_bits = 0;     // Float: log-shifter
+  int total() const { return saturation_bits + encoder_bits + shifter_bits; }
+};
+PFormatLogic p_format_logic(int p_bits, PFormat format);
 
 // Throws std::invalid_argument for inputs outside the modelled design (e.g. a search
 // window smaller than the correlation window; with the texture unit on the board, its

@@ -201,6 +201,52 @@ TEST(Resources, CornerDetectorScalesWithWidthAndP) {
   EXPECT_GT(estimate_resources(in).corner_detector.le, 1658 + 14 * 10);  // window over P, NMS comparators
 }
 
+// corner.p_format = float (docs/resources.md, "P format"): the saturation's 48 structural
+// bits give way to a priority encoder over the full width and a log-shifter, worked by
+// hand for 34 bits (E = 5, M = 29, shifts 1..19): encoder 48 + the exponent bits' ORs of
+// 10, 10, 8, 8, 4 one-hot lines (3 + 3 + 3 + 3 + 1 LUTs); shifter stages of 29, 30, 32,
+// 36, 44 multiplexers.
+TEST(Resources, FloatPFormatAddsTheEncoderAndShifterOnly) {
+  const uwme::PFormatLogic sat = uwme::p_format_logic(34, uwme::PFormat::Saturate);
+  EXPECT_EQ(sat.saturation_bits, 48);
+  EXPECT_EQ(sat.total(), 48);
+  const uwme::PFormatLogic flt = uwme::p_format_logic(34, uwme::PFormat::Float);
+  EXPECT_EQ(flt.saturation_bits, 0);
+  EXPECT_EQ(flt.encoder_bits, 48 + 13);
+  EXPECT_EQ(flt.shifter_bits, 29 + 30 + 32 + 36 + 44);
+  EXPECT_EQ(flt.total(), 232);
+  // 24 bits (E = 5, M = 19, shifts 1..29): ORs of 15, 14, 14, 14, 14 lines; stages
+  // 19, 20, 22, 26, 34.
+  const uwme::PFormatLogic f24 = uwme::p_format_logic(24, uwme::PFormat::Float);
+  EXPECT_EQ(f24.encoder_bits, 48 + 5 + 5 + 5 + 5 + 5);
+  EXPECT_EQ(f24.shifter_bits, 19 + 20 + 22 + 26 + 34);
+  // 48 bits: no shift, no shifter.
+  EXPECT_EQ(uwme::p_format_logic(48, uwme::PFormat::Float).shifter_bits, 0);
+
+  ResourceInputs in = thesis_point();
+  const ResourceEstimate s34 = estimate_resources(in);
+  in.p_format = uwme::PFormat::Float;
+  const ResourceEstimate f34 = estimate_resources(in);
+  // The detector's LE per structural bit: 1658 LEs for its 2080 bits (table 6.11).
+  EXPECT_EQ(f34.corner_detector.le, std::llround(1658.0 * (2080 - 48 + 232) / 2080));
+  EXPECT_EQ(f34.corner_detector.dsp, s34.corner_detector.dsp);
+  EXPECT_EQ(f34.corner_detector.memory_bits, s34.corner_detector.memory_bits);
+  EXPECT_EQ(f34.spe_array.le, s34.spe_array.le);  // the SPEs compare the same 34 bits
+  EXPECT_EQ(f34.total.le - s34.total.le, f34.corner_detector.le - s34.corner_detector.le);
+  EXPECT_EQ(f34.rtl_memory_bits.total, s34.rtl_memory_bits.total);
+  // Far below what 48-bit P costs (table 6.12: 9700 − 6900 LEs in the SPE array alone).
+  in = thesis_point();
+  in.p_bits = 48;
+  const ResourceEstimate s48 = estimate_resources(in);
+  std::printf("  total LE: saturate-34 %lld, float-34 %lld, saturate-48 %lld\n", static_cast<long long>(s34.total.le),
+              static_cast<long long>(f34.total.le), static_cast<long long>(s48.total.le));
+  EXPECT_LT(f34.total.le - s34.total.le, (s48.total.le - s34.total.le) / 10);
+  // Too narrow for an exponent and a mantissa: refused.
+  in.p_bits = 6;
+  in.p_format = uwme::PFormat::Float;
+  EXPECT_THROW(estimate_resources(in), std::invalid_argument);
+}
+
 TEST(Resources, PeArraysAndWindows) {
   ResourceInputs in = thesis_point();
   in.dsp_elements_available = 0;
