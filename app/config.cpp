@@ -71,7 +71,11 @@ std::vector<KeySpec> make_table() {
       int_key("corner.n_points", "100", "points", 1, 1024, "N: corners kept by the SPE array per frame."),
       int_key("corner.lambda", "1000", "", 0, 5.0e6, "λt of eq. 6.3: P = (a−λ)(c−λ) − b², kept where P > 0 and a > λ."),
       int_key("corner.p_bits", "34", "bits", 24, 48,
-              "Width of the saturating P register (table 6.2/6.12: 34; 48 is the full width of table 6.1)."),
+              "Width of the P register (table 6.2/6.12: 34; 48 is the full width of table 6.1); corner.p_format says how P is held in it."),
+      choice_key("corner.p_format", "saturate", {"saturate", "float"},
+                 "How the corner.p_bits register holds P of eq. 6.3 (48 bits, table 6.1): saturating (table 6.2), "
+                 "or float, a leading-one exponent over the leading mantissa bits that orders as P does "
+                 "(docs/rtl_corner_detector.md)."),
       choice_key("corner.spe", "full", {"full", "time_shared"},
                  "SPE array: N sort elements, or N/2 time-shared elements doing two compares per pixel."),
       // --- matcher (thesis 6.2.2-6.2.5) ---------------------------------------------

@@ -20,6 +20,7 @@ AcceleratorParams accelerator_params(const Config& cfg) {
   p.corner.n_points = cfg.get_i("corner.n_points");
   p.corner.p_bits = cfg.get_i("corner.p_bits");
   p.corner.spe_mode = cfg.get_string("corner.spe") == "time_shared" ? SpeMode::TimeShared : SpeMode::Full;
+  p.corner.p_format = cfg.get_string("corner.p_format") == "float" ? PFormat::Float : PFormat::Saturate;
   p.corner.margin = required_corner_margin(p.match);
   return p;
 }
@@ -134,6 +135,7 @@ ResourceInputs resource_inputs(const Config& cfg) {
   r.n_points = a.corner.n_points;
   r.p_bits = a.corner.p_bits;
   r.spe_mode = a.corner.spe_mode;
+  r.p_format = a.corner.p_format;
   r.corr_window = a.match.corr_window;
   r.search_window = a.match.search_window;
   r.array = a.match.array;

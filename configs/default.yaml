@@ -20,6 +20,7 @@ corner:                 # modified Tomasi–Kanade detector and SPE array (6.2.1
   n_points: 100
   lambda: 1000
   p_bits: 34
+  p_format: saturate    # saturate | float (leading-one exponent + mantissa in p_bits)
   spe: full             # full | time_shared
 
 match:                  # MNCC on a linear PE array (6.2.2–6.2.5)

@@ -4,7 +4,8 @@
 // RTL's behaviour (exact), frame_us within 1 % (it holds the modelled first window fetch)
 // — on generated sequences, on every window configuration of table 6.13, on the small
 // video format of table 6.7, with a host too slow for the board (dropped frames), and
-// with the AB1 / AS1 arrays and several lanes (match.array, match.arrays).
+// with the AB1 / AS1 arrays and several lanes (match.array, match.arrays). With the
+// float P format (corner.p_format) the reference, RTL and TLM views give one pairs.csv.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -211,4 +212,29 @@ TEST(CliTlm, A640x480CameraAndAFrameTallerThanTheActiveWindow) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_NE(r.err.find("'video.height'"), std::string::npos) << r.err;
   }
+}
+
+// corner.p_format = float: the P register's leading-one normalisation is defined once
+// (reference_model/corner_detector.h) and built into the RTL's P stage; the three views
+// give the same pairs on the whole shipped sequence, other pairs than the saturating P.
+TEST(CliTlm, FloatPFormatGivesOnePairsCsvInEveryView) {
+  std::string pairs[3];
+  const char* models[3] = {"reference", "rtl", "tlm"};
+  for (int i = 0; i < 3; ++i) {
+    const fs::path out = uwme::test::fresh_dir("uwme_cli_tlm", std::string("pfloat_") + models[i]);
+    const auto r = run_uwme_sim(std::string("run --quiet --model ") + models[i] + " --input '" + kDefault.string() +
+                                "' --out '" + out.string() + "' --set corner.p_format=float");
+    ASSERT_EQ(r.status, 0) << models[i] << ": " << r.err;
+    pairs[i] = uwme::test::read_text(out / "pairs.csv");
+    const auto report = nlohmann::json::parse(uwme::test::read_text(out / "report.json"));
+    EXPECT_EQ(report["config"]["corner"]["p_format"], "float") << models[i];
+  }
+  EXPECT_GT(std::count(pairs[0].begin(), pairs[0].end(), '\n'), 1000);
+  EXPECT_EQ(pairs[1], pairs[0]) << "rtl vs reference";
+  EXPECT_EQ(pairs[2], pairs[0]) << "tlm vs reference";
+  const fs::path sat = uwme::test::fresh_dir("uwme_cli_tlm", "pfloat_saturate");
+  const auto r = run_uwme_sim("run --quiet --model reference --input '" + kDefault.string() + "' --out '" +
+                              sat.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(uwme::test::read_text(sat / "pairs.csv"), pairs[0]) << "the format changes the corners";
 }
