@@ -5,8 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <map>
 #include <random>
+#include <set>
+#include <string>
+
+#include <opencv2/imgcodecs.hpp>
 
 #include "reference_model/bit_widths.h"
 #include "tests/reference_model/ref_test_util.h"
@@ -647,4 +654,59 @@ TEST(CornerDetector, FloatBreaksTheSaturatedPlateau) {
     EXPECT_EQ(f[i].address, w[i].address) << i;
     EXPECT_EQ(f[i].p, pack_cornerness(w[i].p, 34, PFormat::Float)) << i;
   }
+}
+
+// The shipped sequence (stimuli/default, 30 frames of 420×288): the saturating 34-bit P
+// ties a third of the N = 100 corners on plateaus (docs/quality.md, "P format"); the
+// float 34-bit register has no ties among them and selects exactly the corners of the
+// full-width P (table 6.1), in the same order. Prints the figures of docs/quality.md.
+TEST(CornerDetector, FloatSelectsTheFullWidthCornersOnTheShippedSequence) {
+  struct Format { const char* name; int bits; PFormat format; };
+  const Format formats[3] = {{"saturate-34", 34, PFormat::Saturate}, {"float-34", 34, PFormat::Float},
+                             {"saturate-48", 48, PFormat::Saturate}};
+  double plateau[3] = {0, 0, 0}, nearest[3] = {0, 0, 0}, cells[3] = {0, 0, 0}, shared[3] = {0, 0, 0};
+  int frames = 0;
+  for (int k = 0;; ++k) {
+    char name[64];
+    std::snprintf(name, sizeof name, "/stimuli/default/frame_%04d.png", k);
+    const cv::Mat img = cv::imread(std::string(UWME_SOURCE_DIR) + name, cv::IMREAD_GRAYSCALE);
+    if (img.empty()) break;
+    ++frames;
+    std::vector<Corner> lists[3];
+    for (int f = 0; f < 3; ++f) {
+      CornerParams prm;  // N = 100, λ = 1000, margin 14 (the program's for 29×29 search windows)
+      prm.p_bits = formats[f].bits;
+      prm.p_format = formats[f].format;
+      lists[f] = detect_corners(img, prm);
+      const std::vector<Corner>& l = lists[f];
+      std::map<std::uint64_t, int> count;
+      for (const Corner& c : l) ++count[c.p];
+      std::set<int> cell;
+      for (const Corner& c : l) {
+        plateau[f] += count[c.p] > 1;
+        double d = 1e9;
+        for (const Corner& o : l)
+          if (&o != &c) d = std::min(d, std::hypot(c.x - o.x, c.y - o.y));
+        nearest[f] += d / static_cast<double>(l.size());
+        cell.insert((c.y / 32) * 1000 + c.x / 32);
+      }
+      cells[f] += static_cast<double>(cell.size());
+    }
+    for (int f = 0; f < 3; ++f)
+      for (const Corner& c : lists[f])
+        shared[f] += std::count_if(lists[2].begin(), lists[2].end(), [&](const Corner& o) { return o.address == c.address; });
+    ASSERT_EQ(lists[1].size(), lists[2].size()) << name;
+    for (std::size_t i = 0; i < lists[1].size(); ++i) {
+      ASSERT_EQ(lists[1][i].address, lists[2][i].address) << name << " #" << i;
+      ASSERT_EQ(lists[1][i].p, pack_cornerness(lists[2][i].p, 34, PFormat::Float)) << name << " #" << i;
+    }
+  }
+  ASSERT_EQ(frames, 30);
+  for (int f = 0; f < 3; ++f)
+    std::printf("  %-12s in a plateau %5.1f, nearest other %5.1f px, 32x32 cells %5.1f, shared with saturate-48 %5.1f\n",
+                formats[f].name, plateau[f] / frames, nearest[f] / frames, cells[f] / frames, shared[f] / frames);
+  EXPECT_GT(plateau[0] / frames, 20.0) << "the saturating register ties strong corners";
+  EXPECT_EQ(plateau[1], 0.0);
+  EXPECT_LT(shared[0] / frames, 90.0);
+  EXPECT_GT(cells[1], cells[0]) << "the float register's corners spread over more of the image";
 }
