@@ -72,7 +72,7 @@ std::vector<KeySpec> make_table() {
       int_key("corner.lambda", "1000", "", 0, 5.0e6, "λt of eq. 6.3: P = (a−λ)(c−λ) − b², kept where P > 0 and a > λ."),
       int_key("corner.p_bits", "34", "bits", 24, 48,
               "Width of the P register (table 6.2/6.12: 34; 48 is the full width of table 6.1); corner.p_format says how P is held in it."),
-      choice_key("corner.p_format", "saturate", {"saturate", "float"},
+      choice_key("corner.p_format", "float", {"saturate", "float"},
                  "How the corner.p_bits register holds P of eq. 6.3 (48 bits, table 6.1): saturating (table 6.2), "
                  "or float, a leading-one exponent over the leading mantissa bits that orders as P does "
                  "(docs/rtl_corner_detector.md)."),
@@ -138,7 +138,7 @@ std::vector<KeySpec> make_table() {
                "a correlation window fits are dropped before texture rejection (their search window was clamped "
                "into the image, or the point is not in the reference); −1 keeps every pair."),
       // --- host: texture outlier rejection (thesis 4.4, docs/design.md#texture-rejection)
-      bool_key("host.outlier.enabled", "true", "Reject pairs by texture similarity before estimating the homography."),
+      bool_key("host.outlier.enabled", "false", "Reject pairs by texture similarity before estimating the homography."),
       choice_key("host.outlier.operator", "L5S5", {"L3L3", "E3E3", "L5S5", "E5S5", "E5L5"},
                  "Laws mask of eq. 4.24 (L3L3 and E3E3 are the 1×5 vectors as printed)."),
       choice_key("host.outlier.statistic", "abs_mean", {"abs_mean", "std_dev", "pos_mean", "neg_mean"},
@@ -157,7 +157,7 @@ std::vector<KeySpec> make_table() {
       choice_key("host.outlier.statistic2", "abs_mean", {"abs_mean", "std_dev", "pos_mean", "neg_mean"},
                  "Second operator's statistic."),
       // --- host: motion and mosaic (thesis 4.2.2) -----------------------------------
-      choice_key("host.homography", "dlt", {"dlt", "ransac", "lmeds"},
+      choice_key("host.homography", "ransac", {"dlt", "ransac", "lmeds"},
                  "Estimator of rHc: the normalised 8-unknown DLT of eq. 4.5 on the kept pairs, or OpenCV's RANSAC / "
                  "LMedS for comparison."),
       real_key("host.ransac_threshold", "2", "px", 0.1, 100, "Reprojection threshold for host.homography=ransac."),
@@ -165,20 +165,20 @@ std::vector<KeySpec> make_table() {
                "Geometric check after the first estimate: keep the pairs whose residual is within max(this, "
                "host.refine_sigma robust σ), fit the DLT to them, repeat until the set is stable; 0 = off (the "
                "thesis' single DLT; with ransac / lmeds their own inliers are kept)."),
-      real_key("host.refine_sigma", "3", "σ", 0, 10,
+      real_key("host.refine_sigma", "0", "σ", 0, 10,
                "Widening of the refinement's gate by the robust spread of the residuals (σ = 1.4826 · median); 0 = "
                "the gate is host.refine_px alone (use with a robust start, host.homography=ransac)."),
       int_key("host.min_pairs", "4", "pairs", 4, 10000,
               "Fewer kept pairs than this: the frame keeps the previous motion (status few_pairs)."),
       bool_key("host.predict", "true",
                "Centre each search window on the prediction rHc(k−1)·c (eq. 4.3) instead of on the point itself."),
-      bool_key("host.predict_velocity", "false",
+      bool_key("host.predict_velocity", "true",
                "With host.predict: centre the search windows where the last frame-to-frame motion, repeated, puts the "
                "point (constant velocity) instead of where the previous frame was (eq. 4.3)."),
       choice_key("host.reference", "mosaic", {"mosaic", "keyframe", "previous"},
                  "Next reference image: cut from the mosaic when the overlap falls below the threshold (the thesis' "
                  "controller), the raw image of the frame last added (same rule), or always the previous frame."),
-      choice_key("host.mosaic_blend", "first", {"first", "last"},
+      choice_key("host.mosaic_blend", "last", {"first", "last"},
                  "Where frames overlap, the mosaic (mosaic.png, and the references cut from it) shows the first "
                  "frame that covered a pixel (the thesis' \"use first\", eq. 4.1) or the last: the seabed at the "
                  "latest scale, light and turbidity the camera saw it with."),
@@ -195,7 +195,7 @@ std::vector<KeySpec> make_table() {
                "Host CPU model: how much faster the host is than the thesis' AMD K7 1300 MHz of table 6.9 (0.34 s "
                "outlier rejection, 0.06 s motion estimation, 0.21 s mosaic per 420×288 frame). In the RTL and TLM "
                "models the host's reply goes down that modelled time after the frame's image is up."),
-      real_key("host.overlap_threshold", "0.4", "", 0, 1,
+      real_key("host.overlap_threshold", "0.9", "", 0, 1,
                "A new reference is taken when the current image's overlap with the reference falls below this "
                "fraction of the image."),
       real_key("host.renew_kept_fraction", "0.5", "", 0, 1,

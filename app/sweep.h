@@ -5,7 +5,7 @@
 //   input: stimuli/default        # folder or video, relative to the sweep file
 //   frames: 10                    # optional (0 / absent: all)
 //   model: tlm                    # reference | rtl | tlm (default tlm)
-//   base: ../configs/quality.yaml # optional config file, relative to the sweep file
+//   base: thesis.yaml   # optional config file, relative to the sweep file
 //   set: {corner.n_points: 50}    # optional overrides for every point
 //   sweep:                        # entries multiplied together, first entry slowest
 //     - zip: {match.corr_window: [7, 11, 15], match.search_window: [13, 21, 29]}

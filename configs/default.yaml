@@ -1,4 +1,6 @@
-# uwme-sim default configuration: the thesis' design point (table 6.15).
+# uwme-sim default configuration: the thesis' design point (table 6.15) for the hardware,
+# with the P register in float format and the host chosen from measurements on real and
+# generated footage (docs/quality.md); configs/thesis.yaml is the thesis as published.
 # Every key is listed in docs/config.md; `--set key=value` overrides any of them.
 sim:
   model: rtl            # reference | rtl | tlm
@@ -20,7 +22,8 @@ corner:                 # modified Tomasi–Kanade detector and SPE array (6.2.1
   n_points: 100
   lambda: 1000
   p_bits: 34
-  p_format: saturate    # saturate | float (leading-one exponent + mantissa in p_bits)
+  p_format: float       # saturate (the thesis) | float: leading-one exponent + mantissa in p_bits,
+                        # no plateau of saturated corners (docs/quality.md)
   spe: full             # full | time_shared
 
 match:                  # MNCC on a linear PE array (6.2.2–6.2.5)
@@ -66,7 +69,8 @@ partition:              # which tasks of the loop run on the board (docs/partiti
 host:
   window_margin: 2      # px; pairs predicted outside the reference's window area are dropped
   outlier:              # Laws texture rejection (4.4, table 4.3)
-    enabled: true
+    enabled: false      # texture rejection also removes right pairs whose texture changed
+                        # (turbidity, light); the consensus below judges by geometry
     operator: L5S5
     statistic: abs_mean
     neighbourhood: 25
@@ -76,19 +80,19 @@ host:
     combine: none       # none | sum | min
     operator2: E3E3
     statistic2: abs_mean
-  homography: dlt       # dlt | ransac | lmeds
+  homography: ransac    # dlt (the thesis) | ransac | lmeds: the majority of the pairs decides
   ransac_threshold: 2
   refine_px: 2          # keep residuals within max(2 px, refine_sigma robust sigma), fit again (0: off)
-  refine_sigma: 3
+  refine_sigma: 0       # after a consensus start the gate is the 2-px accuracy alone
   min_pairs: 4
   predict: true
-  predict_velocity: false   # true: constant-velocity prediction instead of eq. 4.3's
+  predict_velocity: true    # constant velocity: the search window follows the motion (eq. 4.3: false)
   keep_reference: true  # a kept reference stays on the board: only the prediction goes down
   decision_lag: 0       # 1: frame k+1's command decided from frame k-1, sent before the host works on k
   cpu_speedup: 60       # host CPU model: × the thesis' K7-1300 (table 6.9): 10.2 ms per frame
-  reference: mosaic     # mosaic | keyframe | previous
-  mosaic_blend: first   # first (the thesis: "use first") | last (each frame overwrites its footprint)
-  overlap_threshold: 0.4
+  reference: mosaic     # mosaic (the thesis: cut from the mosaic) | keyframe | previous
+  mosaic_blend: last    # first (the thesis: "use first") | last (each frame overwrites its footprint)
+  overlap_threshold: 0.9  # a new reference while 90 % still overlap (the thesis: 0.4): short baselines
   renew_kept_fraction: 0.5  # also a new reference when fewer than this fraction of N pairs are kept
 
 quality:                # against gt.csv beside the input frames, or SIFT + RANSAC (docs/quality.md)

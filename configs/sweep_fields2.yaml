@@ -4,6 +4,7 @@
 # and read sweep.csv's dropped, deadline_misses, sustained_fps, steady_state beside
 # timing_closure and the resources (le, dsp, memory_bits, fits_device).
 input: ../stimuli/default
+base: thesis.yaml      # the thesis' loop (its host's table 6.9 times)
 model: tlm
 set: {video.fields: 2}
 sweep:

@@ -4,9 +4,10 @@
 #   build/uwme-sim sweep --config configs/sweep_partitions.yaml --out out/sweep_partitions --jobs 2
 # and read sweep.csv's deadline_misses, sustained_fps and steady_state beside the
 # resources (le, dsp, memory_bits, fits_device) and timing_closure. The reference model
-# computes the loop's schedule as the TLM view does (docs/timing.md); the RTL and TLM
-# boards do not have the texture unit yet.
+# computes the loop's schedule as the TLM view does exactly (docs/timing.md). The host is
+# the thesis' (configs/thesis.yaml): texture rejection is the task the partition moves.
 input: ../stimuli/default
+base: thesis.yaml
 model: reference
 sweep:
   - partition.texture: [host, board]

@@ -13,6 +13,7 @@ corner:
   lambda: 1000            # λt of eq. 6.3
   n_points: 100           # N of the SPE array (table 6.12)
   p_bits: 34              # table 6.2 / 6.12: the P register, saturating
+  p_format: saturate
 match:
   corr_window: 15         # table 6.13's design point: 15×15 in 29×29
   search_window: 29

@@ -9,7 +9,7 @@
 #   FRAMES      frames per generated sequence (default 60)
 #   SPARUS_DIR  the 384×288 Sparus II frames (default ../shared/data/sparus_seabed)
 #   KEY=VALUE   further config overrides for every run, e.g. corner.p_bits=48; a
-#               FILE.yaml instead is passed as --config (e.g. configs/quality.yaml)
+#               FILE.yaml instead is passed as --config (e.g. configs/thesis.yaml)
 # Needs a built build/uwme-sim (scripts/demo.sh or scripts/test.sh builds it).
 set -euo pipefail
 

@@ -108,6 +108,10 @@ void expect_frames_equal_but_timing(const std::filesystem::path& a, const std::f
   }
 }
 
+std::string thesis_config() {
+  return "--config '" + (std::filesystem::path(UWME_SOURCE_DIR) / "configs" / "thesis.yaml").string() + "'";
+}
+
 CliResult run_uwme_sim(const std::string& args) {
   static int counter = 0;
   const auto dir = std::filesystem::temp_directory_path() / ("uwme_cli_" + std::to_string(::getpid()));

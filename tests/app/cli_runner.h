@@ -25,6 +25,10 @@ inline std::vector<std::string> built_models() {
 // `args` is appended to the executable's path and run by /bin/sh.
 CliResult run_uwme_sim(const std::string& args);
 
+// `--config '<source>/configs/thesis.yaml'`: the thesis as published, for the tests whose
+// expected values are the thesis' (its host's table 6.9 times, its texture rejection).
+std::string thesis_config();
+
 // A fresh, empty folder for one test's outputs: <tmp>/<prefix>_<pid>/<name>.
 std::filesystem::path fresh_dir(const std::string& prefix, const std::string& name);
 std::string read_text(const std::filesystem::path& p);

@@ -2,9 +2,10 @@
 # The figures of docs/schedule.md, timing.md and tlm.md that come from runs, checked against
 # runs of the current uwme-sim, so that the pages fail this test instead of going stale:
 #   - docs/schedule.md's example rows (the fenced block under "## schedule.csv", `...`
-#     lines aside) are lines of schedule.csv of `uwme-sim run --model tlm --input
-#     stimuli/default`, the header its header;
-#   - the figures of its "What the default run looks like", computed here from that
+#     lines aside) are lines of schedule.csv of `uwme-sim run --model tlm --config
+#     configs/thesis.yaml --input stimuli/default`, the header its header (every run here
+#     is on configs/thesis.yaml: the pages describe the thesis' loop);
+#   - the figures of its "What the thesis' loop looks like", computed here from that
 #     schedule.csv and frames.csv, appear in the page as written there (e.g. "82.53 ms");
 #     the host speed-up said to keep the schedule periodic does, the one below it does
 #     not; the 160-frame sequence it names drops the frames it names;
@@ -33,10 +34,10 @@ die() { say "FAILED: $*"; exit 1; }
 rm -rf "$work"
 mkdir -p "$work"
 
-run() {  # run OUT ARGS...: uwme-sim run, quiet, into $work/OUT
+run() {  # run OUT ARGS...: uwme-sim run, quiet, into $work/OUT, on the thesis as published
   local out="$1"
   shift
-  "$sim" run --quiet --out "$work/$out" "$@" >"$work/$out.log" 2>&1 || { cat "$work/$out.log" >&2; die "uwme-sim run $* (into $out) failed"; }
+  "$sim" run --quiet --out "$work/$out" --config "$src/configs/thesis.yaml" "$@" >"$work/$out.log" 2>&1 || { cat "$work/$out.log" >&2; die "uwme-sim run $* (into $out) failed"; }
 }
 
 # The page's text on one line (markdown wraps sentences anywhere).
@@ -111,10 +112,15 @@ expect "$schedule_md" "$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == 
 # would have made them on time (frame 1's host time less the largest lateness).
 col() { awk -F, -v name="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == name) c = i; next } { print $1 "," $c }' "$1"; }
 late="$(col "$f" budget_met | awk -F, '$2 == 0 { printf "%s%s", (n++ ? ", " : ""), $1 }')"
-expect "$schedule_md" "In this run that is frame $late (" "the late frames"
 worst="$(col "$f" slack_us | awk -F, '$2 != "" && (m == "" || $2 < m) { m = $2 } END { print m }')"
-expect "$schedule_md" "$(awk -v w="$worst" 'BEGIN { printf "`slack_us` = −%.2f ms", -w / 1000 }')" "the late frame's slack"
-expect "$schedule_md" "$(fig "$csv" '(e[1,"host"] - s[1,"host"] + '"$worst"') / 1000' "host model of at most $ms per frame")" "the host time that keeps every frame on time"
+if [[ -z "$late" ]]; then
+  expect "$schedule_md" "In this run no frame is late" "no late frame"
+  expect "$schedule_md" "$(awk -v w="$worst" 'BEGIN { printf "the least `slack_us` is %.2f ms", w / 1000 }')" "the least slack"
+else
+  expect "$schedule_md" "In this run that is frame $late (" "the late frames"
+  expect "$schedule_md" "$(awk -v w="$worst" 'BEGIN { printf "`slack_us` = −%.2f ms", -w / 1000 }')" "the late frame's slack"
+  expect "$schedule_md" "$(fig "$csv" '(e[1,"host"] - s[1,"host"] + '"$worst"') / 1000' "host model of at most $ms per frame")" "the host time that keeps every frame on time"
+fi
 
 # From frame 2 on, frame k's reference goes down within frame k's own period.
 [[ "$(awk -F, 'NR > 1 && $2 == "reference_down" && $1 >= 2 && ($3 < 40000 * $1 || $4 > 40000 * ($1 + 1)) { n++ } END { print n + 0 }' "$csv")" == 0 ]] \
@@ -137,7 +143,7 @@ fi
 # The 160-frame sequence: the frames dropped, with the status the page quotes.
 "$sim" stimuli --out "$work/seq160" --frames 160 --seed 1 --scene sand >"$work/seq160.log" 2>&1 || { cat "$work/seq160.log" >&2; die "uwme-sim stimuli failed"; }
 expect "$schedule_md" "build/uwme-sim stimuli --out out/seq160 --frames 160 --seed 1 --scene sand" "the 160-frame sequence's command"
-expect "$schedule_md" "build/uwme-sim run --model tlm --input out/seq160 --out out/seq160_tlm --set host.keep_reference=false" "the 160-frame run"
+expect "$schedule_md" "build/uwme-sim run --model tlm --config configs/thesis.yaml --input out/seq160 --out out/seq160_tlm --set host.keep_reference=false" "the 160-frame run"
 run long --model tlm --input "$work/seq160" --set host.keep_reference=false
 run long_kept --model tlm --input "$work/seq160"
 [[ "$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "status") c = i } NR > 1 && $c ~ /^dropped/ { n++ } END { print n + 0 }' "$work/long_kept/frames.csv")" == 0 ]] \

@@ -212,18 +212,31 @@ TEST(Cli, ReferenceRunWritesTheContractFiles) {
 }
 
 TEST(Cli, EndToEndHomographyMatchesGroundTruth) {
-  // Texture rejection + the 8-unknown DLT (the thesis' host) on a static seabed.
-  const fs::path out = temp_dir("accuracy");
-  const auto r = run_uwme_sim(run_args(static_scene_dir(), out));
+  // Texture rejection + the 8-unknown DLT (the thesis' host, configs/thesis.yaml) on a
+  // static seabed; and the default host.
+  for (const std::string& config : {uwme::test::thesis_config(), std::string()}) {
+    SCOPED_TRACE(config);
+    const fs::path out = temp_dir(config.empty() ? "accuracy" : "accuracy_thesis");
+    const auto r = run_uwme_sim(run_args(static_scene_dir(), out, config));
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_LE(median_pose_error(static_scene_dir(), out), 0.5);
+  }
+}
+
+TEST(Cli, EndToEndTheDefaultHostFollowsTheSeabed) {
+  // The default host (a RANSAC consensus, keyframes renewed at 90 % overlap) among fish.
+  const fs::path out = temp_dir("accuracy_default");
+  const auto r = run_uwme_sim(run_args(sequence_dir(), out));
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_LE(median_pose_error(static_scene_dir(), out), 0.5);
+  EXPECT_LE(median_pose_error(sequence_dir(), out), 0.5);
 }
 
 TEST(Cli, EndToEndWithMovingObjectsAndRansac) {
   // Fish are correct correspondences that do not follow the seabed, so texture cannot
-  // reject them; OpenCV's RANSAC (host.homography=ransac) can.
+  // reject them; OpenCV's RANSAC (host.homography=ransac) can, in the thesis' host too.
   const fs::path out = temp_dir("accuracy_fish");
-  const auto r = run_uwme_sim(run_args(sequence_dir(), out, "--set host.homography=ransac"));
+  const auto r =
+      run_uwme_sim(run_args(sequence_dir(), out, uwme::test::thesis_config() + " --set host.homography=ransac"));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_LE(median_pose_error(sequence_dir(), out), 0.5);
 }

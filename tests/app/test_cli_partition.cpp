@@ -1,4 +1,5 @@
-// partition.texture = board through the real executable (docs/partitioning.md): the
+// partition.texture = board through the real executable (docs/partitioning.md), on the
+// thesis as published (configs/thesis.yaml, whose host does texture rejection): the
 // board's texture unit decides what the host's texture rejection decided on the default
 // sequence, its clocks are the unit's closed form worked out here from the thesis'
 // definitions (docs/texture_unit.md), the pair records carry one more word, the host's
@@ -32,9 +33,9 @@ struct PartitionRun {
 PartitionRun run(const std::string& partition) {
   PartitionRun r;
   r.out = uwme::test::fresh_dir("partition", partition);
-  const auto c = uwme::test::run_uwme_sim("run --model reference --input " + kDefault.string() +
-                                          " --set partition.texture=" + partition + " --out " + r.out.string() +
-                                          " --quiet");
+  const auto c = uwme::test::run_uwme_sim("run --model reference --input " + kDefault.string() + " " +
+                                          uwme::test::thesis_config() + " --set partition.texture=" + partition +
+                                          " --out " + r.out.string() + " --quiet");
   EXPECT_EQ(c.status, 0) << c.err;
   r.frames = uwme::test::read_csv_cells(r.out / "frames.csv");
   r.pairs = uwme::test::read_csv_cells(r.out / "pairs.csv");
@@ -101,7 +102,8 @@ TEST(CliPartition, TheBoardsTextureUnitDecidesAsTheHostAndCostsItsClosedForm) {
 // schedule shows the unit's stage between the last match result and the pairs going up.
 TEST(CliPartition, VerdictsFollowTheScheduleWithTheUnitsStage) {
   const uwme::test::RealtimeRun run =
-      uwme::test::run_realtime("reference", kDefault, 30, "--set partition.texture=board", "texture_board");
+      uwme::test::run_realtime("reference", kDefault, 30, uwme::test::thesis_config() + " --set partition.texture=board",
+                               "texture_board");
   uwme::test::expect_verdicts_follow_the_schedule(run);
   const auto schedule = uwme::app::read_schedule_csv(run.out / "schedule.csv");
   std::map<std::pair<int, std::string>, std::pair<double, double>> at;
@@ -122,8 +124,8 @@ TEST(CliPartition, VerdictsFollowTheScheduleWithTheUnitsStage) {
 
 TEST(CliPartition, WhatTheUnitCannotTakeIsRefusedByName) {
   const fs::path out = uwme::test::fresh_dir("partition", "refused");
-  const std::string base = "run --model reference --input " + kDefault.string() + " --out " + out.string() +
-                           " --quiet --set partition.texture=board ";
+  const std::string base = "run --model reference --input " + kDefault.string() + " --out " + out.string() + " " +
+                           uwme::test::thesis_config() + " --quiet --set partition.texture=board ";
   const std::map<std::string, std::string> refused = {
       {"--set host.outlier.combine=sum", "host.outlier.combine"},
       {"--set host.outlier.enabled=false", "partition.texture"},

@@ -1,4 +1,5 @@
-// partition.texture = board in the three views through the real executable: the
+// partition.texture = board in the three views through the real executable, on the thesis
+// as published (configs/thesis.yaml, whose host does texture rejection): the
 // reference model's texture unit (reference_model/texture_unit.h and its closed-form
 // clocks), the TLM board's TextureUnitLt and the RTL board's TextureUnit give the same
 // pairs.csv byte for byte (the texture decision, `kept`, included) and the same
@@ -37,7 +38,8 @@ ViewRun run_view(const std::string& model, const std::string& name, const fs::pa
   ViewRun v;
   v.out = uwme::test::fresh_dir("partition_views", name + "_" + model);
   const auto r = run_uwme_sim("run --model " + model + " --quiet --input '" + input.string() + "' --out '" +
-                              v.out.string() + "' --set partition.texture=board " + options);
+                              v.out.string() + "' " + uwme::test::thesis_config() + " --set partition.texture=board " +
+                              options);
   EXPECT_EQ(r.status, 0) << model << ": " << r.err;
   EXPECT_TRUE(r.err.empty()) << model << ": " << r.err;
   v.frames = uwme::test::read_csv_cells(v.out / "frames.csv");

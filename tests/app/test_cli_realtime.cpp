@@ -25,7 +25,7 @@ TEST(CliRealtime, ASlowHostDropsAndMissesTheSameFramesInEveryView) {
   std::map<std::string, RealtimeRun> runs;
   for (const std::string& model : uwme::test::built_models()) {
     SCOPED_TRACE(model);
-    runs[model] = uwme::test::run_realtime(model, input, 300, "--set host.cpu_speedup=40", "slow");
+    runs[model] = uwme::test::run_realtime(model, input, 300, uwme::test::thesis_config() + " --set host.cpu_speedup=40", "slow");
     const RealtimeRun& run = runs[model];
     ASSERT_EQ(run.frames.size(), 300u);
     uwme::test::expect_verdicts_follow_the_schedule(run);
@@ -86,7 +86,8 @@ TEST(CliRealtime, TheDefaultLoopKeepsUpAndOnlyReferenceSwitchesAreLate) {
 // pairs and poses.
 TEST(CliRealtime, AHostOneFrameBehindMeetsEveryDeadline) {
   const auto input = uwme::test::pingpong_input(200);
-  const std::string image_every_frame = "--set host.predict_velocity=true --set host.keep_reference=false";
+  const std::string image_every_frame =
+      uwme::test::thesis_config() + " --set host.predict_velocity=true --set host.keep_reference=false";
   std::map<std::string, RealtimeRun> runs;
   for (const std::string& model : uwme::test::built_models()) {
     SCOPED_TRACE(model);
@@ -134,7 +135,8 @@ TEST(CliRealtime, ASlowHostOneFrameBehindKeepsUpInEveryView) {
   for (const std::string& model : uwme::test::built_models()) {
     SCOPED_TRACE(model);
     runs[model] = uwme::test::run_realtime(
-        model, input, 300, "--set host.cpu_speedup=40 --set host.decision_lag=1 --set host.predict_velocity=true",
+        model, input, 300,
+        uwme::test::thesis_config() + " --set host.cpu_speedup=40 --set host.decision_lag=1 --set host.predict_velocity=true",
         "slow_lag1");
     const RealtimeRun& run = runs[model];
     ASSERT_EQ(run.frames.size(), 300u);

@@ -369,7 +369,7 @@ TEST(CliResults, TheContractIsWhatTheProgramWrites) {
     std::string model, args, name;
   };
   std::vector<Run> runs = {{"reference", "--set quality.sift=true", "reference"},
-                           {"reference", "--set partition.texture=board", "texture_board"}};
+                           {"reference", uwme::test::thesis_config() + " --set partition.texture=board", "texture_board"}};
 #ifdef UWME_TEST_WITH_SYSTEMC
   runs.push_back({"tlm", "", "tlm"});
   runs.push_back({"rtl", "--vcd " + q(dir / "rtl" / "w.vcd") +

@@ -79,6 +79,7 @@ TEST(CliRtl, PairsEqualTheReferenceModelAndAnchorsAreMeasured) {
 }
 
 TEST(CliRtl, HostCpuModelDelaysTheReplyAndASlowHostMakesTheBoardDropFrames) {
+  // The thesis' host (configs/thesis.yaml, texture rejection on):
   // host.cpu_speedup scales thesis table 6.9 (0.34 + 0.06 + 0.21 s per 420x288 frame on
   // a K7-1300): the host lane of schedule.csv lasts exactly that, from the moment the
   // frame's image is up. At 20x (30.5 ms) the reference for the next frame comes too
@@ -87,7 +88,8 @@ TEST(CliRtl, HostCpuModelDelaysTheReplyAndASlowHostMakesTheBoardDropFrames) {
   for (const double speedup : {60.0, 20.0}) {
     const fs::path out = temp_dir("host_cpu_" + std::to_string(static_cast<int>(speedup)));
     const auto r = run_uwme_sim("run --model rtl --quiet --frames 10 --input '" + kDefault.string() + "' --out '" +
-                                out.string() + "' --set host.cpu_speedup=" + std::to_string(speedup));
+                                out.string() + "' " + uwme::test::thesis_config() +
+                                " --set host.cpu_speedup=" + std::to_string(speedup));
     ASSERT_EQ(r.status, 0) << r.err;
     std::map<int, bool> dropped_frame;
     for (const std::string& line : lines(out / "frames.csv"))

@@ -78,7 +78,7 @@ TEST(CliTlm, EqualsTheRtlOnOtherScenesAndTheSmallVideoFormat) {
   const fs::path seq = uwme::test::fresh_dir("uwme_cli_tlm", "turbid_seq");
   const auto g = run_uwme_sim("stimuli --out '" + seq.string() + "' --scene turbid --seed 3 --frames 5");
   ASSERT_EQ(g.status, 0) << g.err;
-  expect_tlm_equals_rtl("turbid", seq, "--config '" + (fs::path(UWME_SOURCE_DIR) / "configs/quality.yaml").string() + "'");
+  expect_tlm_equals_rtl("turbid", seq, "--config '" + (fs::path(UWME_SOURCE_DIR) / "configs/thesis.yaml").string() + "'");
   // A 32-bit PCI with shorter bursts (the closed form's other parameters).
   expect_tlm_equals_rtl("pci32", kDefault, "--frames 3 --set pci.bytes_per_clock=4 --set pci.burst_bytes=128");
   // Table 6.7's 210x144 at 4 MHz (every other line of the active window).
@@ -234,7 +234,7 @@ TEST(CliTlm, FloatPFormatGivesOnePairsCsvInEveryView) {
   EXPECT_EQ(pairs[2], pairs[0]) << "tlm vs reference";
   const fs::path sat = uwme::test::fresh_dir("uwme_cli_tlm", "pfloat_saturate");
   const auto r = run_uwme_sim("run --quiet --model reference --input '" + kDefault.string() + "' --out '" +
-                              sat.string() + "'");
+                              sat.string() + "' --set corner.p_format=saturate");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(uwme::test::read_text(sat / "pairs.csv"), pairs[0]) << "the format changes the corners";
 }

@@ -53,28 +53,6 @@ TEST(Config, DefaultYamlSetsEveryKeyToTheTableDefault) {
     EXPECT_NE(from_file.origin(spec.key), "default") << spec.key << " missing from configs/default.yaml";
 }
 
-TEST(Config, QualityYamlChangesOnlyTheDocumentedKeys) {
-  // configs/quality.yaml (docs/quality.md): the P width, constant-velocity prediction,
-  // the consensus host (RANSAC start, tolerance gate, no texture rejection), and
-  // references renewed at 90 % overlap, cut from a use-last mosaic.
-  Config quality;
-  quality.load_yaml_file(std::string(UWME_SOURCE_DIR) + "/configs/quality.yaml");
-  EXPECT_NO_THROW(quality.validate());
-  EXPECT_EQ(quality.get_int("corner.p_bits"), 48);
-  EXPECT_TRUE(quality.get_bool("host.predict_velocity"));
-  EXPECT_FALSE(quality.get_bool("host.outlier.enabled"));
-  EXPECT_EQ(quality.get_string("host.homography"), "ransac");
-  EXPECT_DOUBLE_EQ(quality.get_double("host.refine_sigma"), 0.0);
-  EXPECT_DOUBLE_EQ(quality.get_double("host.overlap_threshold"), 0.9);
-  EXPECT_EQ(quality.get_string("host.mosaic_blend"), "last");
-  std::vector<std::string> changed;
-  for (const auto& spec : uwme::app::config_keys())
-    if (quality.origin(spec.key) != "default") changed.push_back(spec.key);
-  EXPECT_EQ(changed, (std::vector<std::string>{"corner.p_bits", "host.outlier.enabled", "host.homography",
-                                               "host.refine_sigma", "host.predict_velocity", "host.mosaic_blend",
-                                               "host.overlap_threshold"}));
-}
-
 TEST(Config, ThesisYamlIsTheThesisAsPublished) {
   // configs/thesis.yaml: the design point of table 6.15 and the host of chapter 4.
   Config thesis;
@@ -107,7 +85,9 @@ TEST(Config, ThesisYamlIsTheThesisAsPublished) {
   EXPECT_EQ(thesis.get_string("host.mosaic_blend"), "first");
   EXPECT_NO_THROW(thesis.validate());
   // Where the default departs from the thesis (docs/quality.md, "What changed the
-  // figures"): the host's window check, residual refinement and renewal by matching success.
+  // figures"): the float P register, and the host measured on real and generated footage
+  // (window check, consensus instead of texture rejection, constant velocity, short
+  // baselines between references, renewal by matching success, use last).
   const Config builtin;
   const nlohmann::json t = thesis.to_json(), b = builtin.to_json();
   std::vector<std::string> departs;
@@ -115,12 +95,15 @@ TEST(Config, ThesisYamlIsTheThesisAsPublished) {
     const nlohmann::json::json_pointer at("/" + std::regex_replace(spec.key, std::regex("\\."), "/"));
     if (t.at(at) != b.at(at)) departs.push_back(spec.key);
   }
-  EXPECT_EQ(departs, (std::vector<std::string>{"host.window_margin", "host.refine_px", "host.renew_kept_fraction"}));
+  EXPECT_EQ(departs, (std::vector<std::string>{"corner.p_format", "host.window_margin", "host.outlier.enabled",
+                                               "host.homography", "host.refine_px", "host.predict_velocity",
+                                               "host.mosaic_blend", "host.overlap_threshold",
+                                               "host.renew_kept_fraction"}));
 }
 
-TEST(Config, DefaultsAreTheThesisDesignPoint) {
+TEST(Config, DefaultsAreTheThesisDesignPointWithTheMeasuredHost) {
   // docs/design.md#configuration / table 6.15: 420×288, N = 100, 15×15 in 29×29,
-  // fc = 15 MHz, model rtl.
+  // fc = 15 MHz, model rtl; the 34-bit P in float format; the host of docs/quality.md.
   const Config c;
   EXPECT_EQ(c.get_int("video.width"), 420);
   EXPECT_EQ(c.get_int("video.height"), 288);
@@ -130,8 +113,15 @@ TEST(Config, DefaultsAreTheThesisDesignPoint) {
   EXPECT_EQ(c.get_int("match.search_window"), 29);
   EXPECT_DOUBLE_EQ(c.get_double("match.clock_mhz"), 15.0);
   EXPECT_EQ(c.get_string("sim.model"), "rtl");
+  EXPECT_EQ(c.get_int("corner.p_bits"), 34);
+  EXPECT_EQ(c.get_string("corner.p_format"), "float");
+  EXPECT_FALSE(c.get_bool("host.outlier.enabled"));
+  EXPECT_EQ(c.get_string("host.homography"), "ransac");
+  EXPECT_DOUBLE_EQ(c.get_double("host.refine_sigma"), 0.0);
+  EXPECT_TRUE(c.get_bool("host.predict_velocity"));
   EXPECT_EQ(c.get_string("host.reference"), "mosaic");
-  EXPECT_DOUBLE_EQ(c.get_double("host.overlap_threshold"), 0.4);
+  EXPECT_EQ(c.get_string("host.mosaic_blend"), "last");
+  EXPECT_DOUBLE_EQ(c.get_double("host.overlap_threshold"), 0.9);
   EXPECT_NO_THROW(c.validate());
 }
 

@@ -54,8 +54,10 @@ const Fixture& fixture() {
       x.err = g.err;
       return x;
     }
+    // The thesis' own setting (configs/thesis.yaml: 34-bit saturating P, its texture rule).
     const auto r = run_uwme_sim("eval --input '" + (x.seq / "mixed").string() + "' --input '" +
-                                (x.seq / "turbid").string() + "' --out '" + x.out.string() + "'");
+                                (x.seq / "turbid").string() + "' --out '" + x.out.string() + "' " +
+                                uwme::test::thesis_config());
     x.status = r.status;
     x.err = r.err + r.out;
     return x;
@@ -178,7 +180,7 @@ TEST(Eval, CriteriaAgreeWithOpenCvMatchTemplate) {
   for (const char* scene : {"mixed", "turbid"}) {
     const fs::path seq = f.seq / scene;
     const auto gt = read_gt(seq / "gt.csv");
-    uwme::CornerParams cp;  // λ = 1000, N = 100, 34-bit P: the defaults
+    uwme::CornerParams cp;  // λ = 1000, N = 100, 34-bit saturating P: configs/thesis.yaml
     cp.margin = (kQ - 1) / 2;
     const int p = (kQ - 1) / 2, a = (kN - 1) / 2, reach = p - a;
     const std::vector<std::pair<std::string, int>> methods = {

@@ -143,7 +143,7 @@ TEST(HostSoftware, ResidualRefinementDropsWhatTheFirstDltCouldNotExplain) {
   }
 }
 
-// A robust start and the tolerance gate (configs/quality.yaml: ransac, refine_sigma = 0):
+// A robust start and the tolerance gate (the default host: ransac, refine_sigma = 0):
 // 30 pairs of frame 1, of which 9 are off by 1 px (right within 2 px), 3 by 3 px and a
 // consistent cluster of 6 by 10 px (a matcher locked on the next ripple). RANSAC at
 // 0.5 px keeps only the exact pairs; the guided refinement brings the 1-px pairs back
