@@ -17,6 +17,11 @@ Homography translation(double tx, double ty) {
   return h;
 }
 
+// Written mosaic pixels holding `value`.
+int written_with(const Mosaic& m, unsigned char value) {
+  return cv::countNonZero((m.image() == value) & m.written());
+}
+
 cv::Mat load_grey(const char* name) {
   return cv::imread(std::string(UWME_OPENCV_SAMPLES_DIR) + "/" + name, cv::IMREAD_GRAYSCALE);
 }
@@ -39,15 +44,8 @@ TEST(HostMosaic, UseFirstWritesEachPixelOnce) {
   EXPECT_EQ(m.image().at<unsigned char>(30, 100), 200);  // right of a
   EXPECT_EQ(m.written().at<unsigned char>(0, 139), 0);  // in neither
   EXPECT_EQ(m.written().at<unsigned char>(109, 0), 0);
-  int ones = 0, twos = 0;
-  for (int y = 0; y < 110; ++y)
-    for (int x = 0; x < 140; ++x) {
-      if (!m.written().at<unsigned char>(y, x)) continue;
-      ones += m.image().at<unsigned char>(y, x) == 50;
-      twos += m.image().at<unsigned char>(y, x) == 200;
-    }
-  EXPECT_EQ(ones, 8000);
-  EXPECT_EQ(twos, 8000 - 3000);
+  EXPECT_EQ(written_with(m, 50), 8000);
+  EXPECT_EQ(written_with(m, 200), 8000 - 3000);
   // Adding the same frame again writes nothing.
   ASSERT_TRUE(m.add(b, translation(40, 30)));
   EXPECT_EQ(m.pixels_written(), 13000);
@@ -66,15 +64,8 @@ TEST(HostMosaic, UseLastOverwritesTheOverlap) {
   EXPECT_EQ(m.image().at<unsigned char>(30, 40), 200);  // b's top-left corner
   EXPECT_EQ(m.image().at<unsigned char>(29, 40), 50);   // just above b
   EXPECT_EQ(m.image().at<unsigned char>(30, 39), 50);   // just left of b
-  int ones = 0, twos = 0;
-  for (int y = 0; y < 110; ++y)
-    for (int x = 0; x < 140; ++x) {
-      if (!m.written().at<unsigned char>(y, x)) continue;
-      ones += m.image().at<unsigned char>(y, x) == 50;
-      twos += m.image().at<unsigned char>(y, x) == 200;
-    }
-  EXPECT_EQ(ones, 8000 - 3000);
-  EXPECT_EQ(twos, 8000);
+  EXPECT_EQ(written_with(m, 50), 8000 - 3000);
+  EXPECT_EQ(written_with(m, 200), 8000);
   // A cut at b's pose is b again.
   const cv::Mat cut = m.cut(translation(40, 30), b.size(), cv::Mat());
   EXPECT_EQ(cv::countNonZero(cut != 200), 0);

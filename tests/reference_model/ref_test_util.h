@@ -88,6 +88,20 @@ inline std::int64_t expected_p(std::int64_t a, std::int64_t b, std::int64_t c, i
   return std::min(full, sat);
 }
 
+// The 3×3 non-maximum suppression by OpenCV: 1 where P > 0 and P equals its 3×3
+// dilation, 0 in the 3-px frame (CV_64F P in, CV_8U out).
+inline cv::Mat nms_by_dilation(const cv::Mat& p) {
+  cv::Mat dil;
+  cv::dilate(p, dil, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+  cv::Mat is_max = cv::Mat::zeros(p.rows, p.cols, CV_8U);
+  for (int y = 3; y < p.rows - 3; ++y)
+    for (int x = 3; x < p.cols - 3; ++x) {
+      const double v = p.at<double>(y, x);
+      is_max.at<std::uint8_t>(y, x) = (v > 0 && v == dil.at<double>(y, x)) ? 1 : 0;
+    }
+  return is_max;
+}
+
 inline CvCornerness cv_cornerness(const cv::Mat& grey, int lambda, int p_bits) {
   CvCornerness r;
   r.w = grey.cols;
@@ -107,14 +121,7 @@ inline CvCornerness cv_cornerness(const cv::Mat& grey, int lambda, int p_bits) {
       r.p.at<double>(y, x) = static_cast<double>(
           expected_p(std::llround(r.a.at<double>(y, x)), std::llround(r.b.at<double>(y, x)),
                      std::llround(r.c.at<double>(y, x)), lambda, p_bits));
-  cv::Mat dil;
-  cv::dilate(r.p, dil, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
-  r.is_max = cv::Mat::zeros(r.h, r.w, CV_8U);
-  for (int y = 3; y < r.h - 3; ++y)
-    for (int x = 3; x < r.w - 3; ++x) {
-      const double v = r.p.at<double>(y, x);
-      r.is_max.at<std::uint8_t>(y, x) = (v > 0 && v == dil.at<double>(y, x)) ? 1 : 0;
-    }
+  r.is_max = nms_by_dilation(r.p);
   return r;
 }
 

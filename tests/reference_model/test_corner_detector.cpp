@@ -556,14 +556,7 @@ std::vector<BfCorner> float_best_n(const cv::Mat& img, const CornerParams& prm) 
       double& v = cv.p.at<double>(y, x);
       v = static_cast<double>(pack_by_hand(static_cast<std::uint64_t>(v), p_float_fields(prm.p_bits).mantissa_bits));
     }
-  cv::Mat dil;
-  cv::dilate(cv.p, dil, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
-  cv.is_max = cv::Mat::zeros(cv.h, cv.w, CV_8U);
-  for (int y = 3; y < cv.h - 3; ++y)
-    for (int x = 3; x < cv.w - 3; ++x) {
-      const double v = cv.p.at<double>(y, x);
-      cv.is_max.at<std::uint8_t>(y, x) = (v > 0 && v == dil.at<double>(y, x)) ? 1 : 0;
-    }
+  cv.is_max = nms_by_dilation(cv.p);
   return best_n_stable(survivors_raster(cv, prm.margin), prm.n_points);
 }
 
