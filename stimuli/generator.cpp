@@ -1,6 +1,7 @@
 // Scene defaults, parameter handling and the sequence generator's top level.
 #include "stimuli/generator.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <functional>
@@ -24,6 +25,11 @@ std::string joined_names() {
   std::string s;
   for (const std::string& n : names()) s += (s.empty() ? "" : ", ") + n;
   return s;
+}
+
+const std::vector<std::string>& trajectories() {
+  static const std::vector<std::string> n{"meander", "travel", "revisit"};
+  return n;
 }
 
 bool known_scene(const std::string& scene) {
@@ -94,6 +100,8 @@ const std::vector<Field>& fields() {
       UWME_DOUBLE_FIELD(path_bend_deg),
       UWME_DOUBLE_FIELD(tilt_deg),
       UWME_DOUBLE_FIELD(focal_px),
+      Field{"trajectory", [](const SequenceParams& p) { return p.trajectory; },
+            [](SequenceParams& p, const std::string& v) { p.trajectory = v; }},
   };
   return f;
 }
@@ -108,6 +116,10 @@ void check_range(const char* key, double v, double lo, double hi) {
 }  // namespace
 
 std::vector<std::string> scene_names() { return names(); }
+
+std::vector<std::string> trajectory_names() { return trajectories(); }
+
+int revisit_frame(const SequenceParams& params) { return detail::revisit_frame_of(params); }
 
 SequenceParams scene_defaults(const std::string& scene) {
   if (!known_scene(scene))
@@ -168,6 +180,9 @@ void validate(const SequenceParams& p) {
   check_range("path_bend_deg", p.path_bend_deg, 0, 180);
   check_range("tilt_deg", p.tilt_deg, 0, 10);
   check_range("focal_px", p.focal_px, 0, 1e6);
+  if (std::find(trajectories().begin(), trajectories().end(), p.trajectory) == trajectories().end())
+    bad("trajectory", "unknown trajectory '" + p.trajectory + "' (known: meander, travel, revisit)");
+  if (p.trajectory == "revisit" && p.frames < 8) bad("frames", "the revisit loop needs at least 8 frames");
   if (p.focal_px > 0 && p.focal_px < 0.25 * std::max(p.width, p.height))
     bad("focal_px", "too short for the frame (less than a quarter of its size)");
 }
@@ -196,12 +211,11 @@ std::vector<std::pair<std::string, std::string>> param_values(const SequencePara
 }
 }  // namespace detail
 
-Sequence generate_sequence(const SequenceParams& params) {
-  validate(params);
+namespace {
+// G_k and H_k of every frame.
+void make_geometry(const SequenceParams& params, Sequence& seq) {
   using namespace detail;
   const std::vector<CameraPose> poses = make_trajectory(params);
-
-  Sequence seq;
   const auto n = static_cast<std::size_t>(params.frames);
   seq.frame_to_world.resize(n);
   seq.frame_to_frame0.resize(n);
@@ -212,6 +226,22 @@ Sequence generate_sequence(const SequenceParams& params) {
   const cv::Matx33d G0inv = seq.frame_to_world[0].inv(cv::DECOMP_LU);
   for (std::size_t k = 0; k < n; ++k) seq.frame_to_frame0[k] = normalised(G0inv * seq.frame_to_world[k]);
   seq.frame_to_frame0[0] = cv::Matx33d::eye();
+}
+}  // namespace
+
+std::vector<cv::Matx33d> ground_truth(const SequenceParams& params) {
+  validate(params);
+  Sequence seq;
+  make_geometry(params, seq);
+  return seq.frame_to_frame0;
+}
+
+Sequence generate_sequence(const SequenceParams& params) {
+  validate(params);
+  using namespace detail;
+  Sequence seq;
+  make_geometry(params, seq);
+  const auto n = static_cast<std::size_t>(params.frames);
 
   // Guard against footprints so large the world texture would not fit in memory.
   double minx = 1e300, miny = 1e300, maxx = -1e300, maxy = -1e300;

@@ -47,6 +47,7 @@ struct SequenceParams {
   double path_bend_deg = 20.0;      // amplitude of the heading's slow meander (degrees)
   double tilt_deg = 0.3;            // amplitude of the pitch/roll wobble (degrees): perspective
   double focal_px = 0.0;            // focal length in pixels; 0: max(width, height)
+  std::string trajectory = "meander";  // one of trajectory_names(): meander, travel, revisit
 };
 
 struct Sequence {
@@ -61,6 +62,18 @@ struct Sequence {
 // Scene names: rocks, sand, algae, mixed, turbid.
 std::vector<std::string> scene_names();
 
+// Trajectory kinds: meander (gently meandering path), travel (long leg in one general
+// direction at a bounded altitude), revisit (closed loop back over frame 0).
+std::vector<std::string> trajectory_names();
+
+// For trajectory "revisit": the frame whose pose equals frame 0's (round(0.75 * frames));
+// -1 for the other trajectories.
+int revisit_frame(const SequenceParams& params);
+
+// The ground truth H_k (as Sequence::frame_to_frame0) without rendering any pixel.
+// Validates the parameters first.
+std::vector<cv::Matx33d> ground_truth(const SequenceParams& params);
+
 // The documented defaults of a scene; throws std::invalid_argument naming the scene if
 // it is unknown.
 SequenceParams scene_defaults(const std::string& scene);
@@ -69,7 +82,8 @@ SequenceParams scene_defaults(const std::string& scene);
 void validate(const SequenceParams& params);
 
 // Renders the sequence. Deterministic: the same parameters give the same bytes. The
-// first n frames of a longer sequence equal the n frames of a shorter one (same seed).
+// first n frames of a longer sequence equal the n frames of a shorter one (same seed),
+// except for the revisit trajectory, whose loop length depends on frames.
 Sequence generate_sequence(const SequenceParams& params);
 
 // Writes into dir (created if needed): frame_0000.png ... (8-bit grey), gt.csv,

@@ -118,7 +118,9 @@ void write_sequence(const Sequence& seq, const SequenceParams& params, const std
            "generator: uwme_stimuli\n"
            "generator_version: 1\n";
     for (const auto& [key, value] : detail::param_values(params))
-      out << key << ": " << (key == "scene" ? yaml_quoted(value) : value) << '\n';
+      out << key << ": " << (key == "scene" || key == "trajectory" ? yaml_quoted(value) : value) << '\n';
+    if (revisit_frame(params) >= 0)
+      out << "revisit_frame: " << revisit_frame(params) << "  # pose equal to frame 0's (output only)\n";
     out << "files:\n"
            "  frames: \"frame_%04d.png\"\n"
         << "  objects: " << (with_objects ? "\"objects/objects_%04d.png\"" : "null") << '\n'

@@ -20,8 +20,12 @@ struct CameraPose {
 
 // Poses of frames 0..params.frames-1. Frame 0: nadir view at altitude = focal, yaw 0,
 // centred so that G_0 = I (world coordinates = frame-0 pixel coordinates). The pose of
-// frame k does not depend on params.frames.
+// frame k does not depend on params.frames, except for the revisit loop (its length is
+// revisit_frame_of(params)).
 std::vector<CameraPose> make_trajectory(const SequenceParams& params);
+
+// Frame at which a revisit trajectory is back at frame 0's pose; -1 for other trajectories.
+int revisit_frame_of(const SequenceParams& params);
 
 // Focal length in pixels actually used.
 double focal_length(const SequenceParams& params);
