@@ -22,6 +22,7 @@ scale_rate: 0.002
 path_bend_deg: 20
 tilt_deg: 0.3
 focal_px: 0
+trajectory: "meander"
 files:
   frames: "frame_%04d.png"
   objects: "objects/objects_%04d.png"
