@@ -620,3 +620,136 @@ TEST(Stimuli, DefaultSequenceMovesEnoughAndFitsBudget) {
   EXPECT_LT(bytes, 5u * 1000u * 1000u);
   fs::remove_all(dir);
 }
+
+// Trajectories. Mean displacement of the four image corners under H (image pixels).
+namespace {
+double corner_displacement(const cv::Matx33d& H, int width, int height) {
+  double sum = 0;
+  for (const cv::Point2d c : {cv::Point2d(0, 0), cv::Point2d(width - 1, 0), cv::Point2d(0, height - 1),
+                              cv::Point2d(width - 1, height - 1)})
+    sum += cv::norm(map_point(H, c) - c);
+  return sum / 4;
+}
+
+cv::Point2d centre_in_frame0(const cv::Matx33d& H, int width, int height) {
+  return map_point(H, {0.5 * (width - 1), 0.5 * (height - 1)});
+}
+}  // namespace
+
+TEST(Stimuli, TrajectoryNamesAndValidation) {
+  EXPECT_EQ(st::trajectory_names(), (std::vector<std::string>{"meander", "travel", "revisit"}));
+  st::SequenceParams p;
+  EXPECT_EQ(p.trajectory, "meander");
+  EXPECT_EQ(st::revisit_frame(p), -1);
+  st::set_param(p, "trajectory", "loop");
+  try {
+    st::validate(p);
+    FAIL() << "unknown trajectory accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("trajectory"), std::string::npos) << e.what();
+  }
+  st::set_param(p, "trajectory", "revisit");
+  p.frames = 1000;
+  EXPECT_EQ(st::revisit_frame(p), 750);
+}
+
+// Values computed by the generator before the trajectory parameter existed.
+TEST(Stimuli, MeanderIsUnchanged) {
+  st::SequenceParams p = st::scene_defaults("mixed");
+  p.frames = 30;
+  const cv::Matx33d h29(1.0486191178871278, -0.13616344771341565, 116.18657993227679, 0.13457105761018578,
+                        1.0491992780684773, 13.994009498474227, -3.5732749437811973e-06,
+                        -2.8569772852703839e-06, 1);
+  st::SequenceParams q = st::scene_defaults("sand");
+  q.frames = 200;
+  q.seed = 3;
+  q.moving_objects = 0;
+  q.width = 64;
+  q.height = 48;
+  const cv::Matx33d h199(1.1470258619758642, -1.0049583748756028, -448.48899258647612, 0.95067305237273481,
+                         1.0365169808154746, -1002.0516778834207, 2.9771053300736808e-06,
+                         0.00011834241610299329, 1);
+  for (const auto& [params, expected] : {std::pair{p, h29}, std::pair{q, h199}}) {
+    const std::vector<cv::Matx33d> gt = st::ground_truth(params);
+    const cv::Matx33d& h = gt.back();
+    for (int i = 0; i < 9; ++i)
+      EXPECT_NEAR(h.val[i], expected.val[i], 1e-12 * std::max(1.0, std::abs(expected.val[i]))) << i;
+  }
+}
+
+TEST(Stimuli, TravelGoesFarInOneDirection) {
+  for (const std::uint64_t seed : {1u, 7u, 42u}) {
+    st::SequenceParams p = st::scene_defaults("mixed");
+    p.trajectory = "travel";
+    p.frames = 1000;
+    p.seed = seed;
+    const std::vector<cv::Matx33d> gt = st::ground_truth(p);
+    const cv::Point2d start = centre_in_frame0(gt[0], p.width, p.height);
+    double prev = 0;
+    for (std::size_t k = 100; k < gt.size(); k += 100) {
+      const double d = cv::norm(centre_in_frame0(gt[k], p.width, p.height) - start);
+      EXPECT_GT(d, prev + 100) << "seed " << seed << " frame " << k << ": not moving away";
+      prev = d;
+    }
+    EXPECT_GT(cv::norm(centre_in_frame0(gt.back(), p.width, p.height) - start), 3.0 * p.width) << seed;
+    for (const cv::Matx33d& h : gt) {  // bounded altitude: scale sqrt(det) of the affine part
+      const double s = std::sqrt(h(0, 0) * h(1, 1) - h(0, 1) * h(1, 0));
+      ASSERT_GT(s, 0.7);
+      ASSERT_LT(s, 1.4);
+    }
+  }
+}
+
+TEST(Stimuli, RevisitComesBackOverItsStart) {
+  for (const std::uint64_t seed : {1u, 7u, 42u}) {
+    st::SequenceParams p = st::scene_defaults("mixed");
+    p.trajectory = "revisit";
+    p.frames = 1000;
+    p.seed = seed;
+    const int r = st::revisit_frame(p);
+    ASSERT_GT(r, 0);
+    ASSERT_LT(r, p.frames);
+    const std::vector<cv::Matx33d> gt = st::ground_truth(p);
+    EXPECT_LT(corner_displacement(gt[r], p.width, p.height), 0.1 * p.width) << seed;
+    EXPECT_LT(corner_displacement(gt[r], p.width, p.height), 3.0) << seed;  // a few pixels
+    // Far away half-way round; frames after the revisit fly over the first ones again.
+    EXPECT_GT(corner_displacement(gt[r / 2], p.width, p.height), 2.0 * p.width) << seed;
+    EXPECT_LT(corner_displacement(gt[r + 20].inv() * gt[20], p.width, p.height), 3.0) << seed;
+  }
+  // Written to sequence.yaml (output only: read back, the parameters are the same).
+  st::SequenceParams p = clean("mixed", 8);
+  p.trajectory = "revisit";
+  p.width = 64;
+  p.height = 48;
+  const fs::path dir = fresh_dir("revisit");
+  st::write_sequence(st::generate_sequence(p), p, dir);
+  std::ifstream in(dir / "sequence.yaml");
+  const std::string yaml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(yaml.find("\nrevisit_frame: 6"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("\ntrajectory: \"revisit\""), std::string::npos) << yaml;
+  EXPECT_EQ(st::read_sequence_params(dir / "sequence.yaml").trajectory, "revisit");
+  fs::remove_all(dir);
+}
+
+// The new paths' ground truth is as exact as the meander's.
+TEST(Stimuli, TravelAndRevisitGroundTruthMatchesPixels) {
+  for (const std::string trajectory : {"travel", "revisit"}) {
+    st::SequenceParams p = clean("mixed", 12);
+    p.trajectory = trajectory;
+    p.frames = trajectory == "revisit" ? 16 : 12;  // a tight loop: it turns fast
+    const st::Sequence s = st::generate_sequence(p);
+    EXPECT_EQ(s.frame_to_frame0, st::ground_truth(p));
+    for (const int k : {1, 6, 11}) {
+      const cv::Matx33d& H = s.frame_to_frame0[k];
+      cv::Mat pred, valid;
+      resample_frame0(s.frames[0], H, pred, valid);
+      ASSERT_GT(cv::countNonZero(valid), p.width * p.height / 4) << trajectory << " frame " << k;
+      const double good = mean_abs_diff(s.frames[k], pred, valid);
+      const cv::Matx33d shifted = cv::Matx33d(1, 0, 3, 0, 1, 0, 0, 0, 1) * H;
+      cv::Mat pred_bad, valid_bad;
+      resample_frame0(s.frames[0], shifted, pred_bad, valid_bad);
+      EXPECT_LT(good, 1.0) << trajectory << " frame " << k;
+      EXPECT_GT(mean_abs_diff(s.frames[k], pred_bad, valid_bad & valid), 5.0 * good) << trajectory << " frame " << k;
+    }
+  }
+}
