@@ -677,12 +677,20 @@ TEST(Stimuli, MeanderIsUnchanged) {
   }
 }
 
+namespace {
+// A 1000-frame `mixed` sequence on `trajectory` (its ground truth only; nothing rendered).
+st::SequenceParams long_mixed(const std::string& trajectory, std::uint64_t seed) {
+  st::SequenceParams p = st::scene_defaults("mixed");
+  p.trajectory = trajectory;
+  p.frames = 1000;
+  p.seed = seed;
+  return p;
+}
+}  // namespace
+
 TEST(Stimuli, TravelGoesFarInOneDirection) {
   for (const std::uint64_t seed : {1u, 7u, 42u}) {
-    st::SequenceParams p = st::scene_defaults("mixed");
-    p.trajectory = "travel";
-    p.frames = 1000;
-    p.seed = seed;
+    const st::SequenceParams p = long_mixed("travel", seed);
     const std::vector<cv::Matx33d> gt = st::ground_truth(p);
     const cv::Point2d start = centre_in_frame0(gt[0], p.width, p.height);
     double prev = 0;
@@ -702,10 +710,7 @@ TEST(Stimuli, TravelGoesFarInOneDirection) {
 
 TEST(Stimuli, RevisitComesBackOverItsStart) {
   for (const std::uint64_t seed : {1u, 7u, 42u}) {
-    st::SequenceParams p = st::scene_defaults("mixed");
-    p.trajectory = "revisit";
-    p.frames = 1000;
-    p.seed = seed;
+    const st::SequenceParams p = long_mixed("revisit", seed);
     const int r = st::revisit_frame(p);
     ASSERT_GT(r, 0);
     ASSERT_LT(r, p.frames);
