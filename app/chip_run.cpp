@@ -20,11 +20,8 @@ host::BoardTextureDecision board_texture_decision(const std::vector<tb::Received
   host::BoardTextureDecision d;
   for (const tb::ReceivedPair& p : pairs) {
     const rtl::PairTextureWord t = p.texture.value_or(rtl::PairTextureWord{});
-    d.outside.push_back(t.outside());
-    d.kept.push_back(t.kept());
-    d.similarity.push_back(t.outside() ? std::nan("") : static_cast<double>(t.similarity()) / kTextureSimilarityOne);
+    add_board_texture_pair(d, t.similarity(), t.kept(), t.outside());
   }
-  d.threshold = std::nan("");  // the board does not send its threshold up
   return d;
 }
 

@@ -54,12 +54,7 @@ BoardTexture board_texture(const cv::Mat& frame, const NextReference& ref, const
   const TextureStageClocks clocks =
       texture_stage_clocks(texture_unit_geometry(tp), in, tf, frame.cols, frame.rows);
   host::BoardTextureDecision d;
-  for (const TexturePairResult& r : tf.pairs) {
-    d.outside.push_back(r.outside);
-    d.kept.push_back(r.kept);
-    d.similarity.push_back(r.outside ? std::nan("") : static_cast<double>(r.similarity) / kTextureSimilarityOne);
-  }
-  d.threshold = std::nan("");  // the board does not send its threshold up
+  for (const TexturePairResult& r : tf.pairs) add_board_texture_pair(d, r.similarity, r.kept, r.outside);
   acc.texture = std::move(d);
   return {clocks.compute, clocks.total()};
 }

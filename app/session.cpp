@@ -45,6 +45,12 @@ std::array<double, 9> row_major(const host::Homography& h) {
 
 }  // namespace
 
+void add_board_texture_pair(host::BoardTextureDecision& d, std::int32_t similarity_q16, bool kept, bool outside) {
+  d.outside.push_back(outside);
+  d.kept.push_back(kept);
+  d.similarity.push_back(outside ? std::nan("") : static_cast<double>(similarity_q16) / kTextureSimilarityOne);
+}
+
 RunSession::RunSession(const Config& cfg, const std::filesystem::path& out_dir, cv::Size size,
                        const std::filesystem::path& input, long long frames_to_run)
     : cfg_(cfg),

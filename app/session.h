@@ -54,6 +54,10 @@ struct AcceleratorOutput {
   std::string drop_reason;                   // why (the board's words, no comma): "video timing (…)"
 };
 
+// One pair of the board texture unit's decision as the host takes it: C (Q1.16) as a
+// fraction, NaN for a pair outside the window check.
+void add_board_texture_pair(host::BoardTextureDecision& d, std::int32_t similarity_q16, bool kept, bool outside);
+
 // The reference for a frame, as the host sends it.
 struct NextReference {
   bool has_reference = false;

@@ -4,6 +4,7 @@
 // kept pairs (eq. 4.5), let the mosaic controller update mHc and the mosaic, and hand
 // back the next reference image with its a-priori motion (eq. 4.3). The same code runs
 // behind every accelerator view.
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -54,7 +55,8 @@ struct AcceleratorPair {
 struct BoardTextureDecision {
   std::vector<double> similarity;  // the unit's C as a fraction (2^-16 units); NaN when outside
   std::vector<bool> kept, outside;
-  double threshold = 0;            // NaN: the board keeps its threshold (only the flags go up)
+  // The board keeps its threshold (only the flags go up): NaN.
+  double threshold = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct HostFrameResult {

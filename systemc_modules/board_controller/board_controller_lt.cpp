@@ -201,7 +201,7 @@ std::vector<rtl::PairTextureWord> BoardControllerLt::decide_texture(const Pendin
   mon.texture_fetch_cycles = t.first_fetch_cycles;  // the fetch the compute waits for
   std::vector<rtl::PairTextureWord> words;
   for (const TexturePairResult& r : t.result.pairs)
-    words.push_back(rtl::PairTextureWord::encode(r.outside ? 0 : r.similarity, r.kept, r.outside, r.zero_variance));
+    words.push_back(rtl::PairTextureWord::encode(r.similarity, r.kept, r.outside, r.zero_variance));
   return words;
 }
 
