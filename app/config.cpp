@@ -160,6 +160,10 @@ std::vector<KeySpec> make_table() {
       choice_key("host.homography", "ransac", {"dlt", "ransac", "lmeds"},
                  "Estimator of rHc: the normalised 8-unknown DLT of eq. 4.5 on the kept pairs, or OpenCV's RANSAC / "
                  "LMedS for comparison."),
+      choice_key("host.motion_model", "affine", {"homography", "affine"},
+                 "What rHc may be: a full homography (eq. 4.4, the thesis), or an affine map (h31 = h32 = 0), whose "
+                 "chained poses do not accumulate the perspective error of the links over long runs "
+                 "(docs/quality.md)."),
       real_key("host.ransac_threshold", "2", "px", 0.1, 100, "Reprojection threshold for host.homography=ransac."),
       real_key("host.refine_px", "2", "px", 0, 100,
                "Geometric check after the first estimate: keep the pairs whose residual is within max(this, "
@@ -168,6 +172,10 @@ std::vector<KeySpec> make_table() {
       real_key("host.refine_sigma", "0", "σ", 0, 10,
                "Widening of the refinement's gate by the robust spread of the residuals (σ = 1.4826 · median); 0 = "
                "the gate is host.refine_px alone (use with a robust start, host.homography=ransac)."),
+      bool_key("host.subpixel", "true",
+               "Fit the homography to each kept pair's sub-pixel reference position (a parabola through the "
+               "normalised correlation at the accelerator's integer match and its four neighbours) instead of the "
+               "integer one; pairs.csv keeps the accelerator's positions."),
       int_key("host.min_pairs", "4", "pairs", 4, 10000,
               "Fewer kept pairs than this: the frame keeps the previous motion (status few_pairs)."),
       bool_key("host.predict", "true",
@@ -195,6 +203,23 @@ std::vector<KeySpec> make_table() {
                "Host CPU model: how much faster the host is than the thesis' AMD K7 1300 MHz of table 6.9 (0.34 s "
                "outlier rejection, 0.06 s motion estimation, 0.21 s mosaic per 420×288 frame). In the RTL and TLM "
                "models the host's reply goes down that modelled time after the frame's image is up."),
+      bool_key("host.reanchor", "true",
+               "Keep the raw images of reference frames as anchors (one per anchor_overlap of the area covered) and "
+               "re-acquire against them: at a reference renewal where an anchor host.reanchor_gap frames old covers "
+               "the view (the loop closes), and after a frame with too few pairs (recovery); mosaic and keyframe "
+               "references only (docs/host_model.md)."),
+      int_key("host.reanchor_gap", "100", "frames", 1, 1000000,
+              "An anchor this many frames old or older closes a loop (younger ones are the chain itself)."),
+      int_key("host.reanchor_interval", "25", "frames", 1, 1000000,
+              "After a loop closure the next one is tried this many frames later at the earliest (the chain "
+              "between closures is anchored already)."),
+      real_key("host.anchor_overlap", "0.5", "", 0.05, 1,
+               "An anchor counts as covering a view when this fraction of the image overlaps it; a new anchor is "
+               "kept only where no earlier one covers the view."),
+      int_key("host.reacquire_search", "32", "px", 2, 128,
+              "Re-acquisition: translations of ±this many pixels are tried around the believed pose."),
+      real_key("host.reacquire_min_score", "0.6", "", 0, 1,
+               "Re-acquisition: the normalised correlation's peak must reach this (and be unique) to be believed."),
       real_key("host.overlap_threshold", "0.9", "", 0, 1,
                "A new reference is taken when the current image's overlap with the reference falls below this "
                "fraction of the image."),

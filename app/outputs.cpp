@@ -125,7 +125,8 @@ void RunOutputs::open(const std::vector<fs::path>& keep) {
   frames_ = open_csv(dir_ / "frames.csv",
                      "frame,ref_frame,ref_source,corners,pairs,kept,h11,h12,h13,h21,h22,h23,h31,h32,h33,"
                      "m11,m12,m13,m21,m22,m23,m31,m32,m33,corner_cycles,match_cycles,pci_us,frame_us,budget_met,status,"
-                     "source,latency_us,slack_us,pci_bytes_down,pci_bytes_up,texture_cycles,host_cpu_us,host_wall_us");
+                     "source,latency_us,slack_us,pci_bytes_down,pci_bytes_up,texture_cycles,host_cpu_us,host_wall_us,"
+                     "anchor_frame,anchor_shift_px");
   pairs_ = open_csv(dir_ / "pairs.csv", "frame,ref_frame,ref_source,point,cx,cy,rx,ry,score,score_fixed,texture_sim,kept");
 }
 
@@ -156,12 +157,13 @@ RunOutputs::~RunOutputs() {
 void RunOutputs::write_frame(const FrameRow& r) {
   // A dropped frame has no latency or slack: empty cells.
   auto optional = [](const std::optional<double>& v) { return v ? num(*v) : std::string(); };
-  const std::string line = fmt::format("{},{},{},{},{},{}{}{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.frame,
+  const std::string line = fmt::format("{},{},{},{},{},{}{}{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.frame,
                                        r.ref_frame, r.ref_source, r.corners, r.pairs, r.kept, matrix(r.rHc),
                                        matrix(r.mHc), r.corner_cycles, r.match_cycles, num(r.pci_us),
                                        num(r.frame_us), r.budget_met ? 1 : 0, r.status, csv_cell(r.source),
                                        optional(r.latency_us), optional(r.slack_us), r.pci_bytes_down, r.pci_bytes_up,
-                                       r.texture_cycles, num(r.host_cpu_us), num(r.host_wall_us));
+                                       r.texture_cycles, num(r.host_cpu_us), num(r.host_wall_us), r.anchor_frame,
+                                       num(r.anchor_shift_px));
   std::fputs(line.c_str(), frames_);
 }
 

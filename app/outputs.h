@@ -37,6 +37,10 @@ struct FrameRow {
   // (memory clock). The host's time for the frame: the CPU model's and the measured one.
   long long texture_cycles = 0;
   double host_cpu_us = 0, host_wall_us = 0;
+  // The anchor frame the host re-acquired this frame against (−1: none) and the
+  // correction's length (host.reanchor).
+  int anchor_frame = -1;
+  double anchor_shift_px = 0;
 };
 
 struct PairRow {

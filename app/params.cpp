@@ -45,6 +45,8 @@ host::HostParams host_params(const Config& cfg) {
   h.ransac_threshold_px = cfg.get_double("host.ransac_threshold");
   h.refine_px = cfg.get_double("host.refine_px");
   h.refine_sigma = cfg.get_double("host.refine_sigma");
+  h.subpixel = cfg.get_bool("host.subpixel");
+  h.motion_model = *host::parse_motion_model(cfg.get_string("host.motion_model"));
   h.controller.mode = *host::parse_reference_mode(cfg.get_string("host.reference"));
   h.controller.overlap_threshold = cfg.get_double("host.overlap_threshold");
   h.controller.blend = cfg.get_string("host.mosaic_blend") == "last" ? host::MosaicBlend::UseLast
@@ -52,6 +54,12 @@ host::HostParams host_params(const Config& cfg) {
   h.controller.predict = cfg.get_bool("host.predict");
   h.controller.predict_velocity = cfg.get_bool("host.predict_velocity");
   h.controller.min_pairs = cfg.get_i("host.min_pairs");
+  h.controller.reanchor = cfg.get_bool("host.reanchor");
+  h.controller.reanchor_gap = cfg.get_i("host.reanchor_gap");
+  h.controller.reanchor_interval = cfg.get_i("host.reanchor_interval");
+  h.controller.anchor_overlap = cfg.get_double("host.anchor_overlap");
+  h.controller.reacquire.search_px = cfg.get_i("host.reacquire_search");
+  h.controller.reacquire.min_score = cfg.get_double("host.reacquire_min_score");
   h.controller.renew_below_kept =
       static_cast<int>(std::ceil(cfg.get_double("host.renew_kept_fraction") * cfg.get_i("corner.n_points")));
   return h;

@@ -145,6 +145,8 @@ void RunSession::host_frame(int k, const cv::Mat& image, const AcceleratorOutput
   row.rHc = hr.update.rHc;
   row.mHc = hr.update.mHc;
   row.status = hr.update.status;
+  row.anchor_frame = hr.update.anchor;
+  row.anchor_shift_px = hr.update.anchor_shift_px;
   for (std::size_t i = 0; i < acc.pairs.size(); ++i) {
     const host::AcceleratorPair& s = acc.pairs[i];
     PairRow p;

@@ -81,9 +81,11 @@ host:
     operator2: E3E3
     statistic2: abs_mean
   homography: ransac    # dlt (the thesis) | ransac | lmeds: the majority of the pairs decides
+  motion_model: affine  # homography (the thesis, eq. 4.4) | affine: no perspective drift over long runs
   ransac_threshold: 2
   refine_px: 2          # keep residuals within max(2 px, refine_sigma robust sigma), fit again (0: off)
   refine_sigma: 0       # after a consensus start the gate is the 2-px accuracy alone
+  subpixel: true        # estimate from sub-pixel match positions (the thesis: the integer ones)
   min_pairs: 4
   predict: true
   predict_velocity: true    # constant velocity: the search window follows the motion (eq. 4.3: false)
@@ -94,6 +96,12 @@ host:
   mosaic_blend: last    # first (the thesis: "use first") | last (each frame overwrites its footprint)
   overlap_threshold: 0.9  # a new reference while 90 % still overlap (the thesis: 0.4): short baselines
   renew_kept_fraction: 0.5  # also a new reference when fewer than this fraction of N pairs are kept
+  reanchor: true        # anchors: loop closure where the path comes back, recovery after a lost frame
+  reanchor_gap: 100     # frames: an anchor this old closes a loop
+  reanchor_interval: 25 # frames from one loop closure to the next try
+  anchor_overlap: 0.5   # an anchor covers a view at 50 % overlap
+  reacquire_search: 32  # px: the host's own search around the believed pose
+  reacquire_min_score: 0.6
 
 quality:                # against gt.csv beside the input frames, or SIFT + RANSAC (docs/quality.md)
   tolerance_px: 2

@@ -39,10 +39,13 @@ host:
     epsilon: 0.1
     combine: none
   homography: dlt         # one normalised DLT on the texture-kept pairs (eq. 4.5) ...
+  motion_model: homography  # ... of the 8-unknown homography (eq. 4.4) ...
   refine_px: 0            # ... without the residual refinement
+  subpixel: false         # ... on the integer match positions
   predict: true           # eq. 4.3: the search window at rHc(k−1)·c
   predict_velocity: false
   reference: mosaic       # 4.2.2: the reference cut from the mosaic ...
   overlap_threshold: 0.4  # ... when the overlap falls below 40 % of the image
   renew_kept_fraction: 0  # the overlap rule alone
   mosaic_blend: first     # eq. 4.1: use first
+  reanchor: false         # the chain alone: no anchors, no re-acquisition

@@ -5,6 +5,8 @@ add_library(uwme_host
   texture.cpp
   mosaic.cpp
   mosaic_controller.cpp
-  host_software.cpp)
+  host_software.cpp
+  subpixel.cpp
+  reacquire.cpp)
 target_include_directories(uwme_host PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uwme_host PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d)

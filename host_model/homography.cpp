@@ -31,6 +31,37 @@ bool hartley_transform(const std::vector<Eigen::Vector2d>& pts, Eigen::Matrix3d&
   return true;
 }
 
+// Both point sets of `pairs`, checked finite, and their Hartley transforms.
+bool normalise_pairs(const std::vector<PointPair>& pairs, std::vector<Eigen::Vector2d>& cur,
+                     std::vector<Eigen::Vector2d>& ref, Eigen::Matrix3d& tc, Eigen::Matrix3d& tr) {
+  const std::size_t n = pairs.size();
+  cur.resize(n);
+  ref.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    cur[i] = pairs[i].current;
+    ref[i] = pairs[i].reference;
+    if (!cur[i].allFinite() || !ref[i].allFinite()) return false;
+  }
+  return hartley_transform(cur, tc) && hartley_transform(ref, tr);
+}
+
+// The pairs as OpenCV point lists (current → reference).
+void to_cv_points(const std::vector<PointPair>& pairs, std::vector<cv::Point2d>& src, std::vector<cv::Point2d>& dst) {
+  src.clear();
+  dst.clear();
+  src.reserve(pairs.size());
+  dst.reserve(pairs.size());
+  for (const auto& p : pairs) {
+    src.emplace_back(p.current.x(), p.current.y());
+    dst.emplace_back(p.reference.x(), p.reference.y());
+  }
+}
+
+void copy_mask(const cv::Mat& mask, std::size_t n, std::vector<bool>* inliers) {
+  if (!inliers || mask.empty()) return;
+  for (std::size_t i = 0; i < n; ++i) (*inliers)[i] = mask.at<unsigned char>(static_cast<int>(i)) != 0;
+}
+
 }  // namespace
 
 Homography normalised(const Homography& h) {
@@ -60,15 +91,9 @@ cv::Mat to_cv(const Homography& h) {
 std::optional<Homography> estimate_homography_dlt(const std::vector<PointPair>& pairs) {
   const std::size_t n = pairs.size();
   if (n < 4) return std::nullopt;
-
-  std::vector<Eigen::Vector2d> cur(n), ref(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    cur[i] = pairs[i].current;
-    ref[i] = pairs[i].reference;
-    if (!cur[i].allFinite() || !ref[i].allFinite()) return std::nullopt;
-  }
+  std::vector<Eigen::Vector2d> cur, ref;
   Eigen::Matrix3d tc, tr;
-  if (!hartley_transform(cur, tc) || !hartley_transform(ref, tr)) return std::nullopt;
+  if (!normalise_pairs(pairs, cur, ref, tc, tr)) return std::nullopt;
 
   // Eq. 4.5 on the normalised coordinates (x, y) → (u, v):
   //   [x y 1 0 0 0 −u·x −u·y] h = u
@@ -109,12 +134,7 @@ std::optional<Homography> estimate_homography_robust(const std::vector<PointPair
   if (inliers) inliers->assign(pairs.size(), false);
   if (pairs.size() < 4) return std::nullopt;
   std::vector<cv::Point2d> src, dst;
-  src.reserve(pairs.size());
-  dst.reserve(pairs.size());
-  for (const auto& p : pairs) {
-    src.emplace_back(p.current.x(), p.current.y());
-    dst.emplace_back(p.reference.x(), p.reference.y());
-  }
+  to_cv_points(pairs, src, dst);
   const int flag = method == RobustMethod::Ransac ? cv::RANSAC : cv::LMEDS;
   cv::Mat mask;
   cv::Mat h;
@@ -126,11 +146,70 @@ std::optional<Homography> estimate_homography_robust(const std::vector<PointPair
   if (h.empty()) return std::nullopt;
   const Homography out = from_cv(h);
   if (!is_valid(out)) return std::nullopt;
-  if (inliers && !mask.empty()) {
-    for (std::size_t i = 0; i < pairs.size(); ++i)
-      (*inliers)[i] = mask.at<unsigned char>(static_cast<int>(i)) != 0;
-  }
+  copy_mask(mask, pairs.size(), inliers);
   return normalised(out);
+}
+
+std::optional<Homography> estimate_affine_lsq(const std::vector<PointPair>& pairs) {
+  const std::size_t n = pairs.size();
+  if (n < 3) return std::nullopt;
+  std::vector<Eigen::Vector2d> cur, ref;
+  Eigen::Matrix3d tc, tr;
+  if (!normalise_pairs(pairs, cur, ref, tc, tr)) return std::nullopt;
+  // u = a11·x + a12·y + a13, v = a21·x + a22·y + a23 on the normalised coordinates: the
+  // two rows share one 3-column design matrix.
+  Eigen::MatrixXd a(n, 3);
+  Eigen::MatrixXd b(n, 2);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d c = tc * cur[i].homogeneous();
+    const Eigen::Vector3d r = tr * ref[i].homogeneous();
+    const auto k = static_cast<Eigen::Index>(i);
+    a.row(k) << c.x(), c.y(), 1;
+    b.row(k) << r.x(), r.y();
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const auto& sv = svd.singularValues();
+  if (!(sv(0) > 0) || sv(2) < kRankTolerance * sv(0)) return std::nullopt;
+  const Eigen::MatrixXd x = svd.solve(b);  // 3×2
+  Eigen::Matrix3d an;
+  an << x(0, 0), x(1, 0), x(2, 0),
+        x(0, 1), x(1, 1), x(2, 1),
+        0, 0, 1;
+  const Homography ad = tr.inverse() * an * tc;
+  if (!ad.allFinite() || std::abs(ad.determinant()) < 1e-10) return std::nullopt;
+  return normalised(ad);
+}
+
+std::optional<Homography> estimate_motion_lsq(const std::vector<PointPair>& pairs, MotionModel model) {
+  return model == MotionModel::Homography ? estimate_homography_dlt(pairs) : estimate_affine_lsq(pairs);
+}
+
+std::optional<Homography> estimate_affine_robust(const std::vector<PointPair>& pairs, RobustMethod method,
+                                                 double ransac_threshold_px, std::vector<bool>* inliers) {
+  if (inliers) inliers->assign(pairs.size(), false);
+  if (pairs.size() < 3) return std::nullopt;
+  std::vector<cv::Point2d> src, dst;
+  to_cv_points(pairs, src, dst);
+  cv::Mat mask, a;
+  try {
+    a = cv::estimateAffine2D(src, dst, mask, method == RobustMethod::Ransac ? cv::RANSAC : cv::LMEDS,
+                             ransac_threshold_px, 2000, 0.995, 10);
+  } catch (const cv::Exception&) {
+    return std::nullopt;
+  }
+  if (a.empty()) return std::nullopt;
+  Homography out = Homography::Identity();
+  for (int r = 0; r < 2; ++r)
+    for (int c = 0; c < 3; ++c) out(r, c) = a.at<double>(r, c);
+  if (!out.allFinite() || std::abs(out.determinant()) < 1e-10) return std::nullopt;
+  copy_mask(mask, pairs.size(), inliers);
+  return out;
+}
+
+std::optional<MotionModel> parse_motion_model(const std::string& s) {
+  if (s == "homography") return MotionModel::Homography;
+  if (s == "affine") return MotionModel::Affine;
+  return std::nullopt;
 }
 
 Eigen::Vector2d project(const Homography& h, const Eigen::Vector2d& p) {

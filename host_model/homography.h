@@ -6,6 +6,7 @@
 // right, y down, (0,0) the centre of the top-left pixel. A homography maps current-image
 // points to reference-image points (rHc) and is normalised so that h33 = 1.
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -35,6 +36,30 @@ std::optional<Homography> estimate_homography_robust(const std::vector<PointPair
                                                      RobustMethod method,
                                                      double ransac_threshold_px,
                                                      std::vector<bool>* inliers);
+
+// The motion model the host fits. A homography is exact for a plane seen by a pinhole
+// camera, but its two perspective unknowns are poorly determined by ~80 integer pairs
+// over a 420×288 image: each reference link adds a small random perspective error, and
+// chained over hundreds of links those errors turn into a scale error that grows with the
+// distance from frame 0 (docs/quality.md, "Long runs"). An affine map (h31 = h32 = 0) has
+// no such term; a down-looking camera's perspective within one frame is a fraction of a
+// pixel for tilts of a few tenths of a degree.
+enum class MotionModel { Homography, Affine };
+
+// The 6-unknown affine least-squares fit (h31 = h32 = 0, h33 = 1) on Hartley-normalised
+// coordinates; nullopt for fewer than 3 pairs, a degenerate (collinear) point set or a
+// singular result.
+std::optional<Homography> estimate_affine_lsq(const std::vector<PointPair>& pairs);
+
+// estimate_homography_dlt or estimate_affine_lsq.
+std::optional<Homography> estimate_motion_lsq(const std::vector<PointPair>& pairs, MotionModel model);
+
+// cv::estimateAffine2D (RANSAC or LMedS, refined on the inliers) as a Homography with
+// h31 = h32 = 0; `inliers` as for estimate_homography_robust.
+std::optional<Homography> estimate_affine_robust(const std::vector<PointPair>& pairs, RobustMethod method,
+                                                 double ransac_threshold_px, std::vector<bool>* inliers);
+
+std::optional<MotionModel> parse_motion_model(const std::string& s);  // "homography", "affine"
 
 // H·(x, y, 1) de-homogenised. A point mapped to infinity gives ±inf / NaN components.
 Eigen::Vector2d project(const Homography& h, const Eigen::Vector2d& p);

@@ -1,5 +1,7 @@
 #include "host_model/host_software.h"
 
+#include "host_model/subpixel.h"
+
 #include <algorithm>
 #include <chrono>
 #include <limits>
@@ -93,7 +95,12 @@ HostFrameResult HostSoftware::process(int frame, const cv::Mat& current, const s
   std::vector<std::size_t> kept_index;
   for (std::size_t i = 0; i < n; ++i)
     if (r.kept[i]) {
-      kept_pairs.push_back({Eigen::Vector2d(pairs[i].cx, pairs[i].cy), Eigen::Vector2d(pairs[i].rx, pairs[i].ry)});
+      const AcceleratorPair& p = pairs[i];
+      Eigen::Vector2d at(p.rx, p.ry);
+      if (params_.subpixel)
+        if (const auto fine = subpixel_match(current, {p.cx, p.cy}, r.reference.image, {p.rx, p.ry}, params_.corr_half))
+          at = *fine;
+      kept_pairs.push_back({Eigen::Vector2d(p.cx, p.cy), at});
       kept_index.push_back(i);
     }
   r.kept_count = static_cast<int>(kept_pairs.size());
@@ -104,12 +111,14 @@ HostFrameResult HostSoftware::process(int frame, const cv::Mat& current, const s
     std::vector<bool> inliers(kept_pairs.size(), true);
     switch (params_.estimator) {
       case Estimator::Dlt:
-        r.estimate = estimate_homography_dlt(kept_pairs);
+        r.estimate = estimate_motion_lsq(kept_pairs, params_.motion_model);
         break;
       case Estimator::Ransac:
       case Estimator::Lmeds: {
         const RobustMethod method = params_.estimator == Estimator::Ransac ? RobustMethod::Ransac : RobustMethod::Lmeds;
-        r.estimate = estimate_homography_robust(kept_pairs, method, params_.ransac_threshold_px, &inliers);
+        r.estimate = params_.motion_model == MotionModel::Homography
+                         ? estimate_homography_robust(kept_pairs, method, params_.ransac_threshold_px, &inliers)
+                         : estimate_affine_robust(kept_pairs, method, params_.ransac_threshold_px, &inliers);
         break;
       }
     }
@@ -129,7 +138,7 @@ void HostSoftware::select_consistent(HostFrameResult& r, const std::vector<Point
     return out;
   };
   // Guided refinement: every round judges all texture-kept pairs against the current
-  // estimate (so a pair the start wrongly dropped comes back) and fits the DLT to those
+  // estimate (so a pair the start wrongly dropped comes back) and fits the model to those
   // within max(refine_px, refine_sigma robust σ), until the set no longer changes.
   if (params_.refine_px > 0) {
     std::vector<double> res(candidates.size());
@@ -148,7 +157,7 @@ void HostSoftware::select_consistent(HostFrameResult& r, const std::vector<Point
         r.estimate.reset();
         break;
       }
-      r.estimate = estimate_homography_dlt(fit);
+      r.estimate = estimate_motion_lsq(fit, params_.motion_model);
     }
   }
   r.kept_count = 0;

@@ -40,6 +40,12 @@ struct HostParams {
   double refine_px = 0;
   double refine_sigma = 3.0;
   double ransac_threshold_px = 2.0;
+  // What the estimate may be: a full homography (eq. 4.4), or an affine map (h31 = h32 = 0)
+  // whose chained poses do not accumulate perspective (homography.h).
+  MotionModel motion_model = MotionModel::Homography;
+  // Estimate from each kept pair's sub-pixel reference position (subpixel.h) instead of
+  // the accelerator's integer one; pairs.csv keeps the accelerator's.
+  bool subpixel = false;
   ControllerParams controller;
 };
 

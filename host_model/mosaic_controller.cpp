@@ -34,7 +34,44 @@ void MosaicController::start(const cv::Mat& frame0) {
   prev_mHc_ = id;
   last_frame_ = 0;
   ref_ = ReferenceImage{grey_copy(frame0), id, 0, "frame"};
+  anchors_.clear();
+  last_closure_ = -1;
+  add_anchor(0, ref_.image, id);
   started_ = true;
+}
+
+void MosaicController::add_anchor(int frame, const cv::Mat& grey, const Homography& mHc) {
+  if (!params_.reanchor || params_.mode == ReferenceMode::Previous) return;
+  if (best_anchor(mHc, frame, -1) != nullptr) return;  // an earlier anchor covers this view
+  anchors_.push_back(Anchor{frame, grey, mHc});
+}
+
+const MosaicController::Anchor* MosaicController::best_anchor(const Homography& mHc, int newest, int skip) const {
+  const Anchor* best = nullptr;
+  double best_overlap = params_.anchor_overlap;
+  for (const Anchor& a : anchors_) {
+    if (a.frame > newest) break;  // in frame order
+    if (a.frame == skip) continue;
+    const double o = overlap_fraction(normalised(a.mHc.inverse() * mHc), frame_size_, a.image.size());
+    if (o >= best_overlap) {
+      best = &a;
+      best_overlap = o;
+    }
+  }
+  return best;
+}
+
+std::optional<Homography> MosaicController::reanchor(const cv::Mat& grey, const Homography& mHc, int newest,
+                                                     int skip, FrameUpdate& u) {
+  const Anchor* a = best_anchor(mHc, newest, skip);
+  if (a == nullptr) return std::nullopt;
+  const std::optional<Reacquired> r = reacquire(grey, a->image, normalised(a->mHc.inverse() * mHc), params_.reacquire);
+  if (!r) return std::nullopt;
+  ref_ = ReferenceImage{a->image, a->mHc, a->frame, "frame"};
+  u.new_reference = true;
+  u.anchor = a->frame;
+  u.anchor_shift_px = r->shift.norm();
+  return normalised(a->mHc * r->aHc);
 }
 
 Homography MosaicController::prediction(int ahead) const {
@@ -72,12 +109,24 @@ FrameUpdate MosaicController::update(int frame, const cv::Mat& current,
     u.mosaic_updated = false;
     u.status = "few_pairs";
   }
+  const cv::Mat grey = grey_copy(current);
+  if (!usable && params_.reanchor && params_.mode != ReferenceMode::Previous) {
+    // Recovery: where does the frame lie, seen against the anchor covering most of the
+    // view the motion so far predicts? Its pose and the next reference follow.
+    const Homography believed =
+        params_.predict_velocity ? normalised(last_mHc_ * (prev_mHc_.inverse() * last_mHc_)) : last_mHc_;
+    if (const std::optional<Homography> found = reanchor(grey, believed, frame, -1, u)) {
+      u.mHc = *found;
+      u.rHc = normalised(against.mHr.inverse() * u.mHc);
+    }
+  }
   poses_[frame] = u.mHc;
   prev_mHc_ = last_mHc_;
   last_mHc_ = u.mHc;
   last_frame_ = frame;
 
   u.overlap = overlap_fraction(u.rHc, current.size(), against.image.size());
+  if (u.anchor >= 0) return u;  // recovered: the anchor is the next reference
   // Does the newest reference (already decided for the next frame when the decision
   // lags) still overlap this frame?
   const double overlap_newest =
@@ -88,18 +137,31 @@ FrameUpdate MosaicController::update(int frame, const cv::Mat& current,
 
   switch (params_.mode) {
     case ReferenceMode::Previous:
-      ref_ = ReferenceImage{grey_copy(current), u.mHc, frame, "frame"};
+      ref_ = ReferenceImage{grey, u.mHc, frame, "frame"};
       u.new_reference = true;
       break;
     case ReferenceMode::Keyframe:
     case ReferenceMode::Mosaic:
       if (overlap_newest < params_.overlap_threshold || renew) {
-        cv::Mat img = params_.mode == ReferenceMode::Keyframe
-                          ? grey_copy(current)
-                          : mosaic_.cut(u.mHc, current.size(), grey_copy(current));
+        // The loop closes where an old anchor covers the view: matched against it, the
+        // next frames' poses come from the anchor's instead of the chain's.
+        // (Not the anchor that has just stopped serving: the next reference is new.)
+        const int skip = ref_.source == "frame" ? ref_.frame : -1;
+        const bool may_close = params_.reanchor && frame - params_.reanchor_gap >= 0 &&
+                               (last_closure_ < 0 || frame - last_closure_ >= params_.reanchor_interval);
+        if (may_close)
+          if (const std::optional<Homography> found = reanchor(grey, u.mHc, frame - params_.reanchor_gap, skip, u)) {
+            last_closure_ = frame;
+            const Homography correction = normalised(*found * u.mHc.inverse());
+            last_mHc_ = normalised(correction * last_mHc_);
+            prev_mHc_ = normalised(correction * prev_mHc_);
+            break;
+          }
+        cv::Mat img = params_.mode == ReferenceMode::Keyframe ? grey : mosaic_.cut(u.mHc, current.size(), grey);
         ref_ = ReferenceImage{img, u.mHc, frame,
                               params_.mode == ReferenceMode::Keyframe ? "frame" : "mosaic"};
         u.new_reference = true;
+        add_anchor(frame, grey, u.mHc);
       }
       break;
   }

@@ -7,11 +7,13 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
 #include "host_model/homography.h"
 #include "host_model/mosaic.h"
+#include "host_model/reacquire.h"
 
 namespace uwme::host {
 
@@ -31,6 +33,17 @@ struct ControllerParams {
   // Where frames overlap, the mosaic keeps the first frame's pixels (the thesis) or the
   // last's; a reference cut from the mosaic follows.
   MosaicBlend blend = MosaicBlend::UseFirst;
+  // Anchors (Mosaic / Keyframe; reacquire.h): the raw image of a frame that became a
+  // reference, kept with its pose wherever no earlier anchor covers anchor_overlap of the
+  // view (so their number grows with the area covered, not with the run's length). At a
+  // reference renewal an anchor at least reanchor_gap frames old that covers the view is
+  // re-acquired and becomes the reference (the loop closes); after a frame with too few
+  // pairs the anchor covering most of the believed view is, at any age (recovery).
+  bool reanchor = false;
+  int reanchor_gap = 100;
+  int reanchor_interval = 25;  // frames from one loop closure to the next attempt
+  double anchor_overlap = 0.5;
+  ReacquireParams reacquire;
 };
 
 struct ReferenceImage {
@@ -47,6 +60,10 @@ struct FrameUpdate {
   bool mosaic_updated = false;  // the frame was composited into the mosaic
   bool new_reference = false;   // reference() changed for the next frame
   std::string status;           // "ok" or "few_pairs"
+  // The anchor frame this frame was re-acquired against (its image is the next
+  // reference), −1 if none, and the correction's length in the anchor's pixels.
+  int anchor = -1;
+  double anchor_shift_px = 0;
 };
 
 class MosaicController {
@@ -88,6 +105,7 @@ class MosaicController {
   bool has_pose(int frame) const { return poses_.count(frame) != 0; }
   int last_frame() const { return last_frame_; }
   const ControllerParams& params() const { return params_; }
+  std::size_t anchor_count() const { return anchors_.size(); }
   cv::Size frame_size() const { return frame_size_; }
 
  private:
@@ -100,6 +118,21 @@ class MosaicController {
   Homography prev_mHc_ = Homography::Identity();  // the frame before last_mHc_'s
   int last_frame_ = -1;
   bool started_ = false;
+
+  struct Anchor {
+    int frame = 0;
+    cv::Mat image;  // grey, raw
+    Homography mHc;
+  };
+  std::vector<Anchor> anchors_;
+  int last_closure_ = -1;  // frame of the last loop closure
+  // The anchor of frame at most `newest` (and not `skip`) whose overlap with a view at
+  // pose mHc is largest and at least anchor_overlap; nullptr if none.
+  const Anchor* best_anchor(const Homography& mHc, int newest, int skip) const;
+  // Re-acquires `grey` (believed at pose mHc) against the best anchor up to frame
+  // `newest`; on success it becomes the reference and u.anchor / u.anchor_shift_px say so.
+  std::optional<Homography> reanchor(const cv::Mat& grey, const Homography& mHc, int newest, int skip, FrameUpdate& u);
+  void add_anchor(int frame, const cv::Mat& grey, const Homography& mHc);
 };
 
 std::string to_string(ReferenceMode m);                            // "mosaic", "keyframe", "previous"
