@@ -31,6 +31,17 @@ foreach(t test_cli_realtime test_cli_realtime_long)
   add_dependencies(${t} uwme-sim)
 endforeach()
 
+# The 1000-frame long runs of docs/quality.md (TLM, the default configuration): frames
+# kept, drift, re-anchoring, recomputed from the outputs. The generated sequences are
+# kept in the build tree between runs.
+if(UWME_WITH_SYSTEMC)
+  uwme_add_gtest(test_cli_long_runs SOURCES test_cli_long_runs.cpp cli_runner.cpp LIBS uwme_app uwme_stimuli
+                 TIMEOUT 1800 LABELS long)
+  target_compile_definitions(test_cli_long_runs PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>"
+    UWME_LONG_RUNS_CACHE="${CMAKE_CURRENT_BINARY_DIR}/long_runs_inputs")
+  add_dependencies(test_cli_long_runs uwme-sim)
+endif()
+
 # `uwme-sim run --model rtl` (needs the SystemC views in the program).
 if(UWME_WITH_SYSTEMC)
   uwme_add_gtest(test_cli_rtl SOURCES test_cli_rtl.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 600 LABELS program)
