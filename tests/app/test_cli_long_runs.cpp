@@ -10,7 +10,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -30,14 +29,15 @@ using uwme::test::csv_column;
 using uwme::test::read_csv_cells;
 
 constexpr int kFrames = 1000;
-constexpr int kSettleFrames = 10;     // frames 0..9 may lack pairs (no velocity yet)
+constexpr int kSettleFrames = 10;     // frames 0..9 are allowed a status other than ok
 constexpr double kDriftTarget = 2.0;  // % of the path
 constexpr int kReanchorWindow = 50;   // frames from revisit_frame in which to re-anchor
 constexpr double kReanchorFloorPx = 2.0;
 
 // The sequence, kept under the build tree across test runs (generating 1000 frames costs
 // more than running them): made again when its gt.csv is missing or no longer the
-// generator's ground truth for these parameters.
+// generator's ground truth for these parameters (a change of the rendering alone is not
+// seen: remove the folder).
 fs::path long_sequence(const std::string& trajectory) {
   st::SequenceParams p = st::scene_defaults("mixed");
   p.seed = 7;
