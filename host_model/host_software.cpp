@@ -91,7 +91,8 @@ HostFrameResult HostSoftware::process(int frame, const cv::Mat& current, const s
     reject_by_texture(r, frame, current, pairs);
   }
 
-  std::vector<PointPair> kept_pairs;
+  std::vector<PointPair> kept_pairs;  // fitted (sub-pixel reference positions with host.subpixel)
+  std::vector<Eigen::Vector2d> kept_at;  // the accelerator's reference positions, judged
   std::vector<std::size_t> kept_index;
   for (std::size_t i = 0; i < n; ++i)
     if (r.kept[i]) {
@@ -101,6 +102,7 @@ HostFrameResult HostSoftware::process(int frame, const cv::Mat& current, const s
         if (const auto fine = subpixel_match(current, {p.cx, p.cy}, r.reference.image, {p.rx, p.ry}, params_.corr_half))
           at = *fine;
       kept_pairs.push_back({Eigen::Vector2d(p.cx, p.cy), at});
+      kept_at.emplace_back(p.rx, p.ry);
       kept_index.push_back(i);
     }
   r.kept_count = static_cast<int>(kept_pairs.size());
@@ -122,7 +124,7 @@ HostFrameResult HostSoftware::process(int frame, const cv::Mat& current, const s
         break;
       }
     }
-    if (r.estimate) select_consistent(r, kept_pairs, kept_index, inliers);
+    if (r.estimate) select_consistent(r, kept_pairs, kept_at, kept_index, inliers);
   }
   r.update = controller_.update(frame, current, r.estimate, r.kept_count, &r.reference);
   r.host_wall_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
@@ -130,6 +132,7 @@ HostFrameResult HostSoftware::process(int frame, const cv::Mat& current, const s
 }
 
 void HostSoftware::select_consistent(HostFrameResult& r, const std::vector<PointPair>& candidates,
+                                    const std::vector<Eigen::Vector2d>& matched_at,
                                     const std::vector<std::size_t>& candidate_index, std::vector<bool> inliers) const {
   const auto subset = [&](const std::vector<bool>& mask) {
     std::vector<PointPair> out;
@@ -144,7 +147,7 @@ void HostSoftware::select_consistent(HostFrameResult& r, const std::vector<Point
     std::vector<double> res(candidates.size());
     for (int round = 0; round < 10 && r.estimate; ++round) {
       for (std::size_t i = 0; i < candidates.size(); ++i)
-        res[i] = (project(*r.estimate, candidates[i].current) - candidates[i].reference).norm();
+        res[i] = (project(*r.estimate, candidates[i].current) - matched_at[i]).norm();
       std::vector<double> sorted = res;
       std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
       const double limit = std::max(params_.refine_px, params_.refine_sigma * 1.4826 * sorted[sorted.size() / 2]);

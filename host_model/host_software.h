@@ -104,7 +104,10 @@ class HostSoftware {
   void window_check(HostFrameResult& r, const std::vector<AcceleratorPair>& pairs, const Homography& predicted) const;
   void reject_by_texture(HostFrameResult& r, int frame, const cv::Mat& current,
                          const std::vector<AcceleratorPair>& pairs);
+  // The gate judges the accelerator's own positions (`matched_at`, what pairs.csv holds
+  // and the quality figures rate) at refine_px; the fits use `candidates`.
   void select_consistent(HostFrameResult& r, const std::vector<PointPair>& candidates,
+                         const std::vector<Eigen::Vector2d>& matched_at,
                          const std::vector<std::size_t>& candidate_index, std::vector<bool> inliers) const;
 
   HostParams params_;

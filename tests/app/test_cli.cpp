@@ -167,7 +167,8 @@ TEST(Cli, ReferenceRunWritesTheContractFiles) {
       "frame", "ref_frame", "ref_source", "corners", "pairs", "kept", "h11", "h12", "h13", "h21", "h22", "h23",
       "h31", "h32", "h33", "m11", "m12", "m13", "m21", "m22", "m23", "m31", "m32", "m33", "corner_cycles",
       "match_cycles", "pci_us", "frame_us", "budget_met", "status", "source",
-      "latency_us", "slack_us", "pci_bytes_down", "pci_bytes_up", "texture_cycles", "host_cpu_us", "host_wall_us"};
+      "latency_us", "slack_us", "pci_bytes_down", "pci_bytes_up", "texture_cycles", "host_cpu_us", "host_wall_us",
+      "anchor_frame", "anchor_shift_px"};
   EXPECT_EQ(frames[0], frame_header);
   for (std::size_t i = 1; i < frames.size(); ++i) EXPECT_EQ(frames[i].size(), frame_header.size()) << i;
   const auto pairs = read_csv(out / "pairs.csv");

@@ -1,8 +1,8 @@
 // The long-run check of docs/quality.md (label `long`): 1000-frame generated sequences,
 // one travelling and one revisiting its start (mixed, seed 7), run by the TLM model with
 // the default configuration. No frame may be lost for lack of pairs after the first 10,
-// the drift must stay within 2 % of the path, and the revisiting run must re-anchor
-// where it comes back over frame 0. Every figure is recomputed from frames.csv, gt.csv
+// the drift must stay within 2 % of the path, and the revisiting run must close its loop
+// where it comes back over frame 0, its pose error falling after the closure. Every figure is recomputed from frames.csv, gt.csv
 // and sequence.yaml (pose error and path as docs/quality.md defines them); the program's
 // own figures (report.json, quality.csv) are checked against the recomputation.
 #include <algorithm>
@@ -31,7 +31,8 @@ using uwme::test::read_csv_cells;
 constexpr int kFrames = 1000;
 constexpr int kSettleFrames = 10;     // frames 0..9 are allowed a status other than ok
 constexpr double kDriftTarget = 2.0;  // % of the path
-constexpr int kReanchorWindow = 50;   // frames from revisit_frame in which to re-anchor
+constexpr int kReanchorWindow = 50;   // frames after the loop closure in which to re-anchor
+constexpr int kLoopGap = 100;         // an anchor this much older closes a loop (host.reanchor_gap)
 constexpr double kReanchorFloorPx = 2.0;
 
 // The sequence, kept under the build tree across test runs (generating 1000 frames costs
@@ -89,6 +90,7 @@ struct LongRun {
   int width = 0, height = 0, revisit_frame = -1;
   std::vector<int> frame;                // frames.csv rows
   std::vector<std::string> status;
+  std::vector<int> anchor;               // frames.csv anchor_frame (−1: none)
   std::vector<double> error;             // recomputed pose error per row (NaN: no estimate)
   std::map<int, double> reported_error;  // quality.csv pose_error_px by frame
   double path = 0;                       // true path of the image centre to the last row's frame
@@ -116,12 +118,14 @@ LongRun read_long(const std::string& name, const fs::path& seq, const fs::path& 
   const auto frames = read_csv_cells(out / "frames.csv");
   if (frames.empty()) return run;
   const int f = csv_column(frames[0], "frame"), s = csv_column(frames[0], "status"), m11 = csv_column(frames[0], "m11");
+  const int a = csv_column(frames[0], "anchor_frame");
   for (std::size_t i = 1; i < frames.size(); ++i) {
     const int k = std::stoi(frames[i].at(f));
     cv::Matx33d m;
     for (int e = 0; e < 9; ++e) m(e / 3, e % 3) = cell(frames[i], m11 + e);
     run.frame.push_back(k);
     run.status.push_back(frames[i].at(s));
+    run.anchor.push_back(a >= 0 ? std::stoi(frames[i].at(static_cast<std::size_t>(a))) : -1);
     const bool rated = static_cast<std::size_t>(k) < gt.size() && std::isfinite(m(2, 2));
     run.error.push_back(rated ? pose_error(m, gt[k], run.width, run.height) : std::nan(""));
   }
@@ -207,17 +211,26 @@ void expect_drift_within_target(const LongRun& run) {
                          << " differs from the recomputation by " << worst << " relative";
 }
 
-// The camera is back over frame 0's pose at revisit_frame: within the next 50 frames the
-// pose error must fall to half what it was just before (or to 2 px).
+// The camera comes back over frame 0's pose at revisit_frame: the host must close the
+// loop there — a frame re-acquired against an anchor at least 100 frames older
+// (frames.csv anchor_frame), between 100 frames before revisit_frame and 50 after — and
+// within the next 50 frames the pose error (from gt.csv, not from the program's word)
+// must fall to half what it was at that frame (or to 2 px).
 void expect_reanchors(const LongRun& run) {
   const int r = run.revisit_frame;
   ASSERT_GT(r, 0) << "sequence.yaml has no revisit_frame";
   ASSERT_LT(r + kReanchorWindow, kFrames);
   ASSERT_EQ(run.frame[r], r);  // one row per frame, none dropped from frames.csv
-  const double before = run.error[r - 1];
+  int c = -1;
+  for (int k = 0; k < kFrames && c < 0; ++k)
+    if (run.anchor[k] >= 0 && k - run.anchor[k] >= kLoopGap) c = k;
+  ASSERT_GE(c, 0) << run.name << ": no frame was re-acquired against an anchor " << kLoopGap << " or more frames old";
+  EXPECT_GE(c, r - kLoopGap) << run.name << ": the loop closed at frame " << c << ", long before revisit_frame " << r;
+  EXPECT_LT(c, r + kReanchorWindow) << run.name << ": the loop closed at frame " << c << ", long after " << r;
+  const double before = run.error[c];
   double low = std::nan("");
   int low_frame = -1;
-  for (int k = r; k < r + kReanchorWindow; ++k) {
+  for (int k = c + 1; k <= c + kReanchorWindow && k < kFrames; ++k) {
     if (std::isnan(run.error[k])) continue;
     if (low_frame < 0 || run.error[k] < low) {
       low = run.error[k];
@@ -225,14 +238,14 @@ void expect_reanchors(const LongRun& run) {
     }
   }
   const double bound = std::max(kReanchorFloorPx, 0.5 * before);
-  std::printf("[ figures  ] %s: pose error %.2f px at frame %d, smallest in frames %d..%d %.2f px at frame %d, "
-              "%.2f px at frame %d\n",
-              run.name.c_str(), before, r - 1, r, r + kReanchorWindow - 1, low, low_frame, run.error.back(),
-              run.frame.back());
+  std::printf("[ figures  ] %s: loop closed at frame %d against anchor %d (revisit_frame %d): pose error %.2f px "
+              "there, smallest in frames %d..%d %.2f px at frame %d, %.2f px at frame %d\n",
+              run.name.c_str(), c, run.anchor[c], r, before, c + 1, c + kReanchorWindow, low, low_frame,
+              run.error.back(), run.frame.back());
   EXPECT_LE(low, bound) << fmt::format(
-      "{}: no re-anchoring: pose error {:.2f} px at frame {} (revisit_frame - 1), the smallest in frames {}..{} "
+      "{}: no re-anchoring: pose error {:.2f} px at frame {} (the loop closure), the smallest in frames {}..{} "
       "{:.2f} px at frame {}, more than max({} px, half of it) = {:.2f} px",
-      run.name, before, r - 1, r, r + kReanchorWindow - 1, low, low_frame, kReanchorFloorPx, bound);
+      run.name, before, c, c + 1, c + kReanchorWindow, low, low_frame, kReanchorFloorPx, bound);
 }
 
 TEST(CliLongRuns, TravelKeepsItsPairsAndDriftsAtMost2PercentOfThePath) {

@@ -76,6 +76,9 @@ TEST(Config, ThesisYamlIsTheThesisAsPublished) {
   EXPECT_EQ(thesis.get_int("host.outlier.neighbourhood"), 25);
   EXPECT_DOUBLE_EQ(thesis.get_double("host.outlier.epsilon"), 0.1);
   EXPECT_EQ(thesis.get_string("host.homography"), "dlt");
+  EXPECT_EQ(thesis.get_string("host.motion_model"), "homography");  // eq. 4.4
+  EXPECT_FALSE(thesis.get_bool("host.subpixel"));  // the accelerator's integer positions
+  EXPECT_FALSE(thesis.get_bool("host.reanchor"));  // the mosaic controller's chain alone
   EXPECT_DOUBLE_EQ(thesis.get_double("host.refine_px"), 0.0);
   EXPECT_DOUBLE_EQ(thesis.get_double("host.window_margin"), -1.0);
   EXPECT_FALSE(thesis.get_bool("host.predict_velocity"));
@@ -86,8 +89,9 @@ TEST(Config, ThesisYamlIsTheThesisAsPublished) {
   EXPECT_NO_THROW(thesis.validate());
   // Where the default departs from the thesis (docs/quality.md, "What changed the
   // figures"): the float P register, and the host measured on real and generated footage
-  // (window check, consensus instead of texture rejection, constant velocity, short
-  // baselines between references, renewal by matching success, use last).
+  // (window check, consensus instead of texture rejection, an affine model fitted to
+  // sub-pixel positions, constant velocity, short baselines between references, renewal
+  // by matching success, use last, anchors that close loops).
   const Config builtin;
   const nlohmann::json t = thesis.to_json(), b = builtin.to_json();
   std::vector<std::string> departs;
@@ -96,8 +100,9 @@ TEST(Config, ThesisYamlIsTheThesisAsPublished) {
     if (t.at(at) != b.at(at)) departs.push_back(spec.key);
   }
   EXPECT_EQ(departs, (std::vector<std::string>{"corner.p_format", "host.window_margin", "host.outlier.enabled",
-                                               "host.homography", "host.refine_px", "host.predict_velocity",
-                                               "host.mosaic_blend", "host.overlap_threshold",
+                                               "host.homography", "host.motion_model", "host.refine_px",
+                                               "host.subpixel", "host.predict_velocity", "host.mosaic_blend",
+                                               "host.reanchor", "host.overlap_threshold",
                                                "host.renew_kept_fraction"}));
 }
 
@@ -122,6 +127,9 @@ TEST(Config, DefaultsAreTheThesisDesignPointWithTheMeasuredHost) {
   EXPECT_EQ(c.get_string("host.reference"), "mosaic");
   EXPECT_EQ(c.get_string("host.mosaic_blend"), "last");
   EXPECT_DOUBLE_EQ(c.get_double("host.overlap_threshold"), 0.9);
+  EXPECT_EQ(c.get_string("host.motion_model"), "affine");
+  EXPECT_TRUE(c.get_bool("host.subpixel"));
+  EXPECT_TRUE(c.get_bool("host.reanchor"));
   EXPECT_NO_THROW(c.validate());
 }
 

@@ -6,4 +6,5 @@ uwme_add_gtest(test_host_model
     test_mosaic.cpp
     test_controller.cpp
     test_host_software.cpp
+    test_anchors.cpp
   LIBS uwme_host opencv_imgcodecs)
