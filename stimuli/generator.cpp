@@ -17,7 +17,8 @@ namespace uwme::stimuli {
 namespace {
 
 const std::vector<std::string>& names() {
-  static const std::vector<std::string> n{"rocks", "sand", "algae", "mixed", "turbid"};
+  static const std::vector<std::string> n{"rocks", "sand", "algae", "mixed", "turbid", "ripples",
+                                          "structures"};
   return n;
 }
 
@@ -157,6 +158,13 @@ SequenceParams scene_defaults(const std::string& scene) {
     p.noise_sigma = 3.5;
     p.speed_px = 3.5;
     p.yaw_deg_per_frame = 0.2;
+  } else if (scene == "ripples") {
+    p.scattering = 0.25;
+    p.light_strength = 0.45;
+    p.caustics = 0.1;  // weak: the test is the ripples' periodicity, not the light
+    p.moving_objects = 1;
+    p.yaw_deg_per_frame = 0.2;
+    p.path_bend_deg = 15.0;
   }
   return p;
 }

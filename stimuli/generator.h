@@ -59,7 +59,7 @@ struct Sequence {
                                              // frame 0 pixels, so G_0 = I); h33 = 1
 };
 
-// Scene names: rocks, sand, algae, mixed, turbid.
+// Scene names: rocks, sand, algae, mixed, turbid, ripples, structures.
 std::vector<std::string> scene_names();
 
 // Trajectory kinds: meander (gently meandering path), travel (long leg in one general

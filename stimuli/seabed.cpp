@@ -23,7 +23,9 @@ constexpr double kPi = 3.14159265358979323846;
 enum Tag : std::uint64_t {
   kTagGrain = 1, kTagPatch, kTagWarp, kTagAmp, kTagMicro, kTagTurfMask, kTagTurfTex,
   kTagRock, kTagRockBoundary, kTagRockBump, kTagRockTex, kTagRockSpeck, kTagGravel,
-  kTagGrass, kTagGrassTone, kTagGlobal
+  kTagGrass, kTagGrassTone, kTagGlobal,
+  // Appended so the tags above, and the scenes drawn from them, do not change.
+  kTagPipe, kTagMattress, kTagStructure, kTagDeckGrain
 };
 
 // x such that P(N(0,1) > x) = p, by bisection on erfc (only used once per render).
@@ -117,6 +119,178 @@ void composite_stone(const Stone& st, const StoneNoise& nz, const Region& r, cv:
   }
 }
 
+// Man-made structures. Each is a function of world coordinates and of hashed keys (pipe
+// index, mattress, block, plank), so its pixels do not depend on the region rendered.
+
+// A family of parallel straight pipelines: direction (c, s), one through (ox, oy).
+struct Pipes {
+  double ox, oy, c, s, spacing, radius, joint_offset;
+  double normal(double wx, double wy) const { return -(wx - ox) * s + (wy - oy) * c; }
+  double along(double wx, double wy) const { return (wx - ox) * c + (wy - oy) * s; }
+};
+
+// Visible half-width of a pipe buried to 35 % of its radius.
+constexpr double kPipeBurial = 0.3;
+
+void composite_pipes(const Pipes& p, const Fbm& tex, const Fbm& speck, const Region& r,
+                     cv::Mat& height, cv::Mat& albedo) {
+  const double R = p.radius, vis = R * std::sqrt(1.0 - kPipeBurial * kPipeBurial);
+  constexpr double kJoint = 40.0;  // field joints: repeated bands along the pipe
+  for (int i = 0; i < r.h; ++i) {
+    float* hp = height.ptr<float>(i);
+    float* ap = albedo.ptr<float>(i);
+    const double wy = r.y0 + i;
+    for (int j = 0; j < r.w; ++j) {
+      const double wx = r.x0 + j;
+      const double d0 = p.normal(wx, wy);
+      const double m = std::floor(d0 / p.spacing + 0.5);
+      const double d = d0 - m * p.spacing;
+      if (std::abs(d) > vis + 1.0) continue;
+      const double q = d / R;
+      double h = R * std::sqrt(std::max(0.0, 1.0 - q * q)) - kPipeBurial * R;
+      double al = 0.68 + 0.05 * tex(wx, wy);  // concrete weight coat, paler than sand
+      const double sp = speck(wx, wy);
+      if (sp > 1.3) al += 0.12 * (sp - 1.3);  // marine growth
+      const double tj = p.along(wx, wy) / kJoint + p.joint_offset + 0.37 * m;
+      const double dj = std::abs(tj - std::floor(tj + 0.5)) * kJoint;  // px to the nearest joint
+      const double joint = smoothstep(2.8, 1.8, dj);
+      al += (0.30 - al) * joint;
+      h -= 0.8 * joint;
+      const double cover = clamp01(0.5 + vis - std::abs(d)) * clamp01((h - hp[j]) * 1.5 + 0.5);
+      if (cover <= 0.0) continue;
+      ap[j] = static_cast<float>(ap[j] + (al - ap[j]) * cover);
+      hp[j] = static_cast<float>(hp[j] + (h - hp[j]) * cover);
+    }
+  }
+}
+
+// An oriented rectangle: centre, orientation (u axis = (c, s)), half sizes.
+struct Box {
+  double cx, cy, c, s, hu, hv;
+};
+
+// f(row pointer index i, column j, u, v) for the region's pixels within a pixel of the box.
+template <typename F>
+void for_box_pixels(const Box& b, const Region& r, F&& f) {
+  const double reach = std::hypot(b.hu, b.hv) + 2.0;
+  const int jx0 = std::max(0, static_cast<int>(std::floor(b.cx - reach)) - r.x0);
+  const int jx1 = std::min(r.w - 1, static_cast<int>(std::ceil(b.cx + reach)) - r.x0);
+  const int iy0 = std::max(0, static_cast<int>(std::floor(b.cy - reach)) - r.y0);
+  const int iy1 = std::min(r.h - 1, static_cast<int>(std::ceil(b.cy + reach)) - r.y0);
+  for (int i = iy0; i <= iy1; ++i)
+    for (int j = jx0; j <= jx1; ++j) {
+      const double dx = r.x0 + j - b.cx, dy = r.y0 + i - b.cy;
+      const double u = dx * b.c + dy * b.s, v = -dx * b.s + dy * b.c;
+      if (std::abs(u) > b.hu + 1.0 || std::abs(v) > b.hv + 1.0) continue;
+      f(i, j, u, v);
+    }
+}
+
+// A concrete mattress: nu x nv equal blocks in a grid (pitch block + gap) tied by ropes,
+// draped over what lies beneath (sand, a pipe).
+struct Mattress {
+  Box box;
+  int nu, nv;
+  double block, gap;
+  std::uint64_t key;
+};
+
+Mattress make_mattress(HashRandom& rng, double cx, double cy, double angle, int nu, int nv,
+                       std::uint64_t key) {
+  Mattress m{};
+  m.block = rng.uniform(7.0, 11.0);
+  m.gap = rng.uniform(2.0, 3.0);
+  m.nu = nu;
+  m.nv = nv;
+  const double pitch = m.block + m.gap;
+  m.box = Box{cx, cy, std::cos(angle), std::sin(angle), 0.5 * (nu * pitch - m.gap),
+              0.5 * (nv * pitch - m.gap)};
+  m.key = key;
+  return m;
+}
+
+void composite_mattress(const Mattress& m, const Fbm& tex, const Fbm& speck, const Region& r,
+                        cv::Mat& height, cv::Mat& albedo) {
+  const double pitch = m.block + m.gap;
+  for_box_pixels(m.box, r, [&](int i, int j, double u, double v) {
+    const double fu = u + m.box.hu, fv = v + m.box.hv;  // from the mattress' corner
+    const int iu = static_cast<int>(std::floor(fu / pitch));
+    const int iv = static_cast<int>(std::floor(fv / pitch));
+    const double ou = fu - iu * pitch, ov = fv - iv * pitch;  // within the block's pitch
+    // Distance inside the block (negative in a gap), and to the outer edge.
+    double inside = std::min(std::min(ou, m.block - ou), std::min(ov, m.block - ov));
+    if (iu < 0 || iu >= m.nu || iv < 0 || iv >= m.nv) inside = -1.0;
+    inside = std::min(inside, std::min(m.box.hu - std::abs(u), m.box.hv - std::abs(v)));
+    float& hp = height.ptr<float>(i)[j];
+    float& ap = albedo.ptr<float>(i)[j];
+    const double wx = r.x0 + j, wy = r.y0 + i;
+    if (inside < -0.5) {  // a gap: the ropes run along its middle
+      const bool in_box = std::abs(u) < m.box.hu && std::abs(v) < m.box.hv;
+      const double du = std::abs(ou - m.block - 0.5 * m.gap), dv = std::abs(ov - m.block - 0.5 * m.gap);
+      const double rope = in_box ? smoothstep(1.0, 0.3, std::min(du, dv)) : 0.0;
+      ap = static_cast<float>(ap + (0.33 - ap) * 0.6 * rope);
+      return;
+    }
+    HashRandom rng(hash_combine(m.key, static_cast<std::uint64_t>(iu) * 4096u + static_cast<std::uint64_t>(iv)));
+    double hb = rng.uniform(2.6, 3.6);
+    double al = rng.uniform(0.62, 0.74);
+    const bool buried = rng.uniform() < 0.08;  // sand drifted over a block
+    if (buried) hb *= 0.3;
+    al += 0.04 * tex(wx, wy);
+    const double sp = speck(wx, wy);
+    if (sp > 1.5) al += 0.12 * (sp - 1.5);
+    al -= 0.06 * smoothstep(2.0, 0.0, inside);  // worn, shadowed block edges
+    const double cover = clamp01(0.5 + inside) * (buried ? 0.35 : 1.0);
+    ap = static_cast<float>(ap + (al - ap) * cover);
+    hp = static_cast<float>(hp + hb * smoothstep(-0.5, 1.5, inside));
+  });
+}
+
+// A wreck's deck: parallel planks along u (butt joints staggered from plank to plank, a
+// few missing), raised on the sand, with a beam along each long side.
+struct Deck {
+  Box box;
+  double plank, joint;
+  std::uint64_t key;
+};
+
+void composite_deck(const Deck& d, const Fbm& grain, const Region& r, cv::Mat& height,
+                    cv::Mat& albedo) {
+  for_box_pixels(d.box, r, [&](int i, int j, double u, double v) {
+    const double edge = std::min(d.box.hu - std::abs(u), d.box.hv - std::abs(v));
+    const double cover = clamp01(0.5 + edge);
+    if (cover <= 0.0) return;
+    float& hp = height.ptr<float>(i)[j];
+    float& ap = albedo.ptr<float>(i)[j];
+    double h, al;
+    if (d.box.hv - std::abs(v) < 3.5) {  // the side beams
+      h = 6.0;
+      al = 0.27 + 0.03 * grain(u / 6.0, v);
+    } else {
+      const double fv = v + d.box.hv;
+      const int k = static_cast<int>(std::floor(fv / d.plank));
+      const double ov = fv - k * d.plank;
+      HashRandom rng(hash_combine(d.key, static_cast<std::uint64_t>(k)));
+      const double plank_al = rng.uniform(0.30, 0.46);
+      const double offset = rng.uniform(0.0, d.joint);
+      const bool missing = rng.uniform() < 0.1;
+      const double warp = rng.uniform(-0.4, 0.4);
+      if (missing) {  // a dark hole into the hull
+        h = 1.0;
+        al = 0.12;
+      } else {
+        const double fu = u + d.box.hu + offset;
+        const double ou = fu - std::floor(fu / d.joint) * d.joint;
+        const double seam = smoothstep(1.3, 0.3, std::min(std::min(ov, d.plank - ov), std::min(ou, d.joint - ou)));
+        h = 4.0 + warp - 0.6 * seam;
+        al = plank_al + 0.04 * grain(u / 6.0 + 0.37 * k, v) - 0.14 * seam;
+      }
+    }
+    ap = static_cast<float>(ap + (al - ap) * cover);
+    hp = static_cast<float>(hp + (h - hp) * cover);
+  });
+}
+
 }  // namespace
 
 SceneStyle scene_style(const std::string& scene) {
@@ -157,6 +331,35 @@ SceneStyle scene_style(const std::string& scene) {
     s.grass_prob = 0.8;
     s.grass_blades = 80.0;
     s.turf = 0.30;
+    return s;
+  }
+  if (scene == "ripples") {  // strongly periodic sand ripples, little else
+    s.sand_albedo = 0.55;
+    s.sand_grain = 0.03;
+    s.sand_patches = 0.04;
+    s.ripple_amp = 2.6;
+    s.ripple_wavelength = 9.0;
+    s.ripple_meander = 0.12;
+    s.ripple_amp_base = 0.85;
+    s.ripple_amp_mod = 0.15;
+    s.rock_prob = 0.0;
+    s.gravel_prob = 0.03;
+    s.grass_prob = 0.0;
+    s.turf = 0.0;
+    return s;
+  }
+  if (scene == "structures") {  // pipelines, concrete mattresses, a wreck's planks on sand
+    s.sand_grain = 0.04;
+    s.ripple_amp = 0.4;
+    s.rock_cell = 90.0;
+    s.rock_prob = 0.12;
+    s.gravel_prob = 0.15;
+    s.grass_prob = 0.0;
+    s.turf = 0.0;
+    s.pipe_radius = 12.0;
+    s.mattress_on_pipe = 0.6;
+    s.mattress_prob = 0.3;
+    s.deck_prob = 0.35;
     return s;
   }
   throw std::invalid_argument("unknown scene '" + scene + "'");
@@ -206,7 +409,8 @@ cv::Mat render_seabed(const SceneStyle& st, std::uint64_t seed, int x0, int y0, 
         if (st.ripple_amp > 0) {
           const double phase = 2.0 * kPi * ((wx * rc + wy * rs) / st.ripple_wavelength +
                                             st.ripple_meander * warp(wx, wy));
-          const double amp = st.ripple_amp * std::max(0.0, 0.7 + 0.3 * ampmod(wx, wy));
+          const double amp =
+              st.ripple_amp * std::max(0.0, st.ripple_amp_base + st.ripple_amp_mod * ampmod(wx, wy));
           const double rip = std::sin(phase) + 0.3 * std::sin(2.0 * phase + 0.8);
           h += amp * rip;
           a -= 0.035 * amp * smoothstep(-0.3, -1.1, rip);  // detritus gathers in the troughs
@@ -266,6 +470,73 @@ cv::Mat render_seabed(const SceneStyle& st, std::uint64_t seed, int x0, int y0, 
       s.height = rad * rng.uniform(0.5, 0.9);
       s.albedo = rng.uniform() < 0.5 ? rng.uniform(0.68, 0.9) : rng.uniform(0.12, 0.3);
       composite_stone(s, gravel_noise, r, hmap, amap);
+    });
+  }
+
+  // 2b. Man-made structures, on top of the sand and stones.
+  if (st.pipe_radius > 0) {
+    HashRandom prng(stream_seed(seed, kTagPipe));
+    const double pa = prng.uniform(0.0, kPi);
+    // One pipeline passes within a few tens of pixels of the default frame 0's centre.
+    const Pipes pipes{210.0 + prng.uniform(-60.0, 60.0), 144.0 + prng.uniform(-40.0, 40.0),
+                      std::cos(pa), std::sin(pa), st.pipe_spacing, st.pipe_radius,
+                      prng.uniform(0.0, 1.0)};
+    composite_pipes(pipes, rock_tex, rock_speck, r, hmap, amap);
+    // Mattresses laid across the pipes: keyed by (pipe, step along it).
+    if (st.mattress_on_pipe > 0) {
+      const double reach = 130.0;
+      double n0 = 1e300, n1 = -1e300, t0 = 1e300, t1 = -1e300;
+      for (const double cx : {r.x0 - reach, r.x0 + r.w + reach})
+        for (const double cy : {r.y0 - reach, r.y0 + r.h + reach}) {
+          n0 = std::min(n0, pipes.normal(cx, cy));
+          n1 = std::max(n1, pipes.normal(cx, cy));
+          t0 = std::min(t0, pipes.along(cx, cy));
+          t1 = std::max(t1, pipes.along(cx, cy));
+        }
+      for (auto m = static_cast<std::int64_t>(std::floor(n0 / st.pipe_spacing));
+           m <= static_cast<std::int64_t>(std::ceil(n1 / st.pipe_spacing)); ++m)
+        for (auto k = static_cast<std::int64_t>(std::floor(t0 / st.mattress_step));
+             k <= static_cast<std::int64_t>(std::ceil(t1 / st.mattress_step)); ++k) {
+          const std::uint64_t key = stream_seed(seed, kTagMattress, m, k);
+          HashRandom rng(key);
+          if (rng.uniform() >= st.mattress_on_pipe) continue;
+          const double t = (static_cast<double>(k) + rng.uniform(0.3, 0.7)) * st.mattress_step;
+          const double n = static_cast<double>(m) * st.pipe_spacing;
+          const double cx = pipes.ox + t * pipes.c - n * pipes.s;
+          const double cy = pipes.oy + t * pipes.s + n * pipes.c;
+          const int nu = 4 + static_cast<int>(rng.uniform() * 3.0);
+          const int nv = 6 + static_cast<int>(rng.uniform() * 4.0);
+          const Mattress mat =
+              make_mattress(rng, cx, cy, pa + rng.uniform(-0.05, 0.05), nu, nv, key);
+          composite_mattress(mat, rock_tex, rock_speck, r, hmap, amap);
+        }
+    }
+    // Free-standing mattresses and wreck decks, one candidate per cell, kept off the pipes.
+    const Fbm deck_grain(stream_seed(seed, kTagDeckGrain), 4.0, 3);
+    for_each_cell(r, st.structure_cell, 130.0, [&](std::int64_t cx, std::int64_t cy) {
+      const std::uint64_t key = stream_seed(seed, kTagStructure, cx, cy);
+      HashRandom rng(key);
+      const double kind = rng.uniform();
+      if (kind >= st.mattress_prob + st.deck_prob) return;
+      const double x = (static_cast<double>(cx) + rng.uniform(0.2, 0.8)) * st.structure_cell;
+      const double y = (static_cast<double>(cy) + rng.uniform(0.2, 0.8)) * st.structure_cell;
+      const double d0 = pipes.normal(x, y);
+      if (std::abs(d0 - std::floor(d0 / st.pipe_spacing + 0.5) * st.pipe_spacing) < 110.0) return;
+      const double angle = rng.uniform(0.0, kPi);
+      if (kind < st.mattress_prob) {
+        const int nu = 5 + static_cast<int>(rng.uniform() * 5.0);
+        const int nv = 4 + static_cast<int>(rng.uniform() * 4.0);
+        composite_mattress(make_mattress(rng, x, y, angle, nu, nv, key), rock_tex, rock_speck, r,
+                           hmap, amap);
+      } else {
+        Deck d{};
+        d.box = Box{x, y, std::cos(angle), std::sin(angle), 0.5 * rng.uniform(90.0, 160.0),
+                    0.5 * rng.uniform(40.0, 70.0)};
+        d.plank = rng.uniform(6.0, 9.0);
+        d.joint = rng.uniform(35.0, 60.0);
+        d.key = key;
+        composite_deck(d, deck_grain, r, hmap, amap);
+      }
     });
   }
 

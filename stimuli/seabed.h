@@ -18,6 +18,8 @@ struct SceneStyle {
   double ripple_amp = 1.3;
   double ripple_wavelength = 20.0;
   double ripple_meander = 0.45;
+  // Amplitude modulation: amp * max(0, base + mod * noise); a small mod keeps it periodic.
+  double ripple_amp_base = 0.7, ripple_amp_mod = 0.3;
   // Rocks: one candidate per cell, probability, radius range.
   double rock_cell = 60.0;
   double rock_prob = 0.55;
@@ -31,6 +33,15 @@ struct SceneStyle {
   double grass_blades = 60.0;  // mean blades per patch
   // Turf algae: dark bumpy patches (fraction of area, roughly).
   double turf = 0.12;
+  // Man-made structures (pipe_radius 0: none). A family of parallel pipelines
+  // (pipe_spacing apart, one passing near the default frame 0's centre) with concrete
+  // mattresses laid across them every mattress_step along the pipe; and per structure
+  // cell one candidate: a free-standing mattress or a wreck's deck of planks.
+  double pipe_radius = 0.0;
+  double pipe_spacing = 700.0;
+  double mattress_step = 230.0, mattress_on_pipe = 0.0;
+  double structure_cell = 260.0;
+  double mattress_prob = 0.0, deck_prob = 0.0;
 };
 
 SceneStyle scene_style(const std::string& scene);  // scene must be valid
