@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numeric>
 #include <random>
 #include <string>
@@ -755,6 +756,171 @@ TEST(Stimuli, TravelAndRevisitGroundTruthMatchesPixels) {
       resample_frame0(s.frames[0], shifted, pred_bad, valid_bad);
       EXPECT_LT(good, 1.0) << trajectory << " frame " << k;
       EXPECT_GT(mean_abs_diff(s.frames[k], pred_bad, valid_bad & valid), 5.0 * good) << trajectory << " frame " << k;
+    }
+  }
+}
+
+// The harder scenes: listed, valid, and their ground truth as exact as the others'.
+TEST(Stimuli, HarderScenesGroundTruthMatchesPixels) {
+  const std::vector<std::string> names = st::scene_names();
+  for (const std::string scene : {"ripples", "structures"}) {
+    ASSERT_NE(std::find(names.begin(), names.end(), scene), names.end()) << scene;
+    EXPECT_EQ(st::scene_defaults(scene).scene, scene);
+    const st::SequenceParams p = clean(scene, 12);
+    const st::Sequence s = st::generate_sequence(p);
+    EXPECT_EQ(s.frame_to_frame0, st::ground_truth(p));
+    for (const int k : {1, 6, 11}) {
+      const cv::Matx33d& H = s.frame_to_frame0[k];
+      cv::Mat pred, valid;
+      resample_frame0(s.frames[0], H, pred, valid);
+      ASSERT_GT(cv::countNonZero(valid), p.width * p.height / 2) << scene << " frame " << k;
+      const double good = mean_abs_diff(s.frames[k], pred, valid);
+      EXPECT_LT(good, 1.0) << scene << " frame " << k;
+      // A 3 px error shows whichever way it goes (along ripple crests it shows less).
+      for (const cv::Matx33d shift : {cv::Matx33d(1, 0, 3, 0, 1, 0, 0, 0, 1), cv::Matx33d(1, 0, 0, 0, 1, 3, 0, 0, 1)}) {
+        cv::Mat pred_bad, valid_bad;
+        resample_frame0(s.frames[0], shift * H, pred_bad, valid_bad);
+        EXPECT_GT(mean_abs_diff(s.frames[k], pred_bad, valid_bad & valid), 3.0 * good) << scene << " frame " << k;
+      }
+    }
+  }
+}
+
+namespace {
+// Normalised autocorrelation of an image (mean removed, zero-padded, so not circular);
+// the zero shift at (cols, rows) of the 2 cols x 2 rows result.
+cv::Mat autocorrelation(const cv::Mat& img) {
+  cv::Mat f;
+  img.convertTo(f, CV_32F);
+  f -= cv::mean(f)[0];
+  cv::Mat pad = cv::Mat::zeros(2 * f.rows, 2 * f.cols, CV_32F);
+  f.copyTo(pad(cv::Rect(0, 0, f.cols, f.rows)));
+  cv::Mat F, P, ac;
+  cv::dft(pad, F, cv::DFT_COMPLEX_OUTPUT);
+  cv::mulSpectrums(F, F, P, 0, true);
+  cv::idft(P, ac, cv::DFT_REAL_OUTPUT | cv::DFT_SCALE);
+  ac /= ac.at<float>(0, 0);
+  cv::Mat centred(ac.size(), CV_32F);
+  for (int y = 0; y < ac.rows; ++y)
+    for (int x = 0; x < ac.cols; ++x)
+      centred.at<float>((y + f.rows) % ac.rows, (x + f.cols) % ac.cols) = ac.at<float>(y, x);
+  return centred;
+}
+
+double sample_at(const cv::Mat& m, double x, double y) {
+  cv::Mat v;
+  cv::getRectSubPix(m, {1, 1}, cv::Point2f(static_cast<float>(x), static_cast<float>(y)), v);
+  return v.at<float>(0, 0);
+}
+
+struct Periodicity {
+  double normal_deg, first_min_px, peak_px, peak;
+};
+
+// Along the direction in which the autocorrelation falls fastest (3 px out: a ripple's
+// normal), its first minimum and the highest value between it and twice as far.
+Periodicity periodicity(const cv::Mat& frame) {
+  const cv::Mat ac = autocorrelation(frame);
+  const double cx = frame.cols, cy = frame.rows;
+  double th = 0, lowest = 1e9;
+  for (int t = 0; t < 180; ++t) {
+    const double a = t * CV_PI / 180, v = sample_at(ac, cx + 3 * std::cos(a), cy + 3 * std::sin(a));
+    if (v < lowest) lowest = v, th = a;
+  }
+  const auto along = [&](double r) { return sample_at(ac, cx + r * std::cos(th), cy + r * std::sin(th)); };
+  Periodicity p{th * 180 / CV_PI, 0, 0, -1};
+  double vmin = 1e9;
+  for (double r = 1; r <= 12; r += 0.25)
+    if (along(r) < vmin) vmin = along(r), p.first_min_px = r;
+  for (double r = p.first_min_px; r <= 2 * p.first_min_px + 4; r += 0.25)
+    if (along(r) > p.peak) p.peak = along(r), p.peak_px = r;
+  return p;
+}
+}  // namespace
+
+// ripples is periodic: along the ripple normal the autocorrelation of a frame comes back
+// to a high secondary peak one wavelength (9 px) out, inside the +-7 px search's reach
+// (diagonally up to 9.9 px); the other scenes' textures do not.
+TEST(Stimuli, RipplesArePeriodic) {
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    st::SequenceParams p = clean("ripples", 1);
+    p.seed = seed;
+    const Periodicity r = periodicity(st::generate_sequence(p).frames[0]);
+    RecordProperty("ripples_" + std::to_string(seed) + "_peak", std::to_string(r.peak));
+    EXPECT_NEAR(r.first_min_px, 4.5, 1.0) << "seed " << seed << " normal " << r.normal_deg;
+    EXPECT_NEAR(r.peak_px, 9.0, 1.0) << "seed " << seed;
+    EXPECT_GT(r.peak, 0.6) << "seed " << seed;
+  }
+  for (const std::string scene : {"mixed", "rocks", "sand", "structures"}) {
+    const Periodicity r = periodicity(st::generate_sequence(clean(scene, 1)).frames[0]);
+    EXPECT_LT(r.peak, 0.6) << scene << ": secondary peak " << r.peak << " at " << r.peak_px << " px";
+  }
+}
+
+namespace {
+// The longest straight line of a frame: line segments (OpenCV's LSD) of at least 15 px
+// accumulated by their own angle (2 degree bins) and distance from the origin (4 px
+// bins), summed over neighbouring bins, so an edge broken into pieces still counts.
+double collinear_edge_px(const cv::Mat& frame) {
+  std::vector<cv::Vec4f> segs;
+  cv::createLineSegmentDetector(cv::LSD_REFINE_STD)->detect(frame, segs);
+  std::map<std::pair<int, int>, double> acc;
+  for (const cv::Vec4f& l : segs) {
+    const double len = std::hypot(l[2] - l[0], l[3] - l[1]);
+    if (len < 15) continue;
+    double t = std::atan2(l[3] - l[1], l[2] - l[0]);
+    if (t < 0) t += CV_PI;
+    if (t >= CV_PI) t -= CV_PI;
+    const double rho = -0.5 * (l[0] + l[2]) * std::sin(t) + 0.5 * (l[1] + l[3]) * std::cos(t);
+    acc[{static_cast<int>(t * 90 / CV_PI), static_cast<int>(std::floor(rho / 4))}] += len;
+  }
+  double best = 0;
+  for (const auto& [key, len] : acc) {
+    double sum = 0;
+    for (int dt = -1; dt <= 1; ++dt)
+      for (int dr = -1; dr <= 1; ++dr) {
+        const auto it = acc.find({(key.first + dt + 90) % 90, key.second + dr});
+        if (it != acc.end()) sum += it->second;
+      }
+    best = std::max(best, sum);
+  }
+  return best;
+}
+}  // namespace
+
+// structures has long straight edges (a pipeline crosses frame 0, mattress blocks and
+// planks are straight), which the natural scenes lack.
+TEST(Stimuli, StructuresHaveLongStraightEdges) {
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    st::SequenceParams p = clean("structures", 1);
+    p.seed = seed;
+    const double len = collinear_edge_px(st::generate_sequence(p).frames[0]);
+    RecordProperty("structures_" + std::to_string(seed) + "_edge_px", std::to_string(len));
+    EXPECT_GT(len, 100.0) << "seed " << seed;
+  }
+  for (const std::string scene : {"mixed", "rocks", "algae", "sand"})
+    for (const std::uint64_t seed : {1u, 2u}) {
+      st::SequenceParams p = clean(scene, 1);
+      p.seed = seed;
+      EXPECT_LT(collinear_edge_px(st::generate_sequence(p).frames[0]), 90.0) << scene << " seed " << seed;
+    }
+}
+
+// The ripples and structures render the same whatever world region is asked for: a
+// sequence is the prefix of a longer one (the world box grows).
+TEST(Stimuli, HarderScenesArePrefixStable) {
+  for (const std::string scene : {"ripples", "structures"}) {
+    st::SequenceParams p = st::scene_defaults(scene);
+    p.frames = 2;
+    const st::Sequence a = st::generate_sequence(p);
+    p.frames = 20;
+    const st::Sequence b = st::generate_sequence(p);
+    for (std::size_t k = 0; k < a.frames.size(); ++k) {
+      cv::Mat d;
+      cv::absdiff(a.frames[k], b.frames[k], d);
+      double mx = 0;
+      cv::minMaxLoc(d, nullptr, &mx);
+      EXPECT_LE(mx, 1.0) << scene << " frame " << k;
     }
   }
 }
