@@ -2,7 +2,9 @@
 # Measures the quality figures of docs/quality.md with the reference model:
 # on generated sequences of every scene (ground truth from gt.csv) with keyframe and
 # mosaic references, and, when the real Sparus II frames are there, against SIFT +
-# RANSAC. Prints a Markdown table per part; the runs stay in the output folder.
+# RANSAC; then the harder scenes (ripples, structures, fast yaw, denser water, many
+# fish), reported without targets. Prints a Markdown table per part; the runs stay in
+# the output folder.
 #
 # Usage: scripts/quality.sh [OUT] [FRAMES] [SPARUS_DIR] [KEY=VALUE...]
 #   OUT         output folder (default out/quality)
@@ -73,3 +75,47 @@ else
       "$(field "$r" "'%.3f' % q['sift']['agreement']")"
   done
 fi
+
+# Harder scenes, reported without targets: label|scene|stimuli settings (space-separated).
+echo
+echo "harder scenes (reported, no targets):"
+echo
+echo "| scene | seed | reference | pairs right | precision | recall | drift px | path px | drift % |"
+echo "|---|---|---|---|---|---|---|---|---|"
+harder=(
+  "ripples|ripples|"
+  "structures|structures|"
+  "mixed, yaw 0.5°/frame|mixed|yaw_deg_per_frame=0.5"
+  "mixed, yaw 1°/frame|mixed|yaw_deg_per_frame=1"
+  "mixed, yaw 2°/frame|mixed|yaw_deg_per_frame=2"
+  "mixed, yaw 4°/frame|mixed|yaw_deg_per_frame=4"
+  "mixed, yaw 6°/frame|mixed|yaw_deg_per_frame=6"
+  "mixed, yaw 8°/frame|mixed|yaw_deg_per_frame=8"
+  "mixed, yaw 10°/frame|mixed|yaw_deg_per_frame=10"
+  "turbid, scattering 0.8, contrast 0.4|turbid|scattering=0.8 contrast=0.4"
+  "mixed, 8 fish|mixed|moving_objects=8"
+  "mixed, 16 fish|mixed|moving_objects=16"
+)
+i=0
+for entry in "${harder[@]}"; do
+  IFS='|' read -r label scene settings <<<"$entry"
+  sets=()
+  for kv in $settings; do sets+=(--set "$kv"); done
+  i=$((i + 1))
+  for seed in 1 2; do
+    seq="$out/seq_harder${i}_${scene}_${seed}"
+    [[ -f "$seq/gt.csv" ]] || "$sim" stimuli --out "$seq" --scene "$scene" --seed "$seed" --frames "$frames" "${sets[@]}" >/dev/null
+    for ref in keyframe mosaic; do
+      run="$out/run_harder${i}_${scene}_${seed}_${ref}"
+      "$sim" run --model reference --quiet --input "$seq" --out "$run" --set host.reference="$ref" "${extra[@]}"
+      r="$run/report.json"
+      printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$label" "$seed" "$ref" \
+        "$(field "$r" "'%.3f' % q['ground_truth']['right_before_rejection']")" \
+        "$(field "$r" "'%.3f' % q['ground_truth']['precision']")" \
+        "$(field "$r" "'%.3f' % q['ground_truth']['recall']")" \
+        "$(field "$r" "'%.2f' % q['ground_truth']['drift_px']")" \
+        "$(field "$r" "'%.0f' % q['ground_truth']['path_px']")" \
+        "$(field "$r" "'%.2f' % q['ground_truth']['drift_percent_of_path']")"
+    done
+  done
+done
