@@ -61,17 +61,21 @@ const MosaicController::Anchor* MosaicController::best_anchor(const Homography& 
   return best;
 }
 
-std::optional<Homography> MosaicController::reanchor(const cv::Mat& grey, const Homography& mHc, int newest,
-                                                     int skip, FrameUpdate& u) {
+std::optional<MosaicController::Reanchoring> MosaicController::try_reanchor(const cv::Mat& grey, const Homography& mHc,
+                                                                           int newest, int skip) const {
   const Anchor* a = best_anchor(mHc, newest, skip);
   if (a == nullptr) return std::nullopt;
   const std::optional<Reacquired> r = reacquire(grey, a->image, normalised(a->mHc.inverse() * mHc), params_.reacquire);
   if (!r) return std::nullopt;
-  ref_ = ReferenceImage{a->image, a->mHc, a->frame, "frame"};
+  return Reanchoring{a, *r};
+}
+
+Homography MosaicController::commit(const Reanchoring& found, FrameUpdate& u) {
+  ref_ = ReferenceImage{found.anchor->image, found.anchor->mHc, found.anchor->frame, "frame"};
   u.new_reference = true;
-  u.anchor = a->frame;
-  u.anchor_shift_px = r->shift.norm();
-  return normalised(a->mHc * r->aHc);
+  u.anchor = found.anchor->frame;
+  u.anchor_shift_px = found.result.shift.norm();
+  return normalised(found.anchor->mHc * found.result.aHc);
 }
 
 Homography MosaicController::prediction(int ahead) const {
@@ -101,32 +105,56 @@ FrameUpdate MosaicController::update(int frame, const cv::Mat& current,
   if (usable) {
     u.rHc = normalised(*rHc_estimate);
     u.mHc = normalised(against.mHr * u.rHc);
-    u.mosaic_updated = mosaic_.add(current, u.mHc);
     u.status = "ok";
   } else {
-    u.mHc = last_mHc_;
+    // Through a frame without an estimate the motion goes on: at constant velocity
+    // (host.predict_velocity) or standing still (eq. 4.3's assumption).
+    u.mHc = params_.predict_velocity ? normalised(last_mHc_ * (prev_mHc_.inverse() * last_mHc_)) : last_mHc_;
     u.rHc = normalised(against.mHr.inverse() * u.mHc);
-    u.mosaic_updated = false;
     u.status = "few_pairs";
   }
   const cv::Mat grey = grey_copy(current);
-  if (!usable && params_.reanchor && params_.mode != ReferenceMode::Previous) {
+  // Matching is failing: no estimate, or fewer kept pairs than the renewal rule accepts
+  // (a few pairs can agree on a wrong motion when the true one left the search windows).
+  const bool failing = !usable || (kept_pairs < params_.renew_below_kept && !older);
+  bool recovered = false;
+  if (failing && params_.reanchor && params_.mode != ReferenceMode::Previous) {
     // Recovery: where does the frame lie, seen against the anchor covering most of the
-    // view the motion so far predicts? Its pose and the next reference follow.
-    const Homography believed =
+    // believed view? A frame with an estimate is corrected only when the re-acquisition
+    // disagrees with it by more than a pair's accuracy.
+    // Believed: the pairs' estimate (if any) and the motion carried on at constant
+    // velocity (a few pairs can agree on a wrong motion); the better re-acquisition wins.
+    const Homography carried =
         params_.predict_velocity ? normalised(last_mHc_ * (prev_mHc_.inverse() * last_mHc_)) : last_mHc_;
-    if (const std::optional<Homography> found = reanchor(grey, believed, frame, -1, u)) {
-      u.mHc = *found;
+    std::optional<Reanchoring> best = try_reanchor(grey, u.mHc, frame, -1);
+    if (usable)
+      if (const std::optional<Reanchoring> other = try_reanchor(grey, carried, frame, -1))
+        if (!best || other->result.score > best->result.score) best = other;
+    // With an estimate, only a disagreement beyond a pair's accuracy (at the image centre)
+    // overrides it: the re-acquisition works in whole pixels.
+    const Eigen::Vector2d centre(0.5 * (frame_size_.width - 1), 0.5 * (frame_size_.height - 1));
+    const bool take = best && (!usable || (project(best->anchor->mHc * best->result.aHc, centre) -
+                                           project(u.mHc, centre)).norm() > params_.reacquire.min_correction_px);
+    if (take) {
+      // Found, the frame itself is the next reference: the anchor may be old (another
+      // heading, another altitude), the next frame is close to this one.
+      commit(*best, u);
+      u.mHc = normalised(best->anchor->mHc * best->result.aHc);
       u.rHc = normalised(against.mHr.inverse() * u.mHc);
+      ref_ = ReferenceImage{grey, u.mHc, frame, "frame"};
+      recovered = true;
     }
   }
+  u.mosaic_updated = usable && mosaic_.add(current, u.mHc);
   poses_[frame] = u.mHc;
-  prev_mHc_ = last_mHc_;
+  // After a recovery the velocity is the one from before (not the jump to the found pose).
+  const Homography step = prev_mHc_.inverse() * last_mHc_;
+  prev_mHc_ = recovered ? normalised(u.mHc * step.inverse()) : last_mHc_;
   last_mHc_ = u.mHc;
   last_frame_ = frame;
 
   u.overlap = overlap_fraction(u.rHc, current.size(), against.image.size());
-  if (u.anchor >= 0) return u;  // recovered: the anchor is the next reference
+  if (recovered) return u;  // the next reference is the found frame
   // Does the newest reference (already decided for the next frame when the decision
   // lags) still overlap this frame?
   const double overlap_newest =
@@ -142,7 +170,9 @@ FrameUpdate MosaicController::update(int frame, const cv::Mat& current,
       break;
     case ReferenceMode::Keyframe:
     case ReferenceMode::Mosaic:
-      if (overlap_newest < params_.overlap_threshold || renew) {
+      // A frame without an estimate is no reference: its pose is a guess, its image may
+      // be what hid the seabed (silt, a fish, a flash).
+      if (usable && (overlap_newest < params_.overlap_threshold || renew)) {
         // The loop closes where an old anchor covers the view: matched against it, the
         // next frames' poses come from the anchor's instead of the chain's.
         // (Not the anchor that has just stopped serving: the next reference is new.)
@@ -150,9 +180,10 @@ FrameUpdate MosaicController::update(int frame, const cv::Mat& current,
         const bool may_close = params_.reanchor && frame - params_.reanchor_gap >= 0 &&
                                (last_closure_ < 0 || frame - last_closure_ >= params_.reanchor_interval);
         if (may_close)
-          if (const std::optional<Homography> found = reanchor(grey, u.mHc, frame - params_.reanchor_gap, skip, u)) {
+          if (const std::optional<Reanchoring> closing = try_reanchor(grey, u.mHc, frame - params_.reanchor_gap, skip)) {
+            const Homography found = commit(*closing, u);
             last_closure_ = frame;
-            const Homography correction = normalised(*found * u.mHc.inverse());
+            const Homography correction = normalised(found * u.mHc.inverse());
             last_mHc_ = normalised(correction * last_mHc_);
             prev_mHc_ = normalised(correction * prev_mHc_);
             break;

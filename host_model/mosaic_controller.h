@@ -38,7 +38,8 @@ struct ControllerParams {
   // view (so their number grows with the area covered, not with the run's length). At a
   // reference renewal an anchor at least reanchor_gap frames old that covers the view is
   // re-acquired and becomes the reference (the loop closes); after a frame with too few
-  // pairs the anchor covering most of the believed view is, at any age (recovery).
+  // pairs, or fewer than renew_below_kept, the anchor covering most of the believed view
+  // is, at any age (recovery).
   bool reanchor = false;
   int reanchor_gap = 100;
   int reanchor_interval = 25;  // frames from one loop closure to the next attempt
@@ -129,9 +130,15 @@ class MosaicController {
   // The anchor of frame at most `newest` (and not `skip`) whose overlap with a view at
   // pose mHc is largest and at least anchor_overlap; nullptr if none.
   const Anchor* best_anchor(const Homography& mHc, int newest, int skip) const;
+  struct Reanchoring {
+    const Anchor* anchor;
+    Reacquired result;
+  };
   // Re-acquires `grey` (believed at pose mHc) against the best anchor up to frame
-  // `newest`; on success it becomes the reference and u.anchor / u.anchor_shift_px say so.
-  std::optional<Homography> reanchor(const cv::Mat& grey, const Homography& mHc, int newest, int skip, FrameUpdate& u);
+  // `newest` (not `skip`).
+  std::optional<Reanchoring> try_reanchor(const cv::Mat& grey, const Homography& mHc, int newest, int skip) const;
+  // Makes the anchor the reference, says so in u, and returns the re-acquired pose.
+  Homography commit(const Reanchoring& found, FrameUpdate& u);
   void add_anchor(int frame, const cv::Mat& grey, const Homography& mHc);
 };
 

@@ -24,6 +24,10 @@ struct ReacquireParams {
   int search_px = 32;       // the translations tried: ±search_px in x and y
   double min_score = 0.6;   // the correlation peak must reach this ...
   double min_margin = 0.05; // ... and beat every peak more than 4 px away by this much
+  // A frame that has an estimate from its pairs is corrected only by more than this
+  // (the 2-px accuracy a pair is judged at, host.refine_px): the re-acquisition works in
+  // whole pixels.
+  double min_correction_px = 2.0;
 };
 
 struct Reacquired {

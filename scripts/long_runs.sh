@@ -2,7 +2,8 @@
 # The long-run check: a travelling and a revisiting generated sequence (mixed, seed 7)
 # run with the default configuration, whether frames are lost for lack of pairs and how
 # far the mosaic drifts (docs/quality.md, "Long runs"). Prints a Markdown table per
-# sequence and draws OUT/long_runs.png (pose error against frame, the revisit frame
+# sequence (with the loop closures and the pose error before and after the first) and
+# draws OUT/long_runs.png (pose error against frame, the loop closures and the revisit frame
 # marked; scripts/plot_long_runs.py). Sequences and runs stay in the output folder; a
 # sequence whose gt.csv is there already is not generated again.
 #
@@ -91,6 +92,20 @@ if revisit > 0:
              (f"smallest pose error in frames {revisit}..{end}",
               f"{min(window)[0]:.2f} (frame {min(window)[1]})" if window else "-"),
              (f"pose error at the end (frame {last})", f"{err[last]:.2f}")]
+# Loop closures: frames re-acquired against an anchor LOOP_GAP or more frames older
+# (frames.csv anchor_frame; host.reanchor), and the pose error before and after the first.
+LOOP_GAP = 100
+closures = [(int(r["frame"]), int(r["anchor_frame"])) for r in frames
+            if int(r.get("anchor_frame", "-1")) >= 0 and int(r["frame"]) - int(r["anchor_frame"]) >= LOOP_GAP]
+rows.append(("loop closures (frame against anchor)",
+             ", ".join(f"{k} against {a}" for k, a in closures[:6]) + (" ..." if len(closures) > 6 else "")
+             if closures else "none"))
+if closures:
+    c = closures[0][0]
+    after = [(err[k], k) for k in range(c + 1, c + WINDOW + 1) if k in err]
+    rows += [(f"pose error at the first closure (frame {c})", f"{err[c]:.2f}" if c in err else "-"),
+             (f"smallest pose error in frames {c + 1}..{c + WINDOW}",
+              f"{min(after)[0]:.2f} (frame {min(after)[1]})" if after else "-")]
 print("| figure | value |")
 print("|---|---|")
 for k, v in rows:

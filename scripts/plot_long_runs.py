@@ -58,6 +58,14 @@ def pose_errors(run):
     return [k for k, _ in rows], [e for _, e in rows]
 
 
+def loop_closures(run, gap=100):
+    """Frames re-acquired against an anchor `gap` or more frames older (frames.csv anchor_frame)."""
+    with open(os.path.join(run, "frames.csv"), newline="") as f:
+        rows = list(csv.DictReader(f))
+    return [int(r["frame"]) for r in rows
+            if int(r.get("anchor_frame") or -1) >= 0 and int(r["frame"]) - int(r["anchor_frame"]) >= gap]
+
+
 def main(png, runs):
     try:
         import matplotlib
@@ -76,6 +84,15 @@ def main(png, runs):
         ax.plot(frames, err, color=c, lw=1.2, label=f"{label}: pose error")
         ax.plot(frames, [TARGET * path.get(k, float("nan")) for k in frames], color=c, lw=0.8, ls="--",
                 label=f"{label}: 2 % of the path so far")
+        closures = loop_closures(run)
+        if closures:
+            at = dict(zip(frames, err))
+            for k in closures:
+                ax.plot([k], [at.get(k, float("nan"))], "|", color=c, ms=8)
+            c0 = closures[0]
+            ax.annotate(f"loop closed at {c0}: {at.get(c0, float('nan')):.1f} px", (c0, at.get(c0, 0)),
+                        xytext=(-6, 14), textcoords="offset points", ha="right", fontsize=8, color=c,
+                        arrowprops={"arrowstyle": "-", "color": c, "lw": 0.6})
         r = int(keys.get("revisit_frame", "-1"))
         if r > 0 and r - 1 in frames:
             at = dict(zip(frames, err))

@@ -36,6 +36,18 @@ field() {  # field REPORT.json PYTHON-EXPRESSION-ON-q
   python3 -c "import json,sys; q=json.load(open(sys.argv[1]))['quality']; print($2)" "$1"
 }
 
+ground_truth_row() {  # ground_truth_row LABEL SEED REFERENCE SEQUENCE RUN: run, print its row
+  local r="$5/report.json"
+  "$sim" run --model reference --quiet --input "$4" --out "$5" --set host.reference="$3" "${extra[@]}"
+  printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$1" "$2" "$3" \
+    "$(field "$r" "'%.3f' % q['ground_truth']['right_before_rejection']")" \
+    "$(field "$r" "'%.3f' % q['ground_truth']['precision']")" \
+    "$(field "$r" "'%.3f' % q['ground_truth']['recall']")" \
+    "$(field "$r" "'%.2f' % q['ground_truth']['drift_px']")" \
+    "$(field "$r" "'%.0f' % q['ground_truth']['path_px']")" \
+    "$(field "$r" "'%.2f' % q['ground_truth']['drift_percent_of_path']")"
+}
+
 echo "| scene | seed | reference | pairs right | precision | recall | drift px | path px | drift % |"
 echo "|---|---|---|---|---|---|---|---|---|"
 for scene in mixed rocks sand algae turbid; do
@@ -43,16 +55,7 @@ for scene in mixed rocks sand algae turbid; do
     seq="$out/seq_${scene}_${seed}"
     [[ -f "$seq/gt.csv" ]] || "$sim" stimuli --out "$seq" --scene "$scene" --seed "$seed" --frames "$frames" >/dev/null
     for ref in keyframe mosaic; do
-      run="$out/run_${scene}_${seed}_${ref}"
-      "$sim" run --model reference --quiet --input "$seq" --out "$run" --set host.reference="$ref" "${extra[@]}"
-      r="$run/report.json"
-      printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$scene" "$seed" "$ref" \
-        "$(field "$r" "'%.3f' % q['ground_truth']['right_before_rejection']")" \
-        "$(field "$r" "'%.3f' % q['ground_truth']['precision']")" \
-        "$(field "$r" "'%.3f' % q['ground_truth']['recall']")" \
-        "$(field "$r" "'%.2f' % q['ground_truth']['drift_px']")" \
-        "$(field "$r" "'%.0f' % q['ground_truth']['path_px']")" \
-        "$(field "$r" "'%.2f' % q['ground_truth']['drift_percent_of_path']")"
+      ground_truth_row "$scene" "$seed" "$ref" "$seq" "$out/run_${scene}_${seed}_${ref}"
     done
   done
 done
@@ -106,16 +109,7 @@ for entry in "${harder[@]}"; do
     seq="$out/seq_harder${i}_${scene}_${seed}"
     [[ -f "$seq/gt.csv" ]] || "$sim" stimuli --out "$seq" --scene "$scene" --seed "$seed" --frames "$frames" "${sets[@]}" >/dev/null
     for ref in keyframe mosaic; do
-      run="$out/run_harder${i}_${scene}_${seed}_${ref}"
-      "$sim" run --model reference --quiet --input "$seq" --out "$run" --set host.reference="$ref" "${extra[@]}"
-      r="$run/report.json"
-      printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$label" "$seed" "$ref" \
-        "$(field "$r" "'%.3f' % q['ground_truth']['right_before_rejection']")" \
-        "$(field "$r" "'%.3f' % q['ground_truth']['precision']")" \
-        "$(field "$r" "'%.3f' % q['ground_truth']['recall']")" \
-        "$(field "$r" "'%.2f' % q['ground_truth']['drift_px']")" \
-        "$(field "$r" "'%.0f' % q['ground_truth']['path_px']")" \
-        "$(field "$r" "'%.2f' % q['ground_truth']['drift_percent_of_path']")"
+      ground_truth_row "$label" "$seed" "$ref" "$seq" "$out/run_harder${i}_${scene}_${seed}_${ref}"
     done
   done
 done

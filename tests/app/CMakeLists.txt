@@ -35,7 +35,7 @@ endforeach()
 # kept, drift, re-anchoring, recomputed from the outputs. The generated sequences are
 # kept in the build tree between runs.
 if(UWME_WITH_SYSTEMC)
-  uwme_add_gtest(test_cli_long_runs SOURCES test_cli_long_runs.cpp cli_runner.cpp LIBS uwme_app uwme_stimuli
+  uwme_add_gtest(test_cli_long_runs SOURCES test_cli_long_runs.cpp cli_runner.cpp LIBS uwme_app uwme_stimuli opencv_imgcodecs
                  TIMEOUT 1800 LABELS long)
   target_compile_definitions(test_cli_long_runs PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>"
     UWME_LONG_RUNS_CACHE="${CMAKE_CURRENT_BINARY_DIR}/long_runs_inputs")

@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "stimuli/generator.h"
 #include "tests/app/cli_runner.h"
@@ -263,6 +264,53 @@ TEST(CliLongRuns, RevisitKeepsItsPairsDriftsAtMost2PercentAndReanchorsOverItsSta
   expect_no_frame_lost(run);
   expect_drift_within_target(run);
   expect_reanchors(run);
+}
+
+// Recovery: 15 frames of a 60-frame sequence hidden by a cloud of silt (flat grey: no
+// corners) while the camera moves on. Through the cloud the pose goes on at constant
+// velocity; after it the old reference is 70 px behind, a few pairs agree on a wrong
+// motion, and the host must find the frame again against an anchor (frames.csv
+// anchor_frame) — the drift stays within 2 % of the path, against several times that
+// without anchors (host.reanchor=false).
+TEST(CliLongRuns, AFrameAfterACloudOfSiltIsFoundAgainstAnAnchor) {
+  const fs::path seq = uwme::test::fresh_dir("long_runs", "silt");
+  auto r = uwme::test::run_uwme_sim(fmt::format("stimuli --out '{}' --scene mixed --seed 1 --frames 60", seq.string()));
+  ASSERT_EQ(r.status, 0) << r.err;
+  constexpr int kFirst = 30, kLast = 44;
+  for (int k = kFirst; k <= kLast; ++k) {
+    const fs::path f = seq / fmt::format("frame_{:04d}.png", k);
+    const cv::Mat size = cv::imread(f.string(), cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(size.empty()) << f;
+    ASSERT_TRUE(cv::imwrite(f.string(), cv::Mat(size.size(), CV_8UC1, cv::Scalar(110))));
+  }
+  std::map<bool, double> drift;
+  for (const bool anchors : {true, false}) {
+    const fs::path out = uwme::test::fresh_dir("long_runs", anchors ? "silt_anchors" : "silt_chain");
+    r = uwme::test::run_uwme_sim(fmt::format("run --model tlm --quiet --input '{}' --out '{}' --set host.reanchor={}",
+                                             seq.string(), out.string(), anchors));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const LongRun run = read_long(anchors ? "silt, anchors" : "silt, chain", seq, out);
+    ASSERT_EQ(run.frame.size(), 60u);
+    drift[anchors] = 100.0 * run.error.back() / run.path;
+    for (int k = kFirst; k <= kLast; ++k) EXPECT_EQ(status_word(run.status[k]), "few_pairs") << k;
+    int found = -1;
+    for (int k = kLast + 1; k < 60 && found < 0; ++k)
+      if (run.anchor[k] >= 0) found = k;
+    std::printf("[ figures  ] %s: pose error %.2f px at frame %d (the cloud's last), %.2f px at the end: drift %.2f %%; "
+                "found again at frame %d\n",
+                run.name.c_str(), run.error[kLast], kLast, run.error.back(), drift[anchors], found);
+    if (anchors) {
+      EXPECT_GE(found, kLast + 1);
+      EXPECT_LE(found, kLast + 3) << "the first frames after the cloud";
+      if (found >= 0) {
+        EXPECT_LT(run.error[found], 0.5 * run.error[kLast]) << "found where it is";
+      }
+    } else {
+      EXPECT_EQ(found, -1);
+    }
+  }
+  EXPECT_LE(drift[true], kDriftTarget);
+  EXPECT_GT(drift[false], 2.0 * drift[true]) << "the anchors made no difference: the test shows nothing";
 }
 
 }  // namespace

@@ -205,6 +205,7 @@ TEST(HostController, ALostFrameIsRecoveredFromTheAnchorThatCoversIt) {
     for (int k = 1; k <= 3; ++k) c.update(k, loop.frame(k), c.reference().mHr.inverse() * Loop::truth(k), 50);
     // Frame 4 has no pairs (a fish, a cloud of silt) and is not where constant velocity
     // puts it: 11 px further and 7 px down.
+    const int reference_before = c.reference().frame;
     const FrameUpdate lost = c.update(4, view(loop.big, Loop::x(4) + 11, 27), std::nullopt, 0);
     EXPECT_EQ(lost.status, "few_pairs");
     if (reanchor) {
@@ -212,10 +213,14 @@ TEST(HostController, ALostFrameIsRecoveredFromTheAnchorThatCoversIt) {
       const Homography where = translation(Loop::x(4) + 11 - Loop::x(0), 7);
       EXPECT_LT((lost.mHc - where).cwiseAbs().maxCoeff(), 1e-6) << "recovered where the frame is";
       EXPECT_NEAR(lost.anchor_shift_px, std::hypot(11, 7), 1e-9);
-      EXPECT_EQ(c.reference().frame, lost.anchor);
+      // The found frame is the next reference (the anchor may be far older), at its pose.
+      EXPECT_EQ(c.reference().frame, 4);
+      EXPECT_LT((c.reference().mHr - where).cwiseAbs().maxCoeff(), 1e-6);
     } else {
       EXPECT_EQ(lost.anchor, -1);
-      EXPECT_LT((lost.mHc - Loop::truth(3)).cwiseAbs().maxCoeff(), 1e-9) << "the previous motion kept";
+      // Constant velocity through the lost frame: where it would be without the detour.
+      EXPECT_LT((lost.mHc - Loop::truth(4)).cwiseAbs().maxCoeff(), 1e-9) << "the motion goes on";
+      EXPECT_EQ(c.reference().frame, reference_before) << "a frame without an estimate is no reference";
     }
   }
 }
