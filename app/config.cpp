@@ -178,6 +178,10 @@ std::vector<KeySpec> make_table() {
                "integer one; pairs.csv keeps the accelerator's positions."),
       int_key("host.min_pairs", "4", "pairs", 4, 10000,
               "Fewer kept pairs than this: the frame keeps the previous motion (status few_pairs)."),
+      real_key("host.max_scale_step", "1.1", "×", 0, 100,
+               "An estimate whose scale at the image centre changes by more than this factor from the previous "
+               "frame's pose (an altitude change no vehicle makes in one frame) is not used (status few_pairs); "
+               "0 = any (the thesis)."),
       bool_key("host.predict", "true",
                "Centre each search window on the prediction rHc(k−1)·c (eq. 4.3) instead of on the point itself."),
       bool_key("host.predict_velocity", "true",

@@ -54,12 +54,14 @@ host::HostParams host_params(const Config& cfg) {
   h.controller.predict = cfg.get_bool("host.predict");
   h.controller.predict_velocity = cfg.get_bool("host.predict_velocity");
   h.controller.min_pairs = cfg.get_i("host.min_pairs");
+  h.controller.max_scale_step = cfg.get_double("host.max_scale_step");
   h.controller.reanchor = cfg.get_bool("host.reanchor");
   h.controller.reanchor_gap = cfg.get_i("host.reanchor_gap");
   h.controller.reanchor_interval = cfg.get_i("host.reanchor_interval");
   h.controller.anchor_overlap = cfg.get_double("host.anchor_overlap");
   h.controller.reacquire.search_px = cfg.get_i("host.reacquire_search");
   h.controller.reacquire.min_score = cfg.get_double("host.reacquire_min_score");
+  h.controller.reacquire.trust_px = 0.5 * (cfg.get_i("match.search_window") - cfg.get_i("match.corr_window"));
   h.controller.renew_below_kept =
       static_cast<int>(std::ceil(cfg.get_double("host.renew_kept_fraction") * cfg.get_i("corner.n_points")));
   return h;

@@ -87,6 +87,7 @@ host:
   refine_sigma: 0       # after a consensus start the gate is the 2-px accuracy alone
   subpixel: true        # estimate from sub-pixel match positions (the thesis: the integer ones)
   min_pairs: 4
+  max_scale_step: 1.1   # an estimate that changes the scale by more than 10 % in a frame is wrong
   predict: true
   predict_velocity: true    # constant velocity: the search window follows the motion (eq. 4.3: false)
   keep_reference: true  # a kept reference stays on the board: only the prediction goes down

@@ -49,3 +49,4 @@ host:
   renew_kept_fraction: 0  # the overlap rule alone
   mosaic_blend: first     # eq. 4.1: use first
   reanchor: false         # the chain alone: no anchors, no re-acquisition
+  max_scale_step: 0       # every estimate from enough pairs is used

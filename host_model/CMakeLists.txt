@@ -9,4 +9,4 @@ add_library(uwme_host
   subpixel.cpp
   reacquire.cpp)
 target_include_directories(uwme_host PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(uwme_host PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d)
+target_link_libraries(uwme_host PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d opencv_video)

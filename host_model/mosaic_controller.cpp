@@ -1,5 +1,6 @@
 #include "host_model/mosaic_controller.h"
 
+#include <cmath>
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
@@ -89,6 +90,95 @@ Homography MosaicController::prediction(int ahead) const {
   return normalised(ref_.mHr.inverse() * last_mHc_);
 }
 
+namespace {
+
+// Scale of a frame-to-frame motion at the image centre (the square root of its area ratio).
+double centre_scale(const Homography& step, const Eigen::Vector2d& c) {
+  const Eigen::Vector2d p = project(step, c);
+  Eigen::Matrix2d j;
+  j.col(0) = project(step, c + Eigen::Vector2d(1, 0)) - p;
+  j.col(1) = project(step, c + Eigen::Vector2d(0, 1)) - p;
+  return std::sqrt(std::abs(j.determinant()));
+}
+
+}  // namespace
+
+Eigen::Vector2d MosaicController::centre() const {
+  return {0.5 * (frame_size_.width - 1), 0.5 * (frame_size_.height - 1)};
+}
+
+Homography MosaicController::carried_pose() const {
+  // Through a frame without an estimate the motion goes on (host.predict_velocity) or the
+  // camera stands still (eq. 4.3's assumption). Carried on, the last step keeps its
+  // rotation and translation but not its scale change: over a long gap a compounded scale
+  // would blow up, while an AUV's altitude changes slowly.
+  if (!params_.predict_velocity) return last_mHc_;
+  Homography step = normalised(prev_mHc_.inverse() * last_mHc_);
+  const double s = centre_scale(step, centre());
+  if (std::isfinite(s) && s > 0) {
+    Homography unscale = Homography::Identity();  // scaling by 1/s about the image centre
+    unscale(0, 0) = unscale(1, 1) = 1.0 / s;
+    unscale.block<2, 1>(0, 2) = (1.0 - 1.0 / s) * centre();
+    step = unscale * step;
+  }
+  return normalised(last_mHc_ * step);
+}
+
+bool MosaicController::plausible(const Homography& mHc) const {
+  // A camera over the seabed does not change its altitude by more than max_scale_step
+  // from one video frame to the next; a few pairs agreeing on such a motion are wrong.
+  if (params_.max_scale_step <= 0) return true;
+  const double s = centre_scale(normalised(last_mHc_.inverse() * mHc), centre());
+  return std::isfinite(s) && s <= params_.max_scale_step && s >= 1.0 / params_.max_scale_step;
+}
+
+bool MosaicController::recover(int frame, const cv::Mat& grey, bool usable, const ReferenceImage& against,
+                               FrameUpdate& u) {
+  // A frame with few pairs whose estimate agrees with the motion so far (within the
+  // accelerator's search reach) is weak, not lost: right after a loop closure, say, its
+  // pairs are against an old anchor and fewer.
+  if (usable && (project(u.mHc, centre()) - project(carried_pose(), centre())).norm() <= params_.reacquire.trust_px)
+    return false;
+  // Where does the frame lie, seen against the anchor covering most of the believed view?
+  // Believed: the pairs' estimate (if any) and the motion carried on (a few pairs can
+  // agree on a wrong motion); the better re-acquisition wins.
+  std::optional<Reanchoring> best = try_reanchor(grey, u.mHc, frame, -1);
+  if (usable)
+    if (const std::optional<Reanchoring> other = try_reanchor(grey, carried_pose(), frame, -1))
+      if (!best || other->result.score > best->result.score) best = other;
+  if (!best) return false;
+  const Homography found = normalised(best->anchor->mHc * best->result.aHc);
+  // With an estimate, only a disagreement beyond a pair's accuracy (at the image centre)
+  // overrides it: the re-acquisition works in whole pixels.
+  if (usable && (project(found, centre()) - project(u.mHc, centre())).norm() <= params_.reacquire.min_correction_px)
+    return false;
+  commit(*best, u);
+  u.mHc = found;
+  u.rHc = normalised(against.mHr.inverse() * u.mHc);
+  // The found frame itself is the next reference: the anchor may be old (another heading,
+  // another altitude), the next frame is close to this one.
+  ref_ = ReferenceImage{grey, u.mHc, frame, "frame"};
+  return true;
+}
+
+bool MosaicController::close_loop(int frame, const cv::Mat& grey, FrameUpdate& u) {
+  // The loop closes where an old anchor covers the view: matched against it, the next
+  // frames' poses come from the anchor's instead of the chain's. Not the anchor that has
+  // just stopped serving (the next reference is new), and one closure per interval.
+  if (!params_.reanchor || frame - params_.reanchor_gap < 0 ||
+      (last_closure_ >= 0 && frame - last_closure_ < params_.reanchor_interval))
+    return false;
+  const int skip = ref_.source == "frame" ? ref_.frame : -1;
+  const std::optional<Reanchoring> closing = try_reanchor(grey, u.mHc, frame - params_.reanchor_gap, skip);
+  if (!closing) return false;
+  const Homography correction = normalised(commit(*closing, u) * u.mHc.inverse());
+  last_closure_ = frame;
+  // The next prediction starts from the corrected pose, at the same velocity.
+  last_mHc_ = normalised(correction * last_mHc_);
+  prev_mHc_ = normalised(correction * prev_mHc_);
+  return true;
+}
+
 FrameUpdate MosaicController::update(int frame, const cv::Mat& current,
                                      const std::optional<Homography>& rHc_estimate, int kept_pairs,
                                      const ReferenceImage* matched) {
@@ -101,7 +191,7 @@ FrameUpdate MosaicController::update(int frame, const cv::Mat& current,
   const ReferenceImage& against = older ? *matched : ref_;
   FrameUpdate u;
   const bool usable = rHc_estimate.has_value() && is_valid(*rHc_estimate) &&
-                      kept_pairs >= params_.min_pairs;
+                      kept_pairs >= params_.min_pairs && plausible(normalised(against.mHr * *rHc_estimate));
   if (usable) {
     u.rHc = normalised(*rHc_estimate);
     u.mHc = normalised(against.mHr * u.rHc);
@@ -109,7 +199,7 @@ FrameUpdate MosaicController::update(int frame, const cv::Mat& current,
   } else {
     // Through a frame without an estimate the motion goes on: at constant velocity
     // (host.predict_velocity) or standing still (eq. 4.3's assumption).
-    u.mHc = params_.predict_velocity ? normalised(last_mHc_ * (prev_mHc_.inverse() * last_mHc_)) : last_mHc_;
+    u.mHc = carried_pose();
     u.rHc = normalised(against.mHr.inverse() * u.mHc);
     u.status = "few_pairs";
   }
@@ -117,34 +207,8 @@ FrameUpdate MosaicController::update(int frame, const cv::Mat& current,
   // Matching is failing: no estimate, or fewer kept pairs than the renewal rule accepts
   // (a few pairs can agree on a wrong motion when the true one left the search windows).
   const bool failing = !usable || (kept_pairs < params_.renew_below_kept && !older);
-  bool recovered = false;
-  if (failing && params_.reanchor && params_.mode != ReferenceMode::Previous) {
-    // Recovery: where does the frame lie, seen against the anchor covering most of the
-    // believed view? A frame with an estimate is corrected only when the re-acquisition
-    // disagrees with it by more than a pair's accuracy.
-    // Believed: the pairs' estimate (if any) and the motion carried on at constant
-    // velocity (a few pairs can agree on a wrong motion); the better re-acquisition wins.
-    const Homography carried =
-        params_.predict_velocity ? normalised(last_mHc_ * (prev_mHc_.inverse() * last_mHc_)) : last_mHc_;
-    std::optional<Reanchoring> best = try_reanchor(grey, u.mHc, frame, -1);
-    if (usable)
-      if (const std::optional<Reanchoring> other = try_reanchor(grey, carried, frame, -1))
-        if (!best || other->result.score > best->result.score) best = other;
-    // With an estimate, only a disagreement beyond a pair's accuracy (at the image centre)
-    // overrides it: the re-acquisition works in whole pixels.
-    const Eigen::Vector2d centre(0.5 * (frame_size_.width - 1), 0.5 * (frame_size_.height - 1));
-    const bool take = best && (!usable || (project(best->anchor->mHc * best->result.aHc, centre) -
-                                           project(u.mHc, centre)).norm() > params_.reacquire.min_correction_px);
-    if (take) {
-      // Found, the frame itself is the next reference: the anchor may be old (another
-      // heading, another altitude), the next frame is close to this one.
-      commit(*best, u);
-      u.mHc = normalised(best->anchor->mHc * best->result.aHc);
-      u.rHc = normalised(against.mHr.inverse() * u.mHc);
-      ref_ = ReferenceImage{grey, u.mHc, frame, "frame"};
-      recovered = true;
-    }
-  }
+  const bool recovered = failing && params_.reanchor && params_.mode != ReferenceMode::Previous &&
+                         recover(frame, grey, usable, against, u);
   u.mosaic_updated = usable && mosaic_.add(current, u.mHc);
   poses_[frame] = u.mHc;
   // After a recovery the velocity is the one from before (not the jump to the found pose).
@@ -173,21 +237,7 @@ FrameUpdate MosaicController::update(int frame, const cv::Mat& current,
       // A frame without an estimate is no reference: its pose is a guess, its image may
       // be what hid the seabed (silt, a fish, a flash).
       if (usable && (overlap_newest < params_.overlap_threshold || renew)) {
-        // The loop closes where an old anchor covers the view: matched against it, the
-        // next frames' poses come from the anchor's instead of the chain's.
-        // (Not the anchor that has just stopped serving: the next reference is new.)
-        const int skip = ref_.source == "frame" ? ref_.frame : -1;
-        const bool may_close = params_.reanchor && frame - params_.reanchor_gap >= 0 &&
-                               (last_closure_ < 0 || frame - last_closure_ >= params_.reanchor_interval);
-        if (may_close)
-          if (const std::optional<Reanchoring> closing = try_reanchor(grey, u.mHc, frame - params_.reanchor_gap, skip)) {
-            const Homography found = commit(*closing, u);
-            last_closure_ = frame;
-            const Homography correction = normalised(found * u.mHc.inverse());
-            last_mHc_ = normalised(correction * last_mHc_);
-            prev_mHc_ = normalised(correction * prev_mHc_);
-            break;
-          }
+        if (close_loop(frame, grey, u)) break;
         cv::Mat img = params_.mode == ReferenceMode::Keyframe ? grey : mosaic_.cut(u.mHc, current.size(), grey);
         ref_ = ReferenceImage{img, u.mHc, frame,
                               params_.mode == ReferenceMode::Keyframe ? "frame" : "mosaic"};

@@ -27,6 +27,9 @@ struct ControllerParams {
   // frame-to-frame motion once more) instead of at mHc(k−1) (eq. 4.3: rHc(k−1)·c).
   bool predict_velocity = false;
   int min_pairs = 4;               // fewer kept pairs: the frame is not used
+  // An estimate whose scale at the image centre changes by more than this factor from the
+  // previous frame's pose is not used either (0: any).
+  double max_scale_step = 0;
   // Mosaic / Keyframe: also a new reference when a usable frame kept fewer pairs than
   // this (the reference has stopped working for matching, whatever the overlap); 0: off.
   int renew_below_kept = 0;
@@ -139,6 +142,15 @@ class MosaicController {
   std::optional<Reanchoring> try_reanchor(const cv::Mat& grey, const Homography& mHc, int newest, int skip) const;
   // Makes the anchor the reference, says so in u, and returns the re-acquired pose.
   Homography commit(const Reanchoring& found, FrameUpdate& u);
+  // The pose of a frame without an estimate.
+  Homography carried_pose() const;
+  bool plausible(const Homography& mHc) const;  // max_scale_step
+  Eigen::Vector2d centre() const;               // of a frame, in its pixels
+  // Recovery of a failing frame (u holds its pose so far); true when found: u's pose,
+  // anchor and the next reference (the frame itself) are set.
+  bool recover(int frame, const cv::Mat& grey, bool usable, const ReferenceImage& against, FrameUpdate& u);
+  // Loop closure at a renewal; true when closed: the anchor is the next reference.
+  bool close_loop(int frame, const cv::Mat& grey, FrameUpdate& u);
   void add_anchor(int frame, const cv::Mat& grey, const Homography& mHc);
 };
 

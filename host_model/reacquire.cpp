@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
 
 namespace uwme::host {
 
@@ -70,12 +71,33 @@ std::optional<Reacquired> reacquire(const cv::Mat& current, const cv::Mat& ancho
   double fine_score = 0;
   cv::minMaxLoc(scores, nullptr, &fine_score, nullptr, &fine);
   Reacquired r;
-  r.shift = Eigen::Vector2d(cx + fine.x - 2, cy + fine.y - 2);
   r.score = fine_score;
-  Homography shift = Homography::Identity();
-  shift(0, 2) = r.shift.x();
-  shift(1, 2) = r.shift.y();
-  r.aHc = normalised(shift * aHc_guess);
+  Homography correction = Homography::Identity();  // anchor → anchor: what the guess missed
+  correction(0, 2) = cx + fine.x - 2;
+  correction(1, 2) = cy + fine.y - 2;
+  // Sub-pixel, and the rotation and scale the guess missed (a pose carried through lost
+  // frames has no altitude change): OpenCV's ECC alignment of the anchor and the warped
+  // frame over the box, started at the translation. anchor(x) = warped(W·x), so the
+  // correction is W⁻¹. If it does not converge the translation stands.
+  cv::Mat w = (cv::Mat_<float>(2, 3) << 1, 0, -correction(0, 2), 0, 1, -correction(1, 2));
+  try {
+    const cv::Mat mask = cv::Mat::zeros(anchor.size(), CV_8UC1);
+    mask(box).setTo(255);
+    cv::findTransformECC(anchor, warped, w, cv::MOTION_AFFINE,
+                         cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-5), mask, 5);
+    Homography ecc = Homography::Identity();
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 3; ++j) ecc(i, j) = w.at<float>(i, j);
+    const Homography refined = ecc.inverse();
+    // Trusted only near the translation it started from at the box's centre (not a
+    // slide along a texture).
+    const Eigen::Vector2d mid(box.x + 0.5 * (box.width - 1), box.y + 0.5 * (box.height - 1));
+    if (refined.allFinite() && (project(refined, mid) - project(correction, mid)).norm() < 2.0) correction = refined;
+  } catch (const cv::Exception& e) {
+  }
+  r.aHc = normalised(correction * aHc_guess);
+  const Eigen::Vector2d c(0.5 * (current.cols - 1), 0.5 * (current.rows - 1));
+  r.shift = project(r.aHc, c) - project(aHc_guess, c);
   return r;
 }
 

@@ -9,8 +9,8 @@
 // has the anchor's image and the current one, so it measures the offset itself: it warps
 // the current frame into the anchor with the believed pose and finds the translation
 // that maximises their normalised correlation over a much wider range, at half
-// resolution and then refined at full resolution. The corrected pose is what the
-// accelerator's next search is centred with, against the anchor as the reference.
+// resolution and then at full resolution, and refines it to an affine correction with
+// OpenCV's ECC alignment (sub-pixel; the rotation and scale the believed pose missed).
 #include <optional>
 
 #include <Eigen/Core>
@@ -28,12 +28,17 @@ struct ReacquireParams {
   // (the 2-px accuracy a pair is judged at, host.refine_px): the re-acquisition works in
   // whole pixels.
   double min_correction_px = 2.0;
+  // ... and only when its estimate disagrees with the motion carried on by more than the
+  // accelerator's search reach, (search − corr) / 2 (match.search_window,
+  // match.corr_window): within it the pairs could see the truth.
+  double trust_px = 7.0;
 };
 
 struct Reacquired {
   Homography aHc = Homography::Identity();  // corrected: current → anchor pixels
-  Eigen::Vector2d shift = Eigen::Vector2d::Zero();  // the correction, in anchor pixels
-  double score = 0;                          // the correlation peak
+  // The correction at the current frame's centre, in anchor pixels.
+  Eigen::Vector2d shift = Eigen::Vector2d::Zero();
+  double score = 0;                          // the correlation peak (whole-pixel search)
 };
 
 // `current` and `anchor` 8-bit one-channel; `aHc_guess` maps current pixels to anchor

@@ -31,6 +31,7 @@ done
 sim="build/uwme-sim"
 [[ -x "$sim" ]] || uwme_die "$sim is not built (run scripts/demo.sh first)"
 mkdir -p "$out"
+: >"$out/runs.tsv"  # run folder, label, seed, reference of every row (quality_side_by_side.py)
 
 field() {  # field REPORT.json PYTHON-EXPRESSION-ON-q
   python3 -c "import json,sys; q=json.load(open(sys.argv[1]))['quality']; print($2)" "$1"
@@ -39,6 +40,7 @@ field() {  # field REPORT.json PYTHON-EXPRESSION-ON-q
 ground_truth_row() {  # ground_truth_row LABEL SEED REFERENCE SEQUENCE RUN: run, print its row
   local r="$5/report.json"
   "$sim" run --model reference --quiet --input "$4" --out "$5" --set host.reference="$3" "${extra[@]}"
+  printf '%s\t%s\t%s\t%s\n' "$(basename "$5")" "$1" "$2" "$3" >>"$out/runs.tsv"
   printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$1" "$2" "$3" \
     "$(field "$r" "'%.3f' % q['ground_truth']['right_before_rejection']")" \
     "$(field "$r" "'%.3f' % q['ground_truth']['precision']")" \
@@ -71,6 +73,7 @@ else
     run="$out/run_sparus_${ref}"
     "$sim" run --model reference --quiet --input "$sparus" --out "$run" --set video.width=384 \
       --set quality.sift=true --set host.reference="$ref" "${extra[@]}"
+    printf '%s\t%s\t%s\t%s\n' "$(basename "$run")" "$(basename "$sparus")" "-" "$ref" >>"$out/runs.tsv"
     r="$run/report.json"
     printf '| %s | %s | %s | %s | %s |\n' "$(basename "$sparus")" "$ref" \
       "$(field "$r" "'%d of %d' % (q['sift']['frames'] - q['sift']['frames_unrated'], q['sift']['frames'])")" \

@@ -99,11 +99,11 @@ TEST(Config, ThesisYamlIsTheThesisAsPublished) {
     const nlohmann::json::json_pointer at("/" + std::regex_replace(spec.key, std::regex("\\."), "/"));
     if (t.at(at) != b.at(at)) departs.push_back(spec.key);
   }
-  EXPECT_EQ(departs, (std::vector<std::string>{"corner.p_format", "host.window_margin", "host.outlier.enabled",
-                                               "host.homography", "host.motion_model", "host.refine_px",
-                                               "host.subpixel", "host.predict_velocity", "host.mosaic_blend",
-                                               "host.reanchor", "host.overlap_threshold",
-                                               "host.renew_kept_fraction"}));
+  EXPECT_EQ(departs, (std::vector<std::string>{
+                         "corner.p_format", "host.window_margin", "host.outlier.enabled", "host.homography",
+                         "host.motion_model", "host.refine_px", "host.subpixel", "host.max_scale_step",
+                         "host.predict_velocity", "host.mosaic_blend", "host.reanchor", "host.overlap_threshold",
+                         "host.renew_kept_fraction"}));
 }
 
 TEST(Config, DefaultsAreTheThesisDesignPointWithTheMeasuredHost) {

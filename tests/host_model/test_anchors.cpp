@@ -125,8 +125,8 @@ TEST(HostReacquire, FindsAnOffsetFarBeyondTheAcceleratorsSearch) {
     const cv::Mat current = view(big, 140, 125, 420, 288);
     const std::optional<Reacquired> r = reacquire(current, anchor, translation(40 - ox, 25 - oy), {});
     ASSERT_TRUE(r) << ox << "," << oy;
-    EXPECT_EQ(r->shift, Eigen::Vector2d(ox, oy));
-    EXPECT_LT((r->aHc - translation(40, 25)).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT((r->shift - Eigen::Vector2d(ox, oy)).norm(), 0.05) << r->shift.transpose();
+    EXPECT_LT((r->aHc - translation(40, 25)).topRows<2>().cwiseAbs().maxCoeff(), 0.05);
     EXPECT_GT(r->score, 0.9);
   }
   // Beyond the search range, a blank anchor, a view that misses the anchor: nothing.
@@ -134,7 +134,7 @@ TEST(HostReacquire, FindsAnOffsetFarBeyondTheAcceleratorsSearch) {
   ReacquireParams narrow;
   narrow.search_px = 8;
   const auto far = reacquire(current, anchor, translation(40 - 23, 25), narrow);
-  EXPECT_TRUE(!far || far->shift != Eigen::Vector2d(23, 0)) << "found outside its range";
+  EXPECT_TRUE(!far || (far->shift - Eigen::Vector2d(23, 0)).norm() > 1) << "found outside its range";
   EXPECT_FALSE(reacquire(current, cv::Mat(288, 420, CV_8UC1, cv::Scalar(120)), translation(40, 25), {}));
   EXPECT_FALSE(reacquire(current, anchor, translation(400, 0), {}));
 }
@@ -179,17 +179,18 @@ TEST(HostController, AnAnchorClosesTheLoopWhereThePathComesBack) {
       EXPECT_EQ(c.reference().frame, u.anchor);
       EXPECT_EQ(c.reference().source, "frame");
     }
-    if (closure && k == closed_at + 1)  // posed from the anchor: one biased estimate off it
-      EXPECT_NEAR(u.mHc(0, 2) - Loop::truth(k)(0, 2), c.pose(closure->anchor)(0, 2) - Loop::truth(closure->anchor)(0, 2) + 0.5, 1e-6);
+    if (closure && k == closed_at + 1) {  // posed from the anchor: one biased estimate off it
+      EXPECT_NEAR(u.mHc(0, 2) - Loop::truth(k)(0, 2),
+                  c.pose(closure->anchor)(0, 2) - Loop::truth(closure->anchor)(0, 2) + 0.5, 1e-6);
+    }
   }
   ASSERT_TRUE(closure) << "the loop never closed; anchors kept: " << c.anchor_count();
   EXPECT_LE(Loop::x(closed_at) - Loop::x(closure->anchor), 100) << "the anchor must cover the view";
   const double anchor_error = c.pose(closure->anchor)(0, 2) - Loop::truth(closure->anchor)(0, 2);
   EXPECT_GT(error_before - anchor_error, 2.0);  // the chain had drifted from the anchor by then
-  // The re-acquisition measured the drift to the pixel (it works in whole pixels; the
-  // accelerator's matches against the anchor give the rest): the shift is the chain's
-  // error relative to the anchor's own.
-  EXPECT_NEAR(closure->anchor_shift_px, error_before - anchor_error, 0.5 + 1e-9);
+  // The re-acquisition measured the drift: the shift is the chain's error relative to the
+  // anchor's own.
+  EXPECT_NEAR(closure->anchor_shift_px, error_before - anchor_error, 0.15);  // ECC: a tenth of a pixel
   EXPECT_LE(c.anchor_count(), 8u);  // one per half view covered, not one per renewal
 }
 
@@ -211,11 +212,11 @@ TEST(HostController, ALostFrameIsRecoveredFromTheAnchorThatCoversIt) {
     if (reanchor) {
       EXPECT_GE(lost.anchor, 0);
       const Homography where = translation(Loop::x(4) + 11 - Loop::x(0), 7);
-      EXPECT_LT((lost.mHc - where).cwiseAbs().maxCoeff(), 1e-6) << "recovered where the frame is";
-      EXPECT_NEAR(lost.anchor_shift_px, std::hypot(11, 7), 1e-9);
+      EXPECT_LT((lost.mHc - where).topRows<2>().cwiseAbs().maxCoeff(), 0.05) << "recovered where the frame is";
+      EXPECT_NEAR(lost.anchor_shift_px, std::hypot(11, 7), 0.05);
       // The found frame is the next reference (the anchor may be far older), at its pose.
       EXPECT_EQ(c.reference().frame, 4);
-      EXPECT_LT((c.reference().mHr - where).cwiseAbs().maxCoeff(), 1e-6);
+      EXPECT_LT((c.reference().mHr - where).topRows<2>().cwiseAbs().maxCoeff(), 0.05);
     } else {
       EXPECT_EQ(lost.anchor, -1);
       // Constant velocity through the lost frame: where it would be without the detour.
