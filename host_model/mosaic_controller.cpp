@@ -81,13 +81,22 @@ Homography MosaicController::commit(const Reanchoring& found, FrameUpdate& u) {
 
 Homography MosaicController::prediction(int ahead) const {
   if (!params_.predict) return Homography::Identity();
+  // A track that has gone wild (a wrong estimate the thesis' host accepted) can give a
+  // pose whose prediction is not a map of the image: then the next simpler one is sent.
+  const auto usable_prediction = [this](const Homography& h) -> std::optional<Homography> {
+    if (!h.allFinite() || h(2, 2) == 0.0) return std::nullopt;
+    const Homography n = normalised(h);
+    if (!n.allFinite() || !maps_near(n)) return std::nullopt;
+    return n;
+  };
   if (params_.predict_velocity) {
     const Homography step = prev_mHc_.inverse() * last_mHc_;  // frame k−1 -> frame k−2
     Homography pose = last_mHc_;
     for (int i = 0; i < ahead; ++i) pose = pose * step;
-    if (pose.allFinite()) return normalised(ref_.mHr.inverse() * pose);
+    if (const auto p = usable_prediction(ref_.mHr.inverse() * pose)) return *p;
   }
-  return normalised(ref_.mHr.inverse() * last_mHc_);
+  if (const auto p = usable_prediction(ref_.mHr.inverse() * last_mHc_)) return *p;
+  return Homography::Identity();
 }
 
 namespace {
@@ -121,7 +130,23 @@ Homography MosaicController::carried_pose() const {
     unscale.block<2, 1>(0, 2) = (1.0 - 1.0 / s) * centre();
     step = unscale * step;
   }
-  return normalised(last_mHc_ * step);
+  // A step that is no camera motion between two frames (a wrong estimate the thesis' host
+  // accepted) is not carried on.
+  if (!maps_near(step) || (project(step, centre()) - centre()).norm() > std::max(frame_size_.width, frame_size_.height))
+    return last_mHc_;
+  const Homography carried = normalised(last_mHc_ * step);
+  return carried.allFinite() && carried(2, 2) != 0.0 ? carried : last_mHc_;
+}
+
+bool MosaicController::maps_near(const Homography& h) const {
+  // The frame's corners land in front of the camera (w > 0) and within ten frame sizes.
+  const double reach = 10.0 * std::max(frame_size_.width, frame_size_.height);
+  for (const double x : {-0.5, frame_size_.width - 0.5})
+    for (const double y : {-0.5, frame_size_.height - 0.5}) {
+      const Eigen::Vector3d q = h * Eigen::Vector3d(x, y, 1.0);
+      if (!(q.z() > 0) || !(std::abs(q.x() / q.z()) < reach) || !(std::abs(q.y() / q.z()) < reach)) return false;
+    }
+  return true;
 }
 
 bool MosaicController::plausible(const Homography& mHc) const {

@@ -146,6 +146,8 @@ class MosaicController {
   Homography carried_pose() const;
   bool plausible(const Homography& mHc) const;  // max_scale_step
   Eigen::Vector2d centre() const;               // of a frame, in its pixels
+  // h maps the frame's corners in front of the camera and within ten frame sizes.
+  bool maps_near(const Homography& h) const;
   // Recovery of a failing frame (u holds its pose so far); true when found: u's pose,
   // anchor and the next reference (the frame itself) are set.
   bool recover(int frame, const cv::Mat& grey, bool usable, const ReferenceImage& against, FrameUpdate& u);

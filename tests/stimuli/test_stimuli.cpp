@@ -40,6 +40,13 @@ st::SequenceParams clean(const std::string& scene = "mixed", int frames = 12) {
   return p;
 }
 
+// Frame 0 of a clean one-frame sequence of `scene` with `seed`.
+cv::Mat clean_first_frame(const std::string& scene, std::uint64_t seed) {
+  st::SequenceParams p = clean(scene, 1);
+  p.seed = seed;
+  return st::generate_sequence(p).frames[0];
+}
+
 cv::Point2d map_point(const cv::Matx33d& h, cv::Point2d p) {
   const cv::Vec3d v = h * cv::Vec3d(p.x, p.y, 1.0);
   return {v[0] / v[2], v[1] / v[2]};
@@ -843,9 +850,7 @@ Periodicity periodicity(const cv::Mat& frame) {
 // (diagonally up to 9.9 px); the other scenes' textures do not.
 TEST(Stimuli, RipplesArePeriodic) {
   for (const std::uint64_t seed : {1u, 2u, 3u}) {
-    st::SequenceParams p = clean("ripples", 1);
-    p.seed = seed;
-    const Periodicity r = periodicity(st::generate_sequence(p).frames[0]);
+    const Periodicity r = periodicity(clean_first_frame("ripples", seed));
     RecordProperty("ripples_" + std::to_string(seed) + "_peak", std::to_string(r.peak));
     EXPECT_NEAR(r.first_min_px, 4.5, 1.0) << "seed " << seed << " normal " << r.normal_deg;
     EXPECT_NEAR(r.peak_px, 9.0, 1.0) << "seed " << seed;
@@ -892,9 +897,7 @@ double collinear_edge_px(const cv::Mat& frame) {
 // planks are straight), which the natural scenes lack.
 TEST(Stimuli, StructuresHaveLongStraightEdges) {
   for (const std::uint64_t seed : {1u, 2u, 3u}) {
-    st::SequenceParams p = clean("structures", 1);
-    p.seed = seed;
-    const double len = collinear_edge_px(st::generate_sequence(p).frames[0]);
+    const double len = collinear_edge_px(clean_first_frame("structures", seed));
     RecordProperty("structures_" + std::to_string(seed) + "_edge_px", std::to_string(len));
     EXPECT_GT(len, 100.0) << "seed " << seed;
   }
