@@ -82,11 +82,12 @@ Homography MosaicController::commit(const Reanchoring& found, FrameUpdate& u) {
 Homography MosaicController::prediction(int ahead) const {
   if (!params_.predict) return Homography::Identity();
   // A track that has gone wild (a wrong estimate the thesis' host accepted) can give a
-  // pose whose prediction is not a map of the image: then the next simpler one is sent.
-  const auto usable_prediction = [this](const Homography& h) -> std::optional<Homography> {
+  // pose whose prediction is no homography the board can hold (h33 = 0, entries beyond
+  // its Q39.24 words): then the next simpler one is sent.
+  const auto usable_prediction = [](const Homography& h) -> std::optional<Homography> {
     if (!h.allFinite() || h(2, 2) == 0.0) return std::nullopt;
     const Homography n = normalised(h);
-    if (!n.allFinite() || !maps_near(n)) return std::nullopt;
+    if (!n.allFinite() || n.cwiseAbs().maxCoeff() > 1e9) return std::nullopt;
     return n;
   };
   if (params_.predict_velocity) {
