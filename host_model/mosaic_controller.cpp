@@ -175,7 +175,7 @@ bool MosaicController::recover(int frame, const cv::Mat& grey, bool usable, cons
   if (!best) return false;
   const Homography found = normalised(best->anchor->mHc * best->result.aHc);
   // With an estimate, only a disagreement beyond a pair's accuracy (at the image centre)
-  // overrides it: the re-acquisition works in whole pixels.
+  // overrides it.
   if (usable && (project(found, centre()) - project(u.mHc, centre())).norm() <= params_.reacquire.min_correction_px)
     return false;
   commit(*best, u);
@@ -223,8 +223,6 @@ FrameUpdate MosaicController::update(int frame, const cv::Mat& current,
     u.mHc = normalised(against.mHr * u.rHc);
     u.status = "ok";
   } else {
-    // Through a frame without an estimate the motion goes on: at constant velocity
-    // (host.predict_velocity) or standing still (eq. 4.3's assumption).
     u.mHc = carried_pose();
     u.rHc = normalised(against.mHr.inverse() * u.mHc);
     u.status = "few_pairs";

@@ -25,8 +25,7 @@ struct ReacquireParams {
   double min_score = 0.6;   // the correlation peak must reach this ...
   double min_margin = 0.05; // ... and beat every peak more than 4 px away by this much
   // A frame that has an estimate from its pairs is corrected only by more than this
-  // (the 2-px accuracy a pair is judged at, host.refine_px): the re-acquisition works in
-  // whole pixels.
+  // (the 2-px accuracy a pair is judged at, host.refine_px).
   double min_correction_px = 2.0;
   // ... and only when its estimate disagrees with the motion carried on by more than the
   // accelerator's search reach, (search − corr) / 2 (match.search_window,
