@@ -72,11 +72,14 @@ std::optional<MosaicController::Reanchoring> MosaicController::try_reanchor(cons
 }
 
 Homography MosaicController::commit(const Reanchoring& found, FrameUpdate& u) {
-  ref_ = ReferenceImage{found.anchor->image, found.anchor->mHc, found.anchor->frame, "frame"};
   u.new_reference = true;
   u.anchor = found.anchor->frame;
   u.anchor_shift_px = found.result.shift.norm();
   return normalised(found.anchor->mHc * found.result.aHc);
+}
+
+Homography MosaicController::velocity_step() const {
+  return prev_mHc_.inverse() * last_mHc_;  // frame k−1 -> frame k−2
 }
 
 Homography MosaicController::prediction(int ahead) const {
@@ -91,7 +94,7 @@ Homography MosaicController::prediction(int ahead) const {
     return n;
   };
   if (params_.predict_velocity) {
-    const Homography step = prev_mHc_.inverse() * last_mHc_;  // frame k−1 -> frame k−2
+    const Homography step = velocity_step();
     Homography pose = last_mHc_;
     for (int i = 0; i < ahead; ++i) pose = pose * step;
     if (const auto p = usable_prediction(ref_.mHr.inverse() * pose)) return *p;
@@ -123,7 +126,7 @@ Homography MosaicController::carried_pose() const {
   // rotation and translation but not its scale change: over a long gap a compounded scale
   // would blow up, while an AUV's altitude changes slowly.
   if (!params_.predict_velocity) return last_mHc_;
-  Homography step = normalised(prev_mHc_.inverse() * last_mHc_);
+  Homography step = normalised(velocity_step());
   const double s = centre_scale(step, centre());
   if (std::isfinite(s) && s > 0) {
     Homography unscale = Homography::Identity();  // scaling by 1/s about the image centre
@@ -163,14 +166,15 @@ bool MosaicController::recover(int frame, const cv::Mat& grey, bool usable, cons
   // A frame with few pairs whose estimate agrees with the motion so far (within the
   // accelerator's search reach) is weak, not lost: right after a loop closure, say, its
   // pairs are against an old anchor and fewer.
-  if (usable && (project(u.mHc, centre()) - project(carried_pose(), centre())).norm() <= params_.reacquire.trust_px)
+  const Homography carried = carried_pose();
+  if (usable && (project(u.mHc, centre()) - project(carried, centre())).norm() <= params_.reacquire.trust_px)
     return false;
   // Where does the frame lie, seen against the anchor covering most of the believed view?
   // Believed: the pairs' estimate (if any) and the motion carried on (a few pairs can
   // agree on a wrong motion); the better re-acquisition wins.
   std::optional<Reanchoring> best = try_reanchor(grey, u.mHc, frame, -1);
   if (usable)
-    if (const std::optional<Reanchoring> other = try_reanchor(grey, carried_pose(), frame, -1))
+    if (const std::optional<Reanchoring> other = try_reanchor(grey, carried, frame, -1))
       if (!best || other->result.score > best->result.score) best = other;
   if (!best) return false;
   const Homography found = normalised(best->anchor->mHc * best->result.aHc);
@@ -178,7 +182,7 @@ bool MosaicController::recover(int frame, const cv::Mat& grey, bool usable, cons
   // overrides it.
   if (usable && (project(found, centre()) - project(u.mHc, centre())).norm() <= params_.reacquire.min_correction_px)
     return false;
-  commit(*best, u);
+  commit(*best, u);  // (its pose is `found`)
   u.mHc = found;
   u.rHc = normalised(against.mHr.inverse() * u.mHc);
   // The found frame itself is the next reference: the anchor may be old (another heading,
@@ -198,6 +202,8 @@ bool MosaicController::close_loop(int frame, const cv::Mat& grey, FrameUpdate& u
   const std::optional<Reanchoring> closing = try_reanchor(grey, u.mHc, frame - params_.reanchor_gap, skip);
   if (!closing) return false;
   const Homography correction = normalised(commit(*closing, u) * u.mHc.inverse());
+  const Anchor& a = *closing->anchor;
+  ref_ = ReferenceImage{a.image, a.mHc, a.frame, "frame"};
   last_closure_ = frame;
   // The next prediction starts from the corrected pose, at the same velocity.
   last_mHc_ = normalised(correction * last_mHc_);
@@ -228,16 +234,17 @@ FrameUpdate MosaicController::update(int frame, const cv::Mat& current,
     u.status = "few_pairs";
   }
   const cv::Mat grey = grey_copy(current);
-  // Matching is failing: no estimate, or fewer kept pairs than the renewal rule accepts
+  // Few kept pairs say the matched reference has stopped working (not news once it has
+  // been replaced); matching is failing when there is no estimate or it rests on few pairs
   // (a few pairs can agree on a wrong motion when the true one left the search windows).
-  const bool failing = !usable || (kept_pairs < params_.renew_below_kept && !older);
+  const bool weak = usable && kept_pairs < params_.renew_below_kept && !older;
+  const bool failing = !usable || weak;
   const bool recovered = failing && params_.reanchor && params_.mode != ReferenceMode::Previous &&
                          recover(frame, grey, usable, against, u);
   u.mosaic_updated = usable && mosaic_.add(current, u.mHc);
   poses_[frame] = u.mHc;
   // After a recovery the velocity is the one from before (not the jump to the found pose).
-  const Homography step = prev_mHc_.inverse() * last_mHc_;
-  prev_mHc_ = recovered ? normalised(u.mHc * step.inverse()) : last_mHc_;
+  prev_mHc_ = recovered ? normalised(u.mHc * velocity_step().inverse()) : last_mHc_;
   last_mHc_ = u.mHc;
   last_frame_ = frame;
 
@@ -247,9 +254,6 @@ FrameUpdate MosaicController::update(int frame, const cv::Mat& current,
   // lags) still overlap this frame?
   const double overlap_newest =
       older ? overlap_fraction(normalised(ref_.mHr.inverse() * u.mHc), current.size(), ref_.image.size()) : u.overlap;
-  // Few kept pairs say the matched reference has stopped working: not news once it has
-  // been replaced.
-  const bool renew = usable && kept_pairs < params_.renew_below_kept && !older;
 
   switch (params_.mode) {
     case ReferenceMode::Previous:
@@ -260,7 +264,7 @@ FrameUpdate MosaicController::update(int frame, const cv::Mat& current,
     case ReferenceMode::Mosaic:
       // A frame without an estimate is no reference: its pose is a guess, its image may
       // be what hid the seabed (silt, a fish, a flash).
-      if (usable && (overlap_newest < params_.overlap_threshold || renew)) {
+      if (usable && (overlap_newest < params_.overlap_threshold || weak)) {
         if (close_loop(frame, grey, u)) break;
         cv::Mat img = params_.mode == ReferenceMode::Keyframe ? grey : mosaic_.cut(u.mHc, current.size(), grey);
         ref_ = ReferenceImage{img, u.mHc, frame,

@@ -140,8 +140,11 @@ class MosaicController {
   // Re-acquires `grey` (believed at pose mHc) against the best anchor up to frame
   // `newest` (not `skip`).
   std::optional<Reanchoring> try_reanchor(const cv::Mat& grey, const Homography& mHc, int newest, int skip) const;
-  // Makes the anchor the reference, says so in u, and returns the re-acquired pose.
+  // Says in u that the frame was re-acquired against the anchor (the caller chooses the
+  // next reference), and returns the re-acquired pose.
   Homography commit(const Reanchoring& found, FrameUpdate& u);
+  // The last frame-to-frame motion: frame k−1 → frame k−2.
+  Homography velocity_step() const;
   // The pose of a frame without an estimate.
   Homography carried_pose() const;
   bool plausible(const Homography& mHc) const;  // max_scale_step

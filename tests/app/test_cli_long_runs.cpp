@@ -300,6 +300,22 @@ TEST(CliLongRuns, AFrameAfterACloudOfSiltIsFoundAgainstAnAnchor) {
                 "found again at frame %d\n",
                 run.name.c_str(), run.error[kLast], kLast, run.error.back(), drift[anchors], found);
     if (anchors) {
+      // frames.csv's contract holds on the found frame too: h11..h33 map it to the
+      // reference it was matched against (ref_frame's pose), not to the anchor.
+      if (found >= 0) {
+        const auto cells = read_csv_cells(out / "frames.csv");
+        const int f = csv_column(cells[0], "ref_frame"), h11 = csv_column(cells[0], "h11"),
+                  m11 = csv_column(cells[0], "m11");
+        const auto matrix = [&](int row, int first) {
+          cv::Matx33d m;
+          for (int e = 0; e < 9; ++e) m(e / 3, e % 3) = cell(cells[static_cast<std::size_t>(row + 1)], first + e);
+          return m;
+        };
+        const int ref = std::stoi(cells[static_cast<std::size_t>(found + 1)].at(static_cast<std::size_t>(f)));
+        cv::Matx33d expected = matrix(ref, m11).inv() * matrix(found, m11);
+        expected *= 1.0 / expected(2, 2);
+        EXPECT_LT(cv::norm(expected - matrix(found, h11), cv::NORM_INF), 1e-6) << "frame " << found << " against " << ref;
+      }
       EXPECT_GE(found, kLast + 1);
       EXPECT_LE(found, kLast + 3) << "the first frames after the cloud";
       if (found >= 0) {
