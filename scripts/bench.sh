@@ -39,9 +39,8 @@ if [[ "${1:-}" == "--baseline" ]]; then
 fi
 out="${1:-out/bench}"
 frames="${2:-30}"
-sim="build/uwme-sim"
+uwme_require_sim
 bench="build/bench/bench_reference"
-[[ -x "$sim" ]] || uwme_die "$sim is not built (run scripts/demo.sh first)"
 mkdir -p "$out"
 # One core, as the performance goals ask (docs/design.md#performance-goals; OpenCV would
 # otherwise spread the host's filters over all).

@@ -26,14 +26,10 @@ case "${1:-}" in -h|--help) sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}
 out="${1:-out/long_runs}"
 frames="${2:-1000}"
 model="${3:-tlm}"
-extra=()
-for kv in "${@:4}"; do
-  if [[ "$kv" == *.yaml ]]; then extra+=(--config "$kv"); else extra+=(--set "$kv"); fi
-done
+uwme_config_overrides "${@:4}"
 [[ "$frames" =~ ^[0-9]+$ && "$frames" -ge 20 ]] || uwme_die "FRAMES must be a number of at least 20, not '$frames'"
 case "$model" in tlm|rtl|reference) ;; *) uwme_die "MODEL must be tlm, rtl or reference, not '$model'" ;; esac
-sim="build/uwme-sim"
-[[ -x "$sim" ]] || uwme_die "$sim is not built (run scripts/demo.sh first)"
+uwme_require_sim
 python=/usr/bin/python3
 [[ -x "$python" ]] || python=python3
 command -v "$python" >/dev/null || uwme_die "python3 is needed for the tables (scripts/install_deps.sh installs it)"

@@ -86,3 +86,19 @@ uwme_configure_and_build() {
   cmake --build "$dir" -j "$(uwme_jobs)" ${targets[@]+"${targets[@]}"} \
     || uwme_die "build of $build_dir failed (messages above)"
 }
+
+# uwme_config_overrides [KEY=VALUE | FILE.yaml ...]: the array `extra` of uwme-sim
+# arguments for them (a FILE.yaml is passed as --config, the rest as --set).
+uwme_config_overrides() {
+  extra=()
+  local kv
+  for kv in "$@"; do
+    if [[ "$kv" == *.yaml ]]; then extra+=(--config "$kv"); else extra+=(--set "$kv"); fi
+  done
+}
+
+# uwme_require_sim: `sim`, the built simulator (relative to the root), or a one-line error.
+uwme_require_sim() {
+  sim="build/uwme-sim"
+  [[ -x "$sim" ]] || uwme_die "$sim is not built (run scripts/demo.sh first)"
+}

@@ -7,12 +7,8 @@
 quality_runs_setup() {
   out="$1"
   shift
-  extra=()
-  for kv in "$@"; do
-    if [[ "$kv" == *.yaml ]]; then extra+=(--config "$kv"); else extra+=(--set "$kv"); fi
-  done
-  sim="build/uwme-sim"
-  [[ -x "$sim" ]] || uwme_die "$sim is not built (run scripts/demo.sh first)"
+  uwme_config_overrides "$@"
+  uwme_require_sim
   mkdir -p "$out"
   touch "$out/runs.tsv"
 }
