@@ -744,6 +744,30 @@ TEST(Stimuli, RevisitComesBackOverItsStart) {
   fs::remove_all(dir);
 }
 
+namespace {
+// Frames 1, 6 and 11 of `s` equal frame 0 resampled through their ground truth (at least
+// 1/valid_divisor of the frame covered, mean difference under 1 grey level), and each of
+// `shifts` (3 px errors) applied to it makes the difference more than `factor` times that.
+void expect_pixels_follow_ground_truth(const st::Sequence& s, const st::SequenceParams& p, const std::string& what,
+                                       int valid_divisor, const std::vector<cv::Matx33d>& shifts, double factor) {
+  for (const int k : {1, 6, 11}) {
+    const cv::Matx33d& H = s.frame_to_frame0[k];
+    cv::Mat pred, valid;
+    resample_frame0(s.frames[0], H, pred, valid);
+    ASSERT_GT(cv::countNonZero(valid), p.width * p.height / valid_divisor) << what << " frame " << k;
+    const double good = mean_abs_diff(s.frames[k], pred, valid);
+    EXPECT_LT(good, 1.0) << what << " frame " << k;
+    for (const cv::Matx33d& shift : shifts) {
+      cv::Mat pred_bad, valid_bad;
+      resample_frame0(s.frames[0], shift * H, pred_bad, valid_bad);
+      EXPECT_GT(mean_abs_diff(s.frames[k], pred_bad, valid_bad & valid), factor * good) << what << " frame " << k;
+    }
+  }
+}
+
+const cv::Matx33d kShiftX3(1, 0, 3, 0, 1, 0, 0, 0, 1), kShiftY3(1, 0, 0, 0, 1, 3, 0, 0, 1);
+}  // namespace
+
 // The new paths' ground truth is as exact as the meander's.
 TEST(Stimuli, TravelAndRevisitGroundTruthMatchesPixels) {
   for (const std::string trajectory : {"travel", "revisit"}) {
@@ -752,18 +776,7 @@ TEST(Stimuli, TravelAndRevisitGroundTruthMatchesPixels) {
     p.frames = trajectory == "revisit" ? 16 : 12;  // a tight loop: it turns fast
     const st::Sequence s = st::generate_sequence(p);
     EXPECT_EQ(s.frame_to_frame0, st::ground_truth(p));
-    for (const int k : {1, 6, 11}) {
-      const cv::Matx33d& H = s.frame_to_frame0[k];
-      cv::Mat pred, valid;
-      resample_frame0(s.frames[0], H, pred, valid);
-      ASSERT_GT(cv::countNonZero(valid), p.width * p.height / 4) << trajectory << " frame " << k;
-      const double good = mean_abs_diff(s.frames[k], pred, valid);
-      const cv::Matx33d shifted = cv::Matx33d(1, 0, 3, 0, 1, 0, 0, 0, 1) * H;
-      cv::Mat pred_bad, valid_bad;
-      resample_frame0(s.frames[0], shifted, pred_bad, valid_bad);
-      EXPECT_LT(good, 1.0) << trajectory << " frame " << k;
-      EXPECT_GT(mean_abs_diff(s.frames[k], pred_bad, valid_bad & valid), 5.0 * good) << trajectory << " frame " << k;
-    }
+    expect_pixels_follow_ground_truth(s, p, trajectory, 4, {kShiftX3}, 5.0);
   }
 }
 
@@ -776,20 +789,8 @@ TEST(Stimuli, HarderScenesGroundTruthMatchesPixels) {
     const st::SequenceParams p = clean(scene, 12);
     const st::Sequence s = st::generate_sequence(p);
     EXPECT_EQ(s.frame_to_frame0, st::ground_truth(p));
-    for (const int k : {1, 6, 11}) {
-      const cv::Matx33d& H = s.frame_to_frame0[k];
-      cv::Mat pred, valid;
-      resample_frame0(s.frames[0], H, pred, valid);
-      ASSERT_GT(cv::countNonZero(valid), p.width * p.height / 2) << scene << " frame " << k;
-      const double good = mean_abs_diff(s.frames[k], pred, valid);
-      EXPECT_LT(good, 1.0) << scene << " frame " << k;
-      // A 3 px error shows whichever way it goes (along ripple crests it shows less).
-      for (const cv::Matx33d shift : {cv::Matx33d(1, 0, 3, 0, 1, 0, 0, 0, 1), cv::Matx33d(1, 0, 0, 0, 1, 3, 0, 0, 1)}) {
-        cv::Mat pred_bad, valid_bad;
-        resample_frame0(s.frames[0], shift * H, pred_bad, valid_bad);
-        EXPECT_GT(mean_abs_diff(s.frames[k], pred_bad, valid_bad & valid), 3.0 * good) << scene << " frame " << k;
-      }
-    }
+    // A 3 px error shows whichever way it goes (along ripple crests it shows less).
+    expect_pixels_follow_ground_truth(s, p, scene, 2, {kShiftX3, kShiftY3}, 3.0);
   }
 }
 
