@@ -6,27 +6,13 @@
 
 namespace uwme::rtl {
 
-namespace {
-// (a·2^20) / d for a < 2^(bits−20)·d: restoring division, one quotient bit per row of
-// the (combinational, single-cycle) array divider, remainder dropped.
-std::uint32_t divide_shifted(std::uint64_t a, std::uint32_t d, int bits) {
-  const std::uint64_t dividend = a << widths::kScoreFractionBits;
-  std::uint64_t rem = 0, q = 0;
-  for (int i = bits - 1; i >= 0; --i) {
-    rem = (rem << 1) | ((dividend >> i) & 1u);
-    if (rem >= d) {
-      rem -= d;
-      q |= std::uint64_t{1} << i;
-    }
-  }
-  return static_cast<std::uint32_t>(q);
+std::uint32_t ppe_divide(std::uint64_t a, std::uint32_t d) {
+  return static_cast<std::uint32_t>((a << widths::kScoreFractionBits) / d);
 }
-}  // namespace
 
 Ppe::Ppe(int corr_window, int sqrt_stages)
     : n_(corr_window),
       b_(sqrt_stages > 0 ? sqrt_stages : widths::sqrt_bits(corr_window)),
-      div_bits_(b_ + widths::kScoreFractionBits),
       n2_(static_cast<std::uint64_t>(corr_window) * static_cast<std::uint64_t>(corr_window)),
       m1_limit_(std::uint64_t{1} << widths::m1_bits(corr_window)),
       m2_limit_(std::uint64_t{1} << widths::m2_bits(corr_window)),
@@ -39,6 +25,7 @@ void Ppe::reset() {
   s1_ = S1{};
   s2_ = SqrtStage{};
   for (auto& s : sq_) s = SqrtStage{};
+  head_ = 0;
   out_ = PpeOutput{};
   tokens_ = 0;
 }
@@ -47,7 +34,7 @@ int Ppe::steps_to_last_out() const {
   if (out_.valid && out_.tag.last) return 0;
   if (tokens_ == 0) return -1;
   for (int s = b_ - 1; s >= 0; --s) {  // oldest first
-    const SqrtStage& q = sq_[static_cast<std::size_t>(s)];
+    const SqrtStage& q = stage(s);
     if (q.valid && q.tag.last) return b_ - s;
   }
   if (s2_.valid && s2_.tag.last) return b_ + 1;
@@ -60,8 +47,8 @@ void Ppe::step(bool in_valid, const PeSums& sums, const PpeTag& tag) {
     out_.valid = false;
     return;
   }
-  // DIV (stage B+3), from the last SQRT register.
-  const SqrtStage& q = sq_[static_cast<std::size_t>(b_ - 1)];
+  // DIV (stage B+3), from the last SQRT register; the SQRT stages' arithmetic on it first.
+  const SqrtStage& q = stage(b_ - 1);
   out_.valid = q.valid;
   if (q.valid) {
     --tokens_;
@@ -70,28 +57,20 @@ void Ppe::step(bool in_valid, const PeSums& sums, const PpeTag& tag) {
     if (q.zero) {
       out_.score = 0;
     } else {
+      LiSqrtToken t = q.t;  // remainder 0, root 0 (step 1 of the algorithm)
+      for (int k = b_ - 1; k >= 0; --k) li_sqrt_stage(t, k);
       const bool neg = q.num < 0;
       const std::uint64_t mag = static_cast<std::uint64_t>(neg ? -q.num : q.num);
-      if (mag > q.t.root) throw std::logic_error("Ppe: |num| > Q (Cauchy–Schwarz violated)");
-      const std::int64_t c = divide_shifted(mag, q.t.root, div_bits_);
+      if (mag > t.root) throw std::logic_error("Ppe: |num| > Q (Cauchy–Schwarz violated)");
+      const std::int64_t c = ppe_divide(mag, t.root);
       out_.score = static_cast<std::int32_t>(neg ? -c : c);
     }
   }
-  // SQRT stages, back to front.
-  for (int s = b_ - 1; s >= 1; --s) {
-    SqrtStage& dst = sq_[static_cast<std::size_t>(s)];
-    const SqrtStage& src = sq_[static_cast<std::size_t>(s - 1)];
-    dst.valid = src.valid;
-    if (!src.valid) continue;
-    dst = src;
-    li_sqrt_stage(dst.t, b_ - 1 - s);
-  }
-  SqrtStage& first = sq_[0];
+  // SQRT registers: every token one stage on; the register freed by the DIV takes M3's.
+  head_ = head_ == 0 ? b_ - 1 : head_ - 1;
+  SqrtStage& first = sq_[static_cast<std::size_t>(head_)];
   first.valid = s2_.valid;
-  if (s2_.valid) {
-    first = s2_;  // remainder 0, root 0 (step 1 of the algorithm)
-    li_sqrt_stage(first.t, b_ - 1);
-  }
+  if (s2_.valid) first = s2_;
   // M3.
   s2_.valid = s1_.valid;
   if (s1_.valid) {

@@ -34,6 +34,13 @@ struct PpeOutput {
   PpeTag tag;
 };
 
+// The DIV stage: (a·2^20) / d for a ≤ d, truncated. The hardware is a sign-magnitude
+// restoring divider, one quotient bit per row of a combinational single-cycle array,
+// remainder dropped (b_DIV = B + 20 rows). With a < 2^B·d every dividend bit passes
+// through the array, so its quotient is floor(a·2^20 / d), which this computes
+// (test_matcher_sqrt checks it against the row-by-row restoring division).
+std::uint32_t ppe_divide(std::uint64_t a, std::uint32_t d);
+
 class Ppe {
  public:
   // sqrt_stages = 0: B = b_SQRT(n) of table 6.6 (what table 6.13's T_PPE grows with);
@@ -69,12 +76,22 @@ class Ppe {
     PpeTag tag;
   };
 
-  int n_, b_, div_bits_;
+  int n_, b_;
   std::uint64_t n2_;
   std::uint64_t m1_limit_, m2_limit_;
   S1 s1_;
   SqrtStage s2_;                  // after M3: D in t.radicand
-  std::vector<SqrtStage> sq_;     // sq_[s]: after the stage producing bit B−1−s
+  // The SQRT pipeline registers as a ring: the register after the stage producing bit
+  // B−1−s is sq_[(head_ + s) mod B], so a clock moves every token by moving head_. A
+  // stage's result is seen by the next stage only, so the B stages (li_sqrt_stage, bit
+  // B−1 first) are evaluated on a token as it leaves the last register: the same
+  // arithmetic in the same order, without copying every token through every register.
+  std::vector<SqrtStage> sq_;
+  int head_ = 0;
+  const SqrtStage& stage(int s) const {
+    const int e = head_ + s;
+    return sq_[static_cast<std::size_t>(e >= b_ ? e - b_ : e)];
+  }
   PpeOutput out_;
   int tokens_ = 0;
 };

@@ -33,25 +33,35 @@ class YangArray final : public PeArray {
   ArrayKind kind() const override { return ArrayKind::Yang; }
   int pes() const override { return k_; }
   int row_slots() const { return l_; }
-  // Per-PE debug view.
-  const PeSums& pe_acc(int j) const { return pe_[static_cast<std::size_t>(j)]; }
+  // Per-PE debug view: PE j's five accumulators.
+  PeSums pe_acc(int j) const { return pe_sums(j); }
 
  private:
-  struct RReg {  // r register of one PE: the correlation pixel and its control bits
-    std::uint8_t pix = 0;
-    bool valid = false;  // a real pixel (not a dummy slot)
-    bool last = false;   // the last pixel of the window: the PE's candidate completes
-    std::uint8_t v = 0;  // candidate row the pixel belongs to
-  };
-
   void clear() override;
   void clock() override;
 
   const int l_;
+  const int padded_pes_;         // K rounded up to 16 (the PE loop's width)
   int v_ = 0, i_ = 0, c_ = 0;    // address generator of buses r / s1
   int row_s2_ = -1;              // row read by s2 (the previous r-row's s1 row)
-  std::vector<RReg> r_;
-  std::vector<PeSums> pe_;
+  // The r registers of the PEs as one delay line: PE j holds r_pix_[r_base_ + j] (the
+  // pixel that entered PE 0 j clocks ago) and r_mask_ (0xFF: a real pixel, 0: a dummy
+  // slot). Moving r one PE per clock is moving r_base_ one entry down; the line is
+  // re-based when r_base_ reaches 0 (once per kDelayLine clocks), so that the PEs' inputs
+  // stay contiguous and the PE loop below compiles to vector code.
+  static constexpr int kDelayLine = 1024;  // ≥ the padded K (≤ 256)
+  std::vector<std::uint8_t> r_pix_, r_mask_;
+  int r_base_ = 0;
+  // The multiplexer of table 6.4 per column slot c: entry c·padded + j is 0xFF where PE j
+  // takes s1 (c ≥ j), 0 where it takes s2.
+  std::vector<std::uint8_t> s1_select_;
+  // The pixel that makes a candidate complete ("last" of the window, table 6.4) entered PE
+  // 0 at slot last_slot_, for candidate row last_v_: PE j completes it j clocks later.
+  std::int64_t last_slot_ = -1, slot_ = 0;
+  int last_v_ = 0;
+  // The five accumulators of every PE (structure of arrays: PE j's PeSums is entry j).
+  std::vector<std::uint32_t> sum1_, sum2_, sum3_, sum4_, sum5_;
+  PeSums pe_sums(int j) const;
 };
 
 }  // namespace uwme::rtl

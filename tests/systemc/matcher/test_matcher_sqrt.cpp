@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "systemc_modules/matcher/li_sqrt_unit.h"
+#include "systemc_modules/matcher/ppe.h"
 
 namespace {
 
@@ -134,6 +135,34 @@ TEST(MatcherSqrtUnit, FloorSqrtIn32ResultBitCycles) {
   std::printf("[ sqrt     ] %zu radicands, latency %lld cycles (32 result-bit stages, no other register), "
               "%.0f cycles/s\n",
               total, static_cast<long long>(bench.first_latency), static_cast<double>(bench.edge) / wall);
+}
+
+// The PPE's DIV stage against the divider it stands for: the restoring array, one
+// quotient bit per row from the dividend's top bit down (B + 20 rows, B = 32 here), the
+// remainder dropped.
+std::uint32_t restoring_divide(std::uint64_t a, std::uint32_t d) {
+  const u128 dividend = static_cast<u128>(a) << 20;
+  u128 rem = 0, q = 0;
+  for (int i = 32 + 20 - 1; i >= 0; --i) {
+    rem = (rem << 1) | ((dividend >> i) & 1u);
+    if (rem >= d) {
+      rem -= d;
+      q |= u128{1} << i;
+    }
+  }
+  return static_cast<std::uint32_t>(q);
+}
+
+TEST(PpeDivide, EqualsTheRestoringArrayDivider) {
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> cases = {{0, 1}, {1, 1}, {0, 0xFFFFFFFFu}, {0xFFFFFFFFu, 0xFFFFFFFFu},
+                                                                {1, 0xFFFFFFFFu}, {0xFFFFFFFEu, 0xFFFFFFFFu}, {2, 3}};
+  std::mt19937_64 rng(7);
+  for (int i = 0; i < 200000; ++i) {
+    const int bits = 1 + static_cast<int>(rng() % 32);
+    const auto d = static_cast<std::uint32_t>(std::max<std::uint64_t>(1, rng() >> (64 - bits)));
+    cases.emplace_back(rng() % (std::uint64_t{d} + 1), d);  // |num| ≤ Q (Cauchy–Schwarz)
+  }
+  for (const auto& [a, d] : cases) ASSERT_EQ(uwme::rtl::ppe_divide(a, d), restoring_divide(a, d)) << a << " / " << d;
 }
 
 }  // namespace
