@@ -4,7 +4,10 @@
 // one master at a time by the board controller (sel_i[s] = master index); the
 // controller changes a selection only while the masters concerned are idle (no burst
 // in flight), so the switch needs no arbitration and adds no clock of latency: it is
-// combinational, one SC_METHOD over all ports (a delta cycle, not a clock).
+// combinational (a delta cycle, not a clock): one method per source -- per master its
+// request lines to the controller serving it, per controller its response lines to the
+// master it serves -- so that an activation touches one path (the ~40 lines changing
+// one at a time), and one method for the selection.
 //
 // A master no slave selects sees ack = 0 (it waits), except a "sink" master (the frame
 // grabber's ports: video cannot wait), which sees ack = 1 and whose writes are dropped
@@ -38,12 +41,18 @@ class MemorySwitch : public sc_core::sc_module {
   std::uint64_t dropped_transfers() const { return dropped_; }  // sink transfers (counted at request changes)
 
  private:
-  void route();
+  void start_of_simulation() override;
+  void select();           // sel_i changed: paths without a source released, the others rerun
+  void check_selection() const;
+  void forward(int m);     // master m's request lines -> the controller serving it
+  void backward(int s);    // controller s's response lines -> the master it serves
+  void count_drop(int m);  // a sink master's request rising while no controller serves it
+  int served_by(int m) const;  // the slave whose sel_i is m, -1 none
 
   int masters_, slaves_;
   std::vector<bool> sink_;
   std::uint64_t dropped_ = 0;
-  std::vector<int> served_by_;  // per master: the slave selecting it, -1 none (follows sel_i)
+  sc_core::sc_event reselect_;  // notified (immediate) by select(): every path method reruns
 };
 
 }  // namespace uwme::rtl

@@ -34,16 +34,24 @@ namespace sdram_bus_detail {
 inline std::string join(const char* prefix, const char* name) { return std::string(prefix) + name; }
 }  // namespace sdram_bus_detail
 
+// A bus line. The memory switch drives a controller's request lines from whichever
+// master it serves and a master's response lines from whichever controller serves it,
+// one method per source (accelerator/memory_switch.h), so a line may have a different
+// writer after a selection change: SC_MANY_WRITERS, which still reports two writers in
+// one delta cycle.
+template <class T>
+using SdramBusSignal = sc_core::sc_signal<T, sc_core::SC_MANY_WRITERS>;
+
 // One bus: references to its signals (a view into SdramBuses).
 struct SdramBus {
-  sc_core::sc_signal<bool>& req;
-  sc_core::sc_signal<bool>& we;
-  sc_core::sc_signal<std::uint32_t>& addr;
-  sc_core::sc_signal<std::uint32_t>& wdata;
-  sc_core::sc_signal<std::uint32_t>& burst;
-  sc_core::sc_signal<bool>& ack;
-  sc_core::sc_signal<bool>& rvalid;
-  sc_core::sc_signal<std::uint32_t>& rdata;
+  SdramBusSignal<bool>& req;
+  SdramBusSignal<bool>& we;
+  SdramBusSignal<std::uint32_t>& addr;
+  SdramBusSignal<std::uint32_t>& wdata;
+  SdramBusSignal<std::uint32_t>& burst;
+  SdramBusSignal<bool>& ack;
+  SdramBusSignal<bool>& rvalid;
+  SdramBusSignal<std::uint32_t>& rdata;
 };
 
 // The signals of one bus (block testbenches), named prefix + "req", ...; default
@@ -57,8 +65,8 @@ struct SdramBusSignals {
 
   operator SdramBus() { return {req, we, addr, wdata, burst, ack, rvalid, rdata}; }
 
-  sc_core::sc_signal<bool> req, we, ack, rvalid;
-  sc_core::sc_signal<std::uint32_t> addr, wdata, burst, rdata;
+  SdramBusSignal<bool> req, we, ack, rvalid;
+  SdramBusSignal<std::uint32_t> addr, wdata, burst, rdata;
 };
 
 // The signals of n buses, named prefix + "req" + "_<i>", ... (e.g. "m_req_2").
@@ -78,8 +86,8 @@ struct SdramBuses {
   }
   int size() const { return static_cast<int>(req.size()); }
 
-  sc_core::sc_vector<sc_core::sc_signal<bool>> req, we, ack, rvalid;
-  sc_core::sc_vector<sc_core::sc_signal<std::uint32_t>> addr, wdata, burst, rdata;
+  sc_core::sc_vector<SdramBusSignal<bool>> req, we, ack, rvalid;
+  sc_core::sc_vector<SdramBusSignal<std::uint32_t>> addr, wdata, burst, rdata;
 };
 
 // A master that reads and writes (the board controller's uploader and loader).
