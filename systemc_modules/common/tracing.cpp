@@ -2,6 +2,7 @@
 
 #include <fnmatch.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -410,19 +411,81 @@ std::string relative_to(const std::filesystem::path& path, const std::filesystem
   return (rel.empty() ? abs : rel).generic_string();
 }
 
+// The signal tree's pane, left of the names: written too, so that the wave pane's width
+// is known when the zoom is chosen.
+constexpr int kSstWidth = 220;
+// Pane handles, the vertical scroll bar and the window's borders (measured on GTKWave
+// 3.3's GTK 2 window), and some slack.
+constexpr int kChromePixels = 60;
+
 }  // namespace
 
-void write_gtkw(const std::filesystem::path& gtkw_path, const std::filesystem::path& vcd_path, const TraceIndex& index,
+double gtkw_zoom(std::uint64_t duration, int pixels) {
+  if (duration == 0 || pixels <= 0) throw std::invalid_argument("gtkw_zoom: duration and pixels must be positive");
+  return -std::log2(static_cast<double>(duration) * 200.0 / static_cast<double>(pixels));
+}
+
+int gtkw_wave_pixels(const GtkwOptions& options) {
+  return std::max(100, options.window_width - kSstWidth - options.signals_width - kChromePixels);
+}
+
+TraceIndex ordered(const TraceIndex& index, const std::vector<std::string>& order) {
+  const auto rank = [&order](const std::string& name) {
+    for (std::string candidate = name;;) {  // the name, then its ancestors
+      for (std::size_t i = 0; i < order.size(); ++i)
+        if (::fnmatch(order[i].c_str(), candidate.c_str(), 0) == 0) return i;
+      const std::size_t dot = candidate.rfind('.');
+      if (dot == std::string::npos) return order.size();
+      candidate.erase(dot);
+    }
+  };
+  std::vector<const TracedModule*> modules;
+  for (const TracedModule& m : index.modules()) modules.push_back(&m);
+  std::stable_sort(modules.begin(), modules.end(),
+                   [&rank](const TracedModule* a, const TracedModule* b) { return rank(a->name) < rank(b->name); });
+  TraceIndex out;
+  for (const TracedModule* m : modules)
+    for (const TracedSignal& s : m->signals) out.add(m->name, s.name, s.width);
+  return out;
+}
+
+void write_gtkw(const std::filesystem::path& gtkw_path, const std::filesystem::path& dump_path, const TraceIndex& index,
                 const GtkwOptions& options) {
+  if (options.markers.size() > kGtkwMaxMarkers)
+    throw std::invalid_argument("write_gtkw: " + std::to_string(options.markers.size()) + " markers, GTKWave has " +
+                                std::to_string(kGtkwMaxMarkers));
   const std::filesystem::path folder = std::filesystem::absolute(gtkw_path).parent_path();
   std::ostringstream out;
   out << "[*] GTKWave save file written by uwme-vp (systemc_modules/common/tracing.cpp)\n";
   // GTKWave resolves a relative [dumpfile] against the folder of the save file when it
   // is given with a relative [savefile] too, and against the working directory as a
   // last resort.
-  out << "[dumpfile] \"" << relative_to(vcd_path, folder) << "\"\n";
+  out << "[dumpfile] \"" << relative_to(dump_path, folder) << "\"\n";
   out << "[savefile] \"" << relative_to(gtkw_path, folder) << "\"\n";
+  // GTKWave scrolls to [timestart] only if the view, at the zoom below, does not reach
+  // past the dump's end; a view wider than the dump starts at its beginning anyway.
   out << "[timestart] " << options.timestart << "\n";
+  out << "[size] " << options.window_width << " " << options.window_height << "\n";
+  out << "[sst_width] " << kSstWidth << "\n";
+  out << "[signals_width] " << options.signals_width << "\n";
+  // "*zoom primary-marker A B ... Z", -1 for a marker not set. Without a window, GTKWave's
+  // default zoom (0: 200 units per 200 pixels).
+  const double zoom = options.timeend > options.timestart
+                          ? gtkw_zoom(options.timeend - options.timestart, gtkw_wave_pixels(options))
+                          : 0.0;
+  out << "*" << std::fixed << std::setprecision(6) << zoom << " -1";
+  for (std::size_t i = 0; i < kGtkwMaxMarkers; ++i) {
+    if (i < options.markers.size()) out << " " << options.markers[i].time;
+    else out << " -1";
+  }
+  out << "\n";
+  // "[markername] <letter><name>": the name follows the letter directly.
+  for (std::size_t i = 0; i < options.markers.size(); ++i) {
+    std::string name = options.markers[i].name;
+    for (char& c : name)
+      if (c == '\n' || c == '\r') c = ' ';
+    out << "[markername] " << static_cast<char>('A' + i) << name << "\n";
+  }
   for (const TracedModule& module : index.modules()) {
     out << kFlagsGroupBegin << "\n-" << module.name << "\n";
     const char* flags = nullptr;  // the flags line applies to all following signals

@@ -5,7 +5,8 @@
 //   trace_module / trace_hierarchy
 //                 trace every port and signal of a module (tree) by its own name,
 //                 recording what was traced in a TraceIndex
-//   write_gtkw    a GTKWave save file for that VCD: one group per traced module
+//   write_gtkw    a GTKWave save file for that VCD: one group per traced module, the
+//                 window's zoom, named markers
 //
 // Typical use, before sc_start (ports need not be bound yet):
 //   auto* vcd = WindowedVcd::open(out / "chip.vcd");
@@ -184,15 +185,48 @@ std::size_t count_selected_modules(const sc_core::sc_object& root, const ScopeFi
 
 // ---------------------------------------------------------------------------------
 // GTKWave save file (.gtkw).
+
+// A named marker: GTKWave has 26, A..Z, each drawn as a dashed line labelled with its
+// name across every trace.
+struct GtkwMarker {
+  std::string name;        // one line, shown at the top of the marker
+  std::uint64_t time = 0;  // VCD units
+};
+inline constexpr std::size_t kGtkwMaxMarkers = 26;
+
 struct GtkwOptions {
   std::uint64_t timestart = 0;  // first time shown, in VCD units (to_vcd_units)
+  // When > timestart: the zoom that shows [timestart, timeend] across the wave pane
+  // of a window of the size below (gtkw_zoom); otherwise GTKWave's default zoom.
+  std::uint64_t timeend = 0;
+  int window_width = 1600, window_height = 1000;  // [size], pixels
+  int signals_width = 460;                        // [signals_width]: the names' pane
+  std::vector<GtkwMarker> markers;                // at most kGtkwMaxMarkers: A, B, ... in this order
 };
 
+// GTKWave draws 2^-zoom time units per 200 pixels (its calczoom), so showing `duration`
+// units across `pixels` takes zoom = -log2(duration * 200 / pixels) (what its "zoom
+// fit" computes for the whole dump). duration and pixels > 0.
+double gtkw_zoom(std::uint64_t duration, int pixels);
+// The wave pane's width write_gtkw zooms for: the window less the names' pane, the
+// signal tree's pane GTKWave opens beside it, the scroll bar and borders. On the smaller
+// side, so that the end of [timestart, timeend] stays in view.
+int gtkw_wave_pixels(const GtkwOptions& options);
+
+// The modules of index in the order of `order`: each module goes to the first pattern
+// (fnmatch, as ScopeFilter) that matches its name or, failing that, its nearest
+// ancestor's; modules that match none follow, in their own order. Ties keep their order
+// (elaboration order): e.g. a data path's blocks in the order the data flows, each
+// block's sub-modules after it.
+TraceIndex ordered(const TraceIndex& index, const std::vector<std::string>& order);
+
 // Writes gtkw_path: [dumpfile] and [savefile] relative to the save file's folder (so
-// the pair can be moved together), [timestart], then one group per module of the
+// the pair can be moved together; dump_path may be the VCD or an FST made from it),
+// [timestart], [size] and the zoom, the named markers, then one group per module of the
 // index (named by the module's full name) with its signals by their GTKWave names,
-// vectors in hex, 1-bit signals in binary. Throws std::runtime_error on a write error.
-void write_gtkw(const std::filesystem::path& gtkw_path, const std::filesystem::path& vcd_path, const TraceIndex& index,
+// vectors in hex, 1-bit signals in binary. Throws std::runtime_error on a write error,
+// std::invalid_argument for more than kGtkwMaxMarkers markers.
+void write_gtkw(const std::filesystem::path& gtkw_path, const std::filesystem::path& dump_path, const TraceIndex& index,
                 const GtkwOptions& options = {});
 
 }  // namespace uwme::rtl::tracing

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -328,6 +329,75 @@ std::string capture(const std::string& command, int* status) {
 }
 
 // ---------------------------------------------------------------------------------
+// GTKWave save file: zoom, markers, group order (no simulation)
+
+// GTKWave (calczoom) draws 2^-zoom time units per 200 pixels.
+double units_shown(double zoom, int pixels) { return std::pow(2.0, -zoom) / 200.0 * pixels; }
+
+TEST(Gtkw, ZoomShowsTheDurationAcrossThePixels) {
+  EXPECT_NEAR(units_shown(gtkw_zoom(46'000'000'000ull, 1000), 1000), 46e9, 46e9 * 1e-12);
+  EXPECT_NEAR(units_shown(gtkw_zoom(200, 200), 200), 200.0, 1e-9);
+  EXPECT_DOUBLE_EQ(gtkw_zoom(200, 200), 0.0);  // GTKWave's default: one unit per pixel
+  EXPECT_THROW(gtkw_zoom(0, 100), std::invalid_argument);
+  // The pane zoomed for lies inside the window, beside the two panes the file sets.
+  GtkwOptions o;
+  EXPECT_LT(gtkw_wave_pixels(o), o.window_width - o.signals_width);
+  EXPECT_GT(gtkw_wave_pixels(o), o.window_width / 2);
+}
+
+TEST(Gtkw, GroupsInTheGivenOrderSubModulesWithTheirBlock) {
+  TraceIndex index;
+  for (const char* m : {"tb", "tb.acc", "tb.acc.pci", "tb.acc.board", "tb.acc.board.pci_side", "tb.acc.matcher",
+                        "tb.acc.matcher.ppe", "tb.video", "other"})
+    index.add(m, std::string(m) + ".x", 1);
+  const TraceIndex o = ordered(index, {"tb.video", "tb.acc.matcher", "tb.acc.board", "tb.acc.p*", "tb", "tb.acc"});
+  std::vector<std::string> names;
+  for (const TracedModule& m : o.modules()) names.push_back(m.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"tb.video", "tb.acc.matcher", "tb.acc.matcher.ppe", "tb.acc.board",
+                                             "tb.acc.board.pci_side", "tb.acc.pci", "tb", "tb.acc", "other"}));
+  EXPECT_EQ(o.signal_count(), index.signal_count());
+}
+
+TEST(Gtkw, ZoomSizeAndNamedMarkersLines) {
+  const fs::path dir = fs::temp_directory_path() / ("uwme_test_gtkw_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  TraceIndex index;
+  index.add("top.a", "top.a.x", 1);
+  GtkwOptions o;
+  o.timestart = 1'000'000;
+  o.timeend = 3'000'000;
+  o.markers = {{"start here", 1'000'000}, {"B-event", 2'500'000}};
+  write_gtkw(dir / "m.gtkw", dir / "m.fst", index, o);
+  std::map<std::string, std::string> header;
+  std::vector<std::string> star, names;
+  for (const std::string& line : lines_of(read_text(dir / "m.gtkw"))) {
+    if (line.rfind("[markername] ", 0) == 0) names.push_back(line.substr(13));
+    else if (line[0] == '[') header[line.substr(0, line.find(']') + 1)] = line.substr(line.find(']') + 2);
+    if (line[0] == '*') {
+      std::istringstream w(line.substr(1));
+      for (std::string f; w >> f;) star.push_back(f);
+    }
+  }
+  EXPECT_EQ(header["[dumpfile]"], "\"m.fst\"");
+  EXPECT_EQ(header["[timestart]"], "1000000");
+  EXPECT_EQ(header["[size]"], std::to_string(o.window_width) + " " + std::to_string(o.window_height));
+  EXPECT_EQ(header["[signals_width]"], std::to_string(o.signals_width));
+  // "*zoom primary A..Z": the zoom shows 2 us on the pane, no primary marker, A and B set.
+  ASSERT_EQ(star.size(), 2u + kGtkwMaxMarkers);
+  EXPECT_NEAR(units_shown(std::stod(star[0]), gtkw_wave_pixels(o)), 2e6, 2e6 * 1e-6);
+  EXPECT_EQ(star[1], "-1");
+  EXPECT_EQ(star[2], "1000000");
+  EXPECT_EQ(star[3], "2500000");
+  for (std::size_t i = 4; i < star.size(); ++i) EXPECT_EQ(star[i], "-1");
+  // GTKWave reads the name right after the letter.
+  EXPECT_EQ(names, (std::vector<std::string>{"Astart here", "BB-event"}));
+
+  o.markers.assign(kGtkwMaxMarkers + 1, GtkwMarker{"m", 1});
+  EXPECT_THROW(write_gtkw(dir / "m.gtkw", dir / "m.fst", index, o), std::invalid_argument);
+  fs::remove_all(dir);
+}
+
+// ---------------------------------------------------------------------------------
 // The simulation
 
 TEST(Tracing, WindowedVcdOfOneSelectedModuleWithGtkwaveSaveFile) {
@@ -391,7 +461,10 @@ TEST(Tracing, WindowedVcdOfOneSelectedModuleWithGtkwaveSaveFile) {
   vcd->set_recording(false);
   EXPECT_TRUE(vcd->window_ended());
   EXPECT_EQ(to_vcd_units(vcd->window_end()), kWindowEndPs);
-  write_gtkw(gtkw_path, vcd->path(), index, GtkwOptions{to_vcd_units(vcd->window_start())});
+  GtkwOptions options;
+  options.timestart = to_vcd_units(vcd->window_start());
+  options.timeend = to_vcd_units(vcd->window_end());
+  write_gtkw(gtkw_path, vcd->path(), index, options);
 
   // One window per file: switching on again is ignored (with a warning), the file is
   // complete already and stays as it is.
