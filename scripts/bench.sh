@@ -7,13 +7,25 @@
 # (between the "bench.sh" markers), so that page's table is this script's output.
 #
 # Usage: scripts/bench.sh [--update-docs] [OUT] [FRAMES]
-#        scripts/bench.sh --baseline OTHER_SIM [--repeat R] [OUT] [FRAMES]
+#        scripts/bench.sh --baseline COMMIT|OTHER_SIM [--repeat R] [OUT] [FRAMES]
 #   OUT     folder for the runs and the raw benchmark JSON (default out/bench)
 #   FRAMES  frames of stimuli/default per model run (default 30, all of it)
-#   --baseline OTHER_SIM  instead: this build's whole loop against another build's
-#           uwme-sim (e.g. a worktree of the commit before a change, built the same way),
-#           each model R times (default 3), the two binaries alternating, and the ratio
-#           of the median wall times: what a claim "not slower" or "2x faster" rests on.
+#   --baseline COMMIT  instead: this build (build/) against a build of COMMIT (any
+#           commit-ish of this repository), made once in a cached worktree,
+#           <cache>/bench/<sha> (<cache> as scripts/lib/common.sh's uwme_cache_dir), with the
+#           flags of scripts/demo.sh's build, targets uwme-sim and its two decoders.
+#           OTHER_SIM, an executable, is taken as the baseline's uwme-sim instead. On one
+#           core (taskset -c 0), the two builds alternating, R times (default 3):
+#           - each model's whole loop on stimuli/default (wall time of the process), the
+#             ratio baseline / this as a speed-up;
+#           - start-up: `uwme-sim --help` (median of 21), and a one-frame reference
+#             run's fixed cost: its wall time less one frame's share of the FRAMES-frame
+#             run, (w_FRAMES - w_1) / (FRAMES - 1);
+#           - every output of each model's run compared between the builds byte for
+#             byte, except the wall-clock figures (report.json sim.wall_s,
+#             sim.frames_per_wall_second, sim.peak_rss_mb, stages.host.wall_us_per_frame;
+#             frames.csv host_wall_us).
+#           One Markdown table; exit status 1 when any output differs.
 # Needs a built build/ (scripts/demo.sh or scripts/test.sh builds it). Timing belongs
 # here, not in ctest: run it on an otherwise idle machine and compare within one run.
 set -euo pipefail
@@ -29,9 +41,8 @@ baseline=""
 repeat=3
 if [[ "${1:-}" == "--update-docs" ]]; then update_docs=1; shift; fi
 if [[ "${1:-}" == "--baseline" ]]; then
-  [[ $# -ge 2 ]] || uwme_die "--baseline needs the other build's uwme-sim"
+  [[ $# -ge 2 && -n "$2" ]] || uwme_die "--baseline needs a commit or the other build's uwme-sim"
   baseline="$2"; shift 2
-  [[ -x "$baseline" ]] || uwme_die "--baseline $baseline: not an executable"
   if [[ "${1:-}" == "--repeat" ]]; then
     [[ "${2:-}" =~ ^[1-9][0-9]*$ ]] || uwme_die "--repeat needs a positive count"
     repeat="$2"; shift 2
@@ -39,6 +50,7 @@ if [[ "${1:-}" == "--baseline" ]]; then
 fi
 out="${1:-out/bench}"
 frames="${2:-30}"
+[[ "$frames" =~ ^[1-9][0-9]*$ ]] || uwme_die "FRAMES '$frames': not a positive count"
 uwme_require_sim
 bench="build/bench/bench_reference"
 mkdir -p "$out"
@@ -47,31 +59,156 @@ mkdir -p "$out"
 pin=()
 if command -v taskset >/dev/null 2>&1; then pin=(taskset -c 0); fi
 
+# bench_build_commit COMMIT: prints the uwme-sim of COMMIT, built once into
+# <cache>/bench/<sha> (a detached worktree, its build/ inside it as in any checkout).
+bench_build_commit() {
+  local sha dir
+  sha="$(git -C "$UWME_ROOT" rev-parse --verify --quiet "$1^{commit}")" \
+    || uwme_die "--baseline $1: neither an executable nor a commit of this repository"
+  dir="$(uwme_cache_dir)/bench/$sha"
+  # The stamp is written after a complete build: an interrupted one is resumed.
+  if [[ ! -f "$dir/build/.uwme-bench-built" ]]; then
+    if [[ ! -e "$dir/.git" ]]; then
+      git -C "$UWME_ROOT" worktree prune
+      mkdir -p "$(dirname "$dir")"
+      uwme_info "baseline: worktree of ${sha:0:12} in $dir"
+      git -C "$UWME_ROOT" worktree add --detach "$dir" "$sha" >&2 \
+        || uwme_die "--baseline $1: cannot make a worktree in $dir"
+    fi
+    uwme_setup_systemc
+    local launcher=()
+    if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+    # uwme_configure_and_build builds $UWME_ROOT: the baseline's tree, in a subshell.
+    ( UWME_ROOT="$dir"
+      UWME_BUILD_TARGETS=(uwme-sim uwme-frame-decoder uwme-video-decoder)
+      uwme_configure_and_build "$dir/build" ${launcher[@]+"${launcher[@]}"} >&2 )
+    touch "$dir/build/.uwme-bench-built"
+  fi
+  printf '%s\n' "$dir/build/uwme-sim"
+}
+
 if [[ -n "$baseline" ]]; then
-  for model in reference tlm rtl; do
-    for ((r = 0; r < repeat; ++r)); do
-      for side in baseline this; do
-        bin="$sim"; [[ "$side" == baseline ]] && bin="$baseline"
-        uwme_info "$side: uwme-sim run --model $model ($frames frames), run $((r + 1)) of $repeat"
-        "${pin[@]}" "$bin" run --model "$model" --quiet --input stimuli/default --frames "$frames" \
-          --out "$out/${side}_${model}_$r"
-      done
-    done
-  done
-  python3 - "$out" "$repeat" "$frames" "$baseline" <<'EOF'
-import json, statistics, sys
-out, repeat, frames, baseline = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
-print("| model | baseline wall s (median) | this build wall s (median) | this / baseline |")
+  if [[ -f "$baseline" && -x "$baseline" ]]; then
+    baseline_sim="$baseline"
+    baseline_label="$baseline"
+  else
+    baseline_sim="$(bench_build_commit "$baseline")"
+    baseline_label="$(git rev-parse --short=12 "$baseline^{commit}")"
+  fi
+  this_label="$(git rev-parse --short=12 HEAD 2>/dev/null || echo build)"
+  [[ -z "$(git status --porcelain --untracked-files=no 2>/dev/null)" ]] || this_label+="+changes"
+  uwme_info "baseline $baseline_label ($baseline_sim) against this build ($this_label, $sim), $repeat runs each"
+  # The driver times every run itself (a monotonic clock around each process); the
+  # children inherit its one core.
+  "${pin[@]}" python3 - "$baseline_sim" "$sim" "$baseline_label" "$this_label" "$out" "$repeat" "$frames" \
+    "${#pin[@]}" <<'EOF'
+import csv, io, json, os, shutil, statistics, subprocess, sys, time
+base_sim, this_sim, base_label, this_label, out = sys.argv[1:6]
+repeat, frames, pinned = int(sys.argv[6]), int(sys.argv[7]), int(sys.argv[8]) > 0
+sims = {"baseline": base_sim, "this": this_sim}
+models = ("reference", "tlm", "rtl")
+HELP_RUNS = 21
+
+def timed(cmd, what):
+    t0 = time.perf_counter()
+    r = subprocess.run(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    wall = time.perf_counter() - t0
+    if r.returncode != 0:
+        sys.exit(f"bench.sh: error: {what} failed (exit {r.returncode}): {r.stderr.strip().splitlines()[-1:]}")
+    return wall
+
+# Every run writes into the same folder (run/), then moves away: report.json holds the
+# --out path, which must not differ between the builds.
+scratch = os.path.join(out, "run")
+def run_model(side, model, n, keep):
+    shutil.rmtree(scratch, ignore_errors=True)
+    wall = timed([sims[side], "run", "--model", model, "--quiet", "--input", "stimuli/default", "--frames", str(n),
+                  "--out", scratch], f"{side}: uwme-sim run --model {model} --frames {n}")
+    if keep:
+        dest = os.path.join(out, side, model)
+        shutil.rmtree(dest, ignore_errors=True)
+        os.makedirs(os.path.dirname(dest), exist_ok=True)
+        shutil.move(scratch, dest)
+    return wall
+
+loop = {(s, m): [] for s in sims for m in models}
+one = {s: [] for s in sims}
+help_wall = {s: [] for s in sims}
+for r in range(repeat):
+    for m in models:
+        for side in sims:
+            print(f"bench.sh: {side}: {m}, {frames} frames, run {r + 1} of {repeat}", file=sys.stderr)
+            loop[side, m].append(run_model(side, m, frames, keep=(r == 0)))
+    for side in sims:
+        one[side].append(run_model(side, "reference", 1, keep=False))
+shutil.rmtree(scratch, ignore_errors=True)
+for i in range(HELP_RUNS):
+    for side in sims:
+        help_wall[side].append(timed([sims[side], "--help"], f"{side}: uwme-sim --help"))
+
+# --- outputs, byte for byte but for the wall-clock figures
+WALL_JSON = (("sim", "wall_s"), ("sim", "frames_per_wall_second"), ("sim", "peak_rss_mb"),
+             ("stages", "host", "wall_us_per_frame"))
+WALL_CSV = {"frames.csv": ("host_wall_us",)}
+def without_wall_json(path):
+    doc = json.load(open(path))
+    for keys in WALL_JSON:
+        node = doc
+        for k in keys[:-1]:
+            node = node.get(k, {}) if isinstance(node, dict) else {}
+        if isinstance(node, dict):
+            node.pop(keys[-1], None)
+    return doc
+def without_wall_csv(path, columns):
+    rows = list(csv.reader(io.StringIO(open(path, newline="").read())))
+    drop = [i for i, name in enumerate(rows[0]) if name in columns] if rows else []
+    return [[v for i, v in enumerate(row) if i not in drop] for row in rows]
+def same(a, b, name):
+    if name == "report.json":
+        return without_wall_json(a) == without_wall_json(b)
+    if name in WALL_CSV:
+        return without_wall_csv(a, WALL_CSV[name]) == without_wall_csv(b, WALL_CSV[name])
+    with open(a, "rb") as fa, open(b, "rb") as fb:
+        return fa.read() == fb.read()
+def files(root):
+    return sorted(os.path.relpath(os.path.join(d, f), root) for d, _, fs in os.walk(root) for f in fs)
+
+compare = {}
+for m in models:
+    a, b = os.path.join(out, "baseline", m), os.path.join(out, "this", m)
+    fa, fb = files(a), files(b)
+    identical = [f for f in fa if f in fb and same(os.path.join(a, f), os.path.join(b, f), os.path.basename(f))]
+    differ = [f for f in fa if f in fb and f not in identical]
+    differ += [f + " (baseline only)" for f in fa if f not in fb] + [f + " (this build only)" for f in fb if f not in fa]
+    compare[m] = (identical, differ)
+
+med = statistics.median
+def row(what, b, t, unit_fmt):
+    print(f"| {what} | {unit_fmt % b} | {unit_fmt % t} | {b / t:.2f}× |")
+print(f"| measured (one core, medians) | baseline {base_label} | this build {this_label} | speed-up (baseline / this) |")
 print("|---|---|---|---|")
-for m in ("reference", "tlm", "rtl"):
-    wall = {s: statistics.median(json.load(open(f"{out}/{s}_{m}_{r}/report.json"))["sim"]["wall_s"] for r in range(repeat))
-            for s in ("baseline", "this")}
-    print(f"| {m} | {wall['baseline']:.3f} | {wall['this']:.3f} | {wall['this'] / wall['baseline']:.3f} |")
+for m in models:
+    row(f"whole loop, --model {m}, {frames} frames, wall s", med(loop["baseline", m]), med(loop["this", m]), "%.3f")
+row(f"start-up: `uwme-sim --help`, wall ms ({HELP_RUNS} runs)", 1e3 * med(help_wall["baseline"]),
+    1e3 * med(help_wall["this"]), "%.1f")
+fixed = {}
+for side in sims:
+    w1, wn = med(one[side]), med(loop[side, "reference"])
+    fixed[side] = 1e3 * (w1 - (wn - w1) / (frames - 1)) if frames > 1 else 1e3 * w1
+row("start-up: one-frame reference run less one frame's share, ms", fixed["baseline"], fixed["this"], "%.1f")
+any_differ = False
+for m in models:
+    identical, differ = compare[m]
+    any_differ |= bool(differ)
+    verdict = f"{len(identical)} identical" + (f", **{len(differ)} differ: {', '.join(differ)}**" if differ else "")
+    print(f"| outputs of --model {m} ({frames} frames) | {verdict} | | |")
 print()
-print(f"`scripts/bench.sh --baseline {baseline}`: one core (`taskset -c 0`), stimuli/default, {frames} frames, "
-      f"{repeat} runs per model and build, alternating; wall time of the whole loop (report.json sim.wall_s).")
+print(f"`scripts/bench.sh --baseline {base_label}`: {'one core (`taskset -c 0`)' if pinned else 'no taskset: all cores'}, "
+      f"stimuli/default, {repeat} runs per model and build, alternating; wall time of each process (monotonic "
+      f"clock); outputs compared byte for byte except the wall-clock figures ({', '.join('.'.join(k) for k in WALL_JSON)} "
+      f"in report.json, host_wall_us in frames.csv). The runs' outputs: {out}/baseline, {out}/this.")
+sys.exit(1 if any_differ else 0)
 EOF
-  exit 0
 fi
 [[ -x "$bench" ]] || uwme_die "$bench is not built (run scripts/test.sh first)"
 uwme_info "reference kernels vs OpenCV (Google Benchmark, 5 repetitions)"
