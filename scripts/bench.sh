@@ -63,7 +63,7 @@ if command -v taskset >/dev/null 2>&1; then pin=(taskset -c 0); fi
 # <cache>/bench/<sha> (a detached worktree, its build/ inside it as in any checkout).
 bench_build_commit() {
   local sha dir
-  sha="$(git -C "$UWME_ROOT" rev-parse --verify --quiet "$1^{commit}")" \
+  sha="$(git -C "$UWME_ROOT" rev-parse --verify --quiet "$1^{commit}" 2>/dev/null)" \
     || uwme_die "--baseline $1: neither an executable nor a commit of this repository"
   dir="$(uwme_cache_dir)/bench/$sha"
   # The stamp is written after a complete build: an interrupted one is resumed.
@@ -209,6 +209,7 @@ print(f"`scripts/bench.sh --baseline {base_label}`: {'one core (`taskset -c 0`)'
       f"in report.json, host_wall_us in frames.csv). The runs' outputs: {out}/baseline, {out}/this.")
 sys.exit(1 if any_differ else 0)
 EOF
+  exit 0
 fi
 [[ -x "$bench" ]] || uwme_die "$bench is not built (run scripts/test.sh first)"
 uwme_info "reference kernels vs OpenCV (Google Benchmark, 5 repetitions)"

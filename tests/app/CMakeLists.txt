@@ -145,6 +145,13 @@ add_test(NAME no_outside_citations
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/no_outside_citations.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(no_outside_citations PROPERTIES TIMEOUT 60 LABELS unit)
 
+# scripts/bench.sh --baseline's comparison of two builds' outputs, with fake builds (nothing
+# timed, no build needed): wall-clock fields ignored, a differing file named and failing.
+add_test(NAME bench_baseline_script
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_baseline.sh ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/bench_baseline_script)
+set_tests_properties(bench_baseline_script PROPERTIES TIMEOUT 120 LABELS unit)
+
 # docs/images/architecture.svg is what Graphviz makes of docs/architecture.dot now (a .dot
 # edited without rendering it again fails). Needs no build. The .dot against the model:
 # test_architecture_rtl and test_architecture_tlm (tests/systemc/architecture).

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# scripts/bench.sh --baseline with two fake builds (no build needed, nothing timed): the
+# outputs' comparison ignores the wall-clock fields only, names a file that differs and
+# fails on it; a baseline that is neither an executable nor a commit is a one-line error.
+# Runs bench.sh from a scratch copy of scripts/ whose build/uwme-sim is a fake.
+# Usage: bench_baseline.sh SOURCE_DIR WORK_DIR
+set -euo pipefail
+src="$1" work="$2"
+rm -rf "$work"
+mkdir -p "$work/root/scripts/lib" "$work/root/build" "$work/root/stimuli/default"
+cp "$src/scripts/bench.sh" "$work/root/scripts/"
+cp "$src/scripts/lib/common.sh" "$work/root/scripts/lib/"
+
+# A uwme-sim that writes a run's files; wall-clock figures change with every run.
+fake() {
+  cat >"$1" <<'SIM'
+#!/usr/bin/env bash
+[[ "${1:-}" == "--help" ]] && { echo "usage: uwme-sim"; exit 0; }
+out=""; model=""
+while [[ $# -gt 0 ]]; do
+  case "$1" in --out) out="$2"; shift ;; --model) model="$2"; shift ;; esac
+  shift
+done
+mkdir -p "$out"
+wall="0.$RANDOM"
+printf 'frame,pairs,host_wall_us,status\n0,3,%s,ok\n' "$RANDOM" >"$out/frames.csv"
+printf 'x,y\n1,2\n' >"$out/pairs.csv"
+printf '{"sim": {"model": "%s", "wall_s": %s, "frames_per_wall_second": %s, "peak_rss_mb": %s}, "stages": {"host": {"wall_us_per_frame": %s, "model": 1}}}\n' \
+  "$model" "$wall" "$RANDOM" "$RANDOM" "$RANDOM" >"$out/report.json"
+SIM
+  chmod +x "$1"
+}
+fake "$work/root/build/uwme-sim"
+fake "$work/baseline-sim"
+fake "$work/other-sim"  # the same but for one pair
+# shellcheck disable=SC2016  # $out is the fake's own variable, written as is
+sed -i 's/^printf .x,y.*/printf "x,y\\n1,5\\n" >"$out\/pairs.csv"/' "$work/other-sim"
+
+fail() { echo "bench_baseline.sh: FAIL: $*" >&2; exit 1; }
+
+# Same outputs but for the wall-clock fields: identical, exit 0, one table.
+"$work/root/scripts/bench.sh" --baseline "$work/baseline-sim" --repeat 1 "$work/out" 2 >"$work/same.md" 2>"$work/same.err" \
+  || fail "identical outputs: exit $? ($(tail -n 1 "$work/same.err"))"
+for m in reference tlm rtl; do
+  grep -q "^| outputs of --model $m (2 frames) | 3 identical |" "$work/same.md" || fail "no '3 identical' row for $m"
+done
+grep -q "^| whole loop, --model rtl, 2 frames, wall s |" "$work/same.md" || fail "no whole-loop row"
+grep -q "^| start-up: \`uwme-sim --help\`" "$work/same.md" || fail "no start-up row"
+[[ "$(grep -c '^|---' "$work/same.md")" == 1 ]] || fail "not one table"
+
+# pairs.csv differs: named, exit 1.
+if "$work/root/scripts/bench.sh" --baseline "$work/other-sim" --repeat 1 "$work/out" 2 \
+  >"$work/differ.md" 2>"$work/differ.err"; then
+  fail "a differing pairs.csv passed"
+fi
+grep -q "1 differ: pairs.csv" "$work/differ.md" || fail "pairs.csv not named: $(cat "$work/differ.md")"
+
+# Neither an executable nor a commit (the scratch root is no repository).
+if "$work/root/scripts/bench.sh" --baseline no-such-commit "$work/out" 2 >/dev/null 2>"$work/bad.err"; then
+  fail "--baseline no-such-commit passed"
+fi
+if [[ "$(wc -l <"$work/bad.err")" != 1 ]] || ! grep -q "no-such-commit" "$work/bad.err"; then
+  fail "not one line naming the baseline: $(cat "$work/bad.err")"
+fi
+echo "bench_baseline.sh: ok"
