@@ -124,6 +124,14 @@ std::vector<KeySpec> make_table() {
                "ends with an error naming the block that holds the frame (exit status 2)."),
       int_key("trace.start_frame", "0", "frame", 0, 1e9, "With --vcd: the first frame whose signals are recorded."),
       int_key("trace.frames", "1", "frames", 1, 1e6, "With --vcd: how many frames are recorded."),
+      choice_key("trace.window", "frame", {"frame", "periods"},
+                 "With --vcd: where the recording ends. `frame`: when the board has reported the last recorded "
+                 "frame to the host (its pairs and image are up), so the window holds each frame's corners, "
+                 "matching and PCI uploads; `periods`: after trace.frames image periods. Both start at "
+                 "trace.start_frame's vsync."),
+      choice_key("trace.format", "vcd", {"vcd", "fst"},
+                 "With --vcd: `fst` converts the VCD after the run with GTKWave's vcd2fst (Debian package gtkwave) "
+                 "into FILE.fst next to it, removes the VCD and points the .gtkw at the FST."),
       {"trace.scopes", KeyType::String, "*", "", 1, kUnbounded, {},
        "With --vcd: comma-separated globs of the hierarchical block names to trace, e.g. "
        "`tb.accelerator.matcher*,tb.accelerator.board`; `*` = every block."},

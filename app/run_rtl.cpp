@@ -1,5 +1,12 @@
 #include "app/run_rtl.h"
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <memory>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -17,9 +24,277 @@ namespace uwme::app {
 
 namespace {
 
-void check_rtl(const Config& cfg, const RunOptions&) {
-  check_chip_config(cfg, [](const tb::ChipTestbenchConfig& chip) { rtl::check_rtl_config(chip.accelerator); });
+namespace tracing = rtl::tracing;
+
+// Whether `program` is an executable file in one of $PATH's folders.
+bool on_path(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path != nullptr ? path : "");
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    const std::filesystem::path candidate = std::filesystem::path(dir.empty() ? "." : dir) / program;
+    if (::access(candidate.c_str(), X_OK) == 0 && !std::filesystem::is_directory(candidate)) return true;
+  }
+  return false;
 }
+
+void check_rtl(const Config& cfg, const RunOptions& options) {
+  check_chip_config(cfg, [](const tb::ChipTestbenchConfig& chip) { rtl::check_rtl_config(chip.accelerator); });
+  // Before the simulation: finding out after a long run that the FST cannot be made
+  // would cost the run.
+  if (options.vcd && cfg.get_string("trace.format") == "fst" && !on_path("vcd2fst"))
+    throw ConfigError("config key 'trace.format': fst needs GTKWave's vcd2fst, which is not on PATH (Debian package "
+                      "gtkwave; scripts/install_deps.sh installs it)");
+}
+
+// vcd2fst VCD FST, its output to /dev/null; throws with its exit status when it fails.
+void vcd_to_fst(const std::filesystem::path& vcd, const std::filesystem::path& fst) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  const std::string in = vcd.string(), out = fst.string();
+  char* argv[] = {const_cast<char*>("vcd2fst"), const_cast<char*>(in.c_str()), const_cast<char*>(out.c_str()),
+                  nullptr};
+  pid_t pid = 0;
+  const int spawned = ::posix_spawnp(&pid, "vcd2fst", &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  int status = 0;
+  if (spawned != 0 || ::waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0 ||
+      !std::filesystem::exists(fst))
+    throw std::runtime_error(fmt::format("trace.format=fst: vcd2fst {} {} failed (status {})", in, out,
+                                         spawned != 0 ? spawned : status));
+}
+
+// The blocks along the data path, for the order of the .gtkw's groups: the camera's pins
+// and clocks, the PAL source and field select, corner detector, frame grabber, the
+// memories and their switch, address generator, matcher, the texture unit (it takes the
+// matched pairs), the board controller, PCI, the host; last the board's wires between
+// the blocks (tb.accelerator's own signals).
+const std::vector<std::string> kDataPathOrder = {
+    "tb",
+    "tb.video",
+    "tb.accelerator.field_select",
+    "tb.accelerator.corner_detector",
+    "tb.accelerator.frame_grabber",
+    "tb.accelerator.frame_memory0",
+    "tb.accelerator.frame_memory1",
+    "tb.accelerator.reference_memory",
+    "tb.accelerator.memory_switch",
+    "tb.accelerator.address_generator",
+    "tb.accelerator.matcher",
+    "texture unit",
+    "tb.accelerator.texture_unit",
+    "tb.accelerator.board",
+    "tb.accelerator.pci",
+    "tb.host",
+    "tb.accelerator",
+};
+
+// The events the .gtkw marks, as the simulation produced them: each watcher wakes on a
+// change of one of the board's signals and notes the time; only those inside the
+// recorded window are kept (times at or after its start, before its end). Watching from
+// time 0 rather than from the window's start: the traced frame's vsync comes in the very
+// time step the window opens. A few hundred wake-ups per frame, with --vcd only.
+class WaveMarkers {
+ public:
+  WaveMarkers(const rtl::Accelerator& acc, int first_frame, sc_core::sc_time start)
+      : acc_(acc), frame_(first_frame - 1), start_(start) {}
+
+  void watch() {
+    // The selected field's vsync: frame first_frame's at the window's start, then one per image.
+    on_change(acc_.field_select.vsync_o, [this](bool v) {
+      if (v) add(fmt::format("vsync {}", ++frame_));
+    });
+    // The corner list is complete (field_done_o with the last entry): the end of the read-out.
+    on_change(acc_.corner_detector.field_done_o, [this](bool v) {
+      if (!v) return;
+      add(fmt::format("corners {}", frame_));
+      await_start_ = true;
+    });
+    // The first point of the list entering the matcher, and its result.
+    on_change(acc_.matcher.start_i, [this](bool v) {
+      if (!v || !await_start_) return;
+      await_start_ = false;
+      await_result_ = true;
+      add(fmt::format("match {}", frame_));
+    });
+    on_change(acc_.matcher.result_valid_o, [this](bool v) {
+      if (!v || !await_result_) return;
+      await_result_ = false;
+      add(fmt::format("result {}", frame_));
+    });
+    // Every DMA job: busy from its start to its end, its direction and length set at the start.
+    on_change(acc_.pci.busy_o, [this](bool v) {
+      if (v) {
+        up_ = acc_.pci.dir_i.read();
+        add(fmt::format("pci {} {} B", up_ ? "up" : "down", acc_.pci.len_i.read()));
+      } else {
+        add(fmt::format("pci {} end", up_ ? "up" : "down"));
+      }
+    });
+  }
+  void stop() { stopped_ = true; }
+
+  // The events in [start, end) in time order, at most GTKWave's 26 (the first ones).
+  std::vector<tracing::GtkwMarker> markers(sc_core::sc_time end) const {
+    std::vector<tracing::GtkwMarker> out;
+    for (const Event& e : events_)
+      if (e.time >= start_ && e.time < end && out.size() < tracing::kGtkwMaxMarkers)
+        out.push_back({e.name, tracing::to_vcd_units(e.time)});
+    return out;
+  }
+
+ private:
+  struct Event {
+    sc_core::sc_time time;
+    std::string name;
+  };
+  // f(new value) at each change from the window's start on, until stop().
+  template <class Port, class F>
+  void on_change(const Port& port, F f) {
+    sc_core::sc_spawn([this, &port, f] {
+      for (;;) {
+        sc_core::wait(port.value_changed_event());
+        if (stopped_) return;
+        if (sc_core::sc_time_stamp() >= start_) f(port.read());
+      }
+    });
+  }
+  void add(std::string name) { events_.push_back({sc_core::sc_time_stamp(), std::move(name)}); }
+
+  const rtl::Accelerator& acc_;
+  int frame_;  // the frame whose vsync came last in the window (the first is trace.start_frame's)
+  sc_core::sc_time start_;
+  bool await_start_ = false, await_result_ = false, up_ = false, stopped_ = false;
+  std::vector<Event> events_;
+};
+
+// The trace.scopes globs; a selection of no block is a config error (before any file is touched).
+tracing::ScopeFilter trace_scopes(const Config& cfg, const sc_core::sc_object& bench) {
+  std::vector<std::string> globs;
+  std::stringstream list(cfg.get_string("trace.scopes"));
+  for (std::string g; std::getline(list, g, ',');) {
+    g.erase(0, g.find_first_not_of(' '));
+    g.erase(g.find_last_not_of(' ') + 1);
+    if (!g.empty()) globs.push_back(g);
+  }
+  tracing::ScopeFilter scopes(globs);
+  if (tracing::count_selected_modules(bench, scopes) == 0)
+    throw ConfigError(fmt::format("config key 'trace.scopes': '{}' selects no block (names start with 'tb.', e.g. "
+                                  "tb.accelerator.matcher)",
+                                  cfg.get_string("trace.scopes")));
+  return scopes;
+}
+
+// Waveforms (--vcd): the blocks that trace.scopes selects, from frame trace.start_frame's
+// vsync (k image periods) until the board has reported the last recorded frame to the
+// host (trace.window = frame) or for trace.frames image periods (periods); a GTKWave
+// save file next to the VCD that opens on the window with the frame's events marked.
+class Waves {
+ public:
+  Waves(const Config& cfg, const RunOptions& options, tb::ChipTestbench& bench, RunSession& session)
+      : cfg_(cfg), bench_(bench) {
+    const tracing::ScopeFilter scopes = trace_scopes(cfg, bench);
+    std::filesystem::path vcd_path = *options.vcd;
+    if (vcd_path.extension() != ".vcd") vcd_path += ".vcd";
+    if (vcd_path.has_parent_path()) {  // e.g. inside the output folder, which the run makes later
+      std::error_code ec;
+      std::filesystem::create_directories(vcd_path.parent_path(), ec);
+    }
+    try {
+      vcd_ = tracing::WindowedVcd::open(vcd_path);
+    } catch (const std::exception& e) {
+      throw ConfigError(fmt::format("--vcd {}: {}", vcd_path.string(), e.what()));
+    }
+    tracing::trace_hierarchy(vcd_, bench, scopes, &index_);
+    gtkw_ = std::filesystem::path(vcd_path).replace_extension(".gtkw");
+    fst_ = std::filesystem::path(vcd_path).replace_extension(".fst");
+    fst_wanted_ = cfg.get_string("trace.format") == "fst";
+    session.begin({vcd_path, gtkw_});  // the new VCD stays when the folder is cleared
+    session.add_output(vcd_path);
+    session.add_output(gtkw_);
+    if (fst_wanted_) session.add_output(fst_);
+
+    // One image period (video.fields = 2: a field, 20 ms for PAL).
+    const sc_core::sc_time period(1.0 / (cfg.get_double("video.fps") * cfg.get_i("video.fields")), sc_core::SC_SEC);
+    const int first = cfg.get_i("trace.start_frame"), frames = cfg.get_i("trace.frames");
+    start_ = period * static_cast<double>(first);
+    markers_ = std::make_unique<WaveMarkers>(bench.accelerator, first, start_);
+    markers_->watch();
+    const bool until_reported = cfg.get_string("trace.window") == "frame";
+    const sc_core::sc_time length = period * static_cast<double>(frames);
+    const auto last_reported = static_cast<std::uint32_t>(first + frames);  // done_frames_o after the last frame
+    sc_core::sc_spawn([this, until_reported, length, last_reported] {
+      sc_core::wait(start_);
+      vcd_->set_recording(true);
+      if (until_reported) {
+        const auto& done = bench_.accelerator.done_frames_o;
+        while (done.read() < last_reported) sc_core::wait(done.value_changed_event());
+        // A little past the interrupt, so that the last DMA's edges lie inside the window.
+        sc_core::wait(sc_core::sc_time(1, sc_core::SC_US));
+      } else {
+        sc_core::wait(length);
+      }
+      vcd_->set_recording(false);
+      markers_->stop();
+    });
+  }
+
+  // After the simulation: closes the VCD (ending the window if the run ended first),
+  // converts it for trace.format = fst, writes the .gtkw; report.json's "trace".
+  nlohmann::json finish() {
+    const std::filesystem::path vcd_path = vcd_->path();
+    // A window still open ends now, when the file is closed.
+    const sc_core::sc_time end = !vcd_->recorded()     ? start_
+                                 : vcd_->window_ended() ? vcd_->window_end()
+                                                        : sc_core::sc_time_stamp();
+    vcd_->close();
+    vcd_ = nullptr;
+    std::filesystem::path dump = vcd_path;
+    if (fst_wanted_) {
+      vcd_to_fst(vcd_path, fst_);
+      std::filesystem::remove(vcd_path);  // the FST holds the same: only one of them is kept
+      dump = fst_;
+    }
+    tracing::GtkwOptions go;
+    go.timestart = tracing::to_vcd_units(start_);
+    go.timeend = tracing::to_vcd_units(end);
+    go.markers = markers_->markers(end);
+    tracing::write_gtkw(gtkw_, dump, tracing::ordered(gtkw_index(), kDataPathOrder), go);
+    nlohmann::json markers = nlohmann::json::array();
+    for (const tracing::GtkwMarker& m : go.markers) markers.push_back({{"name", m.name}, {"ps", m.time}});
+    nlohmann::json trace = {{"format", fst_wanted_ ? "fst" : "vcd"},
+                            {"gtkw", gtkw_.string()},
+                            {"signals", index_.signal_count()},
+                            {"window", cfg_.get_string("trace.window")},
+                            {"start_us", start_.to_seconds() * 1e6},
+                            {"end_us", end.to_seconds() * 1e6},
+                            {"markers", markers}};
+    if (fst_wanted_) trace["fst"] = fst_.string();
+    else trace["vcd"] = vcd_path.string();
+    return trace;
+  }
+
+ private:
+  // With the texture unit on the board, one more group: the unit's ports and the board's
+  // texture-phase signals (its streams, the predicted-centre read port).
+  tracing::TraceIndex gtkw_index() const {
+    if (!bench_.accelerator.config().texture_on_board) return index_;
+    return tracing::with_group(index_, "texture unit", [](const tracing::TracedSignal& s) {
+      const std::string leaf = s.name.substr(s.name.rfind('.') + 1);
+      return s.name.find(".texture_unit.") != std::string::npos || leaf.rfind("tx_", 0) == 0 ||
+             leaf.rfind("pred_", 0) == 0;
+    });
+  }
+
+  const Config& cfg_;
+  tb::ChipTestbench& bench_;
+  tracing::WindowedVcd* vcd_ = nullptr;
+  tracing::TraceIndex index_;
+  std::filesystem::path gtkw_, fst_;
+  bool fst_wanted_ = false;
+  sc_core::sc_time start_;
+  std::unique_ptr<WaveMarkers> markers_;
+};
 
 }  // namespace
 
@@ -33,81 +308,10 @@ void register_rtl_model() {
     ChipRun run(cfg, options, source, session, error);
     tb::ChipTestbench bench("tb", run.chip(), run.next_frame(), run.frame_done());
 
-    // Waveforms: the blocks that trace.scopes selects, recorded over frames
-    // [trace.start_frame, trace.start_frame + trace.frames), each frame one PAL frame
-    // period from its field's vsync; a GTKWave save file next to the VCD.
-    rtl::tracing::WindowedVcd* vcd = nullptr;
-    rtl::tracing::TraceIndex trace_index;
-    sc_core::sc_time window_start, window_end;
-    if (options.vcd) {
-      // The selection first, so that a trace.scopes naming no block leaves every file as it was.
-      std::vector<std::string> globs;
-      std::stringstream list(cfg.get_string("trace.scopes"));
-      for (std::string g; std::getline(list, g, ',');) {
-        g.erase(0, g.find_first_not_of(' '));
-        g.erase(g.find_last_not_of(' ') + 1);
-        if (!g.empty()) globs.push_back(g);
-      }
-      const rtl::tracing::ScopeFilter scopes(globs);
-      if (rtl::tracing::count_selected_modules(bench, scopes) == 0)
-        throw ConfigError(fmt::format("config key 'trace.scopes': '{}' selects no block (names start with 'tb.', e.g. "
-                                      "tb.accelerator.matcher)",
-                                      cfg.get_string("trace.scopes")));
-      std::filesystem::path vcd_path = *options.vcd;
-      if (vcd_path.extension() != ".vcd") vcd_path += ".vcd";
-      if (vcd_path.has_parent_path()) {  // e.g. inside the output folder, which the run makes later
-        std::error_code ec;
-        std::filesystem::create_directories(vcd_path.parent_path(), ec);
-      }
-      try {
-        vcd = rtl::tracing::WindowedVcd::open(vcd_path);
-      } catch (const std::exception& e) {
-        throw ConfigError(fmt::format("--vcd {}: {}", vcd_path.string(), e.what()));
-      }
-      rtl::tracing::trace_hierarchy(vcd, bench, scopes, &trace_index);
-      std::filesystem::path gtkw = vcd_path;
-      gtkw.replace_extension(".gtkw");
-      session.begin({vcd_path, gtkw});  // the new VCD stays when the folder is cleared
-      session.add_output(vcd_path);
-      session.add_output(gtkw);
-      // One image period (video.fields = 2: a field, 20 ms for PAL).
-      const sc_core::sc_time period(1.0 / (cfg.get_double("video.fps") * cfg.get_i("video.fields")),
-                                    sc_core::SC_SEC);
-      window_start = period * static_cast<double>(cfg.get_int("trace.start_frame"));
-      window_end = window_start + period * static_cast<double>(cfg.get_int("trace.frames"));
-      sc_core::sc_spawn([vcd, window_start, window_end] {
-        sc_core::wait(window_start);
-        vcd->set_recording(true);
-        sc_core::wait(window_end - window_start);
-        vcd->set_recording(false);
-      });
-    }
+    std::unique_ptr<Waves> waves;
+    if (options.vcd) waves = std::make_unique<Waves>(cfg, options, bench, session);
     run.simulate("RTL", bench.error());
-
-    if (vcd != nullptr) {
-      const std::filesystem::path vcd_path = vcd->path();
-      vcd->close();
-      std::filesystem::path gtkw = vcd_path;
-      gtkw.replace_extension(".gtkw");
-      rtl::tracing::GtkwOptions go;
-      go.timestart = rtl::tracing::to_vcd_units(window_start);
-      // With the texture unit on the board, one more group: the unit's ports and the
-      // board's texture-phase signals (its streams, the predicted-centre read port).
-      const rtl::tracing::TraceIndex gtkw_index =
-          !bench.accelerator.config().texture_on_board
-              ? trace_index
-              : rtl::tracing::with_group(trace_index, "texture unit", [](const rtl::tracing::TracedSignal& s) {
-                  const std::string leaf = s.name.substr(s.name.rfind('.') + 1);
-                  return s.name.find(".texture_unit.") != std::string::npos || leaf.rfind("tx_", 0) == 0 ||
-                         leaf.rfind("pred_", 0) == 0;
-                });
-      rtl::tracing::write_gtkw(gtkw, vcd_path, gtkw_index, go);
-      extra["trace"] = {{"vcd", vcd_path.string()},
-                        {"gtkw", gtkw.string()},
-                        {"signals", trace_index.signal_count()},
-                        {"start_us", window_start.to_seconds() * 1e6},
-                        {"end_us", window_end.to_seconds() * 1e6}};
-    }
+    if (waves) extra["trace"] = waves->finish();
 
     const auto& monitors = bench.accelerator.board.monitors();
     stages = run.stages(monitors, bench.accelerator.board.corner_latency_cycles(), "simulation (RTL model)");

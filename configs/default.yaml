@@ -61,6 +61,8 @@ testbench:              # RTL testbench: video-timing fault injection; RTL and T
 trace:                  # with --vcd: which frames and blocks are recorded
   start_frame: 0
   frames: 1
+  window: frame         # frame: until the last frame's pairs and image are up | periods: trace.frames periods
+  format: vcd           # vcd | fst: converted after the run by vcd2fst (gtkwave package), smaller
   scopes: "*"
 
 partition:              # which tasks of the loop run on the board (docs/partitioning.md)

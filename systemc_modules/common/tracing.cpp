@@ -469,7 +469,7 @@ void write_gtkw(const std::filesystem::path& gtkw_path, const std::filesystem::p
   out << "[sst_width] " << kSstWidth << "\n";
   out << "[signals_width] " << options.signals_width << "\n";
   // "*zoom primary-marker A B ... Z", -1 for a marker not set. Without a window, GTKWave's
-  // default zoom (0: 200 units per 200 pixels).
+  // default zoom (0: one time unit per 200 pixels).
   const double zoom = options.timeend > options.timestart
                           ? gtkw_zoom(options.timeend - options.timestart, gtkw_wave_pixels(options))
                           : 0.0;

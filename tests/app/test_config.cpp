@@ -198,6 +198,20 @@ TEST(Config, BadChoiceListsTheChoices) {
   EXPECT_NE(e.find("mosaic|keyframe|previous"), std::string::npos) << e;
 }
 
+// Waveforms (docs/tracing.md): by default the window runs until the frame is reported to
+// the host, as a VCD; the other window and format are choices like any other.
+TEST(Config, TraceWindowAndFormat) {
+  const Config c;
+  EXPECT_EQ(c.get_string("trace.window"), "frame");
+  EXPECT_EQ(c.get_string("trace.format"), "vcd");
+  const std::string w = error_for_set("trace.window=forever");
+  EXPECT_NE(w.find("trace.window"), std::string::npos) << w;
+  EXPECT_NE(w.find("frame|periods"), std::string::npos) << w;
+  const std::string f = error_for_set("trace.format=lxt");
+  EXPECT_NE(f.find("trace.format"), std::string::npos) << f;
+  EXPECT_NE(f.find("vcd|fst"), std::string::npos) << f;
+}
+
 TEST(Config, YamlErrorsCarryFileAndLine) {
   {
     const std::string e = config_error([] {

@@ -337,7 +337,7 @@ double units_shown(double zoom, int pixels) { return std::pow(2.0, -zoom) / 200.
 TEST(Gtkw, ZoomShowsTheDurationAcrossThePixels) {
   EXPECT_NEAR(units_shown(gtkw_zoom(46'000'000'000ull, 1000), 1000), 46e9, 46e9 * 1e-12);
   EXPECT_NEAR(units_shown(gtkw_zoom(200, 200), 200), 200.0, 1e-9);
-  EXPECT_DOUBLE_EQ(gtkw_zoom(200, 200), 0.0);  // GTKWave's default: one unit per pixel
+  EXPECT_DOUBLE_EQ(gtkw_zoom(1, 200), 0.0);  // GTKWave's default zoom: one unit per 200 pixels
   EXPECT_THROW(gtkw_zoom(0, 100), std::invalid_argument);
   // The pane zoomed for lies inside the window, beside the two panes the file sets.
   GtkwOptions o;
@@ -550,6 +550,13 @@ TEST(Tracing, WindowedVcdOfOneSelectedModuleWithGtkwaveSaveFile) {
   EXPECT_TRUE(fs::exists(gtkw_path.parent_path() / "waves/counters.vcd"));
   EXPECT_EQ(header["[savefile]"], "\"counters.gtkw\"");
   EXPECT_EQ(header["[timestart]"], std::to_string(kWindowStartPs));
+  // The zoom shows the window, 1 us, on the wave pane the file's layout leaves.
+  for (const std::string& line : gtkw) {
+    if (line[0] != '*') continue;
+    GtkwOptions layout;
+    EXPECT_NEAR(units_shown(std::stod(line.substr(1)), gtkw_wave_pixels(layout)),
+                static_cast<double>(kWindowEndPs - kWindowStartPs), 1.0);
+  }
   // Groups: "@800200" "-name" ... "@1000200" "-name", one per traced module, holding
   // exactly its signals by GTKWave name (VCD scopes joined by '.', plus the range), hex
   // for vectors, binary for single bits.
@@ -557,7 +564,7 @@ TEST(Tracing, WindowedVcdOfOneSelectedModuleWithGtkwaveSaveFile) {
   std::string group, flags;
   for (std::size_t i = 0; i < gtkw.size(); ++i) {
     const std::string& line = gtkw[i];
-    if (line.empty() || line[0] == '[') continue;
+    if (line.empty() || line[0] == '[' || line[0] == '*') continue;  // '*': zoom and markers
     if (line == "@800200" || line == "@1000200") {
       ASSERT_LT(i + 1, gtkw.size());
       ASSERT_EQ(gtkw[i + 1].substr(0, 1), "-");
