@@ -26,8 +26,9 @@
 #             sim.frames_per_wall_second, sim.peak_rss_mb, stages.host.wall_us_per_frame;
 #             frames.csv host_wall_us).
 #           One Markdown table; exit status 1 when any output differs.
-# Needs a built build/ (scripts/demo.sh or scripts/test.sh builds it). Timing belongs
-# here, not in ctest: run it on an otherwise idle machine and compare within one run.
+# Needs a built build/ (scripts/demo.sh or scripts/test.sh builds it; $UWME_BUILD_DIR
+# names another build folder as "this build"). Timing belongs here, not in ctest: run it
+# on an otherwise idle machine and compare within one run.
 set -euo pipefail
 
 UWME_SCRIPT_NAME="bench.sh"
@@ -52,7 +53,11 @@ out="${1:-out/bench}"
 frames="${2:-30}"
 [[ "$frames" =~ ^[1-9][0-9]*$ ]] || uwme_die "FRAMES '$frames': not a positive count"
 uwme_require_sim
-bench="build/bench/bench_reference"
+# This build: build/, or $UWME_BUILD_DIR (as scripts/test.sh takes it).
+build_dir="$(uwme_build_dir build)"
+sim="$build_dir/uwme-sim"
+[[ -x "$sim" ]] || uwme_die "$sim is not built (run scripts/demo.sh first)"
+bench="$build_dir/bench/bench_reference"
 mkdir -p "$out"
 # One core, as the performance goals ask (docs/design.md#performance-goals; OpenCV would
 # otherwise spread the host's filters over all).
@@ -163,9 +168,18 @@ def without_wall_csv(path, columns):
     rows = list(csv.reader(io.StringIO(open(path, newline="").read())))
     drop = [i for i, name in enumerate(rows[0]) if name in columns] if rows else []
     return [[v for i, v in enumerate(row) if i not in drop] for row in rows]
+def json_paths(x, y, path=""):
+    """The key paths at which two JSON documents differ."""
+    if isinstance(x, dict) and isinstance(y, dict):
+        return [p for k in sorted(set(x) | set(y)) for p in json_paths(x.get(k), y.get(k), f"{path}.{k}".lstrip("."))]
+    return [] if x == y else [path or "(document)"]
+notes = {}
 def same(a, b, name):
     if name == "report.json":
-        return without_wall_json(a) == without_wall_json(b)
+        diff = json_paths(without_wall_json(a), without_wall_json(b))
+        if diff:
+            notes[b] = diff
+        return not diff
     if name in WALL_CSV:
         return without_wall_csv(a, WALL_CSV[name]) == without_wall_csv(b, WALL_CSV[name])
     with open(a, "rb") as fa, open(b, "rb") as fb:
@@ -178,7 +192,9 @@ for m in models:
     a, b = os.path.join(out, "baseline", m), os.path.join(out, "this", m)
     fa, fb = files(a), files(b)
     identical = [f for f in fa if f in fb and same(os.path.join(a, f), os.path.join(b, f), os.path.basename(f))]
-    differ = [f for f in fa if f in fb and f not in identical]
+    differ = [f + (f" ({', '.join(notes[os.path.join(b, f)][:4])}"
+                   f"{', …' if len(notes[os.path.join(b, f)]) > 4 else ''})" if os.path.join(b, f) in notes else "")
+              for f in fa if f in fb and f not in identical]
     differ += [f + " (baseline only)" for f in fa if f not in fb] + [f + " (this build only)" for f in fb if f not in fa]
     compare[m] = (identical, differ)
 
