@@ -244,13 +244,17 @@ class Waves {
   nlohmann::json finish() {
     const std::filesystem::path vcd_path = vcd_->path();
     // A window still open ends now, when the file is closed.
-    const sc_core::sc_time end = !vcd_->recorded()     ? start_
+    const bool opened = vcd_->recorded();
+    const sc_core::sc_time end = !opened                ? start_
                                  : vcd_->window_ended() ? vcd_->window_end()
                                                         : sc_core::sc_time_stamp();
     vcd_->close();
     vcd_ = nullptr;
+    // A window that never opened (trace.start_frame after the run's last frame) leaves an
+    // empty VCD, which vcd2fst would not take: it stays as it is.
+    const bool fst = fst_wanted_ && opened;
     std::filesystem::path dump = vcd_path;
-    if (fst_wanted_) {
+    if (fst) {
       vcd_to_fst(vcd_path, fst_);
       std::filesystem::remove(vcd_path);  // the FST holds the same: only one of them is kept
       dump = fst_;
@@ -262,14 +266,14 @@ class Waves {
     tracing::write_gtkw(gtkw_, dump, tracing::ordered(gtkw_index(), kDataPathOrder), go);
     nlohmann::json markers = nlohmann::json::array();
     for (const tracing::GtkwMarker& m : go.markers) markers.push_back({{"name", m.name}, {"ps", m.time}});
-    nlohmann::json trace = {{"format", fst_wanted_ ? "fst" : "vcd"},
+    nlohmann::json trace = {{"format", fst ? "fst" : "vcd"},
                             {"gtkw", gtkw_.string()},
                             {"signals", index_.signal_count()},
                             {"window", cfg_.get_string("trace.window")},
                             {"start_us", start_.to_seconds() * 1e6},
                             {"end_us", end.to_seconds() * 1e6},
                             {"markers", markers}};
-    if (fst_wanted_) trace["fst"] = fst_.string();
+    if (fst) trace["fst"] = fst_.string();
     else trace["vcd"] = vcd_path.string();
     return trace;
   }
