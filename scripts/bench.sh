@@ -100,8 +100,12 @@ if [[ -n "$baseline" ]]; then
     baseline_sim="$(bench_build_commit "$baseline")"
     baseline_label="$(git rev-parse --short=12 "$baseline^{commit}")"
   fi
-  this_label="$(git rev-parse --short=12 HEAD 2>/dev/null || echo build)"
-  [[ -z "$(git status --porcelain --untracked-files=no 2>/dev/null)" ]] || this_label+="+changes"
+  if [[ -n "${UWME_BUILD_DIR:-}" ]]; then
+    this_label="$build_dir"  # a build folder of its own: which commit it is, the folder says
+  else
+    this_label="$(git rev-parse --short=12 HEAD 2>/dev/null || echo build)"
+    [[ -z "$(git status --porcelain --untracked-files=no 2>/dev/null)" ]] || this_label+="+changes"
+  fi
   uwme_info "baseline $baseline_label ($baseline_sim) against this build ($this_label, $sim), $repeat runs each"
   # The driver times every run itself (a monotonic clock around each process); the
   # children inherit its one core.
