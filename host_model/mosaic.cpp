@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -75,7 +76,8 @@ template <typename T>
 double bilinear_clamped(const cv::Mat& img, double x, double y) {
   const double cx = std::clamp(x, 0.0, double(img.cols - 1));
   const double cy = std::clamp(y, 0.0, double(img.rows - 1));
-  const int x0 = static_cast<int>(std::floor(cx)), y0 = static_cast<int>(std::floor(cy));
+  // cx, cy ≥ 0 (or −0): truncation is floor.
+  const int x0 = static_cast<int>(cx), y0 = static_cast<int>(cy);
   const int x1 = std::min(x0 + 1, img.cols - 1), y1 = std::min(y0 + 1, img.rows - 1);
   const double fx = cx - x0, fy = cy - y0;
   const T* r0 = img.ptr<T>(y0);
@@ -85,47 +87,119 @@ double bilinear_clamped(const cv::Mat& img, double x, double y) {
   return (1 - fy) * top + fy * bot;
 }
 
-// The pre-image of mosaic pixel X under mHc (inv = mHc⁻¹) if it lies in the frame's
-// pixel area [−0.5, w−0.5) × [−0.5, h−0.5).
-inline bool pre_image(const Homography& inv, int X, int Y, double xmax, double ymax, double& x, double& y) {
-  const Eigen::Vector3d q = inv * Eigen::Vector3d(X, Y, 1.0);
-  if (!(q.z() != 0)) return false;
-  x = q.x() / q.z();
-  y = q.y() / q.z();
+// h·(X, Y, 1) for the pixels of one row Y, written out the way Eigen evaluates
+// `h * Eigen::Vector3d(X, Y, 1.0)` in this build (SSE2 packets for rows 0 and 1,
+// (h_r0·X + h_r1·Y) + h_r2; a scalar reduction for row 2, h_20·X + (h_21·Y + h_22)), so the
+// results are the same doubles while the terms in Y are computed once per row and the
+// per-pixel loop vectorises. tests/host_model/test_mosaic.cpp checks it against the Eigen
+// product bit for bit.
+class RowProjection {
+ public:
+  explicit RowProjection(const Homography& h)
+      : h00_(h(0, 0)), h02_(h(0, 2)), h10_(h(1, 0)), h12_(h(1, 2)), h20_(h(2, 0)),
+        h01_(h(0, 1)), h11_(h(1, 1)), h21_(h(2, 1)), h22_(h(2, 2)) {}
+  void set_row(int Y) {
+    const double y = Y;
+    y0_ = h01_ * y;
+    y1_ = h11_ * y;
+    z_ = h21_ * y + h22_;
+  }
+  // The point (x, y) = (q.x / q.z, q.y / q.z) of column X.
+  void at(int X, double& x, double& y) const {
+    const double u = X;
+    const double qx = (h00_ * u + y0_) + h02_, qy = (h10_ * u + y1_) + h12_, qz = h20_ * u + z_;
+    x = qx / qz;
+    y = qy / qz;
+  }
+  // The same for columns X0 … X0 + n − 1 (a loop the compiler vectorises).
+  void span(int X0, int n, double* xs, double* ys) const {
+    for (int i = 0; i < n; ++i) {
+      const double u = X0 + i;
+      const double qx = (h00_ * u + y0_) + h02_, qy = (h10_ * u + y1_) + h12_, qz = h20_ * u + z_;
+      xs[i] = qx / qz;
+      ys[i] = qy / qz;
+    }
+  }
+
+ private:
+  double h00_, h02_, h10_, h12_, h20_, h01_, h11_, h21_, h22_;
+  double y0_ = 0, y1_ = 0, z_ = 0;
+};
+
+// Is the pre-image (x, y) of a mosaic pixel in the frame's pixel area
+// [−0.5, w−0.5) × [−0.5, h−0.5)? A pixel on the line at infinity (q.z = 0) gives ±inf or
+// NaN here and fails the test as it should.
+inline bool in_frame(double x, double y, double xmax, double ymax) {
   return x >= -0.5 && x < xmax && y >= -0.5 && y < ymax;
 }
 
-// hit (box-sized) = 1 where X = box.tl + (u, v) lies in the frame's footprint.
-void footprint(const cv::Mat& frame, const Homography& inv, const cv::Rect& box, cv::Mat& hit) {
-  hit = cv::Mat::zeros(box.size(), CV_8U);
+// The footprint, row by row: for row v of the box, the first and last column whose pixel
+// centre's pre-image under inv lies in the frame (lo > hi: none). Scanning in from both
+// ends finds them exactly without evaluating the pixels between (the rows are where the
+// work is; the predicate is evaluated again there when writing).
+struct RowSpan {
+  int lo, hi;
+};
+std::vector<RowSpan> footprint_spans(const cv::Mat& frame, const Homography& inv, const cv::Rect& box) {
   const double xmax = frame.cols - 0.5, ymax = frame.rows - 0.5;
+  RowProjection p(inv);
+  std::vector<RowSpan> spans(static_cast<std::size_t>(box.height));
   double x = 0, y = 0;
   for (int v = 0; v < box.height; ++v) {
-    unsigned char* hrow = hit.ptr<unsigned char>(v);
-    for (int u = 0; u < box.width; ++u) hrow[u] = pre_image(inv, box.x + u, box.y + v, xmax, ymax, x, y) ? 1 : 0;
+    p.set_row(box.y + v);
+    int lo = 0;
+    for (; lo < box.width; ++lo) {
+      p.at(box.x + lo, x, y);
+      if (in_frame(x, y, xmax, ymax)) break;
+    }
+    int hi = box.width - 1;
+    for (; hi > lo; --hi) {
+      p.at(box.x + hi, x, y);
+      if (in_frame(x, y, xmax, ymax)) break;
+    }
+    spans[static_cast<std::size_t>(v)] = lo < box.width ? RowSpan{lo, hi} : RowSpan{1, 0};
   }
+  return spans;
 }
 
-// Use first: the footprint's mosaic pixels that no earlier frame wrote get the frame's
-// bilinear sample (only those are sampled: most of a frame overlaps the last one).
+// Writes the footprint's mosaic pixels: use first, only those no earlier frame wrote
+// (only those are sampled: most of a frame overlaps the last one); use last, all of them.
+// The pre-image of each is computed once (the same doubles as the footprint test).
 template <typename T>
-std::int64_t write_footprint(const cv::Mat& frame, const Homography& inv, const cv::Rect& box, const cv::Rect& tight,
-                             const cv::Mat& hit, cv::Point offset, bool overwrite, cv::Mat& image, cv::Mat& written) {
+std::int64_t write_footprint(const cv::Mat& frame, const Homography& inv, const cv::Rect& box,
+                             const std::vector<RowSpan>& spans, cv::Point offset, bool overwrite, cv::Mat& image,
+                             cv::Mat& written) {
   const double xmax = frame.cols - 0.5, ymax = frame.rows - 0.5;
+  RowProjection p(inv);
   std::int64_t n = 0;
+  std::vector<double> xs(static_cast<std::size_t>(box.width)), ys(static_cast<std::size_t>(box.width));
   double x = 0, y = 0;
-  for (int v = tight.y; v < tight.y + tight.height; ++v) {
-    const unsigned char* hrow = hit.ptr<unsigned char>(v);
+  for (int v = 0; v < box.height; ++v) {
+    const RowSpan s = spans[static_cast<std::size_t>(v)];
+    if (s.lo > s.hi) continue;
+    p.set_row(box.y + v);
     const int mv = box.y + v + offset.y;
-    unsigned char* wrow = written.ptr<unsigned char>(mv);
-    T* irow = image.ptr<T>(mv);
-    for (int u = tight.x; u < tight.x + tight.width; ++u) {
-      const int mu = box.x + u + offset.x;
-      if (!hrow[u] || (wrow[mu] && !overwrite)) continue;
-      pre_image(inv, box.x + u, box.y + v, xmax, ymax, x, y);
-      irow[mu] = round_to<T>(bilinear_clamped<T>(frame, x, y));
-      n += wrow[mu] == 0;  // pixels written for the first time
-      wrow[mu] = 255;
+    unsigned char* wrow = written.ptr<unsigned char>(mv) + box.x + offset.x;
+    T* irow = image.ptr<T>(mv) + box.x + offset.x;
+    if (overwrite) {
+      p.span(box.x + s.lo, s.hi - s.lo + 1, xs.data(), ys.data());
+      for (int u = s.lo; u <= s.hi; ++u) {
+        x = xs[static_cast<std::size_t>(u - s.lo)];
+        y = ys[static_cast<std::size_t>(u - s.lo)];
+        if (!in_frame(x, y, xmax, ymax)) continue;
+        irow[u] = round_to<T>(bilinear_clamped<T>(frame, x, y));
+        n += wrow[u] == 0;  // pixels written for the first time
+        wrow[u] = 255;
+      }
+    } else {
+      for (int u = s.lo; u <= s.hi; ++u) {
+        if (wrow[u]) continue;
+        p.at(box.x + u, x, y);
+        if (!in_frame(x, y, xmax, ymax)) continue;
+        irow[u] = round_to<T>(bilinear_clamped<T>(frame, x, y));
+        ++n;
+        wrow[u] = 255;
+      }
     }
   }
   return n;
@@ -134,29 +208,35 @@ std::int64_t write_footprint(const cv::Mat& frame, const Homography& inv, const 
 template <typename T>
 void cut_into(const cv::Mat& mosaic, const cv::Mat& written, cv::Point offset, const Homography& mHc,
               const cv::Mat& fill, cv::Mat& out) {
+  RowProjection p(mHc);
+  std::vector<double> xs(static_cast<std::size_t>(out.cols)), ys(static_cast<std::size_t>(out.cols));
   for (int y = 0; y < out.rows; ++y) {
     T* orow = out.ptr<T>(y);
-    const T* frow = fill.empty() ? nullptr : fill.ptr<T>(y);
+    if (fill.empty()) std::fill(orow, orow + out.cols, T(0));
+    else std::copy(fill.ptr<T>(y), fill.ptr<T>(y) + out.cols, orow);
+    if (mosaic.empty()) continue;
+    p.set_row(y);
+    p.span(0, out.cols, xs.data(), ys.data());
     for (int x = 0; x < out.cols; ++x) {
-      orow[x] = frow ? frow[x] : T(0);
-      if (mosaic.empty()) continue;
-      const Eigen::Vector3d q = mHc * Eigen::Vector3d(x, y, 1.0);
-      if (!(q.z() > 0) && !(q.z() < 0)) continue;
-      const double u = q.x() / q.z() + offset.x, v = q.y() / q.z() + offset.y;
+      // A point on the line at infinity (q.z = 0, or NaN) gives a non-finite u or v.
+      const double u = xs[static_cast<std::size_t>(x)] + offset.x, v = ys[static_cast<std::size_t>(x)] + offset.y;
       if (!std::isfinite(u) || !std::isfinite(v)) continue;
       const double nu = std::floor(u + 0.5), nv = std::floor(v + 0.5);
       if (nu < 0 || nv < 0 || nu >= mosaic.cols || nv >= mosaic.rows) continue;
-      if (!written.at<unsigned char>(static_cast<int>(nv), static_cast<int>(nu))) continue;
+      if (!written.ptr<unsigned char>(static_cast<int>(nv))[static_cast<int>(nu)]) continue;
       const int u0 = static_cast<int>(std::floor(u)), v0 = static_cast<int>(std::floor(v));
       const double fu = u - u0, fv = v - v0;
       double acc = 0, wsum = 0;
       for (int dv = 0; dv <= 1; ++dv) {
+        const int vv = v0 + dv;
+        if (vv < 0 || vv >= mosaic.rows) continue;
+        const unsigned char* wr = written.ptr<unsigned char>(vv);
+        const T* mr = mosaic.ptr<T>(vv);
         for (int du = 0; du <= 1; ++du) {
-          const int uu = u0 + du, vv = v0 + dv;
-          if (uu < 0 || vv < 0 || uu >= mosaic.cols || vv >= mosaic.rows) continue;
-          if (!written.at<unsigned char>(vv, uu)) continue;
+          const int uu = u0 + du;
+          if (uu < 0 || uu >= mosaic.cols || !wr[uu]) continue;
           const double w = (du ? fu : 1 - fu) * (dv ? fv : 1 - fv);
-          acc += w * double(mosaic.at<T>(vv, uu));
+          acc += w * double(mr[uu]);
           wsum += w;
         }
       }
@@ -225,11 +305,18 @@ bool Mosaic::add(const cv::Mat& frame_in, const Homography& mHc) {
     if (box.width > max_side_ + 3 || box.height > max_side_ + 3) return false;
   }
 
-  cv::Mat hit;
-  footprint(frame, inv, box, hit);
-  const cv::Rect tight = cv::boundingRect(hit);
-  if (tight.area() == 0) return true;  // nothing of the frame falls on a pixel centre
-  const cv::Rect tight0(box.x + tight.x, box.y + tight.y, tight.width, tight.height);
+  const std::vector<RowSpan> spans = footprint_spans(frame, inv, box);
+  int top = box.height, bottom = -1, left = box.width, right = -1;
+  for (int v = 0; v < box.height; ++v) {
+    const RowSpan sp = spans[static_cast<std::size_t>(v)];
+    if (sp.lo > sp.hi) continue;
+    top = std::min(top, v);
+    bottom = v;
+    left = std::min(left, sp.lo);
+    right = std::max(right, sp.hi);
+  }
+  if (bottom < 0) return true;  // nothing of the frame falls on a pixel centre
+  const cv::Rect tight0(box.x + left, box.y + top, right - left + 1, bottom - top + 1);
 
   if (max_side_ > 0) {
     const cv::Rect have = image_.empty() ? tight0
@@ -239,8 +326,8 @@ bool Mosaic::add(const cv::Mat& frame_in, const Homography& mHc) {
   grow_to(tight0);
   const bool overwrite = blend_ == MosaicBlend::UseLast;
   pixels_written_ += type == CV_8U
-                         ? write_footprint<unsigned char>(frame, inv, box, tight, hit, offset_, overwrite, image_, written_)
-                         : write_footprint<float>(frame, inv, box, tight, hit, offset_, overwrite, image_, written_);
+                         ? write_footprint<unsigned char>(frame, inv, box, spans, offset_, overwrite, image_, written_)
+                         : write_footprint<float>(frame, inv, box, spans, offset_, overwrite, image_, written_);
   return true;
 }
 

@@ -1,5 +1,7 @@
 // Use-first and use-last mosaic, cut-out and overlap (thesis 4.2.2, eq. 4.1).
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -184,6 +186,141 @@ TEST(HostMosaic, OverlapFractionOfKnownMotions) {
   Homography inf = Homography::Identity();
   inf(2, 0) = -1.0 / 100;
   EXPECT_EQ(overlap_fraction(inf, s, s), 0.0);
+}
+
+// The straightforward mosaic: every pixel of the canvas box tested and sampled on its own,
+// through the Eigen product (the first version of Mosaic::add/cut, before they were
+// written row by row). The real one must give the same canvas, bit for bit.
+struct PlainMosaic {
+  cv::Mat image, written;
+  cv::Point offset{0, 0};
+  long long pixels = 0;
+
+  template <typename T>
+  static double bilinear(const cv::Mat& img, double x, double y) {
+    const double cx = std::clamp(x, 0.0, double(img.cols - 1)), cy = std::clamp(y, 0.0, double(img.rows - 1));
+    const int x0 = static_cast<int>(std::floor(cx)), y0 = static_cast<int>(std::floor(cy));
+    const int x1 = std::min(x0 + 1, img.cols - 1), y1 = std::min(y0 + 1, img.rows - 1);
+    const double fx = cx - x0, fy = cy - y0;
+    const double top = (1 - fx) * double(img.at<T>(y0, x0)) + fx * double(img.at<T>(y0, x1));
+    const double bot = (1 - fx) * double(img.at<T>(y1, x0)) + fx * double(img.at<T>(y1, x1));
+    return (1 - fy) * top + fy * bot;
+  }
+
+  template <typename T>
+  void add(const cv::Mat& frame, const Homography& mHc, bool overwrite) {
+    const Homography inv = mHc.inverse();
+    // Every mosaic pixel within a wide box around the footprint (frame-0 coordinates).
+    std::vector<cv::Point> hits;
+    std::vector<cv::Point2d> at;
+    for (int Y = -400; Y < 600; ++Y)
+      for (int X = -400; X < 600; ++X) {
+        const Eigen::Vector3d q = inv * Eigen::Vector3d(X, Y, 1.0);
+        if (!(q.z() != 0)) continue;
+        const double x = q.x() / q.z(), y = q.y() / q.z();
+        if (x >= -0.5 && x < frame.cols - 0.5 && y >= -0.5 && y < frame.rows - 0.5) {
+          hits.emplace_back(X, Y);
+          at.emplace_back(x, y);
+        }
+      }
+    ASSERT_FALSE(hits.empty());
+    const cv::Rect box = cv::boundingRect(hits);
+    const cv::Rect have = image.empty() ? box : (cv::Rect(-offset.x, -offset.y, image.cols, image.rows) | box);
+    cv::Mat img = cv::Mat::zeros(have.size(), frame.type()), wr = cv::Mat::zeros(have.size(), CV_8U);
+    if (!image.empty()) {
+      const cv::Rect old(-offset.x - have.x, -offset.y - have.y, image.cols, image.rows);
+      image.copyTo(img(old));
+      written.copyTo(wr(old));
+    }
+    image = img;
+    written = wr;
+    offset = -have.tl();
+    for (std::size_t i = 0; i < hits.size(); ++i) {
+      const int u = hits[i].x + offset.x, v = hits[i].y + offset.y;
+      if (written.at<unsigned char>(v, u) && !overwrite) continue;
+      image.at<T>(v, u) = cv::saturate_cast<T>(bilinear<T>(frame, at[i].x, at[i].y));
+      pixels += written.at<unsigned char>(v, u) == 0;
+      written.at<unsigned char>(v, u) = 255;
+    }
+  }
+
+  template <typename T>
+  cv::Mat cut(const Homography& mHc, cv::Size size, const cv::Mat& fill) const {
+    cv::Mat out(size, image.type());
+    for (int y = 0; y < size.height; ++y)
+      for (int x = 0; x < size.width; ++x) {
+        out.at<T>(y, x) = fill.at<T>(y, x);
+        const Eigen::Vector3d q = mHc * Eigen::Vector3d(x, y, 1.0);
+        if (!(q.z() > 0) && !(q.z() < 0)) continue;
+        const double u = q.x() / q.z() + offset.x, v = q.y() / q.z() + offset.y;
+        if (!std::isfinite(u) || !std::isfinite(v)) continue;
+        const double nu = std::floor(u + 0.5), nv = std::floor(v + 0.5);
+        if (nu < 0 || nv < 0 || nu >= image.cols || nv >= image.rows) continue;
+        if (!written.at<unsigned char>(static_cast<int>(nv), static_cast<int>(nu))) continue;
+        const int u0 = static_cast<int>(std::floor(u)), v0 = static_cast<int>(std::floor(v));
+        const double fu = u - u0, fv = v - v0;
+        double acc = 0, wsum = 0;
+        for (int dv = 0; dv <= 1; ++dv)
+          for (int du = 0; du <= 1; ++du) {
+            const int uu = u0 + du, vv = v0 + dv;
+            if (uu < 0 || vv < 0 || uu >= image.cols || vv >= image.rows || !written.at<unsigned char>(vv, uu)) continue;
+            const double w = (du ? fu : 1 - fu) * (dv ? fv : 1 - fv);
+            acc += w * double(image.at<T>(vv, uu));
+            wsum += w;
+          }
+        if (wsum > 0) out.at<T>(y, x) = cv::saturate_cast<T>(acc / wsum);
+      }
+    return out;
+  }
+};
+
+// A random camera pose near the start: rotation, scale, shift, and perspective or not.
+Homography random_pose(std::mt19937& rng, bool perspective) {
+  std::uniform_real_distribution<double> angle(-0.6, 0.6), scale(0.8, 1.25), shift(-150, 150), persp(-4e-4, 4e-4);
+  const double a = angle(rng), s = scale(rng);
+  Homography h;
+  h << s * std::cos(a), -s * std::sin(a), shift(rng), s * std::sin(a), s * std::cos(a), shift(rng),
+      perspective ? persp(rng) : 0.0, perspective ? persp(rng) : 0.0, 1;
+  return h;
+}
+
+template <typename T>
+void expect_same_as_plain(MosaicBlend blend, bool perspective, unsigned seed) {
+  std::mt19937 rng(seed);
+  cv::Mat frame(96, 140, cv::DataType<T>::type);
+  cv::randu(frame, 0, 255);
+  cv::GaussianBlur(frame, frame, cv::Size(0, 0), 1.0);
+  Mosaic m(16384, blend);
+  PlainMosaic plain;
+  const bool overwrite = blend == MosaicBlend::UseLast;
+  for (int k = 0; k < 8; ++k) {
+    const Homography pose = k == 0 ? Homography::Identity() : random_pose(rng, perspective);
+    cv::Mat f = frame + cv::Scalar(3 * k);  // each frame its own values
+    ASSERT_TRUE(m.add(f, pose));
+    plain.add<T>(f, pose, overwrite);
+    ASSERT_EQ(m.offset(), plain.offset) << k;
+    ASSERT_EQ(m.image().size(), plain.image.size()) << k;
+    EXPECT_EQ(cv::norm(m.written(), plain.written, cv::NORM_INF), 0.0) << k;
+    EXPECT_EQ(cv::countNonZero(m.image() != plain.image), 0) << k;
+    EXPECT_EQ(m.pixels_written(), plain.pixels) << k;
+    // A cut at another pose, uncovered pixels from a fill.
+    const Homography at = random_pose(rng, perspective);
+    cv::Mat fill(frame.size(), frame.type());
+    cv::randu(fill, 0, 255);
+    const cv::Mat cut = m.cut(at, frame.size(), fill), want = plain.cut<T>(at, frame.size(), fill);
+    EXPECT_EQ(cv::countNonZero(cut != want), 0) << k;
+  }
+}
+
+TEST(HostMosaic, RowByRowWarpAndCutEqualThePlainPerPixelOnes) {
+  for (unsigned seed : {1u, 2u, 3u}) {
+    expect_same_as_plain<unsigned char>(MosaicBlend::UseFirst, false, seed);
+    expect_same_as_plain<unsigned char>(MosaicBlend::UseLast, false, seed);
+    expect_same_as_plain<unsigned char>(MosaicBlend::UseFirst, true, seed);
+    expect_same_as_plain<unsigned char>(MosaicBlend::UseLast, true, seed);
+    expect_same_as_plain<float>(MosaicBlend::UseLast, true, seed);
+    expect_same_as_plain<float>(MosaicBlend::UseFirst, false, seed);
+  }
 }
 
 }  // namespace
