@@ -72,16 +72,18 @@ T round_to(double v) {
   return cv::saturate_cast<T>(v);
 }
 
+// The frame's bilinear sample at (x, y), coordinates clamped to the pixel centres. Inlined
+// into the per-pixel loops (a call per mosaic pixel was a fifth of a run's instructions).
 template <typename T>
-double bilinear_clamped(const cv::Mat& img, double x, double y) {
+[[gnu::always_inline]] inline double bilinear_clamped(const cv::Mat& img, double x, double y) {
   const double cx = std::clamp(x, 0.0, double(img.cols - 1));
   const double cy = std::clamp(y, 0.0, double(img.rows - 1));
   // cx, cy ≥ 0 (or −0): truncation is floor.
   const int x0 = static_cast<int>(cx), y0 = static_cast<int>(cy);
-  const int x1 = std::min(x0 + 1, img.cols - 1), y1 = std::min(y0 + 1, img.rows - 1);
+  const int x1 = std::min(x0 + 1, img.cols - 1);
   const double fx = cx - x0, fy = cy - y0;
-  const T* r0 = img.ptr<T>(y0);
-  const T* r1 = img.ptr<T>(y1);
+  const T* r0 = reinterpret_cast<const T*>(img.data + img.step[0] * static_cast<std::size_t>(y0));
+  const T* r1 = y0 + 1 < img.rows ? reinterpret_cast<const T*>(reinterpret_cast<const unsigned char*>(r0) + img.step[0]) : r0;
   const double top = (1 - fx) * double(r0[x0]) + fx * double(r0[x1]);
   const double bot = (1 - fx) * double(r1[x0]) + fx * double(r1[x1]);
   return (1 - fy) * top + fy * bot;

@@ -19,6 +19,14 @@ namespace uwme::host {
 // along its axis, limited to ±0.5 px. Both images 8-bit, one channel. nullopt when a
 // window does not fit in its image or the candidate is not a peak along an axis (the
 // accelerator's score and this one then disagree: the pair keeps its integer position).
+// The 3×3 scores of cv::matchTemplate(search, templ, TM_CCOEFF_NORMED) for an 8-bit
+// one-channel template and a search window two pixels wider and higher, bit for bit, without
+// what that call costs on every pair (three DFT plans, integral images, allocations): the
+// same single-block DFT correlation in float with the plans kept per thread, then the same
+// normalisation from exact integer window sums. Other types go to cv::matchTemplate.
+// scores[dy + 1][dx + 1] is the candidate shifted by (dx, dy).
+void correlation_3x3(const cv::Mat& search, const cv::Mat& templ, float scores[3][3]);
+
 std::optional<Eigen::Vector2d> subpixel_match(const cv::Mat& current, cv::Point point, const cv::Mat& reference,
                                               cv::Point match, int half);
 

@@ -7,4 +7,5 @@ uwme_add_gtest(test_host_model
     test_controller.cpp
     test_host_software.cpp
     test_anchors.cpp
+    test_subpixel.cpp
   LIBS uwme_host opencv_imgcodecs)
