@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <cstring>
 #include <memory>
 
 #include <opencv2/core/hal/hal.hpp>
@@ -26,6 +27,7 @@ std::optional<double> parabola_peak(double a, double b, double c) {
 // (tests/host_model/test_subpixel.cpp) holds them to cv::matchTemplate bit for bit.
 class Correlation3x3 {
  public:
+  static constexpr int kMaxSide = 255;  // template side at most (cv::matchTemplate beyond)
   explicit Correlation3x3(cv::Size templ) : templ_(templ) {
     // crossCorr's block and DFT sizes (block scale 4.5, minimum block 256) for a 3×3 result.
     const cv::Size corr(3, 3);
@@ -48,11 +50,12 @@ class Correlation3x3 {
     const int tw = templ_.width, th = templ_.height;
     // The correlation: template and window zero-padded to the DFT size, the window's
     // spectrum times the template's conjugate, back.
-    dft_templ_.setTo(0);
+    // (Zero floats are zero bytes; cv::Mat::setTo's dispatch cost more than the fill.)
+    std::memset(dft_templ_.data, 0, dft_templ_.step * static_cast<std::size_t>(dft_templ_.rows));
     templ.convertTo(dft_templ_(cv::Rect(0, 0, tw, th)), CV_32F);
     templ_plan_->apply(dft_templ_.data, static_cast<int>(dft_templ_.step), dft_templ_.data,
                        static_cast<int>(dft_templ_.step));
-    dft_img_.setTo(0);
+    std::memset(dft_img_.data, 0, dft_img_.step * static_cast<std::size_t>(dft_img_.rows));
     search.convertTo(dft_img_(cv::Rect(0, 0, tw + 2, th + 2)), CV_32F);
     forward_->apply(dft_img_.data, static_cast<int>(dft_img_.step), dft_img_.data, static_cast<int>(dft_img_.step));
     cv::mulSpectrums(dft_img_, dft_templ_, dft_img_, 0, true);
@@ -81,15 +84,21 @@ class Correlation3x3 {
     }
     templ_norm = std::sqrt(templ_norm);
     templ_norm /= std::sqrt(inv_area);
-    for (int i = 0; i < 3; ++i)
+    for (int i = 0; i < 3; ++i) {
+      // The window sums of this row of candidates, from column sums over its th rows.
+      long long col_s[kMaxSide + 2] = {}, col_q[kMaxSide + 2] = {};
+      for (int y = 0; y < th; ++y) {
+        const unsigned char* r = search.ptr<unsigned char>(i + y);
+        for (int x = 0; x < tw + 2; ++x) {
+          col_s[x] += r[x];
+          col_q[x] += r[x] * r[x];
+        }
+      }
       for (int j = 0; j < 3; ++j) {
         long long s = 0, q = 0;
-        for (int y = 0; y < th; ++y) {
-          const unsigned char* r = search.ptr<unsigned char>(i + y) + j;
-          for (int x = 0; x < tw; ++x) {
-            s += r[x];
-            q += r[x] * r[x];
-          }
+        for (int x = j; x < j + tw; ++x) {
+          s += col_s[x];
+          q += col_q[x];
         }
         const double t_sum = double(s);
         double num = dft_img_.at<float>(i, j);
@@ -103,6 +112,7 @@ class Correlation3x3 {
         else num = 0;
         scores[i][j] = static_cast<float>(num);
       }
+    }
   }
 
  private:
@@ -116,7 +126,7 @@ class Correlation3x3 {
 
 void correlation_3x3(const cv::Mat& search, const cv::Mat& templ, float scores[3][3]) {
   CV_Assert(search.cols == templ.cols + 2 && search.rows == templ.rows + 2);
-  if (search.type() != CV_8UC1 || templ.type() != CV_8UC1) {
+  if (search.type() != CV_8UC1 || templ.type() != CV_8UC1 || templ.cols > Correlation3x3::kMaxSide) {
     cv::Mat s;
     cv::matchTemplate(search, templ, s, cv::TM_CCOEFF_NORMED);
     for (int i = 0; i < 3; ++i)
