@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include <Eigen/Dense>
@@ -44,6 +45,18 @@ std::array<double, 9> row_major(const host::Homography& h) {
 }
 
 }  // namespace
+
+bool same_pixels(const cv::Mat& a, const cv::Mat& b) {
+  if (a.size() != b.size() || a.type() != b.type()) return false;
+  // For 8- and 16-bit pixels |a − b| is exact, so the largest is 0 exactly when every byte
+  // is equal: a row compare, which stops at the first difference, instead of cv::norm's
+  // pass over every pixel. Floating point (−0 = +0, NaN) keeps cv::norm's own answer.
+  if (a.depth() > CV_16S) return cv::norm(a, b, cv::NORM_INF) == 0;
+  const std::size_t row_bytes = static_cast<std::size_t>(a.cols) * a.elemSize();
+  for (int y = 0; y < a.rows; ++y)
+    if (std::memcmp(a.ptr(y), b.ptr(y), row_bytes) != 0) return false;
+  return true;
+}
 
 void add_board_texture_pair(host::BoardTextureDecision& d, std::int32_t similarity_q16, bool kept, bool outside) {
   d.outside.push_back(outside);
@@ -118,10 +131,10 @@ void RunSession::decide_command(int k) {
       const auto before = commands_.find(t - 1);
       const NextReference none;
       const NextReference& sent = before == commands_.end() ? none : before->second;
-      next.keep_reference = keep_reference_ && sent.has_reference && sent.image.size() == next.image.size() &&
-                            sent.image.type() == next.image.type() &&
-                            cv::norm(sent.image, next.image, cv::NORM_INF) == 0;
-      next.image = next.image.clone();  // the host may redraw its reference in place
+      next.keep_reference = keep_reference_ && sent.has_reference && same_pixels(sent.image, next.image);
+      // The host may redraw its reference in place: the command keeps a copy of its own.
+      // A kept reference has one already, the one sent before (nothing writes into it).
+      next.image = next.keep_reference ? sent.image : next.image.clone();
     }
     commands_[t] = next;
   }

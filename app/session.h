@@ -56,6 +56,10 @@ struct AcceleratorOutput {
 
 // One pair of the board texture unit's decision as the host takes it: C (Q1.16) as a
 // fraction, NaN for a pair outside the window check.
+// cv::norm(a, b, cv::NORM_INF) == 0 for images of one size and type (false otherwise):
+// whether the host's reference is the one the board already has.
+bool same_pixels(const cv::Mat& a, const cv::Mat& b);
+
 void add_board_texture_pair(host::BoardTextureDecision& d, std::int32_t similarity_q16, bool kept, bool outside);
 
 // The reference for a frame, as the host sends it.

@@ -3,6 +3,8 @@
 uwme_add_gtest(test_config SOURCES test_config.cpp LIBS uwme_app)
 # The CSV quoting of frames.csv and sweep.csv (app/outputs.h).
 uwme_add_gtest(test_outputs SOURCES test_outputs.cpp LIBS uwme_app)
+# RunSession: the reference comparison against cv::norm.
+uwme_add_gtest(test_session SOURCES test_session.cpp LIBS uwme_app)
 
 uwme_add_gtest(test_cli SOURCES test_cli.cpp cli_runner.cpp LIBS uwme_app uwme_stimuli uwme_host opencv_videoio TIMEOUT 600 LABELS program)
 target_compile_definitions(test_cli PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
