@@ -46,6 +46,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(PNG REQUIRED)       # PNG without OpenCV's image codecs (app/png_io.h)
 find_package(OpenSSL REQUIRED)   # SHA-256 of a run's inputs (app/provenance.cpp)
 if(UWME_WITH_SYSTEMC)
   include(UwmeSystemC)   # defines the imported target uwme::systemc

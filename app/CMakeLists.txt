@@ -6,12 +6,28 @@
 # I/O with FFmpeg and GStreamer), a video to uwme-video-decoder. The client and the
 # helpers' loop are one library; the paths this build puts the helpers at are for the
 # programs that do not run beside them (tests, fuzz targets).
+#
+# Neither uwme-sim nor the helpers link OpenCV's image codecs (about 140 shared libraries
+# with GDAL and GDCM: 50-80 ms of dynamic linking at every start, docs/performance.md
+# "Start-up"). PNG is written and read with libpng (png_io.h, cv::imwrite's bytes and
+# cv::imread's pixels); any other image the helpers read through the codecs in a module
+# they load on first use (opencv_imread_module.cpp).
+add_library(uwme_png png_io.cpp)
+target_include_directories(uwme_png PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(uwme_png PUBLIC opencv_core PRIVATE PNG::PNG)
+
+add_library(uwme_opencv_imread MODULE opencv_imread_module.cpp)
+target_link_libraries(uwme_opencv_imread PRIVATE opencv_core opencv_imgcodecs)
+set_target_properties(uwme_opencv_imread PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
 add_library(uwme_frame_decoding frame_decoder.cpp)
 target_include_directories(uwme_frame_decoding PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(uwme_frame_decoding PRIVATE
   UWME_FRAME_DECODER_BUILT="${CMAKE_BINARY_DIR}/uwme-frame-decoder"
-  UWME_VIDEO_DECODER_BUILT="${CMAKE_BINARY_DIR}/uwme-video-decoder")
-target_link_libraries(uwme_frame_decoding PUBLIC opencv_core opencv_imgcodecs fmt::fmt)
+  UWME_VIDEO_DECODER_BUILT="${CMAKE_BINARY_DIR}/uwme-video-decoder"
+  UWME_OPENCV_IMREAD_BUILT="$<TARGET_FILE:uwme_opencv_imread>")
+target_link_libraries(uwme_frame_decoding PUBLIC opencv_core fmt::fmt PRIVATE uwme_png ${CMAKE_DL_LIBS})
+add_dependencies(uwme_frame_decoding uwme_opencv_imread)
 add_executable(uwme-frame-decoder frame_decoder_main.cpp)
 target_link_libraries(uwme-frame-decoder PRIVATE uwme_frame_decoding)
 add_executable(uwme-video-decoder video_decoder_main.cpp)
@@ -39,8 +55,8 @@ target_include_directories(uwme_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(uwme_app PRIVATE UWME_PLOT_SWEEP_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_sweep.py")
 # `uwme-sim eval` draws the chapter-4 experiments with this one.
 target_compile_definitions(uwme_app PRIVATE UWME_PLOT_EVAL_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_eval.py")
-target_link_libraries(uwme_app PUBLIC uwme_frame_decoding uwme_reference uwme_host uwme_stimuli
-  opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_calib3d
+target_link_libraries(uwme_app PUBLIC uwme_frame_decoding uwme_png uwme_reference uwme_host uwme_stimuli
+  opencv_core opencv_imgproc opencv_features2d opencv_calib3d
   yaml-cpp fmt::fmt nlohmann_json::nlohmann_json OpenSSL::Crypto)
 
 # The SystemC views of the accelerator (--model rtl), in their own library so that the

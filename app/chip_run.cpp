@@ -4,7 +4,6 @@
 #include <optional>
 
 #include <fmt/format.h>
-#include <opencv2/imgcodecs.hpp>
 #include <systemc>
 
 #include "app/input.h"

@@ -1,5 +1,6 @@
 #include "app/frame_decoder.h"
 
+#include <dlfcn.h>
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -22,7 +23,8 @@
 #include <vector>
 
 #include <fmt/format.h>
-#include <opencv2/imgcodecs.hpp>
+
+#include "app/png_io.h"
 
 extern char** environ;
 
@@ -428,6 +430,43 @@ bool reply(int fd, int pixels, Status status, const cv::Mat& image = cv::Mat(), 
   return send_all(fd, &h, sizeof h);
 }
 
+using OpenCvImread = void (*)(const char* file, cv::Mat* image);
+
+// OpenCV's image codecs, loaded the first time a frame needs them (app/opencv_imread_module.cpp):
+// a run of PNG frames never pays for linking them. Beside the running helper, else where
+// this build put the module.
+OpenCvImread opencv_imread() {
+  static OpenCvImread imread = [] {
+    const fs::path module = helper_named("libuwme_opencv_imread.so", UWME_OPENCV_IMREAD_BUILT);
+    void* handle = ::dlopen(module.c_str(), RTLD_NOW | RTLD_LOCAL);
+    void* symbol = handle ? ::dlsym(handle, "uwme_opencv_imread") : nullptr;
+    if (!symbol) {
+      // The helper's exit status and this line become the frame's error in uwme-sim.
+      std::fprintf(stderr, "uwme-frame-decoder: cannot load OpenCV's image codecs: %s\n", ::dlerror());
+      std::fflush(stderr);
+      std::_Exit(4);
+    }
+    return reinterpret_cast<OpenCvImread>(symbol);
+  }();
+  return imread;
+}
+
+// cv::imread(file, IMREAD_UNCHANGED): a PNG by libpng here (read_png gives the same image
+// and says the same on stderr), anything else, and a PNG it cannot promise that for, by
+// OpenCV.
+cv::Mat decode_image(const std::string& file) {
+  if (has_png_signature(file)) {
+    PngDecoded png = read_png(file);
+    if (!png.ask_opencv) {
+      std::fputs(png.messages.c_str(), stderr);
+      return std::move(png.image);
+    }
+  }
+  cv::Mat image;
+  opencv_imread()(file.c_str(), &image);
+  return image;
+}
+
 }  // namespace
 
 int serve_frame_decoding(int fd, int pixels, VideoOpener open_video) {
@@ -442,11 +481,7 @@ int serve_frame_decoding(int fd, int pixels, VideoOpener open_video) {
     cv::Mat image;
     switch (rq.op) {
       case kReadImage:
-        try {
-          image = cv::imread(argument, cv::IMREAD_UNCHANGED);
-        } catch (const cv::Exception&) {
-          image.release();  // the decoder's failure: nothing decoded
-        }
+        image = decode_image(argument);
         sent = reply(fd, pixels, image.empty() ? kNoImage : kImage, image);
         break;
       case kOpenVideo:

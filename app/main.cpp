@@ -24,11 +24,11 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include "app/config.h"
 #include "app/eval.h"
 #include "app/input.h"
+#include "app/png_io.h"
 #include "app/realtime_plot.h"
 #include "app/run.h"
 #include "app/schedule.h"
@@ -158,13 +158,9 @@ int schedule_command(std::filesystem::path input, const std::filesystem::path& o
     std::error_code ec;  // imwrite reports a folder that cannot be made
     fs::create_directories(out.parent_path(), ec);
   }
-  bool written = false;
-  try {
-    written = cv::imwrite(out.string(), picture);
-  } catch (const cv::Exception& e) {  // e.g. an extension OpenCV has no encoder for
-    throw std::runtime_error(fmt::format("{}: cannot write the picture ({})", out.string(), e.err));
-  }
-  if (!written) throw std::runtime_error(fmt::format("{}: cannot write the picture", out.string()));
+  if (out.extension() != ".png")
+    throw std::runtime_error(fmt::format("{}: cannot write the picture (PNG only: a name ending in .png)", out.string()));
+  if (!uwme::app::write_png(out.string(), picture)) throw std::runtime_error(fmt::format("{}: cannot write the picture", out.string()));
   std::printf("%s: %d×%d, frames %d-%d of %s\n", out.string().c_str(), picture.cols, picture.rows,
               std::max(first, min_frame), std::min(last, max_frame), input.string().c_str());
   return 0;

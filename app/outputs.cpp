@@ -8,7 +8,8 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
-#include <opencv2/imgcodecs.hpp>
+
+#include "app/png_io.h"
 
 namespace uwme::app {
 
@@ -198,7 +199,7 @@ void RunOutputs::write_mosaic(const cv::Mat& mosaic) {
   if (mosaic.empty()) return;
   const fs::path path = dir_ / "mosaic.png";
   const fs::path tmp = dir_ / "mosaic.tmp.png";
-  if (!cv::imwrite(tmp.string(), mosaic)) throw std::runtime_error(fmt::format("{}: cannot write", tmp.string()));
+  if (!write_png(tmp.string(), mosaic)) throw std::runtime_error(fmt::format("{}: cannot write", tmp.string()));
   std::error_code ec;
   fs::rename(tmp, path, ec);
   if (ec) throw std::runtime_error(fmt::format("{}: cannot write ({})", path.string(), ec.message()));

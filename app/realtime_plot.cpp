@@ -10,11 +10,11 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "app/chart_text.h"
 #include "app/input.h"
+#include "app/png_io.h"
 
 namespace uwme::app {
 
@@ -385,13 +385,9 @@ void write_realtime_png(const fs::path& png, const std::vector<RealtimePoint>& p
     std::error_code ec;  // imwrite reports a folder that cannot be made
     fs::create_directories(png.parent_path(), ec);
   }
-  bool written = false;
-  try {
-    written = cv::imwrite(png.string(), picture);
-  } catch (const cv::Exception& e) {  // e.g. an extension OpenCV has no encoder for
-    throw std::runtime_error(fmt::format("{}: cannot write the picture ({})", png.string(), e.err));
-  }
-  if (!written) throw std::runtime_error(fmt::format("{}: cannot write the picture", png.string()));
+  if (png.extension() != ".png")
+    throw std::runtime_error(fmt::format("{}: cannot write the picture (PNG only: a name ending in .png)", png.string()));
+  if (!write_png(png.string(), picture)) throw std::runtime_error(fmt::format("{}: cannot write the picture", png.string()));
 }
 
 }  // namespace uwme::app

@@ -12,11 +12,11 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "app/chart_text.h"
 #include "app/input.h"
+#include "app/png_io.h"
 
 namespace uwme::app {
 
@@ -387,7 +387,7 @@ void write_schedule_files(const std::filesystem::path& dir, const std::vector<Sc
   style.period_us = period_us;
   style.first_frame = 0;
   style.frames = std::min(4, frames);
-  if (!cv::imwrite((dir / "schedule.png").string(), draw_schedule(entries, style)))
+  if (!write_png((dir / "schedule.png").string(), draw_schedule(entries, style)))
     throw std::runtime_error((dir / "schedule.png").string() + ": cannot write");
 }
 

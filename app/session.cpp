@@ -8,9 +8,9 @@
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include "app/params.h"
+#include "app/png_io.h"
 #include "app/provenance.h"
 #include "reference_model/drop_reason.h"
 #include "reference_model/bit_widths.h"
@@ -393,7 +393,7 @@ void RunSession::write_viz(int k, const cv::Mat& image, const AcceleratorOutput&
   const std::string caption = fmt::format("frame {} ({}): accelerator busy {:.2f} ms, host {:.2f} ms (model)", k,
                                           status, timing.frame_us / 1000.0, last_host_cpu_us_ / 1000.0);
   const std::filesystem::path match = dir / fmt::format("match_{:04d}.png", k);
-  if (!cv::imwrite(match.string(), draw_match_overlay(image, acc.pairs, fates, caption)))
+  if (!write_png(match.string(), draw_match_overlay(image, acc.pairs, fates, caption)))
     throw std::runtime_error(match.string() + ": cannot write");
   std::vector<TimelineBar> bars = {{"corner det.", timing.corner_us}, {"matching", timing.match_us},
                                    {"PCI", timing.pci_us}};
@@ -401,7 +401,7 @@ void RunSession::write_viz(int k, const cv::Mat& image, const AcceleratorOutput&
   if (waits > 0) bars.push_back({"fetch, waits", waits});
   bars.push_back({"host (model)", last_host_cpu_us_});
   const std::filesystem::path tl = dir / fmt::format("timeline_{:04d}.png", k);
-  if (!cv::imwrite(tl.string(), draw_frame_timeline(bars, period_us_, caption)))
+  if (!write_png(tl.string(), draw_frame_timeline(bars, period_us_, caption)))
     throw std::runtime_error(tl.string() + ": cannot write");
 }
 

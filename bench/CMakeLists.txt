@@ -8,6 +8,6 @@ target_link_libraries(bench_reference PRIVATE uwme_reference uwme_stimuli opencv
 
 # Decoding a frame in uwme-frame-decoder beside cv::imread in-process (docs/performance.md).
 add_executable(bench_frame_decoder bench_frame_decoder.cpp)
-target_link_libraries(bench_frame_decoder PRIVATE uwme_frame_decoding opencv_imgproc benchmark::benchmark)
+target_link_libraries(bench_frame_decoder PRIVATE uwme_frame_decoding opencv_imgproc opencv_imgcodecs benchmark::benchmark)
 target_compile_definitions(bench_frame_decoder PRIVATE UWME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(bench_frame_decoder uwme-frame-decoder)

@@ -7,5 +7,5 @@ target_link_libraries(fuzz_config PRIVATE uwme_app)
 target_link_options(fuzz_config PRIVATE -fsanitize=fuzzer)
 
 add_executable(fuzz_image_loader fuzz_image_loader.cpp)
-target_link_libraries(fuzz_image_loader PRIVATE uwme_app)
+target_link_libraries(fuzz_image_loader PRIVATE uwme_app opencv_imgcodecs)  # its first frame: cv::imwrite
 target_link_options(fuzz_image_loader PRIVATE -fsanitize=fuzzer)

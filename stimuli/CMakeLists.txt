@@ -10,4 +10,4 @@ add_library(uwme_stimuli
 target_include_directories(uwme_stimuli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uwme_stimuli
   PUBLIC opencv_core
-  PRIVATE opencv_imgproc opencv_imgcodecs yaml-cpp)
+  PRIVATE opencv_imgproc uwme_png yaml-cpp)  # uwme_png: app/png_io.h, cv::imwrite's bytes without OpenCV's codecs

@@ -7,9 +7,9 @@
 #include <stdexcept>
 #include <system_error>
 
-#include <opencv2/imgcodecs.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "app/png_io.h"
 #include "stimuli/generator.h"
 
 namespace uwme::stimuli {
@@ -52,10 +52,11 @@ void remove_numbered_images(const std::filesystem::path& dir) {
 }
 
 void write_png(const std::filesystem::path& file, const cv::Mat& img) {
+  // cv::imwrite(file, img, {cv::IMWRITE_PNG_COMPRESSION, 9})'s bytes.
   bool ok = false;
   try {
-    ok = cv::imwrite(file.string(), img, {cv::IMWRITE_PNG_COMPRESSION, 9});
-  } catch (const cv::Exception& e) {
+    ok = uwme::app::write_png(file.string(), img, 9);
+  } catch (const std::invalid_argument& e) {
     throw std::runtime_error(file.string() + ": cannot write PNG: " + e.what());
   }
   if (!ok) throw std::runtime_error(file.string() + ": cannot write PNG");

@@ -174,3 +174,20 @@ uwme_add_gtest(test_frame_decoder SOURCES test_frame_decoder.cpp cli_runner.cpp 
 target_compile_definitions(test_frame_decoder PRIVATE UWME_FAKE_FRAME_DECODER="$<TARGET_FILE:fake_frame_decoder>"
   UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")  # cli_runner.cpp is here for fresh_dir
 add_dependencies(test_frame_decoder fake_frame_decoder)
+
+# PNG written and read with libpng (app/png_io.h) against OpenCV's cv::imwrite and
+# cv::imread on a battery of images made here, the opencv-doc pictures and the fuzz
+# corpus, and the frame decoder's answers against cv::imread.
+uwme_add_gtest(test_png_io SOURCES test_png_io.cpp LIBS uwme_png uwme_frame_decoding opencv_imgproc PNG::PNG)
+target_compile_definitions(test_png_io PRIVATE UWME_FRAME_DECODER="$<TARGET_FILE:uwme-frame-decoder>")
+add_dependencies(test_png_io uwme-frame-decoder)
+
+# These tests write their images and take their expected pixels with OpenCV's own codecs
+# (the independent side); uwme_app no longer links them.
+get_property(uwme_app_test_targets DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
+foreach(t ${uwme_app_test_targets})
+  get_target_property(kind ${t} TYPE)
+  if(kind STREQUAL "EXECUTABLE")
+    target_link_libraries(${t} PRIVATE opencv_imgcodecs)
+  endif()
+endforeach()
