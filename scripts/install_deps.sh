@@ -14,6 +14,8 @@ UWME_DEBIAN_PACKAGES=(
   # libraries: vision, linear algebra, configuration, command line, formatting, JSON,
   # SHA-256 (OpenSSL's libcrypto: the identity of a run's inputs)
   libopencv-dev libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev libssl-dev
+  # PNG written and read without OpenCV's image codecs (app/png_io.h: a fast start)
+  libpng-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   # real test images (/usr/share/doc/opencv-doc/examples/data)
