@@ -12,26 +12,35 @@
 # "Start-up"). PNG is written and read with libpng (png_io.h, cv::imwrite's bytes and
 # cv::imread's pixels); any other image the helpers read through the codecs in a module
 # they load on first use (opencv_imread_module.cpp).
+# The helpers' side (frame_decoder_server.cpp) and read_png use OpenCV's headers (cv::Mat
+# types) but none of its libraries: uwme-frame-decoder does not load even libopencv_core
+# (17 shared libraries with LAPACK, TBB and X11).
+add_library(uwme_png_read png_read.cpp)
+target_include_directories(uwme_png_read PUBLIC ${PROJECT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(uwme_png_read PUBLIC PNG::PNG)
 add_library(uwme_png png_io.cpp)
-target_include_directories(uwme_png PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(uwme_png PUBLIC opencv_core PRIVATE PNG::PNG)
+target_link_libraries(uwme_png PUBLIC uwme_png_read opencv_core)
 
 add_library(uwme_opencv_imread MODULE opencv_imread_module.cpp)
+target_include_directories(uwme_opencv_imread PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(uwme_opencv_imread PRIVATE opencv_core opencv_imgcodecs)
 set_target_properties(uwme_opencv_imread PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+add_library(uwme_frame_decoder_server frame_decoder_server.cpp)
+target_compile_definitions(uwme_frame_decoder_server PRIVATE UWME_OPENCV_IMREAD_BUILT="$<TARGET_FILE:uwme_opencv_imread>")
+target_link_libraries(uwme_frame_decoder_server PUBLIC uwme_png_read PRIVATE ${CMAKE_DL_LIBS})
+add_dependencies(uwme_frame_decoder_server uwme_opencv_imread)
 
 add_library(uwme_frame_decoding frame_decoder.cpp)
 target_include_directories(uwme_frame_decoding PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(uwme_frame_decoding PRIVATE
   UWME_FRAME_DECODER_BUILT="${CMAKE_BINARY_DIR}/uwme-frame-decoder"
-  UWME_VIDEO_DECODER_BUILT="${CMAKE_BINARY_DIR}/uwme-video-decoder"
-  UWME_OPENCV_IMREAD_BUILT="$<TARGET_FILE:uwme_opencv_imread>")
-target_link_libraries(uwme_frame_decoding PUBLIC opencv_core fmt::fmt PRIVATE uwme_png ${CMAKE_DL_LIBS})
-add_dependencies(uwme_frame_decoding uwme_opencv_imread)
+  UWME_VIDEO_DECODER_BUILT="${CMAKE_BINARY_DIR}/uwme-video-decoder")
+target_link_libraries(uwme_frame_decoding PUBLIC opencv_core fmt::fmt)
 add_executable(uwme-frame-decoder frame_decoder_main.cpp)
-target_link_libraries(uwme-frame-decoder PRIVATE uwme_frame_decoding)
+target_link_libraries(uwme-frame-decoder PRIVATE uwme_frame_decoder_server)
 add_executable(uwme-video-decoder video_decoder_main.cpp)
-target_link_libraries(uwme-video-decoder PRIVATE uwme_frame_decoding opencv_videoio)
+target_link_libraries(uwme-video-decoder PRIVATE uwme_frame_decoder_server opencv_videoio opencv_core)
 set_target_properties(uwme-frame-decoder uwme-video-decoder PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 add_library(uwme_app

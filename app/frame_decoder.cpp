@@ -1,6 +1,5 @@
 #include "app/frame_decoder.h"
 
-#include <dlfcn.h>
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -24,82 +23,16 @@
 
 #include <fmt/format.h>
 
-#include "app/png_io.h"
+#include "app/frame_decoder_protocol.h"
 
 extern char** environ;
 
 namespace uwme::app {
 
 namespace fs = std::filesystem;
+using namespace decoding;
 
 namespace {
-
-// The transport (sockets, signals, waiting for a process) runs its loops and branches as
-// the scheduler has it: a signal interrupts a receive, a helper takes a moment longer to
-// exit. libFuzzer must not take that for the input's doing (fuzz_image_loader would not
-// give the same statistics twice), so these functions carry no coverage instrumentation.
-#if defined(__clang__) && __clang_major__ >= 13
-#define UWME_TRANSPORT __attribute__((no_sanitize("coverage"), noinline))
-#else
-#define UWME_TRANSPORT
-#endif
-
-// The wire protocol between FrameDecoder and serve_frame_decoding: a fixed header, then
-// `length` bytes (the path of a request, the pixels of a reply, row after row).
-constexpr std::uint32_t kMagic = 0x75774644;  // "uwFD"
-enum Op : std::uint32_t { kReadImage = 1, kOpenVideo = 2, kNextVideoFrame = 3 };
-enum Status : std::int32_t { kImage = 0, kVideoOpened = 1, kNoImage = 2 };
-
-struct RequestHeader {
-  std::uint32_t magic = kMagic;
-  std::uint32_t op = 0;
-  std::uint64_t length = 0;
-};
-
-struct ReplyHeader {
-  std::uint32_t magic = kMagic;
-  std::int32_t status = kNoImage;
-  std::int32_t rows = 0, cols = 0, type = 0;
-  std::int32_t frame_count = -1;  // of an opened video
-  std::uint64_t length = 0;
-};
-
-// The largest image a reply may carry: OpenCV's own limit on decoded pixels (2^30, its
-// OPENCV_IO_MAX_IMAGE_PIXELS default) times the widest pixel (4 channels of 64 bits).
-constexpr std::uint64_t kMaxImageBytes = (std::uint64_t{1} << 30) * 32;
-
-// Sends all of `size` bytes; false if the peer is gone. MSG_NOSIGNAL: a closed peer is an
-// error here, not a SIGPIPE that ends the process.
-UWME_TRANSPORT bool send_all(int fd, const void* data, std::size_t size) {
-  const char* p = static_cast<const char*>(data);
-  while (size > 0) {
-    const ssize_t n = ::send(fd, p, size, MSG_NOSIGNAL);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    p += n;
-    size -= static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
-enum class Received { kAll, kClosed, kTimedOut, kFailed };
-
-// Receives exactly `size` bytes: one call while nothing interrupts it (MSG_WAITALL), the
-// socket's receive timeout bounding the wait.
-UWME_TRANSPORT Received recv_all(int fd, void* data, std::size_t size) {
-  char* p = static_cast<char*>(data);
-  while (size > 0) {
-    const ssize_t n = ::recv(fd, p, size, MSG_WAITALL);
-    if (n == 0 || (n < 0 && errno == ECONNRESET)) return Received::kClosed;  // the peer is gone
-    if (n < 0) {
-      if (errno == EINTR) continue;  // a signal for uwme-sim's handler (SIGINT): go on
-      return errno == EAGAIN || errno == EWOULDBLOCK ? Received::kTimedOut : Received::kFailed;
-    }
-    p += n;
-    size -= static_cast<std::size_t>(n);
-  }
-  return Received::kAll;
-}
 
 // A decoder's stderr as one line: newlines folded, trailing blanks cut, at most about
 // 500 characters (a decoder may print a page). Of a longer text the start and the end are
@@ -162,20 +95,6 @@ FrameDecoder& FrameDecoder::shared_video() {
   return decoder;
 }
 
-namespace {
-
-// `name` beside the running executable, else where this build put it.
-fs::path helper_named(const char* name, const char* built) {
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path beside = self.parent_path() / name;
-    if (::access(beside.c_str(), X_OK) == 0) return beside;
-  }
-  return built;
-}
-
-}  // namespace
 
 fs::path FrameDecoder::default_helper() { return helper_named("uwme-frame-decoder", UWME_FRAME_DECODER_BUILT); }
 
@@ -385,147 +304,6 @@ std::optional<Decoded> FrameDecoder::next_video_frame() {
   Reply r = request(kNextVideoFrame, "");
   if (r.image.empty()) return std::nullopt;
   return Decoded{std::move(r.image), std::move(r.diagnostics)};
-}
-
-// ---------------------------------------------------------------------------------------
-// The helper's side.
-
-namespace {
-
-// Writes all of `size` bytes at offset 0 of `fd`.
-UWME_TRANSPORT bool write_all_at_start(int fd, const void* data, std::size_t size) {
-  const char* p = static_cast<const char*>(data);
-  off_t at = 0;
-  while (size > 0) {
-    const ssize_t n = ::pwrite(fd, p, size, at);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    p += n;
-    at += n;
-    size -= static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
-// The answer: the pixels into the pixel file first, then the header on the socket.
-bool reply(int fd, int pixels, Status status, const cv::Mat& image = cv::Mat(), int frame_count = -1) {
-  std::fflush(stderr);  // the decoder's complaints reach the memory file before the answer
-  const cv::Mat m = image.empty() || image.isContinuous() ? image : image.clone();
-  ReplyHeader h;
-  h.status = status;
-  if (!m.empty()) {
-    h.rows = m.rows;
-    h.cols = m.cols;
-    h.type = m.type();
-    h.length = m.total() * m.elemSize();
-  }
-  h.frame_count = frame_count;
-  if (h.length > 0) {
-    struct stat st {};
-    if (::fstat(pixels, &st) != 0) return false;
-    if (static_cast<std::uint64_t>(st.st_size) < h.length && ::ftruncate(pixels, static_cast<off_t>(h.length)) != 0)
-      return false;
-    if (!write_all_at_start(pixels, m.data, h.length)) return false;
-  }
-  return send_all(fd, &h, sizeof h);
-}
-
-using OpenCvImread = void (*)(const char* file, cv::Mat* image);
-
-// OpenCV's image codecs, loaded the first time a frame needs them (app/opencv_imread_module.cpp):
-// a run of PNG frames never pays for linking them. Beside the running helper, else where
-// this build put the module.
-OpenCvImread opencv_imread() {
-  static OpenCvImread imread = [] {
-    const fs::path module = helper_named("libuwme_opencv_imread.so", UWME_OPENCV_IMREAD_BUILT);
-    void* handle = ::dlopen(module.c_str(), RTLD_NOW | RTLD_LOCAL);
-    void* symbol = handle ? ::dlsym(handle, "uwme_opencv_imread") : nullptr;
-    if (!symbol) {
-      // The helper's exit status and this line become the frame's error in uwme-sim.
-      std::fprintf(stderr, "uwme-frame-decoder: cannot load OpenCV's image codecs: %s\n", ::dlerror());
-      std::fflush(stderr);
-      std::_Exit(4);
-    }
-    return reinterpret_cast<OpenCvImread>(symbol);
-  }();
-  return imread;
-}
-
-// cv::imread(file, IMREAD_UNCHANGED): a PNG by libpng here (read_png gives the same image
-// and says the same on stderr), anything else, and a PNG it cannot promise that for, by
-// OpenCV.
-cv::Mat decode_image(const std::string& file) {
-  if (has_png_signature(file)) {
-    PngDecoded png = read_png(file);
-    if (!png.ask_opencv) {
-      std::fputs(png.messages.c_str(), stderr);
-      return std::move(png.image);
-    }
-  }
-  cv::Mat image;
-  opencv_imread()(file.c_str(), &image);
-  return image;
-}
-
-}  // namespace
-
-int serve_frame_decoding(int fd, int pixels, VideoOpener open_video) {
-  std::unique_ptr<VideoReader> video;
-  for (;;) {
-    RequestHeader rq;
-    if (recv_all(fd, &rq, sizeof rq) != Received::kAll) return 0;  // uwme-sim closed: done
-    if (rq.magic != kMagic || rq.length > 64 * 1024) return 3;
-    std::string argument(rq.length, '\0');
-    if (rq.length > 0 && recv_all(fd, argument.data(), argument.size()) != Received::kAll) return 0;
-    bool sent = false;
-    cv::Mat image;
-    switch (rq.op) {
-      case kReadImage:
-        image = decode_image(argument);
-        sent = reply(fd, pixels, image.empty() ? kNoImage : kImage, image);
-        break;
-      case kOpenVideo:
-        try {
-          video = open_video ? open_video(argument) : nullptr;
-        } catch (const cv::Exception&) {
-          video.reset();
-        }
-        sent = reply(fd, pixels, video ? kVideoOpened : kNoImage, cv::Mat(), video ? video->frame_count() : -1);
-        break;
-      case kNextVideoFrame:
-        try {
-          if (!video || !video->read(image)) image.release();
-        } catch (const cv::Exception&) {
-          image.release();
-        }
-        sent = reply(fd, pixels, image.empty() ? kNoImage : kImage, image);
-        break;
-      default:
-        return 3;
-    }
-    if (!sent) return 0;
-  }
-}
-
-int decoder_helper_main(int argc, char** argv, VideoOpener open_video) {
-  if (argc != 3 || std::strcmp(argv[1], "--parent") != 0) {
-    std::fprintf(stderr, "%s: started by uwme-sim, not by hand\n", argc > 0 ? argv[0] : "uwme-frame-decoder");
-    return 2;
-  }
-  // Ends with uwme-sim, also when uwme-sim is killed while a decoder hangs here.
-  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-  if (::getppid() != static_cast<pid_t>(std::atol(argv[2]))) return 0;  // it ended already
-  // Ctrl-C and SIGTERM are for uwme-sim, which finishes its outputs and then closes our
-  // socket; a frame half decoded here must not turn that into a decoder error.
-  ::signal(SIGINT, SIG_IGN);
-  ::signal(SIGTERM, SIG_IGN);
-  // The socket moves off stdin and stdout: a library that prints on stdout writes to our
-  // stderr, not into an answer.
-  const int socket = ::dup(STDIN_FILENO);
-  const int null = ::open("/dev/null", O_RDONLY);
-  if (socket < 0 || null < 0 || ::dup2(null, STDIN_FILENO) < 0 || ::dup2(STDERR_FILENO, STDOUT_FILENO) < 0) return 3;
-  ::close(null);
-  return serve_frame_decoding(socket, kPixelsFd, open_video);
 }
 
 }  // namespace uwme::app

@@ -18,6 +18,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -25,6 +26,8 @@
 #include <string>
 
 #include <opencv2/core.hpp>
+
+#include "app/png_io.h"
 
 namespace uwme::app {
 
@@ -112,17 +115,35 @@ class FrameDecoder {
 // Where the helper finds the pixel file.
 inline constexpr int kPixelsFd = 3;
 
-// A video as the helper reads it; the video helper opens them with FFmpeg.
+// A video as the helper reads it; the video helper opens them with FFmpeg. Neither the
+// reader nor the opener throws (the helper's loop calls nothing of OpenCV's: an OpenCV
+// exception is caught where OpenCV is called).
 class VideoReader {
  public:
   virtual ~VideoReader() = default;
-  virtual bool read(cv::Mat& frame) = 0;
+  virtual bool read(RawImage& frame) = 0;
   virtual int frame_count() const = 0;  // what the container says, or -1
 };
 using VideoOpener = std::unique_ptr<VideoReader> (*)(const std::string& path);  // nullptr: cannot
 
-// The helper's side: answers requests on `fd` until it closes, writing decoded pixels
-// into `pixels`; videos through `open_video` (none if nullptr).
+// `image`'s pixels as a RawImage (a copy, rows packed; inline: the helpers' loop must not
+// need OpenCV's core library).
+inline RawImage raw_image(const cv::Mat& image) {
+  RawImage r;
+  if (image.empty()) return r;
+  r.rows = image.rows;
+  r.cols = image.cols;
+  r.type = image.type();
+  const std::size_t row = static_cast<std::size_t>(image.cols) * image.elemSize();
+  r.pixels.resize(row * static_cast<std::size_t>(image.rows));
+  for (int y = 0; y < image.rows; ++y) std::memcpy(r.pixels.data() + row * static_cast<std::size_t>(y), image.ptr(y), row);
+  return r;
+}
+
+// The helper's side (frame_decoder_server.cpp, library uwme_frame_decoder_server): answers
+// requests on `fd` until it closes, writing decoded pixels into `pixels`; videos through
+// `open_video` (none if nullptr). Images as cv::imread(file, IMREAD_UNCHANGED) reads them:
+// PNG with libpng (read_png), anything else by OpenCV's codecs in a module loaded then.
 int serve_frame_decoding(int fd, int pixels = kPixelsFd, VideoOpener open_video = nullptr);
 // A helper's main: checks it was started by FrameDecoder, sets its signals and
 // descriptors up, serves.

@@ -4,12 +4,15 @@
 // ...) to read PNG frames that libpng alone reads.
 #include <opencv2/imgcodecs.hpp>
 
+#include "app/frame_decoder.h"
+
 // cv::imread(file, IMREAD_UNCHANGED) into *image; an OpenCV exception (a decoder's
 // failure) leaves it empty. Any other exception goes on, as it did from cv::imread.
-extern "C" __attribute__((visibility("default"))) void uwme_opencv_imread(const char* file, cv::Mat* image) {
+extern "C" __attribute__((visibility("default"))) void uwme_opencv_imread(const char* file,
+                                                                           uwme::app::RawImage* image) {
   try {
-    *image = cv::imread(file, cv::IMREAD_UNCHANGED);
+    *image = uwme::app::raw_image(cv::imread(file, cv::IMREAD_UNCHANGED));
   } catch (const cv::Exception&) {
-    image->release();
+    *image = uwme::app::RawImage();
   }
 }

@@ -6,6 +6,7 @@
 // that links them takes 50-80 ms to start (docs/performance.md "Start-up"), and uwme-sim
 // only ever writes PNG, its frame decoder mostly reads PNG.
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -25,11 +26,20 @@ bool write_png(const std::string& file, const cv::Mat& image, int compression_le
 // decoder (no decoder OpenCV asks before it accepts that signature).
 bool has_png_signature(const std::string& file);
 
+// A decoded image as the frame decoder holds it: `rows` rows of `cols` pixels of the
+// cv::Mat type `type`, row after row. Not a cv::Mat: the decoder reads PNG without
+// loading OpenCV's core library either (app/png_read.cpp uses none of it).
+struct RawImage {
+  int rows = 0, cols = 0, type = 0;
+  std::vector<unsigned char> pixels;
+  bool empty() const { return pixels.empty(); }
+};
+
 struct PngDecoded {
   // This reader cannot promise cv::imread's answer for the file (an eXIf chunk, whose
   // parsing OpenCV adds; a limit set in OpenCV's environment variables): ask OpenCV.
   bool ask_opencv = false;
-  cv::Mat image;         // empty where cv::imread returns an empty image
+  RawImage image;        // empty where cv::imread returns an empty image
   std::string messages;  // what libpng printed, as its default handlers print it on stderr
 };
 

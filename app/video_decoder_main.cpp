@@ -14,7 +14,16 @@ class FfmpegReader : public uwme::app::VideoReader {
  public:
   explicit FfmpegReader(const std::string& path) : capture_(path, cv::CAP_FFMPEG) {}
   bool opened() const { return capture_.isOpened(); }
-  bool read(cv::Mat& frame) override { return capture_.read(frame) && !frame.empty(); }
+  bool read(uwme::app::RawImage& frame) override {
+    cv::Mat m;
+    try {
+      if (!capture_.read(m) || m.empty()) return false;
+    } catch (const cv::Exception&) {  // the decoder's failure: no frame
+      return false;
+    }
+    frame = uwme::app::raw_image(m);
+    return true;
+  }
   int frame_count() const override {
     const double n = capture_.get(cv::CAP_PROP_FRAME_COUNT);
     return n > 0 ? static_cast<int>(n) : -1;
@@ -27,9 +36,13 @@ class FfmpegReader : public uwme::app::VideoReader {
 // FFmpeg only: OpenCV's other video backends include one that reads a numbered file name
 // as an image sequence with cv::imread.
 std::unique_ptr<uwme::app::VideoReader> open_with_ffmpeg(const std::string& path) {
-  auto reader = std::make_unique<FfmpegReader>(path);
-  if (!reader->opened()) return nullptr;
-  return reader;
+  try {
+    auto reader = std::make_unique<FfmpegReader>(path);
+    if (!reader->opened()) return nullptr;
+    return reader;
+  } catch (const cv::Exception&) {  // cannot
+    return nullptr;
+  }
 }
 
 }  // namespace

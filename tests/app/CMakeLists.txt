@@ -169,7 +169,7 @@ set_tests_properties(docs_figures PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LAB
 # fail (abort, crash, exit, hang, garbage) is an error, not the end of the program. The
 # fake helper misbehaves on request.
 add_executable(fake_frame_decoder fake_frame_decoder.cpp)
-target_link_libraries(fake_frame_decoder PRIVATE uwme_frame_decoding)
+target_link_libraries(fake_frame_decoder PRIVATE uwme_frame_decoder_server)
 uwme_add_gtest(test_frame_decoder SOURCES test_frame_decoder.cpp cli_runner.cpp LIBS uwme_app opencv_videoio)
 target_compile_definitions(test_frame_decoder PRIVATE UWME_FAKE_FRAME_DECODER="$<TARGET_FILE:fake_frame_decoder>"
   UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")  # cli_runner.cpp is here for fresh_dir

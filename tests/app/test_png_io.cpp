@@ -77,6 +77,11 @@ OpenCvRead opencv_read(const fs::path& file) {
   return r;
 }
 
+// A header over read_png's pixels (no copy).
+cv::Mat as_mat(const uwme::app::RawImage& r) {
+  return r.empty() ? cv::Mat() : cv::Mat(r.rows, r.cols, r.type, const_cast<unsigned char*>(r.pixels.data()));
+}
+
 // Compares read_png with OpenCV on one file; false when the file is not read_png's (no
 // PNG signature: the frame decoder hands it to OpenCV) or read_png sent it to OpenCV.
 bool expect_same_as_opencv(const fs::path& file, const std::string& what) {
@@ -84,8 +89,9 @@ bool expect_same_as_opencv(const fs::path& file, const std::string& what) {
   const uwme::app::PngDecoded mine = read_png(file.string());
   if (mine.ask_opencv) return false;
   const OpenCvRead cv = opencv_read(file);
-  EXPECT_TRUE(same_pixels(mine.image, cv.image))
-      << what << ": " << mine.image.size() << " type " << mine.image.type() << " vs " << cv.image.size() << " type "
+  const cv::Mat image = as_mat(mine.image);
+  EXPECT_TRUE(same_pixels(image, cv.image))
+      << what << ": " << image.size() << " type " << image.type() << " vs " << cv.image.size() << " type "
       << cv.image.type();
   EXPECT_EQ(mine.messages, cv.stderr_text) << what;
   return true;
