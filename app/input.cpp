@@ -170,7 +170,8 @@ void check_frame_numbering(const fs::path& dir, const std::vector<fs::path>& fil
 // The next frame decodes in the helper while this one is simulated (the first while the
 // run is set up, the helper starting meanwhile).
 void FrameSource::prefetch_next() {
-  if (next_file_ < files_.size() && frame_format(files_[next_file_])) FrameDecoder::shared().prefetch_image(files_[next_file_]);
+  if (next_file_ < files_.size() && next_file_ < read_limit_ && frame_format(files_[next_file_]))
+    FrameDecoder::shared().prefetch_image(files_[next_file_]);
 }
 
 FrameSource::FrameSource(const fs::path& path, cv::Size size, bool resize) : path_(path), size_(size), resize_(resize) {

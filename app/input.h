@@ -52,11 +52,15 @@ class FrameSource {
   // "folder", "image" (a single image file) or "video"; the path as given.
   const char* kind() const { return video_ ? "video" : folder_ ? "folder" : "image"; }
   const std::filesystem::path& path() const { return path_; }
+  // The run reads at most `frames` frames: none past them is asked for ahead (on one
+  // core, decoding a frame nobody reads costs a short run its time).
+  void read_at_most(long long frames) { read_limit_ = frames > 0 ? static_cast<std::size_t>(frames) : files_.size(); }
 
  private:
   cv::Mat to_grey(const cv::Mat& raw, const std::string& what, FrameNotes* notes) const;
   std::vector<std::filesystem::path> files_;
   std::size_t next_file_ = 0;
+  std::size_t read_limit_ = static_cast<std::size_t>(-1);
   void prefetch_next();
   std::filesystem::path path_;
   bool video_ = false, folder_ = false;

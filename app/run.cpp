@@ -255,6 +255,7 @@ int run_command(const Config& cfg, const RunOptions& given) {
   FrameSource source(given.input, size, cfg.get_bool("video.resize"));
   RunOptions options = given;
   const long long max_frames = cfg.get_int("sim.frames");
+  source.read_at_most(max_frames);
   const long long available = source.size_hint();
   options.frames_to_run = available > 0 ? (max_frames > 0 ? std::min(max_frames, available) : available)
                                         : (max_frames > 0 ? max_frames : -1);
