@@ -95,7 +95,6 @@ FrameDecoder& FrameDecoder::shared_video() {
   return decoder;
 }
 
-
 fs::path FrameDecoder::default_helper() { return helper_named("uwme-frame-decoder", UWME_FRAME_DECODER_BUILT); }
 
 fs::path FrameDecoder::default_video_helper() {
