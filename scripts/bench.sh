@@ -177,13 +177,41 @@ def json_paths(x, y, path=""):
     if isinstance(x, dict) and isinstance(y, dict):
         return [p for k in sorted(set(x) | set(y)) for p in json_paths(x.get(k), y.get(k), f"{path}.{k}".lstrip("."))]
     return [] if x == y else [path or "(document)"]
-notes = {}
+notes, added = {}, {}
+def config_keys(doc, path="config"):
+    node = doc.get("config", {})
+    out = set()
+    def walk(n, p):
+        if isinstance(n, dict):
+            for k, v in n.items():
+                walk(v, f"{p}.{k}")
+        else:
+            out.add(p)
+    walk(node, path)
+    return out
 def same(a, b, name):
     if name == "report.json":
-        diff = json_paths(without_wall_json(a), without_wall_json(b))
-        if diff:
-            notes[b] = diff
-        return not diff
+        da, db = without_wall_json(a), without_wall_json(b)
+        diff = json_paths(da, db)
+        # Config keys this build has and the baseline does not know (options added since)
+        # are not a different result: the baseline ran without them. The config hash
+        # covers them, so it differs too -- excused only when nothing else in the config does.
+        new_keys = sorted(config_keys(db) - config_keys(da))
+        def only_new(p):  # the baseline has nothing at p, and all this build has there is new keys
+            node = da
+            for k in p.split("."):
+                if not isinstance(node, dict) or k not in node:
+                    return any(n == p or n.startswith(p + ".") for n in new_keys)
+                node = node[k]
+            return False
+        rest = [p for p in diff if not only_new(p)]
+        if new_keys and rest == ["input.config_sha256"]:
+            rest = []
+        if new_keys and not rest:
+            added[b] = new_keys
+        if rest:
+            notes[b] = rest
+        return not rest
     if name in WALL_CSV:
         return without_wall_csv(a, WALL_CSV[name]) == without_wall_csv(b, WALL_CSV[name])
     with open(a, "rb") as fa, open(b, "rb") as fb:
@@ -200,7 +228,7 @@ for m in models:
                    f"{', …' if len(notes[os.path.join(b, f)]) > 4 else ''})" if os.path.join(b, f) in notes else "")
               for f in fa if f in fb and f not in identical]
     differ += [f + " (baseline only)" for f in fa if f not in fb] + [f + " (this build only)" for f in fb if f not in fa]
-    compare[m] = (identical, differ)
+    compare[m] = (identical, differ, sorted({k for f in identical for k in added.get(os.path.join(b, f), [])}))
 
 med = statistics.median
 def row(what, b, t, unit_fmt):
@@ -218,9 +246,12 @@ for side in sims:
 row("start-up: one-frame reference run less one frame's share, ms", fixed["baseline"], fixed["this"], "%.1f")
 any_differ = False
 for m in models:
-    identical, differ = compare[m]
+    identical, differ, new_keys = compare[m]
     any_differ |= bool(differ)
     verdict = f"{len(identical)} identical" + (f", **{len(differ)} differ: {', '.join(differ)}**" if differ else "")
+    if new_keys:
+        verdict += (f" (report.json: config keys the baseline does not have, {', '.join(new_keys)}, "
+                    f"and the config hash over them)")
     print(f"| outputs of --model {m} ({frames} frames) | {verdict} | | |")
 print()
 print(f"`scripts/bench.sh --baseline {base_label}`: {'one core (`taskset -c 0`)' if pinned else 'no taskset: all cores'}, "

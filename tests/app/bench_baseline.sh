@@ -25,8 +25,9 @@ mkdir -p "$out"
 wall="0.$RANDOM"
 printf 'frame,pairs,host_wall_us,status\n0,3,%s,ok\n' "$RANDOM" >"$out/frames.csv"
 printf 'x,y\n1,2\n' >"$out/pairs.csv"
-printf '{"sim": {"model": "%s", "wall_s": %s, "frames_per_wall_second": %s, "peak_rss_mb": %s}, "stages": {"host": {"wall_us_per_frame": %s, "model": 1}}}\n' \
-  "$model" "$wall" "$RANDOM" "$RANDOM" "$RANDOM" >"$out/report.json"
+config='"config": {"match": {"n": 15}}, "input": {"config_sha256": "h1"}'
+printf '{"sim": {"model": "%s", "wall_s": %s, "frames_per_wall_second": %s, "peak_rss_mb": %s}, "stages": {"host": {"wall_us_per_frame": %s, "model": 1}}, %s}\n' \
+  "$model" "$wall" "$RANDOM" "$RANDOM" "$RANDOM" "$config" >"$out/report.json"
 SIM
   chmod +x "$1"
 }
@@ -35,6 +36,14 @@ fake "$work/baseline-sim"
 fake "$work/other-sim"  # the same but for one pair
 # shellcheck disable=SC2016  # $out is the fake's own variable, written as is
 sed -i 's/^printf .x,y.*/printf "x,y\\n1,5\\n" >"$out\/pairs.csv"/' "$work/other-sim"
+
+# One with a config key the others do not have (an option added since: the config hash
+# differs with it), one with an existing key changed.
+fake "$work/newkey-sim"
+sed -i 's/^config=.*/config='"'"'"config": {"match": {"n": 15}, "trace": {"format": "vcd"}}, "input": {"config_sha256": "h2"}'"'"'/' \
+  "$work/newkey-sim"
+fake "$work/changed-sim"
+sed -i 's/^config=.*/config='"'"'"config": {"match": {"n": 25}}, "input": {"config_sha256": "h3"}'"'"'/' "$work/changed-sim"
 
 fail() { echo "bench_baseline.sh: FAIL: $*" >&2; exit 1; }
 
@@ -54,6 +63,21 @@ if "$work/root/scripts/bench.sh" --baseline "$work/other-sim" --repeat 1 "$work/
   fail "a differing pairs.csv passed"
 fi
 grep -q "1 differ: pairs.csv" "$work/differ.md" || fail "pairs.csv not named: $(cat "$work/differ.md")"
+
+# This build has a config key the baseline does not know: not a difference, but named.
+cp "$work/newkey-sim" "$work/root/build/uwme-sim"
+"$work/root/scripts/bench.sh" --baseline "$work/baseline-sim" --repeat 1 "$work/out" 2 >"$work/newkey.md" 2>"$work/newkey.err" \
+  || fail "a new config key counted as a difference: $(grep outputs "$work/newkey.md")"
+grep -q "3 identical (report.json: config keys the baseline does not have, config.trace.format, and the config hash" \
+  "$work/newkey.md" || fail "the new key is not named: $(grep outputs "$work/newkey.md")"
+# A key both have, with another value: a difference, named.
+cp "$work/changed-sim" "$work/root/build/uwme-sim"
+if "$work/root/scripts/bench.sh" --baseline "$work/baseline-sim" --repeat 1 "$work/out" 2 >"$work/changed.md" 2>/dev/null; then
+  fail "a changed config key passed"
+fi
+grep -q "1 differ: report.json (config.match.n, input.config_sha256)" "$work/changed.md" \
+  || fail "the changed key is not named: $(grep outputs "$work/changed.md")"
+fake "$work/root/build/uwme-sim"
 
 # Neither an executable nor a commit (the scratch root is no repository).
 if "$work/root/scripts/bench.sh" --baseline no-such-commit "$work/out" 2 >/dev/null 2>"$work/bad.err"; then
