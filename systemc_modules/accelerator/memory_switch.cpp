@@ -1,6 +1,8 @@
 #define SC_INCLUDE_DYNAMIC_PROCESSES  // sc_spawn: one method per path
 #include "systemc_modules/accelerator/memory_switch.h"
 
+#include <functional>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 
@@ -20,30 +22,23 @@ MemorySwitch::MemorySwitch(const sc_core::sc_module_name& name, int masters, int
   // The path methods, statically sensitive to their source's lines and to reselect_.
   // Like the selection they do not run at initialisation: every line starts at 0 on
   // both sides.
-  for (int m = 0; m < masters; ++m) {
+  auto spawn_path = [this](const std::string& name, std::initializer_list<sc_core::sc_port_base*> lines,
+                           std::function<void()> path) {
     sc_core::sc_spawn_options opt;
     opt.spawn_method();
     opt.dont_initialize();
-    for (sc_core::sc_port_base* line : {static_cast<sc_core::sc_port_base*>(&masters_side.req[m]),
-                                        static_cast<sc_core::sc_port_base*>(&masters_side.we[m]),
-                                        static_cast<sc_core::sc_port_base*>(&masters_side.addr[m]),
-                                        static_cast<sc_core::sc_port_base*>(&masters_side.wdata[m]),
-                                        static_cast<sc_core::sc_port_base*>(&masters_side.burst[m])})
-      opt.set_sensitivity(line);
+    for (sc_core::sc_port_base* line : lines) opt.set_sensitivity(line);
     opt.set_sensitivity(&reselect_);
-    sc_core::sc_spawn([this, m] { forward(m); }, ("forward_" + std::to_string(m)).c_str(), &opt);
-  }
-  for (int s = 0; s < slaves; ++s) {
-    sc_core::sc_spawn_options opt;
-    opt.spawn_method();
-    opt.dont_initialize();
-    for (sc_core::sc_port_base* line : {static_cast<sc_core::sc_port_base*>(&slaves_side.ack[s]),
-                                        static_cast<sc_core::sc_port_base*>(&slaves_side.rvalid[s]),
-                                        static_cast<sc_core::sc_port_base*>(&slaves_side.rdata[s])})
-      opt.set_sensitivity(line);
-    opt.set_sensitivity(&reselect_);
-    sc_core::sc_spawn([this, s] { backward(s); }, ("backward_" + std::to_string(s)).c_str(), &opt);
-  }
+    sc_core::sc_spawn(std::move(path), name.c_str(), &opt);
+  };
+  for (int m = 0; m < masters; ++m)
+    spawn_path("forward_" + std::to_string(m),
+               {&masters_side.req[m], &masters_side.we[m], &masters_side.addr[m], &masters_side.wdata[m],
+                &masters_side.burst[m]},
+               [this, m] { forward(m); });
+  for (int s = 0; s < slaves; ++s)
+    spawn_path("backward_" + std::to_string(s), {&slaves_side.ack[s], &slaves_side.rvalid[s], &slaves_side.rdata[s]},
+               [this, s] { backward(s); });
   for (int m = 0; m < masters; ++m) {
     if (!sink_[static_cast<std::size_t>(m)]) continue;
     sc_core::sc_spawn_options drop;
