@@ -22,6 +22,23 @@ constexpr std::int64_t pe_cycles_per_point(int corr_window, int search_window) {
   return (2 * a + 1) * (p + 1) * (2 * p + 1 - 2 * a) + 2 * a;
 }
 
+// Eq. 6.8: the operations per second the matching needs in software terms,
+//   Op = [(3·2 + 2)·(2α+1)² + 12] · [(2p+1) − 2α]² · Np · fr
+// per candidate window, three multiply-accumulates (2 operations each) and two
+// accumulations per pixel of the (2α+1)² correlation window (eq. 6.6) and twelve steps
+// of eq. 6.7; [(2p+1) − 2α]² candidates per point, Np points, fr images per second.
+struct MatchingOps {
+  std::int64_t per_candidate = 0;   // (3·2 + 2)·(2α+1)² + 12
+  std::int64_t candidates = 0;      // [(2p+1) − 2α]²
+  std::int64_t points = 0;          // Np
+  double frame_rate = 0;            // fr, images per second
+  double per_second() const { return static_cast<double>(per_candidate * candidates * points) * frame_rate; }
+};
+constexpr MatchingOps matching_ops(int corr_window, int search_window, int points, double frame_rate) {
+  const std::int64_t n = corr_window, k = search_window - (corr_window - 1);
+  return {(3 * 2 + 2) * n * n + 12, k * k, points, frame_rate};
+}
+
 // The PE arrays as built (systemc_modules/matcher/*_array.h): cycles per point with points
 // back to back, and PEs. K = (2p+1) − 2α candidates per line; table 5.2 with the FSBMA
 // displacement p' = p − α (so 2p'+1 = K and 2p'+n = 2p+1):
