@@ -32,6 +32,7 @@ add_library(uwme_app
   session.cpp
   schedule.cpp
   sweep.cpp
+  thesis.cpp
   timing_closure.cpp
   viz.cpp)
 target_include_directories(uwme_app PUBLIC ${PROJECT_SOURCE_DIR})
@@ -39,6 +40,8 @@ target_include_directories(uwme_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(uwme_app PRIVATE UWME_PLOT_SWEEP_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_sweep.py")
 # `uwme-sim eval` draws the chapter-4 experiments with this one.
 target_compile_definitions(uwme_app PRIVATE UWME_PLOT_EVAL_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_eval.py")
+# `uwme-sim thesis` runs the thesis as published unless told otherwise.
+target_compile_definitions(uwme_app PRIVATE UWME_THESIS_CONFIG="${PROJECT_SOURCE_DIR}/configs/thesis.yaml")
 target_link_libraries(uwme_app PUBLIC uwme_frame_decoding uwme_reference uwme_host uwme_stimuli
   opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_calib3d
   yaml-cpp fmt::fmt nlohmann_json::nlohmann_json OpenSSL::Crypto)

@@ -7,6 +7,7 @@
 //   uwme-sim schedule --input DIR/schedule.csv --out FILE.png [--from-frame K] [--frames N]
 //   uwme-sim schedule --input DIR/frames.csv --realtime --out FILE.png [--from-frame K] [--frames N]
 //   uwme-sim eval --input SEQ [--input SEQ]... --out DIR [--config FILE.yaml] [--set key=value]... [--frames N]
+//   uwme-sim thesis --out DIR [--config FILE.yaml] [--set key=value]... [--model M] [--frames N] [--jobs J]
 //
 // Exit status: 0 success, 2 bad input or configuration (one line on stderr naming the
 // file, key or frame), 1 an internal error, 128 + signal when interrupted.
@@ -33,6 +34,7 @@
 #include "app/run.h"
 #include "app/schedule.h"
 #include "app/sweep.h"
+#include "app/thesis.h"
 #include "stimuli/generator.h"
 
 #ifdef UWME_WITH_SYSTEMC
@@ -292,6 +294,21 @@ int main(int argc, char** argv) {
   eval->add_option("--set", eval_sets, "Override one key: key=value (repeatable)")->take_all();
   eval->add_option("--frames", eval_frames, "Use at most N frames of each sequence (overrides sim.frames)");
 
+  // thesis (docs/thesis.md)
+  auto* thesis = app.add_subcommand("thesis", "Regenerate thesis chapters 5-6's tables and equations from the model, "
+                                              "beside the printed values (OUT/thesis.md, one CSV per table)");
+  uwme::app::ThesisOptions thesis_options;
+#ifndef UWME_WITH_SYSTEMC
+  thesis_options.model = "reference";
+#endif
+  std::string thesis_out;
+  thesis->add_option("--out", thesis_out, "Output folder: thesis.md, table_*.csv, eq_*.csv, runs/")->required();
+  thesis->add_option("--config", thesis_options.config_file, "YAML configuration (default: configs/thesis.yaml)");
+  thesis->add_option("--set", thesis_options.sets, "Override one key in every run: key=value (repeatable)")->take_all();
+  thesis->add_option("--model", thesis_options.model, "View whose runs measure cycles and times")->capture_default_str();
+  thesis->add_option("--frames", thesis_options.frames, "Frames per run")->capture_default_str();
+  thesis->add_option("--jobs", thesis_options.jobs, "Runs at the same time")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -335,6 +352,10 @@ int main(int argc, char** argv) {
       options.out = eval_out;
       uwme::app::install_stop_handlers();
       return uwme::app::eval_command(cfg, options);
+    }
+    if (*thesis) {
+      thesis_options.out = thesis_out;
+      return uwme::app::thesis_command(thesis_options);
     }
     if (*sched && sched_realtime)
       return realtime_command(sched_input, sched_out, sched_from, sched_frames, sched_period_us);
