@@ -1056,6 +1056,15 @@ std::string markdown(const std::vector<Table>& tables, const Context& c, const T
                         md_cell(r.explanation));
     }
   }
+  md += "\n## Not on this page\n\n"
+        "- Table 5.1 (the survey's linear and quadratic arrays): formulas of designs the project does not build; "
+        "the three it builds are table 5.2's AB1, AS1 and Yang rows above.\n"
+        "- Table 6.3 (notation) holds no values; table 6.8 (the video signal's parameters) is "
+        "`configs/thesis.yaml`'s `video` keys, which every run above uses.\n"
+        "- The text's approximate SPE figures of §6.3.3 (\"approximately 18000 LEs\" for 200 corners, \"9000\" for "
+        "100) name no P width; table 6.12's rows are the synthesised ones.\n"
+        "- Figures 6.13–6.15 (task distribution and scheduling) are pictures: the simulated schedule is "
+        "[schedule.md](schedule.md) and [timing.md](timing.md).\n";
   return md;
 }
 
@@ -1087,15 +1096,24 @@ int thesis_command(const ThesisOptions& o) {
   c.view = o.model == "rtl" ? "RTL simulation" : o.model == "tlm" ? "TLM simulation" : "reference model";
   c.runs = run_all(o, config_file, run_specs());
   c.first_frames = o.out / "runs" / "stimuli_420x288";
-  const std::vector<Table> tables = {
+  std::vector<Table> tables = {
       table_5_2(c),   table_6_1(),    table_6_2(c, o.frames), table_6_4(c), table_6_5(),
       table_6_6(),    table_6_7(c),   table_6_9(c),           table_6_10(c), eq_6_13(c),
       table_6_11(c),  table_6_12(c),  table_6_13(c),          eq_6_14(c),   table_6_14(c),
       table_6_15(c),  eq_6_8(c),      section_6_3_3(c),       section_6_3_4(c)};
-  std::string unexplained;  // a difference without its reason is the page's bug
-  for (const auto& t : tables) {
-    for (const auto& r : t.rows)
-      if ((!agrees(r) || !r.model) && r.explanation.empty()) unexplained += fmt::format(" {} '{}';", t.file, r.quantity);
+  // A difference without its reason is the page's bug at the thesis' configuration; with
+  // other settings (--config, --set) the reason is those settings.
+  std::string changes = o.config_file.empty() ? "" : "--config " + o.config_file;
+  for (const auto& set : o.sets) changes += (changes.empty() ? "--set " : ", --set ") + set;
+  std::string unexplained;
+  for (auto& t : tables) {
+    for (auto& r : t.rows) {
+      if (agrees(r) || !r.explanation.empty()) continue;
+      if (changes.empty())
+        unexplained += fmt::format(" {} '{}';", t.file, r.quantity);
+      else
+        r.explanation = "the configuration differs from the thesis' (" + changes + ")";
+    }
     write_csv(o.out, t);
   }
   std::ofstream md(o.out / "thesis.md");

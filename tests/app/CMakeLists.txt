@@ -181,3 +181,12 @@ uwme_add_gtest(test_frame_decoder SOURCES test_frame_decoder.cpp cli_runner.cpp 
 target_compile_definitions(test_frame_decoder PRIVATE UWME_FAKE_FRAME_DECODER="$<TARGET_FILE:fake_frame_decoder>"
   UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")  # cli_runner.cpp is here for fresh_dir
 add_dependencies(test_frame_decoder fake_frame_decoder)
+
+# `uwme-sim thesis`: the thesis' chapters 5–6 regenerated from the model (docs/thesis.md is
+# the generated page; every difference explained; table 6.13 at 66 ns; eq. 6.8's factors).
+uwme_add_gtest(test_thesis SOURCES test_thesis.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 900 LABELS program)
+target_compile_definitions(test_thesis PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
+if(UWME_WITH_SYSTEMC)
+  target_compile_definitions(test_thesis PRIVATE UWME_TEST_WITH_SYSTEMC=1)
+endif()
+add_dependencies(test_thesis uwme-sim)
