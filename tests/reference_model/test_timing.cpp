@@ -46,6 +46,35 @@ TEST(Timing, PpeLatencyIsCloseToTable613) {
   }
 }
 
+// Table 6.13's printed times are these cycles × 66 ns (15.15 MHz), not × 1/15 MHz: eq.
+// 6.14 gives every T_PE from 9×9 to 15×15 to the printed digits (88.506 printed
+// truncated as 88.50), T_PPE = b_SQRT + 3 every T_PPE; the 7×7 T_PE (23.24) is a misprint
+// (349 × 66 ns = 23.03).
+TEST(Timing, Table613IsTheCyclesTimes66ns) {
+  const struct { int n; double pe_us, ppe_us; } rows[] = {
+      {9, 48.64, 2.11}, {11, 88.50, 2.18}, {13, 145.79, 2.24}, {15, 223.67, 2.31}, {7, 23.24, 2.05}};
+  for (const auto& r : rows) {
+    const double pe = pe_cycles_per_point(r.n, 2 * r.n - 1) * 0.066, ppe = ppe_latency_cycles(r.n) * 0.066;
+    EXPECT_NEAR(ppe, r.ppe_us, 0.005) << r.n;
+    if (r.n == 7)
+      EXPECT_GT(std::fabs(pe - r.pe_us), 0.1);
+    else
+      EXPECT_NEAR(std::trunc(pe * 100) / 100, r.pe_us, 1e-9) << r.n;
+  }
+}
+
+// Eq. 6.8 for the thesis' case (Np = 100, α = 7, p = 14, 25 frames/s): each factor as the
+// equation defines it. The product is ≈ 1.02·10⁹ operations per second, not the printed
+// "≈ 2036 GOPS" (docs/thesis.md, eq. 6.8).
+TEST(Timing, MatchingOpsAreEq68) {
+  const auto ops = matching_ops(15, 29, 100, 25.0);
+  EXPECT_EQ(ops.per_candidate, (3 * 2 + 2) * 15 * 15 + 12);  // 1812
+  EXPECT_EQ(ops.candidates, (29 - 14) * (29 - 14));           // 225
+  EXPECT_EQ(ops.points, 100);
+  EXPECT_DOUBLE_EQ(ops.per_second(), 1812.0 * 225 * 100 * 25);
+  EXPECT_NEAR(ops.per_second() / 1e9, 1.02, 0.005);
+}
+
 TEST(Timing, PciTimeOfOneImageIs366ms) {
   FrameTimingInputs in;  // 420×288, 33 MHz, one byte per clock
   in.has_reference = false;
