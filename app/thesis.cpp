@@ -400,7 +400,6 @@ struct Context {
   Config cfg;
   std::map<std::string, RunResult> runs;
   std::string view;  // "RTL simulation" ...
-  std::string model; // rtl | tlm | reference
   fs::path first_frames;  // generated 420×288 frames (table 6.2)
   double fc_mhz() const { return cfg.get_double("match.clock_mhz"); }
   double pixel_mhz() const { return cfg.get_double("video.pixel_clock_mhz"); }
@@ -563,7 +562,7 @@ Table table_6_6() {
   return t;
 }
 
-Table table_6_7(const Context& c) {
+Table table_6_7() {
   Table t{"table_6_7", "Table 6.7: active pixels per PAL line at each sampling clock",
           "Model: the samples the camera model takes in fig. 6.12's 52.48 µs of active video "
           "(`timing::samples_at`, the PAL source's rounding to the nearest sample), and in the 64 µs line "
@@ -587,7 +586,6 @@ Table table_6_7(const Context& c) {
   t.rows.push_back(compare("8 MHz: samples per 64 µs line", "samples", "6.7/line/8",
                            timing::camera_line(8e6, line_us, timing::kFrontPorchUs, 420).samples_per_line, 0,
                            "timing::camera_line"));
-  (void)c;
   return t;
 }
 
@@ -807,7 +805,8 @@ Table table_6_14(const Context& c) {
   for (int n : kWindows) {
     const auto e = resources_at(c.cfg, n, 2 * n - 1);
     const std::string w = fmt::format("{0}×{0}", n);
-    const std::string fit = "a fit's residual: two coefficients over the five rows (docs/resources.md)";
+    const std::string fit = "a fit's residual: 230 LE and 2.2 LE per partial-product bit fitted on the five rows, "
+                            "1 LE per structural bit fixed (docs/resources.md)";
     const Row pe_le = compare(w + ": PE LE", "LE", fmt::format("6.14/pe_le/{}", n), double(e.pe_array.le), 0,
                               "estimate_resources", fit);
     t.rows.push_back(pe_le);
@@ -819,8 +818,8 @@ Table table_6_14(const Context& c) {
                              0, "estimate_resources", dsp_why));
     t.rows.push_back(compare(w + ": PPE LE", "LE", fmt::format("6.14/ppe_le/{}", n), double(e.ppe.le), 0,
                              "estimate_resources",
-                             "the PPE's LE per structural bit (0.655) is fitted on the five rows; its bits grow "
-                             "with table 6.6's widths (docs/resources.md)"));
+                             "a fit's residual: the PPE's 265 LE and 0.655 LE per structural bit are fitted on the "
+                             "five rows, its bits grow with table 6.6's widths (docs/resources.md)"));
     t.rows.push_back(compare(w + ": PPE DSP elements", "DSP", fmt::format("6.14/ppe_dsp/{}", n), double(e.ppe.dsp), 0,
                              "estimate_resources"));
   }
@@ -1092,13 +1091,12 @@ int thesis_command(const ThesisOptions& o) {
   for (const auto& s : o.sets) c.cfg.set_assignment(s);
   c.cfg.validate();
   check_writable(o.out);
-  c.model = o.model;
   c.view = o.model == "rtl" ? "RTL simulation" : o.model == "tlm" ? "TLM simulation" : "reference model";
   c.runs = run_all(o, config_file, run_specs());
   c.first_frames = o.out / "runs" / "stimuli_420x288";
   std::vector<Table> tables = {
       table_5_2(c),   table_6_1(),    table_6_2(c, o.frames), table_6_4(c), table_6_5(),
-      table_6_6(),    table_6_7(c),   table_6_9(c),           table_6_10(c), eq_6_13(c),
+      table_6_6(),    table_6_7(),   table_6_9(c),           table_6_10(c), eq_6_13(c),
       table_6_11(c),  table_6_12(c),  table_6_13(c),          eq_6_14(c),   table_6_14(c),
       table_6_15(c),  eq_6_8(c),      section_6_3_3(c),       section_6_3_4(c)};
   // A difference without its reason is the page's bug at the thesis' configuration; with
