@@ -245,7 +245,7 @@ cv::Mat FrameSource::to_grey(const cv::Mat& raw, const std::string& what, FrameN
   } else if (img.channels() != 1) {
     throw InputError(fmt::format("{}: unsupported image with {} channels", what, img.channels()));
   }
-  if (img.size() != size_) {
+  if (size_.area() > 0 && img.size() != size_) {
     if (!resize_)
       throw InputError(fmt::format("{}: frame is {}×{}, the configuration expects {}×{} (set video.resize=true to "
                                    "resize)",

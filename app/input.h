@@ -36,7 +36,8 @@ std::string frame_note(const FrameNotes& notes);
 
 class FrameSource {
  public:
-  // Throws InputError for a missing path, an empty folder or an unopenable video.
+  // Throws InputError for a missing path, an empty folder or an unopenable video. A size
+  // of zero area takes every frame at its own size (`resize` is then ignored).
   FrameSource(const std::filesystem::path& path, cv::Size size, bool resize);
 
   // The next frame, or nullopt at the end. Throws InputError naming the file/frame if

@@ -191,6 +191,15 @@ uwme_add_gtest(test_png_io SOURCES test_png_io.cpp LIBS uwme_png uwme_frame_deco
 target_compile_definitions(test_png_io PRIVATE UWME_FRAME_DECODER="$<TARGET_FILE:uwme-frame-decoder>")
 add_dependencies(test_png_io uwme-frame-decoder)
 
+# `uwme-sim thesis`: the thesis' chapters 5–6 regenerated from the model (docs/thesis.md is
+# the generated page; every difference explained; table 6.13 at 66 ns; eq. 6.8's factors).
+uwme_add_gtest(test_thesis SOURCES test_thesis.cpp cli_runner.cpp LIBS uwme_app TIMEOUT 900 LABELS program)
+target_compile_definitions(test_thesis PRIVATE UWME_SIM_EXE="$<TARGET_FILE:uwme-sim>")
+if(UWME_WITH_SYSTEMC)
+  target_compile_definitions(test_thesis PRIVATE UWME_TEST_WITH_SYSTEMC=1)
+endif()
+add_dependencies(test_thesis uwme-sim)
+
 # These tests write their images and take their expected pixels with OpenCV's own codecs
 # (the independent side); uwme_app no longer links them.
 get_property(uwme_app_test_targets DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
