@@ -1083,7 +1083,9 @@ std::string markdown(const std::vector<Table>& tables, const Context& c, const T
         "in from the thesis (`kThesisPrinted`), or, where the thesis prints a formula, the formula evaluated. "
         "*ratio* is model / thesis; a row marked ✗ differs beyond the printed digits (rounded or truncated) and says "
         "why. Regenerate this page with `build/uwme-sim thesis --out out/thesis && cp out/thesis/thesis.md "
-        "docs/thesis.md` (a test checks that they are equal).\n\n";
+        "docs/thesis.md` (a test checks that they are equal). `--input FOOTAGE` adds table 6.2 for your own "
+        "footage (folder, video or image): every image's largest P and the bits it needs, to size the P register "
+        "for your camera.\n\n";
   md += "The notable differences: table 6.13's times are the cycles × 66 ns, not × 66.67 ns (15 MHz) — eq. 6.14 "
         "reproduces every T_PE from 9×9 to 15×15 and every T_PPE at 66 ns; only the 7×7 row and the 11×11 and 15×15 "
         "totals are misprints; eq. 6.8's 2036 GOPS is not what its formula gives; table 6.10's rows other than 420×288 break "
