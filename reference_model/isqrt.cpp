@@ -40,4 +40,32 @@ std::uint32_t isqrt_floor(std::uint64_t radicand) {
   return static_cast<std::uint32_t>(q);
 }
 
+std::uint64_t li_sqrt_wide(uint128 radicand, int stages) {
+  // The steps of li_sqrt_step, for bits k = stages−1 … 0. The remainder needs stages + 2
+  // bits and q·4 + 3 needs stages + 2, so 128-bit signed arithmetic holds both for any
+  // stages ≤ 64.
+  __extension__ typedef __int128 s128;
+  s128 remainder = 0;
+  std::uint64_t root = 0;
+  for (int k = stages - 1; k >= 0; --k) {
+    const auto two_bits = static_cast<s128>((radicand >> (2 * k)) & 3u);
+    const s128 q4 = static_cast<s128>(root) * 4;
+    remainder = remainder >= 0 ? remainder * 4 + two_bits - (q4 + 1) : remainder * 4 + two_bits + (q4 + 3);
+    root = (root << 1) | (remainder >= 0 ? 1u : 0u);
+  }
+  return root;
+}
+
+std::uint64_t isqrt_floor_wide(uint128 radicand) {
+  if ((radicand >> 64) == 0) return isqrt_floor(static_cast<std::uint64_t>(radicand));
+  // long double's 64-bit mantissa puts the estimate within a few units of the root;
+  // the loops make it exact (the root of a 128-bit radicand is below 2^64).
+  constexpr std::uint64_t kMax = ~std::uint64_t{0};
+  const long double est = std::sqrt(static_cast<long double>(radicand));
+  std::uint64_t q = est >= 18446744073709551615.0L ? kMax : static_cast<std::uint64_t>(est);
+  while (static_cast<uint128>(q) * q > radicand) --q;
+  while (q < kMax && static_cast<uint128>(q + 1) * (q + 1) <= radicand) ++q;
+  return q;
+}
+
 }  // namespace uwme

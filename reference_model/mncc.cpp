@@ -29,8 +29,9 @@ void check_window(const cv::Mat& img, int x, int y, int half, const char* what) 
 }
 
 void check_params(const MatchParams& m) {
-  if (m.corr_window < 3 || m.corr_window % 2 == 0 || m.corr_window > 15)
-    throw std::invalid_argument("correlation window must be odd, 3…15 (64-bit PPE)");
+  if (m.corr_window < 3 || m.corr_window % 2 == 0 || m.corr_window > widths::kMaxSoftwareCorrWindow)
+    throw std::invalid_argument(fmt::format("correlation window must be odd, 3…{} (the software PPE)",
+                                            widths::kMaxSoftwareCorrWindow));
   if (m.search_window <= m.corr_window || m.search_window % 2 == 0)
     throw std::invalid_argument("search window must be odd and larger than the correlation window");
 }
@@ -43,10 +44,16 @@ PpeResult ppe_score(const WindowSums& s, int n) {
   const std::int64_t num = n2 * s.sum3 - s.sum1 * s.sum5;   // b_M2 + 1 bits, signed
   const std::int64_t var_c = n2 * s.sum2 - s.sum1 * s.sum1; // b_M1 bits, ≥ 0
   const std::int64_t var_r = n2 * s.sum4 - s.sum5 * s.sum5; // b_M1 bits, ≥ 0
-  const std::uint64_t radicand = static_cast<std::uint64_t>(var_c) * static_cast<std::uint64_t>(var_r);  // b_M3 ≤ 64
+  // D has b_M3 bits: 64 up to n = 15 (the hardware's PPE), 70 at n = 25, so it is
+  // formed in 128 bits. Below 2^64 the root is the 64-bit one the hardware computes, so
+  // n ≤ 15 gives the same integers as a 64-bit PPE.
+  const uint128 radicand = static_cast<uint128>(var_c) * static_cast<uint128>(var_r);
   if (radicand == 0) return {0, true};
-  const std::int64_t root = isqrt_floor(radicand);  // = Li's non-restoring root (tested)
-  // Numerator << 20 (two's complement), division truncated toward zero.
+  const auto root = static_cast<std::int64_t>(  // = Li's non-restoring root (tested), b_SQRT ≤ 35 bits
+      (radicand >> 64) == 0 ? isqrt_floor(static_cast<std::uint64_t>(radicand)) : isqrt_floor_wide(radicand));
+  // Numerator << 20 (two's complement), division truncated toward zero. The dividend
+  // has b_DIV + 1 ≤ 56 bits for n ≤ 25 (bit_widths.h's static_asserts), so a 64-bit
+  // division is exact: the wide window needs no 128-bit divider.
   const std::int64_t score = (num * widths::kScoreOne) / root;
   return {static_cast<std::int32_t>(score), false};
 }
@@ -138,7 +145,13 @@ Sum3Line sum3_kernel(int n_even) {
     case 5: return sum3_line<5>;
     case 6: return sum3_line<6>;
     case 7: return sum3_line<7>;
-    default: return sum3_line<8>;
+    case 8: return sum3_line<8>;
+    // n = 17…25, the software model's wider windows
+    case 9: return sum3_line<9>;
+    case 10: return sum3_line<10>;
+    case 11: return sum3_line<11>;
+    case 12: return sum3_line<12>;
+    default: return sum3_line<13>;
   }
 }
 
@@ -186,7 +199,12 @@ Sum3Block sum3_kernel_avx2(int n_even) {
     case 5: return sum3_line_avx2<5>;
     case 6: return sum3_line_avx2<6>;
     case 7: return sum3_line_avx2<7>;
-    default: return sum3_line_avx2<8>;
+    case 8: return sum3_line_avx2<8>;
+    case 9: return sum3_line_avx2<9>;
+    case 10: return sum3_line_avx2<10>;
+    case 11: return sum3_line_avx2<11>;
+    case 12: return sum3_line_avx2<12>;
+    default: return sum3_line_avx2<13>;
   }
 }
 
@@ -273,7 +291,8 @@ MatchResult match_point(const cv::Mat& current, const cv::Mat& reference, cv::Po
   // The window is kept with an even row length (a zero column for odd n) so that the
   // sum3 kernel can take its pixels in pairs.
   const int n_even = n + (n & 1);
-  std::int16_t cw[16 * 15] = {};
+  constexpr int kMaxN = widths::kMaxSoftwareCorrWindow, kMaxPairs = (kMaxN + 1) / 2;
+  std::int16_t cw[(kMaxN + 1) * kMaxN] = {};
   std::int64_t sum1 = 0, sum2 = 0;
   for (int i = 0; i < n; ++i) {
     const std::uint8_t* c = current.ptr<std::uint8_t>(point.y - a + i) + (point.x - a);
@@ -288,7 +307,7 @@ MatchResult match_point(const cv::Mat& current, const cv::Mat& reference, cv::Po
 #if defined(__SSE2__)
 #if UWME_HAVE_AVX2_DISPATCH
   if (cpu_has_avx2()) {
-    alignas(32) __m256i coeff[15 * 8];
+    alignas(32) __m256i coeff[kMaxN * kMaxPairs];
     broadcast_pairs_avx2(cw, n, n_even, coeff);
     const Sum3Block line = sum3_kernel_avx2(n_even);
     for (int v = 0; v < k; ++v)
@@ -297,7 +316,7 @@ MatchResult match_point(const cv::Mat& current, const cv::Mat& reference, cv::Po
   } else
 #endif
   {
-    __m128i coeff[15 * 8];
+    __m128i coeff[kMaxN * kMaxPairs];
     broadcast_pairs(cw, n, n_even, coeff);
     const Sum3Line line = sum3_kernel(n_even);
     for (int v = 0; v < k; ++v)

@@ -5,11 +5,13 @@
 // turns them into the score of eq. 6.7 in fixed point:
 //
 //   num = n²·sum3 − sum1·sum5
-//   D   = (n²·sum2 − sum1²) · (n²·sum4 − sum5²)      (64 bits, table 6.6: b_M3)
+//   D   = (n²·sum2 − sum1²) · (n²·sum4 − sum5²)      (b_M3 bits, table 6.6: 64 at n = 15)
 //   Q   = floor(sqrt(D))                           (Li's non-restoring root, b_SQRT bits)
 //   C   = (num << 20) / Q                          (integer division, remainder dropped)
 //
-// so C is an integer in [−2^20, 2^20]. D = 0 (a flat window) gives C = 0 and sets the
+// so C is an integer in [−2^20, 2^20]. The hardware's PPE is 64 bits wide (n ≤ 15);
+// this model also takes n = 17…25 (chapter 4's 25×25), holding D in 128 bits (b_M3 = 70
+// at 25×25, bit_widths.h); the result for n ≤ 15 is the same integer either way. D = 0 (a flat window) gives C = 0 and sets the
 // zero-variance flag; flagged candidates never win. The max block keeps the best
 // candidate, ties to the first in scan order (rows top to bottom, columns left to right).
 #include <cstdint>
@@ -34,7 +36,7 @@ struct PpeResult {
   bool zero_variance = false;  // D == 0: C forced to 0, candidate not eligible
 };
 
-// The PPE arithmetic for an n×n window (n ≤ 15, so that D fits 64 bits).
+// The PPE arithmetic for an n×n window, n ≤ widths::kMaxSoftwareCorrWindow (25).
 PpeResult ppe_score(const WindowSums& sums, int n);
 
 // The five sums for the current window centred at (cx, cy) and the reference window

@@ -52,3 +52,8 @@ uwme_add_gtest(test_timing_closure
 uwme_add_gtest(test_ref_texture_unit
   SOURCES test_texture_unit.cpp
   LIBS ${UWME_REF_TEST_LIBS} uwme_host)
+
+# The software model's wide PPE (correlation windows 17…25, D beyond 64 bits).
+uwme_add_gtest(test_ref_mncc_wide
+  SOURCES test_mncc_wide.cpp
+  LIBS ${UWME_REF_TEST_LIBS})
