@@ -13,6 +13,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "app/params.h"
+#include "reference_model/bit_widths.h"
 #include "reference_model/texture_unit.h"
 
 namespace uwme::app {
@@ -79,8 +80,10 @@ std::vector<KeySpec> make_table() {
       choice_key("corner.spe", "full", {"full", "time_shared"},
                  "SPE array: N sort elements, or N/2 time-shared elements doing two compares per pixel."),
       // --- matcher (thesis 6.2.2-6.2.5) ---------------------------------------------
-      int_key("match.corr_window", "15", "px", 3, 15,
-              "n: correlation window n×n, odd (n = 2α+1; 15 is the largest whose radicand fits the 64-bit PPE)."),
+      int_key("match.corr_window", "15", "px", 3, widths::kMaxSoftwareCorrWindow,
+              "n: correlation window n×n, odd (n = 2α+1). The RTL and TLM views take n ≤ 15, the largest whose "
+              "radicand fits the 64-bit PPE (table 6.6); the reference model and eval take up to 25 (chapter 4's "
+              "25×25, D in 128 bits)."),
       int_key("match.search_window", "29", "px", 5, 63,
               "Search window (2p+1)×(2p+1), odd and larger than the correlation window; [(2p+1)−2α]² candidates."),
       choice_key("match.array", "yang", {"yang", "ab1", "as1"},
@@ -504,6 +507,18 @@ std::string Config::to_yaml() const {
   return std::string(out.c_str()) + "\n";
 }
 
+void check_view_limits(const Config& cfg, const std::string& model) {
+  // The SystemC views are the hardware: its PPE holds D = var_c·var_r in 64 bits
+  // (table 6.6), so n ≤ 15; only the reference model's PPE is 128 bits wide.
+  if (model != "rtl" && model != "tlm") return;
+  const int n = cfg.get_i("match.corr_window");
+  if (n > widths::kMaxHardwareCorrWindow)
+    fail(cfg.where("match.corr_window"), "match.corr_window",
+         fmt::format("{} is beyond the {} model's 64-bit PPE, which takes n ≤ {} (table 6.6); --model reference "
+                     "and eval take up to {}",
+                     n, model, widths::kMaxHardwareCorrWindow, widths::kMaxSoftwareCorrWindow));
+}
+
 std::string config_markdown() {
   std::string md =
       "# Configuration keys\n\n"
@@ -522,7 +537,8 @@ std::string config_markdown() {
                       range, s.description);
   }
   md += "\nCross-key rules: `match.corr_window` and `match.search_window` are odd and the search window is larger "
-        "than the correlation window; `video.width` and `video.height` are each at least `match.search_window` + 6 "
+        "than the correlation window; `match.corr_window` is at most 15 with `--model rtl` and `--model tlm` "
+        "(the hardware's 64-bit PPE); `video.width` and `video.height` are each at least `match.search_window` + 6 "
         "(35 pixels for the default 29; the matcher itself needs only the search window inside the image, into "
         "which it clamps every search centre); "
         "`host.outlier.neighbourhood` and `host.outlier.energy_window` are odd; `host.outlier.subsample` is at most "

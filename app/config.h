@@ -67,12 +67,18 @@ class Config {
 
  private:
   void validate_partition() const;  // partition.*: what the board can take (validate())
+  friend void check_view_limits(const Config& cfg, const std::string& model);
   // The file a key's value came from, for an error message ("" for a default).
   std::string where(const std::string& key) const;
   std::map<std::string, Value> values_;
   std::map<std::string, std::string> origins_;
   const Value& value(const std::string& key, KeyType expected) const;
 };
+
+// What a view of the board cannot take although the keys' ranges allow it: the RTL and
+// TLM views (the hardware) take match.corr_window ≤ 15, the reference model and eval up
+// to 25. Throws ConfigError naming the key and the view's limit; no-op for other models.
+void check_view_limits(const Config& cfg, const std::string& model);
 
 // docs/config.md, generated from the table.
 std::string config_markdown();

@@ -179,6 +179,7 @@ void check_pixel_clock(const Config& cfg) {
 // What only some models can do is an error in every model that cannot, before anything
 // is written (each model's own limits are its ModelRunner::check).
 void check_model_can(const Config& cfg, const RunOptions& options, const std::string& model) {
+  check_view_limits(cfg, model);  // match.corr_window ≤ 15 in the hardware views
   if (options.vcd && model != "rtl")
     throw ConfigError(fmt::format("--vcd: the {} model has no signals to trace (waveforms come from --model rtl)", model));
   const std::string fault = cfg.get_string("testbench.fault");

@@ -265,7 +265,9 @@ SweepSpec read_sweep(const fs::path& file) {
   // Every point's configuration must be valid before anything runs.
   for (std::size_t i = 0; i < s.points.size(); ++i) {
     try {
-      resolve_point(s, i).validate();
+      const Config point = resolve_point(s, i);
+      point.validate();
+      check_view_limits(point, s.model);  // e.g. match.corr_window > 15 with model rtl/tlm
     } catch (const ConfigError& e) {
       std::string values;
       for (std::size_t k = 0; k < s.keys.size(); ++k) values += (k ? ", " : "") + s.keys[k] + "=" + s.points[i][k];
