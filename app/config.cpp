@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <functional>
@@ -241,6 +242,12 @@ std::vector<KeySpec> make_table() {
       real_key("host.renew_kept_fraction", "0.5", "", 0, 1,
                "Mosaic / keyframe references: also a new reference when a frame keeps fewer pairs than this "
                "fraction of corner.n_points (the reference no longer matches well); 0 = overlap rule only."),
+      // --- uwme-sim eval, the thesis' chapter-4 experiments (docs/experiments.md) -----
+      {"eval.windows", KeyType::String, "config", "", 1, kUnbounded, {},
+       "uwme-sim eval: the window settings to run. `config`: match.corr_window and match.search_window alone; or "
+       "comma-separated n/q pairs, e.g. `15/29,25/61` (the hardware's design point beside chapter 4's 25×25 in "
+       "61×61, thesis 4.4.2): every experiment per setting into its own folder (n15_q29/, n25_q61/) and "
+       "windows.csv beside them."},
       // --- quality of a run against an independent truth (docs/quality.md) ------------
       real_key("quality.tolerance_px", "2", "px", 0.1, 100,
                "A pair is right when it lies within this distance of the true position (gt.csv beside the input "
@@ -448,6 +455,7 @@ void Config::validate() const {
       fail(where("host.outlier.subsample"), "host.outlier.subsample",
            fmt::format("expects an integer in [1, {}] or 'nine', got '{}'", m - 1, s));
   }
+  eval_windows(*this);  // its format and ranges, named by key
   validate_partition();
 }
 
@@ -505,6 +513,33 @@ std::string Config::to_yaml() const {
   };
   emit(to_json());
   return std::string(out.c_str()) + "\n";
+}
+
+std::vector<std::pair<int, int>> eval_windows(const Config& cfg) {
+  const std::string& text = cfg.get_string("eval.windows");
+  std::vector<std::pair<int, int>> out;
+  if (text == "config") return out;
+  const auto bad = [&](const std::string& why) {
+    fail(cfg.where("eval.windows"), "eval.windows", fmt::format("{} (got '{}')", why, text));
+  };
+  const int w = cfg.get_i("video.width"), h = cfg.get_i("video.height");
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    int n = 0, q = 0;
+    char slash = 0, extra = 0;
+    if (std::sscanf(item.c_str(), " %d %c %d %c", &n, &slash, &q, &extra) != 3 || slash != '/')
+      bad("expects 'config' or comma-separated n/q pairs such as 15/29,25/61");
+    if (n < 3 || n > widths::kMaxSoftwareCorrWindow || n % 2 == 0)
+      bad(fmt::format("correlation window {} is not odd in 3…{}", n, widths::kMaxSoftwareCorrWindow));
+    const KeySpec* qs = find_key("match.search_window");
+    if (q % 2 == 0 || q <= n || q > qs->max)
+      bad(fmt::format("search window {} is not odd, larger than {} and at most {}", q, n, format_number(qs->max)));
+    if (w < q + 6 || h < q + 6) bad(fmt::format("a {}×{} image is too small for a {}×{} search window", w, h, q, q));
+    out.emplace_back(n, q);
+  }
+  if (out.empty() || text.back() == ',') bad("expects 'config' or comma-separated n/q pairs such as 15/29,25/61");
+  return out;
 }
 
 void check_view_limits(const Config& cfg, const std::string& model) {

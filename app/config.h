@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -68,6 +69,7 @@ class Config {
  private:
   void validate_partition() const;  // partition.*: what the board can take (validate())
   friend void check_view_limits(const Config& cfg, const std::string& model);
+  friend std::vector<std::pair<int, int>> eval_windows(const Config& cfg);
   // The file a key's value came from, for an error message ("" for a default).
   std::string where(const std::string& key) const;
   std::map<std::string, Value> values_;
@@ -79,6 +81,11 @@ class Config {
 // TLM views (the hardware) take match.corr_window ≤ 15, the reference model and eval up
 // to 25. Throws ConfigError naming the key and the view's limit; no-op for other models.
 void check_view_limits(const Config& cfg, const std::string& model);
+
+// eval.windows as (correlation window, search window) pairs; empty for `config` (the
+// match.* keys alone). Throws ConfigError naming the key for a malformed or out-of-range
+// setting (Config::validate calls it).
+std::vector<std::pair<int, int>> eval_windows(const Config& cfg);
 
 // docs/config.md, generated from the table.
 std::string config_markdown();

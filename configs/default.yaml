@@ -106,6 +106,9 @@ host:
   reacquire_search: 32  # px: the host's own search around the believed pose
   reacquire_min_score: 0.6
 
+eval:                   # uwme-sim eval (docs/experiments.md)
+  windows: config       # config: the match.* windows | n/q list, e.g. 15/29,25/61 (one folder each)
+
 quality:                # against gt.csv beside the input frames, or SIFT + RANSAC (docs/quality.md)
   tolerance_px: 2
   sift: false
