@@ -699,20 +699,16 @@ void print_summary(const SequenceResult& all, const fs::path& out) {
 
 }  // namespace
 
-int eval_command(const Config& cfg, const EvalOptions& options) {
-  if (options.inputs.empty()) throw ConfigError("--input: at least one sequence folder");
-  const long long max_frames = cfg.get_int("sim.frames");
-  // Every input is read and checked before anything is written.
-  std::vector<Sequence> seqs;
-  std::map<std::string, int> names;
-  for (const auto& in : options.inputs) {
-    seqs.push_back(load_sequence(in, cfg, max_frames));
-    const int seen = names[seqs.back().name]++;
-    if (seen > 0) seqs.back().name += fmt::format("_{}", seen + 1);
-  }
+namespace {
+
+// Every experiment of one window setting on the loaded sequences into `out`: the CSVs,
+// eval.json, the plots, the summary on stdout. Returns eval.json's `all` block, or
+// nothing when interrupted (the caller returns 128 + signal).
+std::optional<nlohmann::json> evaluate_setting(const Config& cfg, const std::vector<Sequence>& seqs,
+                                               const fs::path& out) {
   std::error_code ec;
-  fs::create_directories(options.out, ec);
-  if (ec) throw std::runtime_error(fmt::format("{}: cannot create ({})", options.out.string(), ec.message()));
+  fs::create_directories(out, ec);
+  if (ec) throw std::runtime_error(fmt::format("{}: cannot create ({})", out.string(), ec.message()));
 
   std::vector<SequenceResult> results;
   SequenceResult all;
@@ -721,9 +717,9 @@ int eval_command(const Config& cfg, const EvalOptions& options) {
   for (const auto& s : seqs) {
     results.push_back(evaluate(s, cfg, pairs_csv));
     all.add(results.back());
-    if (const int sig = g_stop_signal.load()) return 128 + sig;
+    if (g_stop_signal.load() != 0) return std::nullopt;
   }
-  write_outputs(options.out, results, all, pairs_csv);
+  write_outputs(out, results, all, pairs_csv);
 
   nlohmann::json report;
   report["experiments"] = "thesis chapter 4: fig. 4.8 (criteria.csv), fig. 4.7 (detectors.csv), fig. 4.14 and "
@@ -737,9 +733,84 @@ int eval_command(const Config& cfg, const EvalOptions& options) {
   }
   report["all"] = summary_of(all);
   report["config"] = cfg.to_json();
-  write_file_atomically(options.out / "eval.json", report.dump(2) + "\n");
-  run_plot_script(UWME_PLOT_EVAL_SCRIPT, options.out, "eval");  // scripts/plot_eval.py
-  print_summary(all, options.out);
+  write_file_atomically(out / "eval.json", report.dump(2) + "\n");
+  run_plot_script(UWME_PLOT_EVAL_SCRIPT, out, "eval");  // scripts/plot_eval.py
+  print_summary(all, out);
+  nlohmann::json headline = report["all"];
+  headline["table43_diagonal_pct"] = nlohmann::json::object();
+  const auto& six = table43_operators();
+  for (int i = 0; i < 6; ++i)
+    headline["table43_diagonal_pct"][operator_name(six[static_cast<std::size_t>(i)])] =
+        all.pairs[pair_index(i, i, 0)].mean_pct();
+  headline["texture_l5s5_am_m25_s2_pct"] =
+      all.texture[texture_index(table43_operators()[0], kNeighbourhoods.size() - 1, 1)].mean_pct();
+  return headline;
+}
+
+// windows.csv: one row per eval.windows setting, its headline figures side by side.
+void write_windows_csv(const fs::path& out, const std::vector<std::pair<int, int>>& windows,
+                       const std::vector<nlohmann::json>& headlines) {
+  std::string c = "corr_window,search_window,folder";
+  for (int i = 0; i <= kPpe; ++i) c += fmt::format(",right_pct_{}", criterion_label(i));
+  c += ",tk_repeatability_pct,tk_right_pct,hs_repeatability_pct,hs_right_pct,texture_l5s5_am_m25_s2_pct";
+  for (int i = 0; i < 6; ++i) {  // table 4.3's diagonal, e.g. table43_L5S5_abs_mean
+    std::string name = operator_name(table43_operators()[static_cast<std::size_t>(i)]);
+    std::replace(name.begin(), name.end(), ' ', '_');
+    c += ",table43_" + name;
+  }
+  for (const char* m : kMethods) c += fmt::format(",{}_precision,{}_recall", m, m);
+  c += "\n";
+  const auto v = [](const nlohmann::json& j) { return j.is_number() ? num(j.get<double>(), 2) : std::string(); };
+  const auto v4 = [](const nlohmann::json& j) { return j.is_number() ? num(j.get<double>(), 4) : std::string(); };
+  for (std::size_t w = 0; w < windows.size(); ++w) {
+    const nlohmann::json& h = headlines[w];
+    c += fmt::format("{},{},n{}_q{}", windows[w].first, windows[w].second, windows[w].first, windows[w].second);
+    for (int i = 0; i <= kPpe; ++i) c += "," + v(h["criteria_right_pct"][criterion_label(i)]);
+    for (const char* d : {"tomasi_kanade", "harris_stephens"})
+      c += "," + v(h["detectors"][d]["repeatability_pct"]) + "," + v(h["detectors"][d]["right_pct"]);
+    c += "," + v(h["texture_l5s5_am_m25_s2_pct"]);
+    for (int i = 0; i < 6; ++i)
+      c += "," + v(h["table43_diagonal_pct"][operator_name(table43_operators()[static_cast<std::size_t>(i)])]);
+    for (const char* m : kMethods) c += "," + v4(h["robust"][m]["precision"]) + "," + v4(h["robust"][m]["recall"]);
+    c += "\n";
+  }
+  write_file_atomically(out / "windows.csv", c);
+}
+
+}  // namespace
+
+int eval_command(const Config& cfg, const EvalOptions& options) {
+  if (options.inputs.empty()) throw ConfigError("--input: at least one sequence folder");
+  const long long max_frames = cfg.get_int("sim.frames");
+  // Every input is read and checked before anything is written.
+  std::vector<Sequence> seqs;
+  std::map<std::string, int> names;
+  for (const auto& in : options.inputs) {
+    seqs.push_back(load_sequence(in, cfg, max_frames));
+    const int seen = names[seqs.back().name]++;
+    if (seen > 0) seqs.back().name += fmt::format("_{}", seen + 1);
+  }
+  const std::vector<std::pair<int, int>> windows = eval_windows(cfg);
+  if (windows.empty()) {  // the match.* windows alone, into --out itself
+    if (!evaluate_setting(cfg, seqs, options.out)) return 128 + g_stop_signal.load();
+    return 0;
+  }
+  // eval.windows: every setting into its own folder, the same sequences, points and
+  // keys otherwise (the detector's margin follows each search window, as in `run`).
+  std::vector<nlohmann::json> headlines;
+  for (const auto& [n, q] : windows) {
+    Config c = cfg;
+    c.set("match.corr_window", std::to_string(n), "eval.windows");
+    c.set("match.search_window", std::to_string(q), "eval.windows");
+    c.validate();
+    std::printf("uwme-sim eval: %d×%d correlation window in a %d×%d search window\n", n, n, q, q);
+    const auto h = evaluate_setting(c, seqs, options.out / fmt::format("n{}_q{}", n, q));
+    if (!h) return 128 + g_stop_signal.load();
+    headlines.push_back(*h);
+  }
+  write_windows_csv(options.out, windows, headlines);
+  std::printf("uwme-sim eval: %zu window settings side by side -> %s\n", windows.size(),
+              (options.out / "windows.csv").string().c_str());
   return 0;
 }
 
