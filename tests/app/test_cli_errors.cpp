@@ -304,7 +304,8 @@ TEST(CliErrors, ConfigurationErrorsNameTheKeyAndWriteNothing) {
       {"--config " + q(dir / "nosuch.yaml"), {"nosuch.yaml", "cannot read"}},
       {"--set match.corr_window=14", {"match.corr_window", "must be odd"}},
       {"--set match.search_window=20", {"match.search_window", "must be odd"}},
-      {"--set match.corr_window=1", {"match.corr_window", "out of range [3, 15]"}},
+      {"--set match.corr_window=1", {"match.corr_window", "out of range [3, 25]"}},
+      {"--set match.corr_window=27 --set match.search_window=61", {"match.corr_window", "out of range [3, 25]"}},
       {"--set match.search_window=15", {"match.search_window", "larger than match.corr_window"}},
       {"--set match.corr_window=7 --set match.search_window=5", {"match.search_window", "larger than match.corr_window"}},
       {"--set corner.n_points=0", {"corner.n_points", "out of range [1, 1024]"}},
@@ -323,6 +324,38 @@ TEST(CliErrors, ConfigurationErrorsNameTheKeyAndWriteNothing) {
     const CliResult ok = run(m, sequence(), dir / ("n1024_" + m), "--frames 2 --set corner.n_points=1024");
     EXPECT_EQ(ok.status, 0) << m << ": " << ok.err;
   }
+}
+
+// The hardware views keep the thesis' 64-bit PPE (n ≤ 15, table 6.6); the reference
+// model takes chapter 4's 25×25 in 61×61 (thesis 4.4.2).
+TEST(CliErrors, HardwareViewsRefuseCorrelationWindowsAbove15) {
+  const fs::path dir = dir_for("wide_window");
+  for (const auto& m : models()) {
+    for (const char* n : {"17", "25"}) {
+      const fs::path out = dir / ("out_" + m + "_" + n);
+      const CliResult r =
+          run(m, sequence(), out, std::string("--frames 2 --set match.corr_window=") + n + " --set match.search_window=61");
+      if (m == "reference") {
+        EXPECT_EQ(r.status, 0) << n << ": " << r.err;
+        EXPECT_TRUE(fs::exists(out / "pairs.csv"));
+        continue;
+      }
+      EXPECT_EQ(r.status, 2) << m << " n=" << n;
+      expect_one_line_naming(r, {"config key 'match.corr_window'", std::string(n) + " is beyond the " + m,
+                                 "n ≤ 15", "--model reference"},
+                             m + " n=" + n);
+      EXPECT_FALSE(fs::exists(out / "frames.csv")) << m << ": nothing is written";
+    }
+    const CliResult ok = run(m, sequence(), dir / ("n15_" + m), "--frames 2 --set match.corr_window=15");
+    EXPECT_EQ(ok.status, 0) << m << ": " << ok.err;
+  }
+  // A sweep refuses such a point before anything runs.
+  const fs::path sweep = dir / "sweep.yaml";
+  std::ofstream(sweep) << "input: " << sequence().string() << "\nmodel: tlm\nframes: 1\nsweep:\n  - match.corr_window: [15, 25]\n"
+                       << "set: {match.search_window: 61}\n";
+  const CliResult s = run_uwme_sim("sweep --config " + q(sweep) + " --out " + q(dir / "sweep_out"));
+  EXPECT_EQ(s.status, 2) << s.err;
+  expect_one_line_naming(s, {"point 1", "match.corr_window", "n ≤ 15"}, "sweep");
 }
 
 TEST(CliErrors, PixelClockTooLowForThePixelRate) {

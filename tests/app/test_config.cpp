@@ -187,6 +187,41 @@ TEST(Config, TooSmallWindowsAreRejected) {
   EXPECT_NE(e.find("larger"), std::string::npos) << e;
 }
 
+// The software model takes chapter 4's 25×25 in 61×61 (thesis 4.4.2); the hardware views
+// keep the 64-bit PPE's n ≤ 15 (table 6.6).
+TEST(Config, WideWindowsForTheSoftwareModelOnly) {
+  Config c;
+  c.set_assignment("match.corr_window=25");
+  c.set_assignment("match.search_window=61");
+  EXPECT_NO_THROW(c.validate());
+  EXPECT_NO_THROW(check_view_limits(c, "reference"));
+  for (const char* view : {"rtl", "tlm"}) {
+    const std::string e = config_error([&] { check_view_limits(c, view); });
+    EXPECT_NE(e.find("config key 'match.corr_window'"), std::string::npos) << e;
+    EXPECT_NE(e.find(std::string("the ") + view + " model"), std::string::npos) << e;
+    EXPECT_NE(e.find("n ≤ 15"), std::string::npos) << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << "one line: " << e;
+  }
+  c.set_assignment("match.corr_window=15");
+  EXPECT_NO_THROW(check_view_limits(c, "rtl"));
+  EXPECT_NE(error_for_set("match.corr_window=27").find("out of range [3, 25]"), std::string::npos);
+}
+
+TEST(Config, EvalWindowsAreParsedAndChecked) {
+  Config c;
+  EXPECT_TRUE(eval_windows(c).empty());  // `config`: the match.* keys alone
+  c.set_assignment("eval.windows=15/29,25/61");
+  const auto w = eval_windows(c);
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_EQ(w[0], std::make_pair(15, 29));
+  EXPECT_EQ(w[1], std::make_pair(25, 61));
+  for (const char* bad : {"eval.windows=25", "eval.windows=25/61x", "eval.windows=14/29", "eval.windows=27/61",
+                          "eval.windows=25/25", "eval.windows=25/65", "eval.windows=15/29,"}) {
+    const std::string e = error_for_set(bad);
+    EXPECT_NE(e.find("eval.windows"), std::string::npos) << bad << ": " << e;
+  }
+}
+
 TEST(Config, NonPositivePointCountIsRejected) {
   EXPECT_NE(error_for_set("corner.n_points=0").find("corner.n_points"), std::string::npos);
   EXPECT_NE(error_for_set("corner.n_points=-5").find("corner.n_points"), std::string::npos);

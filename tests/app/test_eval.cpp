@@ -365,6 +365,71 @@ std::vector<std::string> lines_of(const std::string& s) {
   return out;
 }
 
+// Thesis 4.4.2's own setting, 25×25 correlation in 61×61 search windows (the software
+// model's 128-bit PPE), beside the hardware's 15×15 / 29×29: eval.windows runs both into
+// their folders; each folder is what a plain run with the match.* keys writes; the 25/61
+// MNCC counts are recomputed with cv::matchTemplate(TM_CCOEFF_NORMED).
+TEST(Eval, ThesisWindows25In61BesideTheHardwareSetting) {
+  const Fixture& f = fixture();
+  ASSERT_EQ(f.status, 0) << f.err;
+  const fs::path dir = uwme::test::fresh_dir("uwme_eval", "windows");
+  const fs::path seq = f.seq / "mixed";
+  constexpr int kPoints = 40, kPairs = 2;  // a few seconds
+  const std::string common = "--input '" + seq.string() + "' --frames " + std::to_string(kPairs + 1) +
+                             " --set corner.n_points=" + std::to_string(kPoints) + " " + uwme::test::thesis_config();
+  const auto both = run_uwme_sim("eval " + common + " --out '" + (dir / "both").string() +
+                                 "' --set eval.windows=15/29,25/61");
+  ASSERT_EQ(both.status, 0) << both.err << both.out;
+  const auto wide = run_uwme_sim("eval " + common + " --out '" + (dir / "wide").string() +
+                                 "' --set match.corr_window=25 --set match.search_window=61");
+  ASSERT_EQ(wide.status, 0) << wide.err;
+  const auto hw = run_uwme_sim("eval " + common + " --out '" + (dir / "hw").string() + "'");
+  ASSERT_EQ(hw.status, 0) << hw.err;
+  for (const char* file : {"criteria.csv", "detectors.csv", "pairs.csv", "texture_pairs.csv"}) {
+    EXPECT_EQ(uwme::test::read_text(dir / "both" / "n25_q61" / file), uwme::test::read_text(dir / "wide" / file))
+        << file;
+    EXPECT_EQ(uwme::test::read_text(dir / "both" / "n15_q29" / file), uwme::test::read_text(dir / "hw" / file))
+        << file;
+  }
+  const Table w = read_table(dir / "both" / "windows.csv");
+  ASSERT_EQ(w.rows.size(), 2u);
+  EXPECT_EQ(w.at(w.rows[0], "folder"), "n15_q29");
+  EXPECT_EQ(w.at(w.rows[1], "folder"), "n25_q61");
+  EXPECT_EQ(w.at(w.rows[1], "corr_window"), "25");
+  EXPECT_EQ(w.at(w.rows[1], "search_window"), "61");
+
+  // fig. 4.8's MNCC at 25/61 with OpenCV: the corners with margin p = 30, the argmax of
+  // matchTemplate over the 37×37 candidates, right within 2 px of the truth.
+  const Table c = read_table(dir / "wide" / "criteria.csv");
+  const auto gt = read_gt(seq / "gt.csv");
+  constexpr int n = 25, q = 61, p = (q - 1) / 2, a = (n - 1) / 2, reach = p - a;
+  uwme::CornerParams cp;
+  cp.n_points = kPoints;
+  cp.margin = p;
+  int right = 0, points = 0;
+  for (int k = 1; k <= kPairs; ++k) {
+    const cv::Mat cur = frame(seq, k), ref = frame(seq, k - 1);
+    for (const auto& corner : uwme::detect_corners(cur, cp)) {
+      cv::Mat res;
+      cv::matchTemplate(ref(cv::Rect(corner.x - p, corner.y - p, q, q)), cur(cv::Rect(corner.x - a, corner.y - a, n, n)),
+                        res, cv::TM_CCOEFF_NORMED);
+      ASSERT_EQ(res.rows, 2 * reach + 1);
+      cv::Point hi;
+      cv::minMaxLoc(res, nullptr, nullptr, nullptr, &hi);
+      const cv::Point2d r(corner.x - reach + hi.x, corner.y - reach + hi.y);
+      right += truth_error(gt, k, k - 1, cv::Point2d(corner.x, corner.y), r) <= kTol;
+      ++points;
+    }
+  }
+  for (const char* name : {"MNCC", "MNCC_PPE"}) {
+    const auto* row = c.find({{"sequence", "mixed"}, {"criterion", name}});
+    ASSERT_NE(row, nullptr) << name;
+    EXPECT_EQ(std::stoi(c.at(*row, "points")), points) << name;
+    EXPECT_NEAR(std::stoi(c.at(*row, "right")), right, 1) << name;  // float near-ties
+  }
+  EXPECT_GT(points, kPairs * kPoints / 2);
+}
+
 TEST(Eval, BadInputIsExitTwoAndOneLineNamingTheFile) {
   const Fixture& f = fixture();
   ASSERT_EQ(f.status, 0) << f.err;
