@@ -25,6 +25,9 @@
 //   pairs.csv          the MNCC pairs experiments 3 and 4 start from, with their verdict
 //   eval.json          the headline figures, the configuration, the inputs
 //   *.png              plots (scripts/plot_eval.py, needs python3-matplotlib)
+//
+// eval.windows = n/q,… (e.g. 15/29,25/61: the hardware's windows beside thesis 4.4.2's)
+// writes all of these per setting into n<N>_q<Q>/ and windows.csv beside them.
 #include <filesystem>
 #include <vector>
 
