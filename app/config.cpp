@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <functional>
@@ -13,6 +14,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "app/params.h"
+#include "reference_model/bit_widths.h"
 #include "reference_model/texture_unit.h"
 
 namespace uwme::app {
@@ -79,8 +81,10 @@ std::vector<KeySpec> make_table() {
       choice_key("corner.spe", "full", {"full", "time_shared"},
                  "SPE array: N sort elements, or N/2 time-shared elements doing two compares per pixel."),
       // --- matcher (thesis 6.2.2-6.2.5) ---------------------------------------------
-      int_key("match.corr_window", "15", "px", 3, 15,
-              "n: correlation window n×n, odd (n = 2α+1; 15 is the largest whose radicand fits the 64-bit PPE)."),
+      int_key("match.corr_window", "15", "px", 3, widths::kMaxSoftwareCorrWindow,
+              "n: correlation window n×n, odd (n = 2α+1). The RTL and TLM views take n ≤ 15, the largest whose "
+              "radicand fits the 64-bit PPE (table 6.6); the reference model and eval take up to 25 (chapter 4's "
+              "25×25, D in 128 bits)."),
       int_key("match.search_window", "29", "px", 5, 63,
               "Search window (2p+1)×(2p+1), odd and larger than the correlation window; [(2p+1)−2α]² candidates."),
       choice_key("match.array", "yang", {"yang", "ab1", "as1"},
@@ -238,6 +242,12 @@ std::vector<KeySpec> make_table() {
       real_key("host.renew_kept_fraction", "0.5", "", 0, 1,
                "Mosaic / keyframe references: also a new reference when a frame keeps fewer pairs than this "
                "fraction of corner.n_points (the reference no longer matches well); 0 = overlap rule only."),
+      // --- uwme-sim eval, the thesis' chapter-4 experiments (docs/experiments.md) -----
+      {"eval.windows", KeyType::String, "config", "", 1, kUnbounded, {},
+       "uwme-sim eval: the window settings to run. `config`: match.corr_window and match.search_window alone; or "
+       "comma-separated n/q pairs, e.g. `15/29,25/61` (the hardware's design point beside chapter 4's 25×25 in "
+       "61×61, thesis 4.4.2): every experiment per setting into its own folder (n15_q29/, n25_q61/) and "
+       "windows.csv beside them."},
       // --- quality of a run against an independent truth (docs/quality.md) ------------
       real_key("quality.tolerance_px", "2", "px", 0.1, 100,
                "A pair is right when it lies within this distance of the true position (gt.csv beside the input "
@@ -445,6 +455,7 @@ void Config::validate() const {
       fail(where("host.outlier.subsample"), "host.outlier.subsample",
            fmt::format("expects an integer in [1, {}] or 'nine', got '{}'", m - 1, s));
   }
+  eval_windows(*this);  // its format and ranges, named by key
   validate_partition();
 }
 
@@ -504,6 +515,45 @@ std::string Config::to_yaml() const {
   return std::string(out.c_str()) + "\n";
 }
 
+std::vector<std::pair<int, int>> eval_windows(const Config& cfg) {
+  const std::string& text = cfg.get_string("eval.windows");
+  std::vector<std::pair<int, int>> out;
+  if (text == "config") return out;
+  const auto bad = [&](const std::string& why) {
+    fail(cfg.where("eval.windows"), "eval.windows", fmt::format("{} (got '{}')", why, text));
+  };
+  const int w = cfg.get_i("video.width"), h = cfg.get_i("video.height");
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    int n = 0, q = 0;
+    char slash = 0, extra = 0;
+    if (std::sscanf(item.c_str(), " %d %c %d %c", &n, &slash, &q, &extra) != 3 || slash != '/')
+      bad("expects 'config' or comma-separated n/q pairs such as 15/29,25/61");
+    if (n < 3 || n > widths::kMaxSoftwareCorrWindow || n % 2 == 0)
+      bad(fmt::format("correlation window {} is not odd in 3…{}", n, widths::kMaxSoftwareCorrWindow));
+    const KeySpec* qs = find_key("match.search_window");
+    if (q % 2 == 0 || q <= n || q > qs->max)
+      bad(fmt::format("search window {} is not odd, larger than {} and at most {}", q, n, format_number(qs->max)));
+    if (w < q + 6 || h < q + 6) bad(fmt::format("a {}×{} image is too small for a {}×{} search window", w, h, q, q));
+    out.emplace_back(n, q);
+  }
+  if (out.empty() || text.back() == ',') bad("expects 'config' or comma-separated n/q pairs such as 15/29,25/61");
+  return out;
+}
+
+void check_view_limits(const Config& cfg, const std::string& model) {
+  // The SystemC views are the hardware: its PPE holds D = var_c·var_r in 64 bits
+  // (table 6.6), so n ≤ 15; only the reference model's PPE is 128 bits wide.
+  if (model != "rtl" && model != "tlm") return;
+  const int n = cfg.get_i("match.corr_window");
+  if (n > widths::kMaxHardwareCorrWindow)
+    fail(cfg.where("match.corr_window"), "match.corr_window",
+         fmt::format("{} is beyond the {} model's 64-bit PPE, which takes n ≤ {} (table 6.6); --model reference "
+                     "and eval take up to {}",
+                     n, model, widths::kMaxHardwareCorrWindow, widths::kMaxSoftwareCorrWindow));
+}
+
 std::string config_markdown() {
   std::string md =
       "# Configuration keys\n\n"
@@ -522,7 +572,8 @@ std::string config_markdown() {
                       range, s.description);
   }
   md += "\nCross-key rules: `match.corr_window` and `match.search_window` are odd and the search window is larger "
-        "than the correlation window; `video.width` and `video.height` are each at least `match.search_window` + 6 "
+        "than the correlation window; `match.corr_window` is at most 15 with `--model rtl` and `--model tlm` "
+        "(the hardware's 64-bit PPE); `video.width` and `video.height` are each at least `match.search_window` + 6 "
         "(35 pixels for the default 29; the matcher itself needs only the search window inside the image, into "
         "which it clamps every search centre); "
         "`host.outlier.neighbourhood` and `host.outlier.energy_window` are odd; `host.outlier.subsample` is at most "
