@@ -9,6 +9,7 @@
 #include <random>
 
 #include "reference_model/bit_widths.h"
+#include "tests/reference_model/random_windows.h"
 #include "tests/reference_model/ref_test_util.h"
 
 namespace {
@@ -77,24 +78,6 @@ ExactPpe exact_ppe(const WindowSums& s, int n) {
   return e;
 }
 
-// Random windows with various statistics: uniform, low contrast, nearly flat, binary.
-cv::Mat random_window_image(std::mt19937& rng, int n, int kind) {
-  cv::Mat m(n, n, CV_8UC1);
-  const int base = static_cast<int>(rng() % 256);
-  for (int y = 0; y < n; ++y)
-    for (int x = 0; x < n; ++x) {
-      int v = 0;
-      switch (kind) {
-        case 0: v = static_cast<int>(rng() % 256); break;
-        case 1: v = base + static_cast<int>(rng() % 9) - 4; break;
-        case 2: v = base + ((rng() % 50) == 0 ? 1 : 0); break;
-        default: v = (rng() % 2) ? 255 : 0; break;
-      }
-      m.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(std::clamp(v, 0, 255));
-    }
-  return m;
-}
-
 TEST(Mncc, WindowSumsMatchBruteForce) {
   const cv::Mat c = sample_420x288("graf1.png"), r = sample_420x288("graf3.png");
   std::mt19937 rng(5);
@@ -129,7 +112,7 @@ TEST(Mncc, PpeScoreIsTheFixedPointOfEq67) {
   int negatives_trunc = 0, negatives_floor = 0;
   for (int n : {7, 9, 11, 13, 15}) {
     for (int t = 0; t < 4000; ++t) {
-      const cv::Mat c = random_window_image(rng, n, t % 4), r = random_window_image(rng, n, (t / 4) % 4);
+      const cv::Mat c = uwme::test::random_window(rng, n, t % 4), r = uwme::test::random_window(rng, n, (t / 4) % 4);
       const int a = (n - 1) / 2;
       const WindowSums s = bf_sums(c, a, a, r, a, a, n);
       const PpeResult got = ppe_score(s, n);
@@ -202,7 +185,7 @@ TEST(Mncc, ZeroVarianceIsFlagged) {
     const int a = (n - 1) / 2;
     const cv::Mat flat(n, n, CV_8UC1, cv::Scalar(117)), black(n, n, CV_8UC1, cv::Scalar(0)),
         white(n, n, CV_8UC1, cv::Scalar(255));
-    const cv::Mat tex = random_window_image(rng, n, 0);
+    const cv::Mat tex = uwme::test::random_window(rng, n, 0);
     for (const cv::Mat* f : {&flat, &black, &white}) {
       for (auto [cur, ref] : {std::pair{f, &tex}, std::pair{&tex, f}, std::pair{f, f}}) {
         const PpeResult p = ppe_score(bf_sums(*cur, a, a, *ref, a, a, n), n);
@@ -220,7 +203,7 @@ TEST(Mncc, IdenticalInvertedAndAffineWindowsScoreExactly) {
   for (int n : {7, 9, 11, 13, 15}) {
     const int a = (n - 1) / 2;
     for (int t = 0; t < 200; ++t) {
-      const cv::Mat c = random_window_image(rng, n, t % 4);
+      const cv::Mat c = uwme::test::random_window(rng, n, t % 4);
       if (exact_ppe(bf_sums(c, a, a, c, a, a, n), n).flat) continue;
       cv::Mat inv = 255 - c;
       EXPECT_EQ(ppe_score(bf_sums(c, a, a, c, a, a, n), n).score, 1 << 20) << n;          // Ir = Ic

@@ -13,6 +13,7 @@
 #include "reference_model/bit_widths.h"
 #include "reference_model/isqrt.h"
 #include "reference_model/mncc.h"
+#include "tests/reference_model/random_windows.h"
 #include "tests/reference_model/ref_test_util.h"
 
 namespace {
@@ -89,26 +90,6 @@ long double eq67(const WindowSums& s, int n) {
   return d > 0 ? num / std::sqrt(d) : 0;
 }
 
-// Uniform, low-contrast, nearly flat, binary (0/255: the largest variances, D > 2^64 at
-// n ≥ 23) and half-and-half windows.
-cv::Mat random_window(std::mt19937& rng, int n, int kind) {
-  cv::Mat m(n, n, CV_8UC1);
-  const int base = static_cast<int>(rng() % 256);
-  for (int y = 0; y < n; ++y)
-    for (int x = 0; x < n; ++x) {
-      int v = 0;
-      switch (kind) {
-        case 0: v = static_cast<int>(rng() % 256); break;
-        case 1: v = base + static_cast<int>(rng() % 9) - 4; break;
-        case 2: v = base + ((rng() % 50) == 0 ? 1 : 0); break;
-        case 3: v = (rng() % 2) ? 255 : 0; break;
-        default: v = (y * n + x) % 2 ? 255 : 0; break;
-      }
-      m.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(std::clamp(v, 0, 255));
-    }
-  return m;
-}
-
 TEST(MnccWide, Eq610WidthsUpTo25x25) {
   // Eq. 6.9/6.10 evaluated by hand for the windows table 6.5/6.6 stop short of.
   const struct { int n, acc, macc, m1, m3, sq, div; } rows[] = {
@@ -171,7 +152,7 @@ TEST(MnccWide, PpeScoreIsExactEq67In128Bits) {
   for (int n : kWide) {
     const int a = (n - 1) / 2;
     for (int t = 0; t < 3000; ++t) {
-      const cv::Mat c = random_window(rng, n, t % 5), r = random_window(rng, n, (t / 5) % 5);
+      const cv::Mat c = uwme::test::random_window(rng, n, t % 5), r = uwme::test::random_window(rng, n, (t / 5) % 5);
       const WindowSums s = bf_sums(c, a, a, r, a, a, n);
       const PpeResult got = ppe_score(s, n);
       const Exact e = exact_ppe(s, n);
@@ -195,7 +176,7 @@ TEST(MnccWide, PpeScoreIsExactEq67In128Bits) {
   // Identical and inverted windows score exactly ±1, also with D beyond 64 bits.
   for (int n : kWide) {
     const int a = (n - 1) / 2;
-    const cv::Mat c = random_window(rng, n, 3), inv = 255 - c;
+    const cv::Mat c = uwme::test::random_window(rng, n, 3), inv = 255 - c;
     ASSERT_TRUE((exact_ppe(bf_sums(c, a, a, c, a, a, n), n).d >> 60) != 0) << "a binary window has D ≥ 2^60";
     EXPECT_EQ(ppe_score(bf_sums(c, a, a, c, a, a, n), n).score, 1 << 20) << n;
     EXPECT_EQ(ppe_score(bf_sums(c, a, a, inv, a, a, n), n).score, -(1 << 20)) << n;
