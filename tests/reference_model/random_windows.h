@@ -8,7 +8,7 @@
 
 #include <opencv2/core.hpp>
 
-namespace uwme::test {
+namespace uwme_test {
 
 inline cv::Mat random_window(std::mt19937& rng, int n, int kind) {
   cv::Mat m(n, n, CV_8UC1);
@@ -28,4 +28,4 @@ inline cv::Mat random_window(std::mt19937& rng, int n, int kind) {
   return m;
 }
 
-}  // namespace uwme::test
+}  // namespace uwme_test

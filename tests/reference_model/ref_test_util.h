@@ -185,4 +185,28 @@ inline double window_stddev(const cv::Mat& img, int x, int y, int n) {
   return sd[0];
 }
 
+// The best and second-best of matchTemplate's scores `res` (candidate (i, j) centred at
+// (x0 + i, y0 + j) of `ref`), leaving out candidates whose reference window is near-flat
+// (matchTemplate's score is noise there); best < −1 when every candidate is flat.
+struct BestTwo {
+  double best = -2, second = -2;
+  cv::Point arg;
+};
+inline BestTwo best_two_scores(const cv::Mat& res, const cv::Mat& ref, int x0, int y0, int n) {
+  BestTwo b;
+  for (int j = 0; j < res.rows; ++j)
+    for (int i = 0; i < res.cols; ++i) {
+      if (window_stddev(ref, x0 + i, y0 + j, n) < 1) continue;
+      const double v = res.at<float>(j, i);
+      if (v > b.best) {
+        b.second = b.best;
+        b.best = v;
+        b.arg = {i, j};
+      } else if (v > b.second) {
+        b.second = v;
+      }
+    }
+  return b;
+}
+
 }  // namespace uwme_test

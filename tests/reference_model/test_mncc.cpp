@@ -112,7 +112,7 @@ TEST(Mncc, PpeScoreIsTheFixedPointOfEq67) {
   int negatives_trunc = 0, negatives_floor = 0;
   for (int n : {7, 9, 11, 13, 15}) {
     for (int t = 0; t < 4000; ++t) {
-      const cv::Mat c = uwme::test::random_window(rng, n, t % 4), r = uwme::test::random_window(rng, n, (t / 4) % 4);
+      const cv::Mat c = random_window(rng, n, t % 4), r = random_window(rng, n, (t / 4) % 4);
       const int a = (n - 1) / 2;
       const WindowSums s = bf_sums(c, a, a, r, a, a, n);
       const PpeResult got = ppe_score(s, n);
@@ -185,7 +185,7 @@ TEST(Mncc, ZeroVarianceIsFlagged) {
     const int a = (n - 1) / 2;
     const cv::Mat flat(n, n, CV_8UC1, cv::Scalar(117)), black(n, n, CV_8UC1, cv::Scalar(0)),
         white(n, n, CV_8UC1, cv::Scalar(255));
-    const cv::Mat tex = uwme::test::random_window(rng, n, 0);
+    const cv::Mat tex = random_window(rng, n, 0);
     for (const cv::Mat* f : {&flat, &black, &white}) {
       for (auto [cur, ref] : {std::pair{f, &tex}, std::pair{&tex, f}, std::pair{f, f}}) {
         const PpeResult p = ppe_score(bf_sums(*cur, a, a, *ref, a, a, n), n);
@@ -203,7 +203,7 @@ TEST(Mncc, IdenticalInvertedAndAffineWindowsScoreExactly) {
   for (int n : {7, 9, 11, 13, 15}) {
     const int a = (n - 1) / 2;
     for (int t = 0; t < 200; ++t) {
-      const cv::Mat c = uwme::test::random_window(rng, n, t % 4);
+      const cv::Mat c = random_window(rng, n, t % 4);
       if (exact_ppe(bf_sums(c, a, a, c, a, a, n), n).flat) continue;
       cv::Mat inv = 255 - c;
       EXPECT_EQ(ppe_score(bf_sums(c, a, a, c, a, a, n), n).score, 1 << 20) << n;          // Ir = Ic
@@ -292,20 +292,7 @@ TEST(Mncc, MatchPointAgreesWithMatchTemplateArgmax) {
           EXPECT_EQ(m.sy, centre.y);
           const cv::Mat res = match_template_scores(pc.cur, pc.ref, pt, centre, n, q);
           // Candidates whose reference window is near-flat: matchTemplate's score is noise there.
-          double best = -2, second = -2;
-          cv::Point arg;
-          for (int j = 0; j < res.rows; ++j)
-            for (int i = 0; i < res.cols; ++i) {
-              if (window_stddev(pc.ref, centre.x - p + a + i, centre.y - p + a + j, n) < 1) continue;
-              const double v = res.at<float>(j, i);
-              if (v > best) {
-                second = best;
-                best = v;
-                arg = {i, j};
-              } else if (v > second) {
-                second = v;
-              }
-            }
+          const auto [best, second, arg] = best_two_scores(res, pc.ref, centre.x - p + a, centre.y - p + a, n);
           if (best < -1) continue;
           ASSERT_TRUE(m.found) << pc.name << " " << x << "," << y;
           ++points;

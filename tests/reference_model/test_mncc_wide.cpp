@@ -152,7 +152,7 @@ TEST(MnccWide, PpeScoreIsExactEq67In128Bits) {
   for (int n : kWide) {
     const int a = (n - 1) / 2;
     for (int t = 0; t < 3000; ++t) {
-      const cv::Mat c = uwme::test::random_window(rng, n, t % 5), r = uwme::test::random_window(rng, n, (t / 5) % 5);
+      const cv::Mat c = random_window(rng, n, t % 5), r = random_window(rng, n, (t / 5) % 5);
       const WindowSums s = bf_sums(c, a, a, r, a, a, n);
       const PpeResult got = ppe_score(s, n);
       const Exact e = exact_ppe(s, n);
@@ -176,7 +176,7 @@ TEST(MnccWide, PpeScoreIsExactEq67In128Bits) {
   // Identical and inverted windows score exactly ±1, also with D beyond 64 bits.
   for (int n : kWide) {
     const int a = (n - 1) / 2;
-    const cv::Mat c = uwme::test::random_window(rng, n, 3), inv = 255 - c;
+    const cv::Mat c = random_window(rng, n, 3), inv = 255 - c;
     ASSERT_TRUE((exact_ppe(bf_sums(c, a, a, c, a, a, n), n).d >> 60) != 0) << "a binary window has D ≥ 2^60";
     EXPECT_EQ(ppe_score(bf_sums(c, a, a, c, a, a, n), n).score, 1 << 20) << n;
     EXPECT_EQ(ppe_score(bf_sums(c, a, a, inv, a, a, n), n).score, -(1 << 20)) << n;
@@ -209,20 +209,7 @@ TEST(MnccWide, MatchPointAgreesWithMatchTemplateArgmax) {
           cv::Mat res;
           cv::matchTemplate(pc.ref(cv::Rect(x - p, y - p, q, q)), pc.cur(cv::Rect(x - a, y - a, n, n)), res,
                             cv::TM_CCOEFF_NORMED);
-          double best = -2, second = -2;
-          cv::Point arg;
-          for (int j = 0; j < res.rows; ++j)
-            for (int i = 0; i < res.cols; ++i) {
-              if (window_stddev(pc.ref, x - p + a + i, y - p + a + j, n) < 1) continue;
-              const double v = res.at<float>(j, i);
-              if (v > best) {
-                second = best;
-                best = v;
-                arg = {i, j};
-              } else if (v > second) {
-                second = v;
-              }
-            }
+          const auto [best, second, arg] = best_two_scores(res, pc.ref, x - p + a, y - p + a, n);
           if (best < -1) continue;
           ASSERT_TRUE(m.found);
           ++points;
