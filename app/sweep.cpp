@@ -14,6 +14,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <system_error>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -141,23 +142,11 @@ std::vector<std::string> run_arguments(const SweepSpec& s, std::size_t i, const 
 
 // Starts `uwme-sim run` for point i with stdout and stderr into DIR/log.txt.
 pid_t spawn_point(const SweepSpec& s, std::size_t i, const fs::path& dir) {
-  std::vector<std::string> args = run_arguments(s, i, dir);
-  std::vector<char*> argv;
-  std::string exe = "/proc/self/exe";
-  argv.push_back(exe.data());
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  const std::string log = (dir / "log.txt").string();
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw std::runtime_error(fmt::format("{}: cannot start uwme-sim: {}", dir.string(), std::strerror(rc)));
-  return pid;
+  try {
+    return spawn_self(run_arguments(s, i, dir), dir / "log.txt");
+  } catch (const std::system_error& e) {
+    throw std::runtime_error(fmt::format("{}: {}", dir.string(), e.what()));
+  }
 }
 
 std::string last_line(const fs::path& log) {
@@ -593,6 +582,25 @@ int sweep_command(const SweepOptions& o) {
   if (done < s.points.size())
     std::fprintf(stderr, "uwme-sim sweep: %zu of %zu points done\n", done, s.points.size());
   return failed.empty() ? 0 : 1;
+}
+
+pid_t spawn_self(const std::vector<std::string>& args, const fs::path& log) {
+  std::string exe = "/proc/self/exe";  // this uwme-sim
+  std::vector<std::string> a = args;
+  std::vector<char*> argv{exe.data()};
+  for (auto& arg : a) argv.push_back(arg.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  const std::string log_path = log.string();
+  posix_spawn_file_actions_addopen(&fa, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) throw std::system_error(rc, std::generic_category(), "cannot start uwme-sim");
+  return pid;
 }
 
 }  // namespace uwme::app

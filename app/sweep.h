@@ -20,6 +20,8 @@
 // `--emit slurm` writes OUT/sweep.slurm (a job array, one task per point, each running
 // `uwme-sim sweep --point K`) instead of running; `--merge` (re)builds sweep.csv and the
 // plots from whatever points have finished.
+#include <sys/types.h>
+
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -56,5 +58,10 @@ struct SweepOptions {
 // point folder that ran with other settings, 130/143 interrupted (finished points stay,
 // a re-run resumes).
 int sweep_command(const SweepOptions& options);
+
+// Starts this executable (uwme-sim) with `args`, stdout and stderr into `log`, stdin from
+// /dev/null: a sweep point's or a thesis table's run in its own process. Throws
+// std::system_error ("cannot start uwme-sim: ...") when it cannot be started.
+pid_t spawn_self(const std::vector<std::string>& args, const std::filesystem::path& log);
 
 }  // namespace uwme::app

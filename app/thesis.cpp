@@ -2,10 +2,7 @@
 // model, beside the printed values, with the reasons for every difference.
 #include "app/thesis.h"
 
-#include <fcntl.h>
-#include <spawn.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -24,6 +21,7 @@
 #include "app/config.h"
 #include "app/input.h"
 #include "app/params.h"
+#include "app/sweep.h"
 #include "host_model/cpu_model.h"
 #include "reference_model/bit_widths.h"
 #include "reference_model/corner_detector.h"
@@ -31,8 +29,6 @@
 #include "reference_model/timing.h"
 #include "reference_model/timing_closure.h"
 #include "stimuli/generator.h"
-
-extern char** environ;
 
 namespace uwme::app {
 namespace {
@@ -300,25 +296,6 @@ RunResult read_run(const fs::path& dir) {
   return r;
 }
 
-pid_t spawn_run(const std::vector<std::string>& args, const fs::path& log) {
-  std::string exe = "/proc/self/exe";  // this uwme-sim
-  std::vector<std::string> a = args;
-  std::vector<char*> argv{exe.data()};
-  for (auto& s : a) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  const std::string log_path = log.string();
-  posix_spawn_file_actions_addopen(&fa, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw std::runtime_error(fmt::format("cannot start uwme-sim: {}", std::strerror(rc)));
-  return pid;
-}
-
 // Generated frames of `width` × `height` (the stimuli generator's default scene).
 fs::path stimuli_for(const fs::path& runs, int width, int height, int frames) {
   const fs::path dir = runs / fmt::format("stimuli_{}x{}", width, height);
@@ -352,7 +329,7 @@ std::map<std::string, RunResult> run_all(const ThesisOptions& o, const std::stri
   while (next < queue.size() || !running.empty()) {
     while (next < queue.size() && static_cast<int>(running.size()) < std::max(1, o.jobs)) {
       const auto& [spec, args] = queue[next++];
-      running[spawn_run(args, runs / (spec->name + ".log"))] = spec;
+      running[spawn_self(args, runs / (spec->name + ".log"))] = spec;
     }
     int status = 0;
     const pid_t pid = ::waitpid(-1, &status, 0);
