@@ -15,6 +15,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "reference_model/mncc.h"
+
 namespace uwme_test {
 
 inline std::string sample_path(const std::string& name) {
@@ -175,6 +177,15 @@ inline long double mncc_ref(const cv::Mat& cur, int cx, int cy, const cv::Mat& r
   if (flat) *flat = is_flat;
   if (is_flat) return 0;
   return cov / (static_cast<long double>(n) * n * std::sqrt(vc * vr));  // eq. 4.18
+}
+
+// Eq. 6.7 from a window pair's five sums, in long double (the MNCC tests' reference).
+inline long double eq67(const uwme::WindowSums& s, int n) {
+  const long double n2 = static_cast<long double>(n) * n;
+  const long double num = n2 * s.sum3 - static_cast<long double>(s.sum1) * s.sum5;
+  const long double d = (n2 * s.sum2 - static_cast<long double>(s.sum1) * s.sum1) *
+                        (n2 * s.sum4 - static_cast<long double>(s.sum5) * s.sum5);
+  return d > 0 ? num / std::sqrt(d) : 0;
 }
 
 // Standard deviation of the n×n window centred at (x, y).

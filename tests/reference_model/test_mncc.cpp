@@ -36,15 +36,6 @@ WindowSums bf_sums(const cv::Mat& cur, int cx, int cy, const cv::Mat& ref, int r
   return s;
 }
 
-// Eq. 6.7 in long double.
-long double eq67(const WindowSums& s, int n) {
-  const long double n2 = static_cast<long double>(n) * n;
-  const long double num = n2 * s.sum3 - static_cast<long double>(s.sum1) * s.sum5;
-  const long double d = (n2 * s.sum2 - static_cast<long double>(s.sum1) * s.sum1) *
-                        (n2 * s.sum4 - static_cast<long double>(s.sum5) * s.sum5);
-  return d > 0 ? num / std::sqrt(d) : 0;
-}
-
 struct ExactPpe {
   std::int64_t num = 0;
   std::uint64_t d = 0, q = 0;

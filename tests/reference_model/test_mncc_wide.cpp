@@ -82,14 +82,6 @@ Exact exact_ppe(const WindowSums& s, int n) {
   return e;
 }
 
-long double eq67(const WindowSums& s, int n) {
-  const long double n2 = static_cast<long double>(n) * n;
-  const long double num = n2 * s.sum3 - static_cast<long double>(s.sum1) * s.sum5;
-  const long double d = (n2 * s.sum2 - static_cast<long double>(s.sum1) * s.sum1) *
-                        (n2 * s.sum4 - static_cast<long double>(s.sum5) * s.sum5);
-  return d > 0 ? num / std::sqrt(d) : 0;
-}
-
 TEST(MnccWide, Eq610WidthsUpTo25x25) {
   // Eq. 6.9/6.10 evaluated by hand for the windows table 6.5/6.6 stop short of.
   const struct { int n, acc, macc, m1, m3, sq, div; } rows[] = {
