@@ -57,7 +57,7 @@ class YangArray final : public PeArray {
   std::vector<std::uint8_t> s1_select_;
   // The pixel that makes a candidate complete ("last" of the window, table 6.4) entered PE
   // 0 at slot last_slot_, for candidate row last_v_: PE j completes it j clocks later.
-  std::int64_t last_slot_ = -1, slot_ = 0;
+  std::int64_t last_slot_ = -1;
   int last_v_ = 0;
   // The five accumulators of every PE (structure of arrays: PE j's PeSums is entry j).
   std::vector<std::uint32_t> sum1_, sum2_, sum3_, sum4_, sum5_;
