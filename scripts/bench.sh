@@ -24,7 +24,8 @@
 #           - every output of each model's run compared between the builds byte for
 #             byte, except the wall-clock figures (report.json sim.wall_s,
 #             sim.frames_per_wall_second, sim.peak_rss_mb, stages.host.wall_us_per_frame;
-#             frames.csv host_wall_us).
+#             frames.csv host_wall_us) and the process runs of the RTL view
+#             (report.json sim.activations: the simulator's work, not the design's).
 #           One Markdown table; exit status 1 when any output differs.
 # Needs a built build/ (scripts/demo.sh or scripts/test.sh builds it; $UWME_BUILD_DIR
 # names another build folder as "this build"). Timing belongs here, not in ctest: run it
@@ -157,7 +158,8 @@ for i in range(HELP_RUNS):
 
 # --- outputs, byte for byte but for the wall-clock figures
 WALL_JSON = (("sim", "wall_s"), ("sim", "frames_per_wall_second"), ("sim", "peak_rss_mb"),
-             ("stages", "host", "wall_us_per_frame"))
+             ("stages", "host", "wall_us_per_frame"),
+             ("sim", "activations"))  # process runs: the simulator's work, what a speed-up changes
 WALL_CSV = {"frames.csv": ("host_wall_us",)}
 def without_wall_json(path):
     doc = json.load(open(path))

@@ -8,7 +8,7 @@ add_library(uwme_systemc_common INTERFACE)
 target_include_directories(uwme_systemc_common INTERFACE ${PROJECT_SOURCE_DIR})
 target_link_libraries(uwme_systemc_common INTERFACE uwme::systemc)
 target_compile_features(uwme_systemc_common INTERFACE cxx_std_17)
-add_subdirectory(common)          # tracing helpers (windowed VCD, port tracer, GTKWave save files); video_timing.h (header only)
+add_subdirectory(common)          # tracing helpers (windowed VCD, port tracer, GTKWave save files); the pixel line with posted rows; video_timing.h (header only)
 
 # The block libraries (corner detector, matcher, frame buffers, PCI, ...) are added
 # below by their owners, each linking uwme_systemc_common.

@@ -77,6 +77,7 @@ ChipTestbench::ChipTestbench(const sc_core::sc_module_name& name, const ChipTest
       config_(config),
       next_frame_(std::move(next_frame)) {
   video.clk_i(*pixel_clock);
+  if (!config.posted_video_rows) pixel.set_lazy(false);
   video.pixel_o(pixel);
   video.hsync_o(hsync);
   video.vsync_o(vsync);

@@ -19,6 +19,7 @@
 #include "systemc_modules/accelerator/accelerator.h"
 #include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
+#include "systemc_modules/common/video_sample_signal.h"
 #include "testbench/host_driver.h"
 #include "testbench/pal_source.h"
 
@@ -38,6 +39,9 @@ struct ChipTestbenchConfig {
   bool gated_clocks = true;        // GatedClock domains (docs/clocks.md); false: free-running sc_clocks
   double watchdog_frames = 8.0;    // frame periods without any frame finishing = a hang
   bool stop_when_done = true;      // sc_stop() at the end (false: several benches in one simulation)
+  // The pixel line takes the PAL source's posted rows (video_sample_signal.h) unless
+  // something traces it; false: one write per pixel always (the twin tests' reference).
+  bool posted_video_rows = true;
 };
 
 // The board's PCI registers and interrupt as the host sees them, for either view of the
@@ -131,7 +135,7 @@ class ChipTestbench : public sc_core::sc_module {
   NextFrame next_frame_;
   bool end_requested_ = false;
 
-  sc_core::sc_signal<std::uint8_t> pixel{"pixel"};
+  rtl::VideoSampleSignal pixel{"pixel"};
   sc_core::sc_signal<bool> hsync{"hsync"}, vsync{"vsync"}, field{"field"}, active{"active"};
   HostSignals host_signals_;
 };

@@ -116,6 +116,9 @@ void PalSource::start_of_simulation() {
     SC_REPORT_WARNING("uwme/tb/pal_source", msg.str().c_str());
   }
   if (params_.skip_idle_clocks) period_ = period;
+  // A pixel line that takes posted rows (video_sample_signal.h); whether it may is asked
+  // at each row (it is materialised if traced).
+  if (period_ != sc_core::SC_ZERO_TIME) video_line_ = dynamic_cast<uwme::rtl::VideoSampleSignal*>(pixel_o.get_interface());
 }
 
 void PalSource::trace(sc_core::sc_trace_file* tf) const {
@@ -222,7 +225,8 @@ int PalSource::next_change_after(int col) const {
   };
   if (line_hsync_ || line_vsync_) consider(1);  // the end of the line-start pulses
   if (row_ >= 0 && act_end_ > act_begin_) {
-    if (col + 1 >= act_begin_ && col + 1 <= act_end_) consider(col + 1);  // pixels, then active_o falls
+    if (row_posted_) consider(act_end_);  // the line carries the row: active_o falls next
+    else if (col + 1 >= act_begin_ && col + 1 <= act_end_) consider(col + 1);  // pixels, then active_o falls
     consider(act_begin_);
   }
   if (glitch_col_ >= 0) {
@@ -259,7 +263,16 @@ void PalSource::process_edge() {
   if (col_ == 0) begin_line();
 
   const bool active = row_ >= 0 && col_ >= act_begin_ && col_ < act_end_;
-  const std::uint8_t pixel = active ? row_ptr_[col_ - act_begin_] : 0;
+  std::uint8_t pixel = active ? row_ptr_[col_ - act_begin_] : 0;
+  if (active && col_ == act_begin_ && video_line_ != nullptr && video_line_->lazy()) {
+    // The whole row at once: the line returns sample i at edge i of the row as if it had
+    // been written then (video_sample_signal.h); no write, no event per pixel.
+    video_line_->post_row(row_ptr_, act_end_ - act_begin_, period_);
+    posted_image_ = image_;
+    row_posted_ = true;
+  }
+  if (!active) row_posted_ = false;
+  if (row_posted_) pixel = pixel_;  // the signal's own value stays (blanking, 0)
   const bool hsync = col_ == 0 && line_hsync_;
   const bool vsync = (col_ == 0 && line_vsync_) || col_ == glitch_col_;
   write_outputs(pixel, hsync, vsync, field2_, active);
@@ -273,9 +286,11 @@ void PalSource::process_edge() {
     ++line_;
   }
   if (edges > 1 && period_ != sc_core::SC_ZERO_TIME) {
-    // Sleep to half a period before the edge `edges` clocks ahead, then take it.
+    // Sleep to half a period before the edge `edges` clocks ahead, then take it. Through
+    // a posted row the clock stays demanded, as when the source ran on every pixel: the
+    // pixel clock has the same edges either way.
     wake_only_ = true;
-    clk_demand_.set(false);
+    clk_demand_.set(row_posted_);
     next_trigger(period_ * static_cast<double>(edges - 1) + period_ / 2.0);
   }
 }

@@ -62,6 +62,13 @@
 //   sleeps until half a clock before the next edge at which an output changes. While
 //   asleep (and after the end of the stream) it releases its demand on a GatedClock
 //   (systemc_modules/clock/gated_clock.h), so a gated pixel clock can stop in blanking.
+//   Nor during active video, when pixel_o is bound to a VideoSampleSignal that is not
+//   materialised (systemc_modules/common/video_sample_signal.h: nothing traces the
+//   pixel line or waits on its changes): at a row's first sample the source posts the
+//   row's samples to the line, which returns each one at its edge as if written then,
+//   and sleeps to the edge where active_o falls (or a vsync glitch). It keeps its demand
+//   on the pixel clock through the row, as when it ran on every pixel, so the clock has
+//   the same edges either way.
 //
 // ---- Fault injection (testbench.fault), applied to the image of index fault_frame only ---
 //   (indices count images from 0; R = fault_row, default H / 2; the "line of row R" is
@@ -95,6 +102,7 @@
 
 #include "reference_model/timing.h"
 #include "systemc_modules/clock/gated_clock.h"
+#include "systemc_modules/common/video_sample_signal.h"
 #include "systemc_modules/common/sc_compat.h"
 
 namespace uwme::tb {
@@ -220,6 +228,10 @@ class PalSource : public sc_core::sc_module {
   bool hsync_ = false, vsync_ = false, field_ = false, active_ = false;
 
   sc_core::sc_time period_ = sc_core::SC_ZERO_TIME;  // zero: cannot skip
+  // pixel_o's channel when it takes posted rows (video_sample_signal.h), else nullptr.
+  uwme::rtl::VideoSampleSignal* video_line_ = nullptr;
+  bool row_posted_ = false;  // the current line's active samples are posted
+  cv::Mat posted_image_;     // holds the posted row's image until the next post
   sc_core::sc_event wake_event_;
   sc_core::sc_event done_event_;
   int frames_sent_ = 0;

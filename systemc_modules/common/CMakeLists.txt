@@ -1,3 +1,9 @@
+# The pixel line of the video interface with rows posted by the source
+# (video_sample_signal.h): the corner detector catches up a row instead of running on
+# every pixel clock.
+add_library(uwme_rtl_video_line STATIC video_sample_signal.cpp)
+target_link_libraries(uwme_rtl_video_line PUBLIC uwme_systemc_common)
+
 # Tracing helpers shared by the RTL view (docs/tracing.md): the windowed VCD file, the
 # generic port/signal tracer with its scope filter, and GTKWave save files.
 add_library(uwme_sc_tracing STATIC tracing.cpp)

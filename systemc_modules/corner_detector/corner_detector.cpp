@@ -122,19 +122,39 @@ void CornerDetector::on_clock() {
   ++activations_;
   if (wake_only_) {  // an input changed at edge t (registered source): edge t + 1 samples it
     wake_only_ = false;
+    if (row_asleep_) catch_up_row();
     clk_demand_.set(true);
     return;  // static sensitivity: the next rising edge
   }
   const bool vsync = vsync_i.read();
   const bool hsync = hsync_i.read();
   const bool active = active_i.read();
+  clock_edge(vsync, hsync, active, nullptr);
+  if (params_.sleep_when_idle) sleep_if_idle(vsync, hsync, active);
+}
 
+// Woken at time t in a posted row (see sleep_if_idle): the edges slept through, from
+// row_next_edge_ up to the last edge at or before t, sampled the inputs of the sleep
+// (active, no syncs: a change written at edge t is sampled from edge t + 1 on) and the
+// row's pixels; they are clocked now, in order, exactly as on_clock would have. None of
+// them can reach an output (a fault only marks the field, the drain emits nothing).
+void CornerDetector::catch_up_row() {
+  row_asleep_ = false;
+  const sc_core::sc_time now = sc_core::sc_time_stamp();
+  for (sc_core::sc_time te = row_next_edge_; te <= now; te += period_) {
+    clock_edge(false, false, true, &te);
+    if (out_valid_ || out_last_ || out_done_ || state_ == State::Readout)
+      SC_REPORT_FATAL(kMsgType, "internal error: an output changed in a row slept through");
+  }
+}
+
+void CornerDetector::clock_edge(bool vsync, bool hsync, bool active, const sc_core::sc_time* caught_up_edge) {
   bool emitting = check_field_timing(vsync, hsync, active);
   switch (state_) {
     case State::WaitField:
       break;
     case State::Active:
-      if (active) clock_pixel();
+      if (active) clock_pixel(caught_up_edge != nullptr ? video_line_->seen_at_edge(*caught_up_edge) : pixel_i.read());
       break;
     case State::Drain:
       clock_drain();
@@ -146,7 +166,6 @@ void CornerDetector::on_clock() {
   if (!emitting && (out_valid_ || out_last_ || out_done_ || !outputs_initialised_))
     set_outputs(false, 0, 0, false, false, emitted_);
   state_code_ = static_cast<std::uint8_t>(state_);
-  if (params_.sleep_when_idle) sleep_if_idle(vsync, hsync, active);
 }
 
 bool CornerDetector::check_field_timing(bool vsync, bool hsync, bool active) {
@@ -179,9 +198,9 @@ bool CornerDetector::check_field_timing(bool vsync, bool hsync, bool active) {
   return emitting;
 }
 
-void CornerDetector::clock_pixel() {
+void CornerDetector::clock_pixel(std::uint8_t pixel) {
   Pix in;
-  in.v = pixel_i.read();
+  in.v = pixel;
   in.t.x = in_x_;
   in.t.y = in_y_;
   in.t.field = field_;
@@ -257,6 +276,23 @@ void CornerDetector::sleep_if_idle(bool vsync, bool hsync, bool active) {
   // clear at the outputs, no vsync (it would (re)start a field) and no clock enable.
   // Drain and Readout step on every clock.
   if (out_valid_ || out_last_ || out_done_ || vsync) return;
+  if (state_ == State::Active && active && !hsync && outputs_initialised_ && video_line_ != nullptr) {
+    // In a row the line's source has posted (video_sample_signal.h): only pixel_i
+    // changes until active_i, hsync_i or vsync_i does, and the pixels of the edges in
+    // between can be read back from the line. Sleep until one of those inputs changes and
+    // clock the edges then (catch_up_row). The clock stays demanded: the edges happen
+    // as when this process ran on each of them.
+    const sc_core::sc_time next = sc_core::sc_time_stamp() + period_;
+    const sc_core::sc_time& t0 = video_line_->row_start();
+    if (video_line_->lazy() && video_line_->row_period() == period_ && next > t0 &&
+        next <= t0 + period_ * static_cast<double>(video_line_->row_samples())) {
+      row_asleep_ = true;
+      row_next_edge_ = next;
+      wake_only_ = true;
+      next_trigger(wake_line_);
+      return;
+    }
+  }
   if (state_ != State::WaitField && !(state_ == State::Active && !active)) return;
   // In a field every hsync matters to the line checks.
   const bool hsync_matters = state_ == State::Active;
@@ -275,6 +311,10 @@ void CornerDetector::sleep_if_idle(bool vsync, bool hsync, bool active) {
 
 void CornerDetector::start_of_simulation() {
   clk_demand_.attach(clk_i);
+  period_ = clock_period(clk_i);
+  // A pixel line with posted rows lets the detector sleep through them (sleep_if_idle).
+  if (params_.sleep_when_idle && period_ != sc_core::SC_ZERO_TIME)
+    video_line_ = dynamic_cast<const VideoSampleSignal*>(pixel_i.get_interface());
   for (sc_core::sc_event_or_list* list : {&wake_field_, &wake_line_}) {
     *list |= vsync_i.value_changed_event();
     *list |= active_i.value_changed_event();

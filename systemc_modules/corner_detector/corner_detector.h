@@ -64,6 +64,7 @@
 #include "reference_model/corner_detector.h"
 #include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
+#include "systemc_modules/common/video_sample_signal.h"
 #include "systemc_modules/common/video_timing.h"
 
 namespace uwme::rtl {
@@ -163,6 +164,10 @@ class CornerDetector : public sc_core::sc_module {
   // vsync_i | active_i (| hsync_i), built once at the start of simulation (next_trigger(a | b) allocates a list per sleep)
   sc_core::sc_event_or_list wake_field_, wake_line_;
   bool wake_only_ = false;  // the next activation is a wake-up by an input, not an edge
+  sc_core::sc_time period_;  // of clk_i (zero: not a known clock)
+  const VideoSampleSignal* video_line_ = nullptr;  // pixel_i's channel when it takes posted rows
+  bool row_asleep_ = false;                        // asleep in a posted row since row_next_edge_
+  sc_core::sc_time row_next_edge_;
   std::uint64_t activations_ = 0;
 
   // Sideband carried with every element (debug/control, not datapath): the element's
@@ -214,11 +219,15 @@ class CornerDetector : public sc_core::sc_module {
   enum class State : std::uint8_t { WaitField, Active, Drain, Readout };
 
   void on_clock();
+  // One clock edge with the inputs sampled there; the pixel from pixel_i, or for an edge
+  // slept through in a posted row (caught_up_edge, its time) from the line.
+  void clock_edge(bool vsync, bool hsync, bool active, const sc_core::sc_time* caught_up_edge);
+  void catch_up_row();
   // The phases of on_clock: the field's timing checks (true: drove field_done_o), then
   // by state one active pixel, one drain element or one read-out entry (true: drove
   // the corner outputs).
   bool check_field_timing(bool vsync, bool hsync, bool active);
-  void clock_pixel();
+  void clock_pixel(std::uint8_t pixel);
   void clock_drain();
   bool clock_readout();
   void sleep_if_idle(bool vsync, bool hsync, bool active);

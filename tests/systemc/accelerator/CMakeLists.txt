@@ -2,7 +2,7 @@
 # test_chip_sequence (4 frames of the default sequence against the reference model) is
 # the short one CI's sanitizer run takes (label smoke).
 foreach(t test_chip_sequence test_chip_table613 test_chip_clocks test_chip_formats test_chip_overrun
-    test_chip_kept_reference
+    test_chip_kept_reference test_chip_video_rows
     test_chip_watchdog test_chip_texture)
   if(t STREQUAL test_chip_sequence)
     set(labels chip smoke)

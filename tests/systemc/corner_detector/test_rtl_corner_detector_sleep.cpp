@@ -12,7 +12,10 @@
 // vsync with a status word) — and the chip's PAL source (testbench/pal_source.h)
 // on GatedClocks, one source and clock per DUT: the PAL source sleeps in blanking, so the
 // sleeping DUT's pixel clock stops, the clocked one's runs (420×288 @ 8 MHz, and 210×144
-// @ 4 MHz with one image per frame and a short-line fault).
+// @ 4 MHz with one image per frame and a short-line fault; 420×288 with a vsync glitch, a
+// missing hsync and an extra line). In the PAL lanes the sleeping DUT's pixel line takes
+// the source's posted rows (systemc_modules/common/video_sample_signal.h): it sleeps
+// through each row and clocks its edges when active_i (or a sync) changes.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -86,8 +89,8 @@ class Copy : public sc_core::sc_module {
     sensitive << valid << last << done << addr << count << pval;
     dont_initialize();
   }
-  template <class Clk>
-  void bind_inputs(Clk& clk, sc_core::sc_signal<std::uint8_t>& pixel, sc_core::sc_signal<bool>& active,
+  template <class Clk, class Pixel>
+  void bind_inputs(Clk& clk, Pixel& pixel, sc_core::sc_signal<bool>& active,
                    sc_core::sc_signal<bool>& hsync, sc_core::sc_signal<bool>& vsync) {
     dut.clk_i(clk);
     dut.pixel_i(pixel);
@@ -140,10 +143,13 @@ struct SharedLane {
   bool finished() const { return source.done() && sc_core::sc_time_stamp() > sc_core::SC_ZERO_TIME; }
 };
 
-// One PAL source and GatedClock per DUT (the chip's arrangement).
+// One PAL source and GatedClock per DUT (the chip's arrangement). The sleeping DUT's
+// pixel line takes the source's posted rows (video_sample_signal.h: the detector sleeps
+// through each row and catches it up), the clocked DUT's is materialised (one write per
+// pixel, the previous model).
 struct PalHalf {
   GatedClock clk;
-  sc_core::sc_signal<std::uint8_t> pixel;
+  VideoSampleSignal pixel;
   sc_core::sc_signal<bool> active, hsync, vsync, field;
   tb::PalSource source;
   Copy copy;
@@ -156,6 +162,7 @@ struct PalHalf {
         field((n + "_field").c_str()),
         source((n + "_pal").c_str(), sp),
         copy(n.c_str(), with_sleep(p, sleep)) {
+    if (!sleep) pixel.set_lazy(false);
     source.clk_i(clk);
     source.pixel_o(pixel);
     source.hsync_o(hsync);
@@ -282,6 +289,16 @@ TEST(RtlCornerDetectorSleep, SameOutputsAtTheSameEdgesAsClockedOnEveryEdge) {
     sp2.fault_frame = 1;
     pal_lanes.push_back(std::make_unique<PalLane>("pal210_short_line", sp2, detector_params(210, 144, 60, SpeMode::TimeShared, 1000, 5),
                                                   frames(210, 144, 60)));
+    // The faults that break a field inside a posted row (vsync glitch, missing hsync) or
+    // after it (extra line): the sleeping DUT finds them when it catches the row up.
+    for (tb::PalFault fault : {tb::PalFault::vsync_glitch, tb::PalFault::missing_hsync, tb::PalFault::extra_line}) {
+      tb::PalSourceParams sf = sp;
+      sf.fault = fault;
+      sf.fault_frame = 1;
+      pal_lanes.push_back(std::make_unique<PalLane>(std::string("pal420_") + tb::to_string(fault), sf,
+                                                    detector_params(420, 288, 100, SpeMode::Full, 1000, 14),
+                                                    frames(420, 288, 70)));
+    }
   }
 
   const sc_core::sc_time limit(1, sc_core::SC_SEC);
@@ -316,6 +333,11 @@ TEST(RtlCornerDetectorSleep, SameOutputsAtTheSameEdgesAsClockedOnEveryEdge) {
   // Short lines: 3 broken fields, the harness sends no vsync after the last one.
   EXPECT_EQ(shared[5]->clocked.dut.fields_broken(), 2u) << "short lines: broken fields";
   EXPECT_EQ(pal_lanes[1]->clocked.copy.dut.fields_broken(), 1u) << "PAL short_line fault: one broken field";
+  for (std::size_t k = 2; k < pal_lanes.size(); ++k)
+    EXPECT_EQ(pal_lanes[k]->clocked.copy.dut.fields_broken(), 1u) << pal_lanes[k]->clocked.copy.basename();
+  // The posted rows were taken: the sleeping DUTs ran on a small part of the active
+  // pixels (the lane at 8 MHz sends 5 images of 420 x 288 pixels).
+  EXPECT_LT(pal_lanes[0]->sleeping.copy.dut.activations(), 5u * 288u * 20u);
   // The lists of complete lanes are the reference model's (first lane's first field).
   EXPECT_EQ(shared[1]->clocked.dut.latency_cycles(), 3u * (2 * 420 + 3) + 5);
 }

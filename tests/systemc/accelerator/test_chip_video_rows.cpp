@@ -1,0 +1,104 @@
+// The chip with the PAL source posting whole rows to the pixel line (the corner
+// detector and the PAL source sleep through each row, systemc_modules/common/
+// video_sample_signal.h) and with one pixel written per clock (posted_video_rows =
+// false, the previous model), side by side in one simulation on the same frames, with
+// and without a video-timing fault: identical images, pairs, drops and every measured
+// cycle count and time of every frame; the posted rows take fewer process runs.
+#include "chip_check.h"
+
+namespace {
+
+void expect_same_monitor(const uwme::rtl::FrameMonitor& a, const uwme::rtl::FrameMonitor& b) {
+  EXPECT_EQ(a.frame, b.frame);
+  EXPECT_EQ(a.dropped, b.dropped);
+  EXPECT_EQ(a.drop_reason, b.drop_reason);
+  EXPECT_EQ(a.has_reference, b.has_reference);
+  EXPECT_EQ(a.corners, b.corners);
+  EXPECT_EQ(a.pairs, b.pairs);
+  EXPECT_EQ(a.corner_cycles, b.corner_cycles);
+  EXPECT_EQ(a.corner_latency, b.corner_latency);
+  EXPECT_EQ(a.fetch_cycles, b.fetch_cycles);
+  EXPECT_EQ(a.match_cycles, b.match_cycles);
+  EXPECT_EQ(a.array_cycles, b.array_cycles);
+  EXPECT_EQ(a.stall_cycles, b.stall_cycles);
+  for (auto [x, y] : {std::pair{a.capture_start_us, b.capture_start_us}, {a.capture_end_us, b.capture_end_us},
+                      {a.corner_end_us, b.corner_end_us}, {a.release_us, b.release_us},
+                      {a.first_start_us, b.first_start_us}, {a.last_result_us, b.last_result_us},
+                      {a.ref_down_start_us, b.ref_down_start_us}, {a.ref_down_end_us, b.ref_down_end_us},
+                      {a.pairs_up_start_us, b.pairs_up_start_us}, {a.pairs_up_end_us, b.pairs_up_end_us},
+                      {a.image_up_start_us, b.image_up_start_us}, {a.image_up_end_us, b.image_up_end_us},
+                      {a.pci_us, b.pci_us}})
+    EXPECT_EQ(x, y);
+  EXPECT_EQ(a.pci_clocks, b.pci_clocks);
+  EXPECT_EQ(a.pci_bytes_down, b.pci_bytes_down);
+  EXPECT_EQ(a.pci_bytes_up, b.pci_bytes_up);
+}
+
+TEST(ChipVideoRows, PostedRowsGiveTheFramesOfOnePixelPerClock) {
+  const auto frames = chip_check::default_sequence(4);
+  const auto prediction = uwme::FixedHomography::from_double({1, 0.002, -1.0, -0.001, 1, 2.5, 0, 0, 1});
+  // [fault][posted]: no fault, and a vsync glitch in the middle of image 1's row 144.
+  std::unique_ptr<chip_check::ChipRun> runs[4];
+  uwme::AcceleratorParams algorithm;
+  for (int k = 0; k < 4; ++k) {
+    const bool fault = k >= 2, posted = k % 2 == 1;
+    uwme::tb::ChipTestbenchConfig cfg;
+    cfg.posted_video_rows = posted;
+    cfg.stop_when_done = false;
+    cfg.accelerator.algorithm.corner.n_points = 60;
+    cfg.accelerator.algorithm.corner.margin = uwme::required_corner_margin(cfg.accelerator.algorithm.match);
+    if (fault) {
+      cfg.video.fault = uwme::tb::PalFault::vsync_glitch;
+      cfg.video.fault_frame = 1;
+    }
+    algorithm = cfg.accelerator.algorithm;
+    runs[k] = std::make_unique<chip_check::ChipRun>(std::string(fault ? "glitch_" : "clean_") + (posted ? "posted" : "per_pixel"),
+                                                    cfg, frames, prediction);
+  }
+  chip_check::simulate_until_all_done(runs);
+  for (int pair = 0; pair < 2; ++pair) {
+    const chip_check::ChipRun& per_pixel = *runs[2 * pair];
+    const chip_check::ChipRun& posted = *runs[2 * pair + 1];
+    SCOPED_TRACE(pair == 0 ? "no fault" : "vsync glitch in image 1");
+    for (const auto* r : {&per_pixel, &posted}) {
+      ASSERT_TRUE(r->bench->error().empty()) << r->bench->error();
+      ASSERT_EQ(r->got.size(), frames.size());
+    }
+    chip_check::expect_equal_to_reference(posted, algorithm);
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      SCOPED_TRACE("frame " + std::to_string(k));
+      const uwme::tb::ChipFrame& a = per_pixel.got[k];
+      const uwme::tb::ChipFrame& b = posted.got[k];
+      EXPECT_EQ(a.dropped, b.dropped);
+      EXPECT_EQ(a.image.empty(), b.image.empty());
+      if (!a.image.empty() && !b.image.empty()) EXPECT_EQ(cv::norm(a.image, b.image, cv::NORM_INF), 0.0);
+      ASSERT_EQ(a.pairs.size(), b.pairs.size());
+      for (std::size_t i = 0; i < a.pairs.size(); ++i) {
+        EXPECT_EQ(a.pairs[i].point, b.pairs[i].point);
+        EXPECT_EQ(a.pairs[i].cx, b.pairs[i].cx);
+        EXPECT_EQ(a.pairs[i].cy, b.pairs[i].cy);
+        EXPECT_EQ(a.pairs[i].rx, b.pairs[i].rx);
+        EXPECT_EQ(a.pairs[i].ry, b.pairs[i].ry);
+        EXPECT_EQ(a.pairs[i].score, b.pairs[i].score);
+      }
+      expect_same_monitor(a.monitor, b.monitor);
+    }
+    if (pair == 1) EXPECT_TRUE(per_pixel.got[1].dropped) << "the glitch drops image 1";
+    // The same pixel clock edges; the corner detector and the source ran far less.
+    const auto* clk_a = dynamic_cast<const uwme::rtl::GatedClock*>(per_pixel.bench->pixel_clock.get());
+    const auto* clk_b = dynamic_cast<const uwme::rtl::GatedClock*>(posted.bench->pixel_clock.get());
+    ASSERT_NE(clk_a, nullptr);
+    ASSERT_NE(clk_b, nullptr);
+    EXPECT_EQ(clk_a->posedges(), clk_b->posedges());
+    const std::uint64_t ca = per_pixel.bench->accelerator.corner_detector.activations();
+    const std::uint64_t cb = posted.bench->accelerator.corner_detector.activations();
+    const std::uint64_t va = per_pixel.bench->video.activations(), vb = posted.bench->video.activations();
+    std::printf("corner detector %llu -> %llu process runs, PAL source %llu -> %llu\n",
+                static_cast<unsigned long long>(ca), static_cast<unsigned long long>(cb),
+                static_cast<unsigned long long>(va), static_cast<unsigned long long>(vb));
+    EXPECT_LT(cb * 10, ca);
+    EXPECT_LT(vb * 10, va);
+  }
+}
+
+}  // namespace
