@@ -24,8 +24,9 @@
 #           - every output of each model's run compared between the builds byte for
 #             byte, except the wall-clock figures (report.json sim.wall_s,
 #             sim.frames_per_wall_second, sim.peak_rss_mb, stages.host.wall_us_per_frame;
-#             frames.csv host_wall_us) and the process runs of the RTL view
-#             (report.json sim.activations: the simulator's work, not the design's).
+#             frames.csv host_wall_us) and the simulator's work in the RTL view
+#             (report.json sim.activations, the process runs, and
+#             sim.clock_edges.<domain>.posedges, the edges a gated clock simulated).
 #           One Markdown table; exit status 1 when any output differs.
 # Needs a built build/ (scripts/demo.sh or scripts/test.sh builds it; $UWME_BUILD_DIR
 # names another build folder as "this build"). Timing belongs here, not in ctest: run it
@@ -169,6 +170,11 @@ def without_wall_json(path):
             node = node.get(k, {}) if isinstance(node, dict) else {}
         if isinstance(node, dict):
             node.pop(keys[-1], None)
+    # The edges a gated clock simulated (the simulator's work too); the edges a
+    # free-running clock would have had are compared.
+    for domain in (doc.get("sim", {}).get("clock_edges", {}) or {}).values():
+        if isinstance(domain, dict):
+            domain.pop("posedges", None)
     return doc
 def without_wall_csv(path, columns):
     rows = list(csv.reader(io.StringIO(open(path, newline="").read())))

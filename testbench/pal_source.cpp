@@ -286,11 +286,10 @@ void PalSource::process_edge() {
     ++line_;
   }
   if (edges > 1 && period_ != sc_core::SC_ZERO_TIME) {
-    // Sleep to half a period before the edge `edges` clocks ahead, then take it. Through
-    // a posted row the clock stays demanded, as when the source ran on every pixel: the
-    // pixel clock has the same edges either way.
+    // Sleep to half a period before the edge `edges` clocks ahead, then take it (through a
+    // posted row as well: the line needs no edges to show its samples).
     wake_only_ = true;
-    clk_demand_.set(row_posted_);
+    clk_demand_.set(false);
     next_trigger(period_ * static_cast<double>(edges - 1) + period_ / 2.0);
   }
 }

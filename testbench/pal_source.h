@@ -66,9 +66,8 @@
 //   materialised (systemc_modules/common/video_sample_signal.h: nothing traces the
 //   pixel line or waits on its changes): at a row's first sample the source posts the
 //   row's samples to the line, which returns each one at its edge as if written then,
-//   and sleeps to the edge where active_o falls (or a vsync glitch). It keeps its demand
-//   on the pixel clock through the row, as when it ran on every pixel, so the clock has
-//   the same edges either way.
+//   and sleeps to the edge where active_o falls (or a vsync glitch), releasing its demand
+//   on the pixel clock as in blanking: the line needs no edges to show its samples.
 //
 // ---- Fault injection (testbench.fault), applied to the image of index fault_frame only ---
 //   (indices count images from 0; R = fault_row, default H / 2; the "line of row R" is

@@ -35,6 +35,9 @@ FrameGrabber::FrameGrabber(const sc_core::sc_module_name& name, const FrameGrabb
 
 void FrameGrabber::start_of_simulation() {
   pclk_demand_.attach(pclk_i);
+  period_ = clock_period(pclk_i);
+  // A pixel line with posted rows lets the pixel side sleep through them (sleep_in_row).
+  if (period_ != sc_core::SC_ZERO_TIME) video_line_ = dynamic_cast<const VideoSampleSignal*>(pixel_i.get_interface());
   mclk_demand_.attach(mclk_i);
   wake_blanking_ |= active_i.value_changed_event();
   wake_blanking_ |= vsync_i.value_changed_event();
@@ -77,10 +80,11 @@ void FrameGrabber::trace(sc_core::sc_trace_file* tf) const {
 
 // ---- Pixel clock domain --------------------------------------------------------------
 
-void FrameGrabber::push(const Entry& e) {
+void FrameGrabber::push(const Entry& e, std::uint32_t writer_rptr, bool live) {
   const std::uint32_t depth = static_cast<std::uint32_t>(params_.fifo_depth);
   const std::uint32_t seen = fill(wptr_, from_gray(rsync_.back()));  // occupancy as this side sees it
   if (seen >= depth) {
+    if (!live) SC_REPORT_FATAL("uwme/rtl/frame_grabber", "internal error: a push that overflows in a row slept through");
     ++overflows_;
     std::ostringstream msg;
     msg << "FIFO overflow (depth " << depth << "): word " << words_pushed_ + overflows_ - 1 << " dropped";
@@ -89,24 +93,63 @@ void FrameGrabber::push(const Entry& e) {
   }
   ram_[wptr_ & (depth - 1u)] = e;
   wptr_ = (wptr_ + 1u) & ptr_mask_;
-  wptr_gray_.write(to_gray(wptr_));
+  if (live) wptr_gray_.write(to_gray(wptr_));  // caught-up pushes: written when the row's sleep ends
   ++words_pushed_;
   max_fill_seen_ = std::max(max_fill_seen_, seen + 1u);
-  // True occupancy (the writer's own pointer; a measurement, not hardware).
-  max_fill_ = std::max(max_fill_, fill(wptr_, rptr_));
+  // True occupancy (the writer's pointer at this edge, in a row slept through as of its
+  // writes before the edge; a measurement, not hardware).
+  max_fill_ = std::max(max_fill_, fill(wptr_, writer_rptr));
+}
+
+// The writer's read pointer as a pixel edge at time te samples it: the last value the
+// writer wrote before te (a write at te itself is seen from the next edge on). The
+// writes older than te are folded into the base: later edges come later.
+std::uint32_t FrameGrabber::rptr_gray_at(const sc_core::sc_time& te) {
+  const sc_dt::uint64 t = te.value();
+  std::size_t n = 0;
+  while (n < rptr_writes_.size() && rptr_writes_[n].first < t) rptr_seen_base_ = rptr_writes_[n++].second;
+  rptr_writes_.erase(rptr_writes_.begin(), rptr_writes_.begin() + static_cast<std::ptrdiff_t>(n));
+  return rptr_seen_base_;
 }
 
 void FrameGrabber::on_pclk() {
   ++pixel_activations_;
+  if (p_row_asleep_) {  // in a posted row: its edges up to now, then clocked again from the next
+    catch_up_row(sc_core::sc_time_stamp(), true);
+    p_row_asleep_ = false;
+    if (to_gray(wptr_) != wptr_gray_.read()) wptr_gray_.write(to_gray(wptr_));
+    pclk_demand_.set(true);
+    return;
+  }
   if (p_wake_only_) {  // woken by an input change after an edge: work from the next edge
     p_wake_only_ = false;
     pclk_demand_.set(true);
     std::fill(rsync_.begin(), rsync_.end(), rptr_gray_.read());
+    rptr_seen_base_ = rptr_gray_.read();  // what the next edges sample, until the writer writes again
+    rptr_writes_.clear();
     return;
   }
   const bool vs = vsync_i.read();
   const bool act = active_i.read();
   const bool hs = hsync_i.read();
+  pixel_edge(vs, act, hs, nullptr);
+  if (!vs && !act) {  // blanking: nothing to do until an input changes
+    p_wake_only_ = true;
+    pclk_demand_.set(false);
+    next_trigger(wake_blanking_);
+    return;
+  }
+  if (act && !vs && !hs) sleep_in_row();
+}
+
+// One pixel clock edge with the inputs sampled there. live: the process runs at the edge
+// (pixel_i, rptr_gray and the writer's wake-up are the signals); else the edge at
+// *caught_up_edge of a posted row slept through: the pixel from the line, the read
+// pointer from the writer's recorded writes, and the write pointer's crossing register
+// brought up to date when the sleep ends (wptr_gray_seen() for the writer meanwhile).
+void FrameGrabber::pixel_edge(bool vs, bool act, bool hs, const sc_core::sc_time* caught_up_edge) {
+  const bool live = caught_up_edge == nullptr;
+  const std::uint32_t rptr_gray = rptr_gray_at(live ? sc_core::sc_time_stamp() : *caught_up_edge);
   if (LineTimingCheck::starts_field(vs, hs)) {  // a real vsync comes with its line's hsync (pal_source.h)
     if (in_field_ && pix_count_ != field_pixels_) ++short_fields_;
     in_field_ = true;
@@ -136,7 +179,8 @@ void FrameGrabber::on_pclk() {
         ++broken_fields_;
       }
     } else {
-      pack_ |= static_cast<std::uint32_t>(pixel_i.read()) << (8 * lanes_);
+      const std::uint8_t pixel = live ? pixel_i.read() : video_line_->seen_at_edge(*caught_up_edge);
+      pack_ |= static_cast<std::uint32_t>(pixel) << (8 * lanes_);
       ++lanes_;
       ++pix_count_;
       if (++line_x_ == static_cast<std::uint32_t>(params_.width)) {
@@ -145,14 +189,14 @@ void FrameGrabber::on_pclk() {
       }
       if (lanes_ == 4 || pix_count_ == field_pixels_) {
         const bool first = first_pending_;
-        push(Entry{pack_, first, parity_, field_broken_});
+        push(Entry{pack_, first, parity_, field_broken_}, live ? rptr_ : from_gray(rptr_gray), live);
         first_pending_ = false;
         // Wake the sleeping writer only when it may have something to do: a new field,
         // a whole aligned burst of this field, or the field's last word.
-        const std::uint32_t index = (pix_count_ + 3u) / 4u - 1u;  // word index in the field
-        const std::uint32_t burst = static_cast<std::uint32_t>(params_.burst_words);
-        if (first || (params_.base_word + index + 1u) % burst == 0 || pix_count_ == field_pixels_)
+        if (wakes_writer(first, pix_count_)) {
+          if (!live) SC_REPORT_FATAL("uwme/rtl/frame_grabber", "internal error: a writer wake-up in a row slept through");
           writer_wake_gray_.write(to_gray(++writer_wakes_));
+        }
         pack_ = 0;
         lanes_ = 0;
       }
@@ -160,13 +204,73 @@ void FrameGrabber::on_pclk() {
   }
   // Synchroniser of the read pointer (the logic above used the outputs before the edge).
   for (std::size_t i = rsync_.size() - 1; i > 0; --i) rsync_[i] = rsync_[i - 1];
-  rsync_[0] = rptr_gray_.read();
+  rsync_[0] = live ? rptr_gray_.read() : rptr_gray;
+}
 
-  if (!vs && !act) {  // blanking: nothing to do until an input changes
-    p_wake_only_ = true;
-    pclk_demand_.set(false);
-    next_trigger(wake_blanking_);
+bool FrameGrabber::wakes_writer(bool first, std::uint32_t pixels) const {
+  const std::uint32_t index = (pixels + 3u) / 4u - 1u;  // word index in the field
+  const std::uint32_t burst = static_cast<std::uint32_t>(params_.burst_words);
+  return first || (params_.base_word + index + 1u) % burst == 0 || pixels == field_pixels_;
+}
+
+// After a live edge in a row the line's source has posted (video_sample_signal.h), with
+// active_i high and no sync: until active_i or a sync changes, only pixel_i does, and the
+// row's pixels can be read back from the line. The edges up to the next push that wakes
+// the writer (or the push that could overflow the FIFO, as this side sees its fill now:
+// its synchronised read pointer only moves on) need no process run: sleep until half a
+// clock before that edge, or until an input changes, and clock them then (catch_up_row),
+// or earlier when the writer needs the write pointer (wptr_gray_seen).
+void FrameGrabber::sleep_in_row() {
+  if (video_line_ == nullptr || !video_line_->lazy() || !in_field_ || pix_count_ >= field_pixels_) return;
+  const sc_core::sc_time now = sc_core::sc_time_stamp();
+  const sc_core::sc_time next = now + period_;
+  const sc_core::sc_time& t0 = video_line_->row_start();
+  if (video_line_->row_period() != period_ || next <= t0) return;
+  const sc_core::sc_time row_end = t0 + period_ * static_cast<double>(video_line_->row_samples());
+  if (next > row_end) return;
+  // The pushes ahead: pixel j (edge now + j periods) pushes when its lanes fill, or as the
+  // field's last pixel.
+  const std::uint32_t depth = static_cast<std::uint32_t>(params_.fifo_depth);
+  const std::uint32_t safe = depth - fill(wptr_, from_gray(rsync_.back()));
+  const std::uint64_t rows_left = (row_end - now).value() / period_.value();  // pixels still in the row
+  std::uint64_t horizon = 0;  // 0: no push in the row needs a live edge
+  std::uint32_t pushes = 0;
+  for (std::uint64_t j = static_cast<std::uint64_t>(4 - lanes_); j <= rows_left; j += 4) {
+    const std::uint64_t last = field_pixels_ - pix_count_;
+    const std::uint64_t at = std::min(j, last);
+    ++pushes;
+    if (pushes > safe || wakes_writer(pushes == 1 && first_pending_, pix_count_ + static_cast<std::uint32_t>(at))) {
+      horizon = at;
+      break;
+    }
+    if (at == last) break;  // no push after the field's last pixel
   }
+  if (horizon == 1) return;  // the next edge is live anyway
+  p_row_asleep_ = true;
+  p_next_edge_ = next;
+  pclk_demand_.set(false);  // the edges slept through are numbered by time
+  if (horizon == 0) {
+    next_trigger(wake_blanking_);
+  } else {
+    const sc_core::sc_time wake = period_ * static_cast<double>(horizon) - period_ / 2.0;
+    next_trigger(wake, wake_blanking_);
+  }
+}
+
+// Clocks the edges of the row slept through from p_next_edge_ up to `until` (included
+// or not), with the inputs of the sleep: active, no syncs (a change written at edge t is
+// sampled from edge t + 1 on).
+void FrameGrabber::catch_up_row(const sc_core::sc_time& until, bool inclusive) {
+  for (; p_next_edge_ < until || (inclusive && p_next_edge_ == until); p_next_edge_ += period_)
+    pixel_edge(false, true, false, &p_next_edge_);
+}
+
+// The write pointer's crossing register as the writer samples it now: in a row the
+// pixel side sleeps through, the pushes of the edges before now.
+std::uint32_t FrameGrabber::wptr_gray_seen() {
+  if (!p_row_asleep_) return wptr_gray_.read();
+  catch_up_row(sc_core::sc_time_stamp(), false);
+  return to_gray(wptr_);
 }
 
 // ---- Memory clock domain -------------------------------------------------------------
@@ -191,7 +295,7 @@ void FrameGrabber::on_mclk() {
   }
   // Synchroniser of the write pointer. Settled: every stage, including the output the
   // logic above has just used, already holds the current pointer.
-  const std::uint32_t w = wptr_gray_.read();
+  const std::uint32_t w = wptr_gray_seen();
   const bool settled = std::all_of(wsync_.begin(), wsync_.end(), [w](std::uint32_t s) { return s == w; });
   for (std::size_t i = wsync_.size() - 1; i > 0; --i) wsync_[i] = wsync_[i - 1];
   wsync_[0] = w;
@@ -210,6 +314,7 @@ void FrameGrabber::write_word(std::uint32_t depth_mask) {
     last_broken_ = ram_[rptr_ & depth_mask].broken;
     rptr_ = (rptr_ + 1u) & ptr_mask_;
     rptr_gray_.write(to_gray(rptr_));
+    rptr_writes_.emplace_back(sc_core::sc_time_stamp().value(), to_gray(rptr_));  // for a caught-up pixel edge
     head_opened_ = false;
     ++write_words_[mem_];
     ++index_;

@@ -89,15 +89,24 @@
 // Each side releases its demand on its clock while asleep and demands it again when
 // woken (when the clock is a GatedClock, systemc_modules/clock/gated_clock.h): the
 // memory clock then runs only for the bursts (and the SDRAMs' refreshes).
+// Posted rows: when pixel_i is bound to a VideoSampleSignal that takes the source's rows
+// (systemc_modules/common/video_sample_signal.h), the pixel side sleeps through a row as
+// well (sleep_in_row), up to the next push that wakes the writer or that its view of the
+// FIFO cannot take, releasing the pixel clock; the edges slept through are clocked when
+// it wakes (the row's end, a sync, that push's edge) or when the writer samples the
+// write pointer (wptr_gray_seen), with the row's pixels from the line and the read
+// pointer as each edge sampled it (rptr_gray_at). docs/rtl_frame_grabber.md.
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <systemc>
 
 #include "systemc_modules/clock/gated_clock.h"
 #include "systemc_modules/common/sc_compat.h"
+#include "systemc_modules/common/video_sample_signal.h"
 #include "systemc_modules/common/video_timing.h"
 #include "systemc_modules/frame_buffer/sdram_bus.h"
 
@@ -177,11 +186,17 @@ class FrameGrabber : public sc_core::sc_module {
 
   void start_of_simulation() override;
   void on_pclk();
+  void pixel_edge(bool vs, bool act, bool hs, const sc_core::sc_time* caught_up_edge);
+  bool wakes_writer(bool first, std::uint32_t pixels) const;
+  void sleep_in_row();
+  void catch_up_row(const sc_core::sc_time& until, bool inclusive);
+  std::uint32_t rptr_gray_at(const sc_core::sc_time& te);
+  std::uint32_t wptr_gray_seen();
   void on_mclk();
   // The phases of on_mclk: a burst's word, or the start of the next burst.
   void write_word(std::uint32_t depth_mask);
   void start_burst(std::uint32_t depth_mask);
-  void push(const Entry& e);
+  void push(const Entry& e, std::uint32_t writer_rptr, bool live);
   std::uint32_t to_gray(std::uint32_t b) const { return b ^ (b >> 1); }
   std::uint32_t from_gray(std::uint32_t g) const;
   std::uint32_t fill(std::uint32_t wptr, std::uint32_t rptr) const { return (wptr - rptr) & ptr_mask_; }
@@ -202,6 +217,14 @@ class FrameGrabber : public sc_core::sc_module {
 
   // Pixel side state.
   bool p_wake_only_ = false;
+  sc_core::sc_time period_;                        // of pclk_i (zero: not a known clock)
+  const VideoSampleSignal* video_line_ = nullptr;  // pixel_i's channel when it takes posted rows
+  bool p_row_asleep_ = false;                      // asleep in a posted row since p_next_edge_
+  sc_core::sc_time p_next_edge_;
+  // The writer's rptr_gray writes (time in resolution units, value) not yet older than
+  // the pixel side's next edge, and the value before them: a caught-up edge samples them.
+  std::vector<std::pair<sc_dt::uint64, std::uint32_t>> rptr_writes_;
+  std::uint32_t rptr_seen_base_ = 0;
   ClockDemand pclk_demand_;           // on while the pixel side is awake (GatedClock only)
   sc_core::sc_event_or_list wake_blanking_;  // active_i | vsync_i | hsync_i, built once at the start of simulation (next_trigger(a | b) allocates a list per sleep)
   bool in_field_ = false;

@@ -3,7 +3,8 @@
 // video_sample_signal.h) and with one pixel written per clock (posted_video_rows =
 // false, the previous model), side by side in one simulation on the same frames, with
 // and without a video-timing fault: identical images, pairs, drops and every measured
-// cycle count and time of every frame; the posted rows take fewer process runs.
+// cycle count and time of every frame; the posted rows take fewer process runs and
+// pixel clock edges (the grabber's pixel side sleeps through them too).
 #include "chip_check.h"
 
 namespace {
@@ -71,7 +72,9 @@ TEST(ChipVideoRows, PostedRowsGiveTheFramesOfOnePixelPerClock) {
       const uwme::tb::ChipFrame& b = posted.got[k];
       EXPECT_EQ(a.dropped, b.dropped);
       EXPECT_EQ(a.image.empty(), b.image.empty());
-      if (!a.image.empty() && !b.image.empty()) EXPECT_EQ(cv::norm(a.image, b.image, cv::NORM_INF), 0.0);
+      if (!a.image.empty() && !b.image.empty()) {
+        EXPECT_EQ(cv::norm(a.image, b.image, cv::NORM_INF), 0.0);
+      }
       ASSERT_EQ(a.pairs.size(), b.pairs.size());
       for (std::size_t i = 0; i < a.pairs.size(); ++i) {
         EXPECT_EQ(a.pairs[i].point, b.pairs[i].point);
@@ -83,21 +86,32 @@ TEST(ChipVideoRows, PostedRowsGiveTheFramesOfOnePixelPerClock) {
       }
       expect_same_monitor(a.monitor, b.monitor);
     }
-    if (pair == 1) EXPECT_TRUE(per_pixel.got[1].dropped) << "the glitch drops image 1";
-    // The same pixel clock edges; the corner detector and the source ran far less.
+    if (pair == 1) {
+      EXPECT_TRUE(per_pixel.got[1].dropped) << "the glitch drops image 1";
+    }
+    // The pixel domain slept through the rows: the pixel clock stopped there (the same
+    // edges as a free-running clock's for every block, far fewer simulated), and the
+    // source, the corner detector and the grabber's pixel side ran far less.
     const auto* clk_a = dynamic_cast<const uwme::rtl::GatedClock*>(per_pixel.bench->pixel_clock.get());
     const auto* clk_b = dynamic_cast<const uwme::rtl::GatedClock*>(posted.bench->pixel_clock.get());
     ASSERT_NE(clk_a, nullptr);
     ASSERT_NE(clk_b, nullptr);
-    EXPECT_EQ(clk_a->posedges(), clk_b->posedges());
+    EXPECT_EQ(clk_a->free_running_posedges(), clk_b->free_running_posedges());
+    EXPECT_LT(clk_b->posedges() * 10, clk_a->posedges());
     const std::uint64_t ca = per_pixel.bench->accelerator.corner_detector.activations();
     const std::uint64_t cb = posted.bench->accelerator.corner_detector.activations();
     const std::uint64_t va = per_pixel.bench->video.activations(), vb = posted.bench->video.activations();
-    std::printf("corner detector %llu -> %llu process runs, PAL source %llu -> %llu\n",
+    const std::uint64_t ga = per_pixel.bench->accelerator.frame_grabber.pixel_activations();
+    const std::uint64_t gb = posted.bench->accelerator.frame_grabber.pixel_activations();
+    std::printf("corner detector %llu -> %llu process runs, PAL source %llu -> %llu, grabber pixel side %llu -> %llu, "
+                "pixel clock %llu -> %llu posedges\n",
                 static_cast<unsigned long long>(ca), static_cast<unsigned long long>(cb),
-                static_cast<unsigned long long>(va), static_cast<unsigned long long>(vb));
+                static_cast<unsigned long long>(va), static_cast<unsigned long long>(vb),
+                static_cast<unsigned long long>(ga), static_cast<unsigned long long>(gb),
+                static_cast<unsigned long long>(clk_a->posedges()), static_cast<unsigned long long>(clk_b->posedges()));
     EXPECT_LT(cb * 10, ca);
     EXPECT_LT(vb * 10, va);
+    EXPECT_LT(gb * 8, ga);
   }
 }
 

@@ -11,3 +11,7 @@ uwme_add_systemc_test(test_frame_grabber_faults SOURCES test_frame_grabber_fault
 # The loosely-timed view: double buffering and the held-memory drop.
 uwme_add_systemc_test(test_frame_grabber_lt SOURCES test_frame_grabber_lt.cpp
   LIBS uwme_tlm_frame_grabber uwme_tlm_frame_buffer TIMEOUT 60)
+# Posted rows (the pixel side sleeps through each row, video_sample_signal.h) against one
+# pixel per clock: the same memory traffic at the same edges and deltas.
+uwme_add_systemc_test(test_frame_grabber_posted_rows SOURCES test_frame_grabber_posted_rows.cpp
+  LIBS ${UWME_FG_TEST_LIBS} uwme_rtl_clock TIMEOUT 120)

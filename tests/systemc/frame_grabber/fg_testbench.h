@@ -4,6 +4,8 @@
 // current_buffer_o through the backdoor and compares it with the image the source sent
 // for that field (and the other memory with the field before it). The rig owns its two
 // clocks: sc_clocks (FgRig) or, for tests/systemc/clock, GatedClocks (BasicFgRig<GatedClock>).
+// Its pixel line takes the source's posted rows (video_sample_signal.h) unless set
+// otherwise; it records every change of the memory buses and the status outputs.
 #pragma once
 
 #include <algorithm>
@@ -21,6 +23,7 @@
 #include <systemc>
 
 #include "systemc_modules/common/sc_compat.h"
+#include "systemc_modules/common/video_sample_signal.h"
 #include "systemc_modules/frame_buffer/sdram.h"
 #include "systemc_modules/frame_grabber/frame_grabber.h"
 #include "testbench/pal_source.h"
@@ -62,7 +65,7 @@ template <class Clock>
 class BasicFgRig : public sc_core::sc_module {
  public:
   Clock pclk, mclk;
-  sc_core::sc_signal<std::uint8_t> pixel;
+  VideoSampleSignal pixel;  // takes the source's posted rows unless set_lazy(false) before the run
   sc_core::sc_signal<bool> hsync, vsync, field, active;
   SdramBuses bus{"", 2};  // grabber port m <-> memory m: req_<m> .. rdata_<m>
   sc_core::sc_signal<bool> frame_ready{"frame_ready"}, current{"current"}, previous{"previous"}, valid{"valid"}, previous_valid{"previous_valid"},
@@ -112,11 +115,30 @@ class BasicFgRig : public sc_core::sc_module {
     SC_METHOD(on_ready);
     sensitive << frame_ready.posedge_event();
     dont_initialize();
+    SC_METHOD(on_change);
+    for (int m = 0; m < 2; ++m)
+      sensitive << bus[m].req << bus[m].we << bus[m].addr << bus[m].wdata << bus[m].burst << bus[m].ack;
+    sensitive << frame_ready << current << previous << valid << previous_valid << writing << ready_field;
+    dont_initialize();
   }
+
+  // Every change of the grabber's memory ports and status outputs: time, delta, values.
+  std::vector<std::vector<std::uint64_t>> changes;
 
   const Sdram& memory(bool which) const { return which ? mem1 : mem0; }
 
  private:
+  void on_change() {
+    std::vector<std::uint64_t> c = {sc_core::sc_time_stamp().value(), sc_core::sc_delta_count_at_current_time()};
+    for (int m = 0; m < 2; ++m)
+      for (std::uint64_t v : {std::uint64_t{bus[m].req.read()}, std::uint64_t{bus[m].we.read()}, std::uint64_t{bus[m].addr.read()},
+                              std::uint64_t{bus[m].wdata.read()}, std::uint64_t{bus[m].burst.read()}, std::uint64_t{bus[m].ack.read()}})
+        c.push_back(v);
+    for (bool v : {frame_ready.read(), current.read(), previous.read(), valid.read(), previous_valid.read(), writing.read(),
+                   ready_field.read()})
+      c.push_back(v);
+    changes.push_back(std::move(c));
+  }
   void on_ready() {
     ReadyEvent e;
     e.time = sc_core::sc_time_stamp();
