@@ -264,7 +264,8 @@ for m in models:
 print()
 print(f"`scripts/bench.sh --baseline {base_label}`: {'one core (`taskset -c 0`)' if pinned else 'no taskset: all cores'}, "
       f"stimuli/default, {repeat} runs per model and build, alternating; wall time of each process (monotonic "
-      f"clock); outputs compared byte for byte except the wall-clock figures ({', '.join('.'.join(k) for k in WALL_JSON)} "
+      f"clock); outputs compared byte for byte except the wall-clock figures and the simulator's work "
+      f"({', '.join('.'.join(k) for k in WALL_JSON)}, sim.clock_edges.*.posedges "
       f"in report.json, host_wall_us in frames.csv). The runs' outputs: {out}/baseline, {out}/this.")
 sys.exit(1 if any_differ else 0)
 EOF

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # scripts/bench.sh --baseline with two fake builds (no build needed, nothing timed): the
-# outputs' comparison ignores the wall-clock fields only, names a file that differs and
+# outputs' comparison ignores the wall-clock fields and the simulator's work (process runs,
+# a gated clock's simulated edges) only, names a file that differs and
 # fails on it; a baseline that is neither an executable nor a commit is a one-line error.
 # Runs bench.sh from a scratch copy of scripts/ whose build/uwme-sim is a fake.
 # Usage: bench_baseline.sh SOURCE_DIR WORK_DIR
@@ -26,8 +27,9 @@ wall="0.$RANDOM"
 printf 'frame,pairs,host_wall_us,status\n0,3,%s,ok\n' "$RANDOM" >"$out/frames.csv"
 printf 'x,y\n1,2\n' >"$out/pairs.csv"
 config='"config": {"match": {"n": 15}}, "input": {"config_sha256": "h1"}'
-printf '{"sim": {"model": "%s", "wall_s": %s, "frames_per_wall_second": %s, "peak_rss_mb": %s}, "stages": {"host": {"wall_us_per_frame": %s, "model": 1}}, %s}\n' \
-  "$model" "$wall" "$RANDOM" "$RANDOM" "$RANDOM" "$config" >"$out/report.json"
+free=100
+printf '{"sim": {"model": "%s", "wall_s": %s, "frames_per_wall_second": %s, "peak_rss_mb": %s, "activations": {"pal_source": %s}, "clock_edges": {"pixel": {"posedges": %s, "free_running_posedges": %s}}}, "stages": {"host": {"wall_us_per_frame": %s, "model": 1}}, %s}\n' \
+  "$model" "$wall" "$RANDOM" "$RANDOM" "$RANDOM" "$RANDOM" "$free" "$RANDOM" "$config" >"$out/report.json"
 SIM
   chmod +x "$1"
 }
@@ -44,6 +46,11 @@ sed -i 's/^config=.*/config='"'"'"config": {"match": {"n": 15}, "trace": {"forma
   "$work/newkey-sim"
 fake "$work/changed-sim"
 sed -i 's/^config=.*/config='"'"'"config": {"match": {"n": 25}}, "input": {"config_sha256": "h3"}'"'"'/' "$work/changed-sim"
+
+# The edges a free-running clock would have had are a result (the simulated ones and the
+# process runs are the simulator's work, which changes with every run of the fake).
+fake "$work/freerun-sim"
+sed -i 's/^free=100/free=101/' "$work/freerun-sim"
 
 fail() { echo "bench_baseline.sh: FAIL: $*" >&2; exit 1; }
 
@@ -63,6 +70,12 @@ if "$work/root/scripts/bench.sh" --baseline "$work/other-sim" --repeat 1 "$work/
   fail "a differing pairs.csv passed"
 fi
 grep -q "1 differ: pairs.csv" "$work/differ.md" || fail "pairs.csv not named: $(cat "$work/differ.md")"
+if "$work/root/scripts/bench.sh" --baseline "$work/freerun-sim" --repeat 1 "$work/out" 2 \
+  >"$work/freerun.md" 2>/dev/null; then
+  fail "a differing free-running edge count passed"
+fi
+grep -q "1 differ: report.json (sim.clock_edges.pixel.free_running_posedges)" "$work/freerun.md" \
+  || fail "the free-running edges are not named: $(grep outputs "$work/freerun.md")"
 
 # This build has a config key the baseline does not know: not a difference, but named.
 cp "$work/newkey-sim" "$work/root/build/uwme-sim"
