@@ -112,4 +112,36 @@ inline void expect_equal_to_reference(const ChipRun& run, const uwme::Accelerato
   }
 }
 
+// Every field of two frames' board monitors (twin runs of one design): equal.
+inline void expect_same_monitor(const uwme::rtl::FrameMonitor& a, const uwme::rtl::FrameMonitor& b) {
+  EXPECT_EQ(a.frame, b.frame);
+  EXPECT_EQ(a.dropped, b.dropped);
+  EXPECT_EQ(a.drop_reason, b.drop_reason);
+  EXPECT_EQ(a.has_reference, b.has_reference);
+  EXPECT_EQ(a.corners, b.corners);
+  EXPECT_EQ(a.pairs, b.pairs);
+  EXPECT_EQ(a.corner_cycles, b.corner_cycles);
+  EXPECT_EQ(a.corner_latency, b.corner_latency);
+  EXPECT_EQ(a.fetch_cycles, b.fetch_cycles);
+  EXPECT_EQ(a.match_cycles, b.match_cycles);
+  EXPECT_EQ(a.array_cycles, b.array_cycles);
+  EXPECT_EQ(a.stall_cycles, b.stall_cycles);
+  for (auto [x, y] : {std::pair{a.capture_start_us, b.capture_start_us}, {a.capture_end_us, b.capture_end_us},
+                      {a.corner_end_us, b.corner_end_us}, {a.release_us, b.release_us},
+                      {a.first_start_us, b.first_start_us}, {a.last_result_us, b.last_result_us},
+                      {a.ref_down_start_us, b.ref_down_start_us}, {a.ref_down_end_us, b.ref_down_end_us},
+                      {a.pairs_up_start_us, b.pairs_up_start_us}, {a.pairs_up_end_us, b.pairs_up_end_us},
+                      {a.image_up_start_us, b.image_up_start_us}, {a.image_up_end_us, b.image_up_end_us},
+                      {a.pci_us, b.pci_us}})
+    EXPECT_EQ(x, y);
+  EXPECT_EQ(a.array_schedule_cycles, b.array_schedule_cycles);
+  EXPECT_EQ(a.texture_cycles, b.texture_cycles);
+  EXPECT_EQ(a.texture_fetch_cycles, b.texture_fetch_cycles);
+  EXPECT_EQ(a.texture_start_us, b.texture_start_us);
+  EXPECT_EQ(a.texture_end_us, b.texture_end_us);
+  EXPECT_EQ(a.pci_clocks, b.pci_clocks);
+  EXPECT_EQ(a.pci_bytes_down, b.pci_bytes_down);
+  EXPECT_EQ(a.pci_bytes_up, b.pci_bytes_up);
+}
+
 }  // namespace chip_check

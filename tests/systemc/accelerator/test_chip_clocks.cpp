@@ -27,19 +27,7 @@ TEST(ChipClocks, GatedAndFreeRunningClocksGiveIdenticalFrames) {
   }
   for (std::size_t k = 0; k < frames.size(); ++k) {
     SCOPED_TRACE("frame " + std::to_string(k));
-    const auto& a = runs[0]->got[k].monitor;
-    const auto& b = runs[1]->got[k].monitor;
-    EXPECT_EQ(a.corner_cycles, b.corner_cycles);
-    EXPECT_EQ(a.corner_latency, b.corner_latency);
-    EXPECT_EQ(a.fetch_cycles, b.fetch_cycles);
-    EXPECT_EQ(a.match_cycles, b.match_cycles);
-    EXPECT_EQ(a.array_cycles, b.array_cycles);
-    EXPECT_EQ(a.stall_cycles, b.stall_cycles);
-    EXPECT_EQ(a.pci_us, b.pci_us);
-    EXPECT_EQ(a.corner_end_us, b.corner_end_us);
-    EXPECT_EQ(a.last_result_us, b.last_result_us);
-    EXPECT_EQ(a.image_up_end_us, b.image_up_end_us);
-    EXPECT_EQ(a.ref_down_end_us, b.ref_down_end_us);
+    chip_check::expect_same_monitor(runs[0]->got[k].monitor, runs[1]->got[k].monitor);
   }
   const auto* mem = dynamic_cast<const uwme::rtl::GatedClock*>(runs[1]->bench->memory_clock.get());
   ASSERT_NE(mem, nullptr);

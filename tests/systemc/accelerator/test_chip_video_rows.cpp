@@ -9,32 +9,6 @@
 
 namespace {
 
-void expect_same_monitor(const uwme::rtl::FrameMonitor& a, const uwme::rtl::FrameMonitor& b) {
-  EXPECT_EQ(a.frame, b.frame);
-  EXPECT_EQ(a.dropped, b.dropped);
-  EXPECT_EQ(a.drop_reason, b.drop_reason);
-  EXPECT_EQ(a.has_reference, b.has_reference);
-  EXPECT_EQ(a.corners, b.corners);
-  EXPECT_EQ(a.pairs, b.pairs);
-  EXPECT_EQ(a.corner_cycles, b.corner_cycles);
-  EXPECT_EQ(a.corner_latency, b.corner_latency);
-  EXPECT_EQ(a.fetch_cycles, b.fetch_cycles);
-  EXPECT_EQ(a.match_cycles, b.match_cycles);
-  EXPECT_EQ(a.array_cycles, b.array_cycles);
-  EXPECT_EQ(a.stall_cycles, b.stall_cycles);
-  for (auto [x, y] : {std::pair{a.capture_start_us, b.capture_start_us}, {a.capture_end_us, b.capture_end_us},
-                      {a.corner_end_us, b.corner_end_us}, {a.release_us, b.release_us},
-                      {a.first_start_us, b.first_start_us}, {a.last_result_us, b.last_result_us},
-                      {a.ref_down_start_us, b.ref_down_start_us}, {a.ref_down_end_us, b.ref_down_end_us},
-                      {a.pairs_up_start_us, b.pairs_up_start_us}, {a.pairs_up_end_us, b.pairs_up_end_us},
-                      {a.image_up_start_us, b.image_up_start_us}, {a.image_up_end_us, b.image_up_end_us},
-                      {a.pci_us, b.pci_us}})
-    EXPECT_EQ(x, y);
-  EXPECT_EQ(a.pci_clocks, b.pci_clocks);
-  EXPECT_EQ(a.pci_bytes_down, b.pci_bytes_down);
-  EXPECT_EQ(a.pci_bytes_up, b.pci_bytes_up);
-}
-
 TEST(ChipVideoRows, PostedRowsGiveTheFramesOfOnePixelPerClock) {
   const auto frames = chip_check::default_sequence(4);
   const auto prediction = uwme::FixedHomography::from_double({1, 0.002, -1.0, -0.001, 1, 2.5, 0, 0, 1});
@@ -84,7 +58,7 @@ TEST(ChipVideoRows, PostedRowsGiveTheFramesOfOnePixelPerClock) {
         EXPECT_EQ(a.pairs[i].ry, b.pairs[i].ry);
         EXPECT_EQ(a.pairs[i].score, b.pairs[i].score);
       }
-      expect_same_monitor(a.monitor, b.monitor);
+      chip_check::expect_same_monitor(a.monitor, b.monitor);
     }
     if (pair == 1) {
       EXPECT_TRUE(per_pixel.got[1].dropped) << "the glitch drops image 1";
