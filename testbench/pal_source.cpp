@@ -287,9 +287,10 @@ void PalSource::process_edge() {
   }
   if (edges > 1 && period_ != sc_core::SC_ZERO_TIME) {
     // Sleep to half a period before the edge `edges` clocks ahead, then take it (through a
-    // posted row as well: the line needs no edges to show its samples).
+    // posted row as well: the line needs no edges to show its samples; a traced clock
+    // keeps them, as when the source ran on every pixel).
     wake_only_ = true;
-    clk_demand_.set(false);
+    clk_demand_.set(row_posted_ && clk_demand_.clock_observed());
     next_trigger(period_ * static_cast<double>(edges - 1) + period_ / 2.0);
   }
 }

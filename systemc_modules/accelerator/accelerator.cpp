@@ -45,6 +45,7 @@ BoardParams board_params(const AcceleratorConfig& c) {
   p.max_points = c.max_points;
   p.burst_words = c.sdram.max_burst;
   p.texture_on_board = c.texture_on_board;
+  p.pci_recheck_after_word = c.pci_recheck_after_word;
   return p;
 }
 

@@ -46,6 +46,7 @@ struct AcceleratorConfig {
   // result it decides every pair, and the records go up with its word (pair_record.h).
   bool texture_on_board = false;
   TextureUnitParams texture;
+  bool pci_recheck_after_word = true;  // BoardParams (board_params.h); false for the twin tests
 };
 
 // Field select (thesis 6.3.2, table 6.7). One field per PAL frame (the default): vsync of

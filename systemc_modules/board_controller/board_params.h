@@ -13,6 +13,10 @@ struct BoardParams {
   // The texture unit on the board (partition.texture = board): the memory side's texture
   // phase, the texture-word RAM and 16-byte pair records (pair_record.h).
   bool texture_on_board = false;
+  // The PCI side looks again, in the delta after an edge that moved a word, whether the
+  // next edge has anything to do (pci_side.cpp); false: it decides in the edge's delta
+  // only (the previous model, the twin tests' reference).
+  bool pci_recheck_after_word = true;
 };
 
 // Switch master and slave numbering (MemorySwitch in accelerator.cpp).

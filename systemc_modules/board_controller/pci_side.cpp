@@ -40,6 +40,12 @@ void BoardPciSide::on_pci() {
     wake_only_ = false;
     return;
   }
+  if (recheck_) {  // the delta after an edge that moved a word: see below
+    recheck_ = false;
+    sleep_if_idle();
+    return;
+  }
+  word_moved_ = false;
   results_sync_.clock(results_toggle_i.read());
   retract_sync_.clock(retract_toggle_i.read());
   if (retract_sync_.value() != retract_seen_) {  // reported dropped at its interrupt
@@ -60,6 +66,15 @@ void BoardPciSide::on_pci() {
   if (job_ == Job::None && !dma_running_ && !jobs_.empty() && !dma_busy_i.read()) start_next_job();
   drive_streams();
   sleep_if_idle();
+  if (params_.pci_recheck_after_word && !wake_only_ && word_moved_ && !demand_.clock_observed()) {
+    // A word moved at this edge, so the DMA's handshake output (up_ready_i, down_valid_i)
+    // may change at this edge too, which this delta cannot see yet: look again in the
+    // next delta, where the inputs are those the next edge samples. If the DMA's FIFO has
+    // just filled (or emptied), the next edge has nothing to do and is not simulated
+    // (unless the PCI clock is traced: it keeps the edges it had).
+    recheck_ = true;
+    next_trigger(sc_core::SC_ZERO_TIME);
+  }
 }
 
 void BoardPciSide::take_command() {
@@ -100,15 +115,21 @@ void BoardPciSide::move_words() {
   if (job_ == Job::DownPrediction && down_ready_ && down_valid_i.read()) {
     if (job_index_ < prediction_o.size()) prediction_o[job_index_].write(down_data_i.read());
     ++job_index_;
+    word_moved_ = true;
   }
   if (job_ == Job::DownImage && down_ready_ && down_valid_i.read()) {
     shared_.down_fifo.push(down_data_i.read());
     ++down_pushed_;
+    word_moved_ = true;
   }
-  if (job_ == Job::UpPairs && up_valid_ && up_ready_i.read()) ++job_index_;
+  if (job_ == Job::UpPairs && up_valid_ && up_ready_i.read()) {
+    ++job_index_;
+    word_moved_ = true;
+  }
   if (job_ == Job::UpImage && up_valid_ && up_ready_i.read()) {
     shared_.up_fifo.pop();
     ++up_popped_;
+    word_moved_ = true;
   }
 }
 

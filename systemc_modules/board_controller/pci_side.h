@@ -6,7 +6,10 @@
 // only says so); either way the ref toggle tells the memory domain. A
 // frame's results (results toggle) go up as the pair list from the pair RAM and the
 // image through the up FIFO; then done_frames_o counts the frame (the host's interrupt).
-// One DMA job at a time, in the order they were asked for.
+// One DMA job at a time, in the order they were asked for. Between words it sleeps until
+// the DMA's handshake or a FIFO pointer changes; after an edge that moved a word it makes
+// that decision again in the next delta, with the inputs the next edge samples
+// (BoardParams::pci_recheck_after_word; docs/rtl_io_memory.md).
 #include <cstdint>
 #include <deque>
 
@@ -99,6 +102,8 @@ class BoardPciSide : public sc_core::sc_module {
   sc_core::sc_event_or_list wake_idle_, wake_word_;  // built once (see BoardPixelSide)
   ClockDemand demand_;
   bool wake_only_ = false;
+  bool recheck_ = false;     // the next activation is the sleep check of the edge's next delta
+  bool word_moved_ = false;  // a device-side word moved at this edge
   double pci_period_us_ = 0;
   std::uint64_t activations_ = 0;
 

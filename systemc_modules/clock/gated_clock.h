@@ -127,6 +127,10 @@ class ClockDemand {
   }
   bool on() const { return on_; }
   GatedClock* clock() const { return clock_; }
+  // Something (a waveform) looks at the clock's level: a block that could let the clock
+  // stop where it has no work for it keeps the edges it had, so that a traced clock
+  // shows the same edges whether or not its blocks skip them.
+  bool clock_observed() const { return clock_ != nullptr && clock_->level_modelled(); }
 
  private:
   GatedClock* clock_ = nullptr;

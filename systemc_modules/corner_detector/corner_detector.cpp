@@ -280,8 +280,9 @@ void CornerDetector::sleep_if_idle(bool vsync, bool hsync, bool active) {
     // In a row the line's source has posted (video_sample_signal.h): only pixel_i
     // changes until active_i, hsync_i or vsync_i does, and the pixels of the edges in
     // between can be read back from the line. Sleep until one of those inputs changes and
-    // clock the edges then (catch_up_row). Its demand on the clock is released meanwhile:
-    // the edges slept through are numbered by time, whether the clock made them or not.
+    // clock the edges then (catch_up_row). Its demand on the clock is released meanwhile
+    // (unless the clock is traced): the edges slept through are numbered by time, whether
+    // the clock made them or not.
     const sc_core::sc_time next = sc_core::sc_time_stamp() + period_;
     const sc_core::sc_time& t0 = video_line_->row_start();
     if (video_line_->lazy() && video_line_->row_period() == period_ && next > t0 &&
@@ -289,7 +290,7 @@ void CornerDetector::sleep_if_idle(bool vsync, bool hsync, bool active) {
       row_asleep_ = true;
       row_next_edge_ = next;
       wake_only_ = true;
-      clk_demand_.set(false);
+      clk_demand_.set(clk_demand_.clock_observed());  // a traced clock keeps its edges
       next_trigger(wake_line_);
       return;
     }

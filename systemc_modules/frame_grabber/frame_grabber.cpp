@@ -248,7 +248,7 @@ void FrameGrabber::sleep_in_row() {
   if (horizon == 1) return;  // the next edge is live anyway
   p_row_asleep_ = true;
   p_next_edge_ = next;
-  pclk_demand_.set(false);  // the edges slept through are numbered by time
+  pclk_demand_.set(pclk_demand_.clock_observed());  // the edges slept through are numbered by time
   if (horizon == 0) {
     next_trigger(wake_blanking_);
   } else {

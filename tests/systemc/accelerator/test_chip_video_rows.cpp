@@ -1,7 +1,9 @@
-// The chip with the PAL source posting whole rows to the pixel line (the corner
-// detector and the PAL source sleep through each row, systemc_modules/common/
-// video_sample_signal.h) and with one pixel written per clock (posted_video_rows =
-// false, the previous model), side by side in one simulation on the same frames, with
+// The chip with the simulation's shortcuts -- the PAL source posting whole rows to the
+// pixel line (the pixel domain sleeps through each row, systemc_modules/common/
+// video_sample_signal.h) and the board's PCI side looking again in the delta after a
+// word whether the next edge has work (board_params.h) -- and without them (one pixel
+// written per clock, the PCI side deciding in the edge's delta: the previous model),
+// side by side in one simulation on the same frames, with
 // and without a video-timing fault: identical images, pairs, drops and every measured
 // cycle count and time of every frame; the posted rows take fewer process runs and
 // pixel clock edges (the grabber's pixel side sleeps through them too).
@@ -12,13 +14,16 @@ namespace {
 TEST(ChipVideoRows, PostedRowsGiveTheFramesOfOnePixelPerClock) {
   const auto frames = chip_check::default_sequence(4);
   const auto prediction = uwme::FixedHomography::from_double({1, 0.002, -1.0, -0.001, 1, 2.5, 0, 0, 1});
-  // [fault][posted]: no fault, and a vsync glitch in the middle of image 1's row 144.
+  // [fault][shortcuts]: no fault, and a vsync glitch in the middle of image 1's row 144;
+  // without (one pixel per clock, the PCI side deciding in the edge's delta) and with the
+  // simulation's shortcuts (posted rows, the PCI side's recheck after a word).
   std::unique_ptr<chip_check::ChipRun> runs[4];
   uwme::AcceleratorParams algorithm;
   for (int k = 0; k < 4; ++k) {
     const bool fault = k >= 2, posted = k % 2 == 1;
     uwme::tb::ChipTestbenchConfig cfg;
     cfg.posted_video_rows = posted;
+    cfg.accelerator.pci_recheck_after_word = posted;
     cfg.stop_when_done = false;
     cfg.accelerator.algorithm.corner.n_points = 60;
     cfg.accelerator.algorithm.corner.margin = uwme::required_corner_margin(cfg.accelerator.algorithm.match);
@@ -86,6 +91,15 @@ TEST(ChipVideoRows, PostedRowsGiveTheFramesOfOnePixelPerClock) {
     EXPECT_LT(cb * 10, ca);
     EXPECT_LT(vb * 10, va);
     EXPECT_LT(gb * 8, ga);
+    // The PCI side's recheck: the no-op edge after each word is not simulated.
+    const auto* pci_a = dynamic_cast<const uwme::rtl::GatedClock*>(per_pixel.bench->pci_clock.get());
+    const auto* pci_b = dynamic_cast<const uwme::rtl::GatedClock*>(posted.bench->pci_clock.get());
+    ASSERT_NE(pci_a, nullptr);
+    ASSERT_NE(pci_b, nullptr);
+    std::printf("PCI clock %llu -> %llu posedges\n", static_cast<unsigned long long>(pci_a->posedges()),
+                static_cast<unsigned long long>(pci_b->posedges()));
+    EXPECT_EQ(pci_a->free_running_posedges(), pci_b->free_running_posedges());
+    EXPECT_LT(pci_b->posedges() * 5, pci_a->posedges() * 4) << "at least a fifth fewer PCI edges";
   }
 }
 
