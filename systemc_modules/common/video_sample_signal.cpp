@@ -69,6 +69,14 @@ const std::uint8_t& VideoSampleSignal::seen_at_edge(const sc_core::sc_time& te) 
   return value(edges_visible(te, false));
 }
 
+std::uint64_t VideoSampleSignal::posted_edges_after(const sc_core::sc_time& now, const sc_core::sc_time& period) const {
+  if (!lazy_ || row_ == nullptr || period != period_ || now + period <= t0_) return 0;
+  // Reader edge t0 + k * period sees sample k - 1, so the row's samples are seen up to
+  // its edge t0 + count * period.
+  const sc_core::sc_time row_end = t0_ + period_ * static_cast<double>(count_);
+  return now < row_end ? (row_end - now).value() / period_.value() : 0;
+}
+
 const std::uint8_t& VideoSampleSignal::read() const {
   if (row_ == nullptr) {
     if (lazy_ && before_simulation()) materialise();  // sc_trace keeps a reference to m_cur_val

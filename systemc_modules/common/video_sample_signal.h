@@ -63,10 +63,12 @@ class VideoSampleSignal : public sc_core::sc_signal<std::uint8_t> {
   // the grid t0 + k * period of the posted row, k >= 0): sample k - 1 of the row, or the
   // signal's own value before the row (k == 0) and after it (k > count).
   const std::uint8_t& seen_at_edge(const sc_core::sc_time& te) const;
-  // The posted row's first edge time and period (zero period: nothing posted).
-  const sc_core::sc_time& row_start() const { return t0_; }
-  const sc_core::sc_time& row_period() const { return period_; }
-  int row_samples() const { return count_; }
+  int row_samples() const { return count_; }  // of the posted row
+  // For a reader clocked with `period` at edge time `now`: how many of its next edges
+  // (now + period, now + 2 period, ...) see a sample of the posted row — 0 when none
+  // does, the line is materialised or the row has another period. A reader may sleep
+  // through that many edges and read them back with seen_at_edge().
+  std::uint64_t posted_edges_after(const sc_core::sc_time& now, const sc_core::sc_time& period) const;
 
   const std::uint8_t& read() const override;
   const std::uint8_t& get_data_ref() const override { return read(); }

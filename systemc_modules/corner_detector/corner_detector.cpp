@@ -283,12 +283,10 @@ void CornerDetector::sleep_if_idle(bool vsync, bool hsync, bool active) {
     // clock the edges then (catch_up_row). Its demand on the clock is released meanwhile
     // (unless the clock is traced): the edges slept through are numbered by time, whether
     // the clock made them or not.
-    const sc_core::sc_time next = sc_core::sc_time_stamp() + period_;
-    const sc_core::sc_time& t0 = video_line_->row_start();
-    if (video_line_->lazy() && video_line_->row_period() == period_ && next > t0 &&
-        next <= t0 + period_ * static_cast<double>(video_line_->row_samples())) {
+    const sc_core::sc_time now = sc_core::sc_time_stamp();
+    if (video_line_->posted_edges_after(now, period_) > 0) {
       row_asleep_ = true;
-      row_next_edge_ = next;
+      row_next_edge_ = now + period_;
       wake_only_ = true;
       clk_demand_.set(clk_demand_.clock_observed());  // a traced clock keeps its edges
       next_trigger(wake_line_);

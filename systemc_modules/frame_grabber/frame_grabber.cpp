@@ -221,18 +221,14 @@ bool FrameGrabber::wakes_writer(bool first, std::uint32_t pixels) const {
 // clock before that edge, or until an input changes, and clock them then (catch_up_row),
 // or earlier when the writer needs the write pointer (wptr_gray_seen).
 void FrameGrabber::sleep_in_row() {
-  if (video_line_ == nullptr || !video_line_->lazy() || !in_field_ || pix_count_ >= field_pixels_) return;
+  if (video_line_ == nullptr || !in_field_ || pix_count_ >= field_pixels_) return;
   const sc_core::sc_time now = sc_core::sc_time_stamp();
-  const sc_core::sc_time next = now + period_;
-  const sc_core::sc_time& t0 = video_line_->row_start();
-  if (video_line_->row_period() != period_ || next <= t0) return;
-  const sc_core::sc_time row_end = t0 + period_ * static_cast<double>(video_line_->row_samples());
-  if (next > row_end) return;
+  const std::uint64_t rows_left = video_line_->posted_edges_after(now, period_);  // pixels still in the row
+  if (rows_left == 0) return;
   // The pushes ahead: pixel j (edge now + j periods) pushes when its lanes fill, or as the
   // field's last pixel.
   const std::uint32_t depth = static_cast<std::uint32_t>(params_.fifo_depth);
   const std::uint32_t safe = depth - fill(wptr_, from_gray(rsync_.back()));
-  const std::uint64_t rows_left = (row_end - now).value() / period_.value();  // pixels still in the row
   std::uint64_t horizon = 0;  // 0: no push in the row needs a live edge
   std::uint32_t pushes = 0;
   for (std::uint64_t j = static_cast<std::uint64_t>(4 - lanes_); j <= rows_left; j += 4) {
@@ -247,7 +243,7 @@ void FrameGrabber::sleep_in_row() {
   }
   if (horizon == 1) return;  // the next edge is live anyway
   p_row_asleep_ = true;
-  p_next_edge_ = next;
+  p_next_edge_ = now + period_;
   pclk_demand_.set(pclk_demand_.clock_observed());  // the edges slept through are numbered by time
   if (horizon == 0) {
     next_trigger(wake_blanking_);

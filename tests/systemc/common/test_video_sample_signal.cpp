@@ -150,6 +150,13 @@ TEST(VideoSampleSignal, ReadsAsTheLineWrittenOnEveryEdge) {
     EXPECT_EQ(lazy.seen_at_edge(te), on_edge.plain_at.at(te.value())) << "edge " << k;
   }
   EXPECT_EQ(lazy.row_samples(), 2);
+  // Edges 46 and 47 see the row's two samples: a reader at edge 45 may sleep through two
+  // edges, at 46 through one, from 47 on through none; not on another clock.
+  EXPECT_EQ(lazy.posted_edges_after(period * 45.0, period), 2u);
+  EXPECT_EQ(lazy.posted_edges_after(period * 46.0, period), 1u);
+  EXPECT_EQ(lazy.posted_edges_after(period * 47.0, period), 0u);
+  EXPECT_EQ(lazy.posted_edges_after(period * 44.0, period), 0u) << "edge 45 still sees the value before the row";
+  EXPECT_EQ(lazy.posted_edges_after(period * 45.0, period * 2.0), 0u);
   EXPECT_TRUE(lazy.lazy());
   EXPECT_FALSE(traced.lazy());
   EXPECT_FALSE(watched.lazy());
