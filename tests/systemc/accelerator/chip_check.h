@@ -68,6 +68,16 @@ struct ChipRun {
   }
 };
 
+// The configuration of a bench that runs beside its twin in one simulation
+// (stop_when_done = false), with N = 60 corners and the margin the matcher needs.
+inline uwme::tb::ChipTestbenchConfig twin_config() {
+  uwme::tb::ChipTestbenchConfig cfg;
+  cfg.stop_when_done = false;
+  cfg.accelerator.algorithm.corner.n_points = 60;
+  cfg.accelerator.algorithm.corner.margin = uwme::required_corner_margin(cfg.accelerator.algorithm.match);
+  return cfg;
+}
+
 // Several benches in one simulation (each built with stop_when_done = false): runs until
 // every one has had all its frames back. `runs`: a range of pointers to ChipRun.
 template <class Runs>

@@ -11,11 +11,8 @@ TEST(ChipClocks, GatedAndFreeRunningClocksGiveIdenticalFrames) {
   std::unique_ptr<chip_check::ChipRun> runs[2];
   uwme::AcceleratorParams algorithm;
   for (int gated = 0; gated < 2; ++gated) {
-    uwme::tb::ChipTestbenchConfig cfg;
+    uwme::tb::ChipTestbenchConfig cfg = chip_check::twin_config();
     cfg.gated_clocks = gated == 1;
-    cfg.stop_when_done = false;
-    cfg.accelerator.algorithm.corner.n_points = 60;
-    cfg.accelerator.algorithm.corner.margin = uwme::required_corner_margin(cfg.accelerator.algorithm.match);
     algorithm = cfg.accelerator.algorithm;
     runs[gated] = std::make_unique<chip_check::ChipRun>(gated ? "gated" : "free", cfg, frames, prediction);
   }

@@ -21,12 +21,9 @@ TEST(ChipVideoRows, PostedRowsGiveTheFramesOfOnePixelPerClock) {
   uwme::AcceleratorParams algorithm;
   for (int k = 0; k < 4; ++k) {
     const bool fault = k >= 2, posted = k % 2 == 1;
-    uwme::tb::ChipTestbenchConfig cfg;
+    uwme::tb::ChipTestbenchConfig cfg = chip_check::twin_config();
     cfg.posted_video_rows = posted;
     cfg.accelerator.pci_recheck_after_word = posted;
-    cfg.stop_when_done = false;
-    cfg.accelerator.algorithm.corner.n_points = 60;
-    cfg.accelerator.algorithm.corner.margin = uwme::required_corner_margin(cfg.accelerator.algorithm.match);
     if (fault) {
       cfg.video.fault = uwme::tb::PalFault::vsync_glitch;
       cfg.video.fault_frame = 1;
