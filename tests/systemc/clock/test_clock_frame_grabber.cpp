@@ -49,19 +49,8 @@ TEST(GatedClocks, FrameGrabberAndSdramAsOnFreeRunningClocks) {
     EXPECT_EQ(g.field, f.field);
     EXPECT_EQ(g.writing, f.writing);
   }
-  const auto& gg = gated.grabber;
-  const auto& fgr = free.grabber;
-  EXPECT_EQ(gg.fields_started(), fgr.fields_started());
-  EXPECT_EQ(gg.words_pushed(), fgr.words_pushed());
-  EXPECT_EQ(gg.write_words(0), fgr.write_words(0));
-  EXPECT_EQ(gg.write_words(1), fgr.write_words(1));
-  EXPECT_EQ(gg.bursts(), fgr.bursts());
-  EXPECT_EQ(gg.stall_cycles(), fgr.stall_cycles());
-  EXPECT_EQ(gg.max_ack_wait(), fgr.max_ack_wait());
-  EXPECT_EQ(gg.max_fill(), fgr.max_fill());
-  EXPECT_EQ(gg.max_fill_seen(), fgr.max_fill_seen());
-  EXPECT_EQ(gg.pixel_activations(), fgr.pixel_activations());
-  EXPECT_EQ(gg.memory_activations(), fgr.memory_activations());
+  uwme::rtl::test::expect_same_grabber_counters(gated.grabber, free.grabber);
+  EXPECT_EQ(gated.grabber.pixel_activations(), free.grabber.pixel_activations());
   EXPECT_EQ(gated.source.activations(), free.source.activations());
   EXPECT_EQ(gated.source.fields_sent(), free.source.fields_sent());
   uwme::test::expect_same_sdram(gated.mem0, free.mem0);

@@ -54,6 +54,29 @@ inline int differing_pixels(const cv::Mat& a, const cv::Mat& b) {
   return cv::countNonZero(a != b);
 }
 
+// Every counter of a frame grabber equal to its twin's (a bench that differs only in
+// how its clocks or its pixel line are simulated), but the pixel side's process runs,
+// which such a twin changes on purpose.
+inline void expect_same_grabber_counters(const FrameGrabber& g, const FrameGrabber& f) {
+  SCOPED_TRACE(g.name());
+  EXPECT_EQ(g.fields_started(), f.fields_started());
+  EXPECT_EQ(g.short_fields(), f.short_fields());
+  EXPECT_EQ(g.broken_fields(), f.broken_fields());
+  EXPECT_EQ(g.incomplete_fields(), f.incomplete_fields());
+  EXPECT_EQ(g.frames_ready(), f.frames_ready());
+  EXPECT_EQ(g.dropped_pixels(), f.dropped_pixels());
+  EXPECT_EQ(g.words_pushed(), f.words_pushed());
+  EXPECT_EQ(g.overflows(), f.overflows());
+  EXPECT_EQ(g.write_words(0), f.write_words(0));
+  EXPECT_EQ(g.write_words(1), f.write_words(1));
+  EXPECT_EQ(g.bursts(), f.bursts());
+  EXPECT_EQ(g.stall_cycles(), f.stall_cycles());
+  EXPECT_EQ(g.max_ack_wait(), f.max_ack_wait());
+  EXPECT_EQ(g.max_fill(), f.max_fill());
+  EXPECT_EQ(g.max_fill_seen(), f.max_fill_seen());
+  EXPECT_EQ(g.memory_activations(), f.memory_activations());
+}
+
 struct ReadyEvent {
   sc_core::sc_time time;
   bool current = false, previous = false, valid = false, previous_valid = false, field = false, writing = false;

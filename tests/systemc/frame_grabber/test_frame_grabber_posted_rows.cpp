@@ -42,20 +42,7 @@ void expect_same(const Lane& l) {
                   << a.changes[first][1] << ", per pixel at " << b.changes[first][0] << " ps delta " << b.changes[first][1];
   const auto& g = a.grabber;
   const auto& h = b.grabber;
-  EXPECT_EQ(g.fields_started(), h.fields_started());
-  EXPECT_EQ(g.short_fields(), h.short_fields());
-  EXPECT_EQ(g.broken_fields(), h.broken_fields());
-  EXPECT_EQ(g.dropped_pixels(), h.dropped_pixels());
-  EXPECT_EQ(g.words_pushed(), h.words_pushed());
-  EXPECT_EQ(g.overflows(), h.overflows());
-  EXPECT_EQ(g.max_fill_seen(), h.max_fill_seen());
-  EXPECT_EQ(g.frames_ready(), h.frames_ready());
-  EXPECT_EQ(g.incomplete_fields(), h.incomplete_fields());
-  EXPECT_EQ(g.write_words(), h.write_words());
-  EXPECT_EQ(g.bursts(), h.bursts());
-  EXPECT_EQ(g.stall_cycles(), h.stall_cycles());
-  EXPECT_EQ(g.max_ack_wait(), h.max_ack_wait());
-  EXPECT_EQ(g.memory_activations(), h.memory_activations());
+  uwme::rtl::test::expect_same_grabber_counters(g, h);
   EXPECT_EQ(a.mclk.posedges(), b.mclk.posedges());
   ASSERT_EQ(a.ready.size(), b.ready.size());
   for (std::size_t k = 0; k < a.ready.size(); ++k) {
