@@ -229,10 +229,10 @@ void FrameGrabber::sleep_in_row() {
   // field's last pixel.
   const std::uint32_t depth = static_cast<std::uint32_t>(params_.fifo_depth);
   const std::uint32_t safe = depth - fill(wptr_, from_gray(rsync_.back()));
+  const std::uint64_t last = field_pixels_ - pix_count_;  // edges to the field's last pixel
   std::uint64_t horizon = 0;  // 0: no push in the row needs a live edge
   std::uint32_t pushes = 0;
   for (std::uint64_t j = static_cast<std::uint64_t>(4 - lanes_); j <= rows_left; j += 4) {
-    const std::uint64_t last = field_pixels_ - pix_count_;
     const std::uint64_t at = std::min(j, last);
     ++pushes;
     if (pushes > safe || wakes_writer(pushes == 1 && first_pending_, pix_count_ + static_cast<std::uint32_t>(at))) {
