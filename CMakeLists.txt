@@ -21,6 +21,11 @@ option(UWME_FUZZ "Build the libFuzzer targets of fuzz/ (clang; scripts/fuzz.sh)"
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(UWME_SANITIZE)
+  # -O1, as AddressSanitizer's documentation advises (higher levels may optimise away
+  # the faulty access a check watches), and instrumented code at -O3 takes GCC 3-4x
+  # longer to compile (72 s against 19 s for one test file); -g1 gives the reports'
+  # stack traces their file and line.
+  set(CMAKE_CXX_FLAGS_RELEASE "-O1 -g1 -DNDEBUG")
   # GCC 12's -Wmaybe-uninitialized misfires on instrumented code (std::regex's NFA states
   # in libstdc++); the Release build keeps the warning.
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
