@@ -1,8 +1,6 @@
-#define SC_INCLUDE_DYNAMIC_PROCESSES  // sc_spawn: one method per path
+#define SC_INCLUDE_DYNAMIC_PROCESSES  // sc_spawn: the sink masters' drop counters
 #include "systemc_modules/accelerator/memory_switch.h"
 
-#include <functional>
-#include <initializer_list>
 #include <stdexcept>
 #include <string>
 
@@ -19,26 +17,6 @@ MemorySwitch::MemorySwitch(const sc_core::sc_module_name& name, int masters, int
   SC_METHOD(select);
   for (int s = 0; s < slaves; ++s) sensitive << sel_i[s];
   dont_initialize();
-  // The path methods, statically sensitive to their source's lines and to reselect_.
-  // Like the selection they do not run at initialisation: every line starts at 0 on
-  // both sides.
-  auto spawn_path = [this](const std::string& name, std::initializer_list<sc_core::sc_port_base*> lines,
-                           std::function<void()> path) {
-    sc_core::sc_spawn_options opt;
-    opt.spawn_method();
-    opt.dont_initialize();
-    for (sc_core::sc_port_base* line : lines) opt.set_sensitivity(line);
-    opt.set_sensitivity(&reselect_);
-    sc_core::sc_spawn(std::move(path), name.c_str(), &opt);
-  };
-  for (int m = 0; m < masters; ++m)
-    spawn_path("forward_" + std::to_string(m),
-               {&masters_side.req[m], &masters_side.we[m], &masters_side.addr[m], &masters_side.wdata[m],
-                &masters_side.burst[m]},
-               [this, m] { forward(m); });
-  for (int s = 0; s < slaves; ++s)
-    spawn_path("backward_" + std::to_string(s), {&slaves_side.ack[s], &slaves_side.rvalid[s], &slaves_side.rdata[s]},
-               [this, s] { backward(s); });
   for (int m = 0; m < masters; ++m) {
     if (!sink_[static_cast<std::size_t>(m)]) continue;
     sc_core::sc_spawn_options drop;
@@ -49,11 +27,39 @@ MemorySwitch::MemorySwitch(const sc_core::sc_module_name& name, int masters, int
   }
 }
 
-void MemorySwitch::start_of_simulation() { check_selection(); }
+namespace {
+template <class T, class Port>
+SdramBusSignal<T>* bus_line(Port& port) {
+  auto* line = dynamic_cast<SdramBusSignal<T>*>(port.get_interface());
+  if (line == nullptr)
+    SC_REPORT_ERROR("uwme/rtl/memory_switch",
+                    (std::string(port.name()) + ": not bound to an SdramBusSignal (sdram_bus.h)").c_str());
+  return line;
+}
+}  // namespace
+
+void MemorySwitch::end_of_elaboration() {
+  for (int m = 0; m < masters_; ++m)
+    master_lines_.push_back({bus_line<bool>(masters_side.req[m]), bus_line<bool>(masters_side.we[m]),
+                             bus_line<std::uint32_t>(masters_side.addr[m]),
+                             bus_line<std::uint32_t>(masters_side.wdata[m]),
+                             bus_line<std::uint32_t>(masters_side.burst[m]), bus_line<bool>(masters_side.ack[m]),
+                             bus_line<bool>(masters_side.rvalid[m]), bus_line<std::uint32_t>(masters_side.rdata[m])});
+  for (int s = 0; s < slaves_; ++s)
+    slave_lines_.push_back({bus_line<bool>(slaves_side.req[s]), bus_line<bool>(slaves_side.we[s]),
+                            bus_line<std::uint32_t>(slaves_side.addr[s]), bus_line<std::uint32_t>(slaves_side.wdata[s]),
+                            bus_line<std::uint32_t>(slaves_side.burst[s]), bus_line<bool>(slaves_side.ack[s]),
+                            bus_line<bool>(slaves_side.rvalid[s]), bus_line<std::uint32_t>(slaves_side.rdata[s])});
+}
+
+void MemorySwitch::start_of_simulation() {
+  // Every line starts at 0 on both sides: the initial selection connects them without
+  // writing anything.
+  check_selection();
+  connect();
+}
 
 int MemorySwitch::served_by(int m) const {
-  // Read from sel_i itself (not a copy kept by select()): a path method may run in the
-  // delta in which the selection changes, before or after select().
   for (int s = 0; s < slaves_; ++s)
     if (sel_i[s].read() == static_cast<std::uint32_t>(m)) return s;
   return -1;
@@ -69,39 +75,60 @@ void MemorySwitch::check_selection() const {
   }
 }
 
+void MemorySwitch::connect() {
+  // The multiplexers as sel_i has them: master m's request lines followed by the
+  // controller serving it, that controller's response lines by master m.
+  for (Lines& l : master_lines_) l.follow(nullptr, true);
+  for (Lines& l : slave_lines_) l.follow(nullptr, false);
+  for (int s = 0; s < slaves_; ++s) {
+    const std::uint32_t m = sel_i[s].read();
+    if (m >= static_cast<std::uint32_t>(masters_)) continue;
+    master_lines_[m].follow(&slave_lines_[static_cast<std::size_t>(s)], true);
+    slave_lines_[static_cast<std::size_t>(s)].follow(&master_lines_[m], false);
+  }
+}
+
+void MemorySwitch::Lines::follow(Lines* other, bool requests) {
+  if (requests) {  // this bus's request lines (a master's) drive `other`'s (a controller's)
+    req->set_follower(other ? other->req : nullptr);
+    we->set_follower(other ? other->we : nullptr);
+    addr->set_follower(other ? other->addr : nullptr);
+    wdata->set_follower(other ? other->wdata : nullptr);
+    burst->set_follower(other ? other->burst : nullptr);
+  } else {         // this bus's response lines (a controller's) drive `other`'s (a master's)
+    ack->set_follower(other ? other->ack : nullptr);
+    rvalid->set_follower(other ? other->rvalid : nullptr);
+    rdata->set_follower(other ? other->rdata : nullptr);
+  }
+}
+
 void MemorySwitch::select() {
-  // The paths that lose their source: an unselected controller's req low, an unserved
-  // master's ack to its sink value. The paths with a (new) source are rewritten by their
-  // methods in this delta (reselect_, immediate).
+  // A new selection: the lines that gain a source take its value now (in this delta's
+  // update, as a multiplexer's output follows its select input); an unselected
+  // controller sees req low, an unserved master ack at its sink value and rvalid low.
   check_selection();
-  for (int s = 0; s < slaves_; ++s)
-    if (sel_i[s].read() >= static_cast<std::uint32_t>(masters_)) slaves_side.req[s].write(false);
+  connect();
+  for (int s = 0; s < slaves_; ++s) {
+    Lines& l = slave_lines_[static_cast<std::size_t>(s)];
+    if (sel_i[s].read() >= static_cast<std::uint32_t>(masters_)) {
+      l.req->write(false);
+      continue;
+    }
+    const Lines& m = master_lines_[sel_i[s].read()];
+    m.req->copy_to_follower();
+    m.we->copy_to_follower();
+    m.addr->copy_to_follower();
+    m.wdata->copy_to_follower();
+    m.burst->copy_to_follower();
+    l.ack->copy_to_follower();
+    l.rvalid->copy_to_follower();
+    l.rdata->copy_to_follower();
+  }
   for (int m = 0; m < masters_; ++m) {
     if (served_by(m) >= 0) continue;
-    masters_side.ack[m].write(sink_[static_cast<std::size_t>(m)]);
-    masters_side.rvalid[m].write(false);
+    master_lines_[static_cast<std::size_t>(m)].ack->write(sink_[static_cast<std::size_t>(m)]);
+    master_lines_[static_cast<std::size_t>(m)].rvalid->write(false);
   }
-  reselect_.notify();
-}
-
-// Master m's request lines to the controller serving it (if any).
-void MemorySwitch::forward(int m) {
-  const int s = served_by(m);
-  if (s < 0) return;
-  slaves_side.req[s].write(masters_side.req[m].read());
-  slaves_side.we[s].write(masters_side.we[m].read());
-  slaves_side.addr[s].write(masters_side.addr[m].read());
-  slaves_side.wdata[s].write(masters_side.wdata[m].read());
-  slaves_side.burst[s].write(masters_side.burst[m].read());
-}
-
-// Controller s's response lines to the master it serves (if any).
-void MemorySwitch::backward(int s) {
-  const std::uint32_t m = sel_i[s].read();
-  if (m >= static_cast<std::uint32_t>(masters_)) return;
-  masters_side.ack[m].write(slaves_side.ack[s].read());
-  masters_side.rvalid[m].write(slaves_side.rvalid[s].read());
-  masters_side.rdata[m].write(slaves_side.rdata[s].read());
 }
 
 void MemorySwitch::count_drop(int m) {

@@ -4,10 +4,13 @@
 // one master at a time by the board controller (sel_i[s] = master index); the
 // controller changes a selection only while the masters concerned are idle (no burst
 // in flight), so the switch needs no arbitration and adds no clock of latency: it is
-// combinational (a delta cycle, not a clock): one method per source -- per master its
-// request lines to the controller serving it, per controller its response lines to the
-// master it serves -- so that an activation touches one path (the ~40 lines changing
-// one at a time), and one method for the selection.
+// combinational. Its multiplexers are the bus lines themselves (SdramBusSignal,
+// frame_buffer/sdram_bus.h): a master's request lines are followed by the controller
+// serving it, the controller's response lines by that master, so a change crosses the
+// switch in the update phase in which it is made, with no process run and no delta
+// cycle of its own (the ~40 lines carry every word of every SDRAM transfer). One method
+// reconnects the lines when the selection changes; the switch's ports must be bound to
+// SdramBusSignal lines (SdramBuses).
 //
 // A master no slave selects sees ack = 0 (it waits), except a "sink" master (the frame
 // grabber's ports: video cannot wait), which sees ack = 1 and whose writes are dropped
@@ -41,18 +44,29 @@ class MemorySwitch : public sc_core::sc_module {
   std::uint64_t dropped_transfers() const { return dropped_; }  // sink transfers (counted at request changes)
 
  private:
+  // The lines of one bus, on either side of the switch.
+  struct Lines {
+    SdramBusSignal<bool>*req, *we;
+    SdramBusSignal<std::uint32_t>*addr, *wdata, *burst;
+    SdramBusSignal<bool>*ack, *rvalid;
+    SdramBusSignal<std::uint32_t>* rdata;
+    // requests: this (a master's) bus's request lines are followed by `other`'s; else
+    // this (a controller's) bus's response lines by `other`'s. nullptr: by none.
+    void follow(Lines* other, bool requests);
+  };
+
+  void end_of_elaboration() override;
   void start_of_simulation() override;
-  void select();           // sel_i changed: paths without a source released, the others rerun
+  void select();           // sel_i changed: the lines reconnected, the new paths' values copied
+  void connect();          // the followers as sel_i has them
   void check_selection() const;
-  void forward(int m);     // master m's request lines -> the controller serving it
-  void backward(int s);    // controller s's response lines -> the master it serves
   void count_drop(int m);  // a sink master's request rising while no controller serves it
   int served_by(int m) const;  // the slave whose sel_i is m, -1 none
 
   int masters_, slaves_;
   std::vector<bool> sink_;
+  std::vector<Lines> master_lines_, slave_lines_;
   std::uint64_t dropped_ = 0;
-  sc_core::sc_event reselect_;  // notified (immediate) by select(): every path method reruns
 };
 
 }  // namespace uwme::rtl

@@ -34,13 +34,45 @@ namespace sdram_bus_detail {
 inline std::string join(const char* prefix, const char* name) { return std::string(prefix) + name; }
 }  // namespace sdram_bus_detail
 
-// A bus line. The memory switch drives a controller's request lines from whichever
-// master it serves and a master's response lines from whichever controller serves it,
-// one method per source (accelerator/memory_switch.h), so a line may have a different
-// writer after a selection change: SC_MANY_WRITERS, which still reports two writers in
-// one delta cycle.
+// A bus line. The memory switch connects a controller's request lines to the master it
+// serves and that master's response lines to the controller (accelerator/memory_switch.h),
+// and a line may have another writer after a selection change: SC_MANY_WRITERS, which
+// still reports two writers in one delta cycle.
+// The switch is a multiplexer, combinational: a line on one side of it can follow a line
+// on the other (set_follower), so that each new value of this line becomes the
+// follower's value in the same update phase. A change then reaches the other side in
+// the delta in which it is made, with its value-changed (and edge) events, without a
+// process run or a delta cycle of its own; a waveform shows the same values at the same
+// times, since it samples the lines at the end of a time step.
 template <class T>
-using SdramBusSignal = sc_core::sc_signal<T, sc_core::SC_MANY_WRITERS>;
+class SdramBusSignal : public sc_core::sc_signal<T, sc_core::SC_MANY_WRITERS> {
+  using Base = sc_core::sc_signal<T, sc_core::SC_MANY_WRITERS>;
+
+ public:
+  using Base::Base;
+  using Base::operator=;
+
+  // From now on (nullptr: no longer) `follower` takes every new value of this line.
+  void set_follower(SdramBusSignal* follower) { follower_ = follower; }
+  SdramBusSignal* follower() const { return follower_; }
+  // The follower's value now, in this evaluation phase: it changes in the update phase
+  // (a write, as by a process).
+  void copy_to_follower() {
+    if (follower_ != nullptr) follower_->write(this->read());
+  }
+
+ protected:
+  void update() override {
+    Base::update();
+    if (follower_ != nullptr && !(follower_->m_new_val == this->m_cur_val)) {
+      follower_->m_new_val = this->m_cur_val;
+      follower_->update();
+    }
+  }
+
+ private:
+  SdramBusSignal* follower_ = nullptr;
+};
 
 // One bus: references to its signals (a view into SdramBuses).
 struct SdramBus {

@@ -12,3 +12,6 @@ foreach(t test_chip_sequence test_chip_table613 test_chip_clocks test_chip_forma
   uwme_add_systemc_test(${t} SOURCES ${t}.cpp LIBS uwme_chip_testbench uwme_reference uwme_stimuli opencv_imgcodecs opencv_imgproc
     TIMEOUT 600 LABELS ${labels})
 endforeach()
+
+# The memory switch on its own: lines follow the selection in the delta of the change.
+uwme_add_systemc_test(test_memory_switch SOURCES test_memory_switch.cpp LIBS uwme_rtl_accelerator TIMEOUT 60)
