@@ -88,20 +88,6 @@ void MemorySwitch::connect() {
   }
 }
 
-void MemorySwitch::Lines::follow(Lines* other, bool requests) {
-  if (requests) {  // this bus's request lines (a master's) drive `other`'s (a controller's)
-    req->set_follower(other ? other->req : nullptr);
-    we->set_follower(other ? other->we : nullptr);
-    addr->set_follower(other ? other->addr : nullptr);
-    wdata->set_follower(other ? other->wdata : nullptr);
-    burst->set_follower(other ? other->burst : nullptr);
-  } else {         // this bus's response lines (a controller's) drive `other`'s (a master's)
-    ack->set_follower(other ? other->ack : nullptr);
-    rvalid->set_follower(other ? other->rvalid : nullptr);
-    rdata->set_follower(other ? other->rdata : nullptr);
-  }
-}
-
 void MemorySwitch::select() {
   // A new selection: the lines that gain a source take its value now (in this delta's
   // update, as a multiplexer's output follows its select input); an unselected
@@ -114,15 +100,8 @@ void MemorySwitch::select() {
       l.req->write(false);
       continue;
     }
-    const Lines& m = master_lines_[sel_i[s].read()];
-    m.req->copy_to_follower();
-    m.we->copy_to_follower();
-    m.addr->copy_to_follower();
-    m.wdata->copy_to_follower();
-    m.burst->copy_to_follower();
-    l.ack->copy_to_follower();
-    l.rvalid->copy_to_follower();
-    l.rdata->copy_to_follower();
+    master_lines_[sel_i[s].read()].copy_to_followers(true);
+    l.copy_to_followers(false);
   }
   for (int m = 0; m < masters_; ++m) {
     if (served_by(m) >= 0) continue;

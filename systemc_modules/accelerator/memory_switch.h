@@ -50,9 +50,24 @@ class MemorySwitch : public sc_core::sc_module {
     SdramBusSignal<std::uint32_t>*addr, *wdata, *burst;
     SdramBusSignal<bool>*ack, *rvalid;
     SdramBusSignal<std::uint32_t>* rdata;
+    // f(&Lines::line) for each request line (requests) or each response line.
+    template <class F>
+    static void for_lines(bool requests, F&& f) {
+      if (requests) {
+        f(&Lines::req), f(&Lines::we), f(&Lines::addr), f(&Lines::wdata), f(&Lines::burst);
+      } else {
+        f(&Lines::ack), f(&Lines::rvalid), f(&Lines::rdata);
+      }
+    }
     // requests: this (a master's) bus's request lines are followed by `other`'s; else
     // this (a controller's) bus's response lines by `other`'s. nullptr: by none.
-    void follow(Lines* other, bool requests);
+    void follow(const Lines* other, bool requests) {
+      for_lines(requests, [&](auto line) { (this->*line)->set_follower(other ? other->*line : nullptr); });
+    }
+    // Those lines' followers take their values now (in this delta's update).
+    void copy_to_followers(bool requests) const {
+      for_lines(requests, [this](auto line) { (this->*line)->copy_to_follower(); });
+    }
   };
 
   void end_of_elaboration() override;

@@ -54,7 +54,6 @@ class SdramBusSignal : public sc_core::sc_signal<T, sc_core::SC_MANY_WRITERS> {
 
   // From now on (nullptr: no longer) `follower` takes every new value of this line.
   void set_follower(SdramBusSignal* follower) { follower_ = follower; }
-  SdramBusSignal* follower() const { return follower_; }
   // The follower's value now, in this evaluation phase: it changes in the update phase
   // (a write, as by a process).
   void copy_to_follower() {
