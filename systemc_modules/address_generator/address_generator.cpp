@@ -116,6 +116,7 @@ void AddressGenerator::plan_point() {
 void AddressGenerator::start_of_simulation() {
   // The load pipeline sleeps only on a real clock (frame_cycles() is measured in its periods).
   fc_period_ = clock_period(clk_i);
+  mem_period_ = clock_period(clk_mem_i);
   mem_demand_.attach(clk_mem_i);
   fc_demand_.attach(clk_i);
   wake_fetch_ |= corner_valid_i.value_changed_event();
@@ -126,6 +127,18 @@ void AddressGenerator::start_of_simulation() {
 
 void AddressGenerator::on_mem_clock() {
   if (!mem_clocked_) {  // woken by an input change: resume at the next edge
+    if (room_asleep_) {
+      // Waiting for FIFO room: a read-pointer change that still leaves too little room
+      // would only move through the synchroniser on the coming edges. Stay asleep.
+      const std::uint32_t r = cdc_rptr.read();
+      if (r != rptr_changes_.back().value) rptr_changes_.push_back({sc_core::sc_time_stamp(), r});
+      follow_rptr_sync();
+      if (corner_valid_i.read() == corner_valid_asleep_ && !room_with(r)) {
+        next_trigger(wake_fetch_);
+        return;
+      }
+      room_asleep_ = false;
+    }
     mem_clocked_ = true;
     mem_demand_.set(true);
     next_trigger(clk_mem_i.posedge_event());
@@ -163,7 +176,48 @@ void AddressGenerator::on_mem_clock() {
     mem_clocked_ = false;
     mem_demand_.set(false);
     next_trigger(wake_fetch_);
+    room_asleep_ = blocked && params_.follow_rptr_asleep && mem_period_ != sc_core::SC_ZERO_TIME &&
+                   !mem_demand_.clock_observed();
+    if (room_asleep_) {
+      sync_edge_ = sc_core::sc_time_stamp();
+      rptr_changes_.assign(1, RptrChange{sync_edge_, rptr_sync_[0]});
+      corner_valid_asleep_ = corner_valid_i.read();
+    }
   }
+}
+
+bool AddressGenerator::room_with(std::uint32_t rptr) const {
+  const std::uint32_t used = wptr_ - rptr, depth = static_cast<std::uint32_t>(params_.cdc_depth);
+  if (state_ == FetchState::Fetch && !req_ && !bursts_.empty())
+    return used + outstanding_cur_ + outstanding_ref_ + bursts_.front().len + 1 <= depth;
+  if (state_ == FetchState::Command) return used + 1 <= depth;
+  return true;  // not blocked on room
+}
+
+void AddressGenerator::follow_rptr_sync() {
+  const sc_core::sc_time now = sc_core::sc_time_stamp();
+  const sc_dt::uint64 p = mem_period_.value(), since = (now - sync_edge_).value();
+  std::uint64_t k = since / p;  // edges after sync_edge_ up to now
+  // An edge at now itself has passed, unless this is the first delta of now: the edge's
+  // processes run one delta after the clock's (docs/clocks.md).
+  if (k > 0 && since % p == 0 && sc_core::sc_delta_count_at_current_time() == 0) --k;
+  if (k == 0) return;
+  // A two-register synchroniser after k edges holds the samples of the last two.
+  sc_core::sc_time edge;
+  for (std::uint64_t j = k > 2 ? k - 1 : 1; j <= k; ++j) {
+    edge = sync_edge_ + sc_core::sc_time::from_value(p * j);
+    std::uint32_t sample = rptr_changes_.front().value;
+    for (const RptrChange& c : rptr_changes_)
+      if (c.at < edge) sample = c.value;  // in time order: the last change before the edge
+    rptr_sync_[1] = rptr_sync_[0];
+    rptr_sync_[0] = sample;
+  }
+  // What later edges can sample: the value at `edge` and the changes from `edge` on.
+  std::vector<RptrChange> kept{RptrChange{edge, rptr_sync_[0]}};
+  for (const RptrChange& c : rptr_changes_)
+    if (c.at >= edge) kept.push_back(c);
+  rptr_changes_.swap(kept);
+  sync_edge_ = edge;
 }
 
 void AddressGenerator::take_request() {

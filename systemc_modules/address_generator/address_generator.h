@@ -72,6 +72,13 @@
 // only on a clock whose period it knows (sc_clock or GatedClock: frame_cycles() is
 // measured in its periods). Each pipeline releases its demand on its clock while asleep
 // and demands it again when woken (GatedClock only, systemc_modules/clock/gated_clock.h).
+// Waiting for FIFO room (follow_rptr_asleep), the fetch pipeline wakes at every change
+// of the read pointer but stays asleep unless the new pointer gives the room it waits
+// for: clocked, it would only move the pointer through its synchroniser on those edges
+// (nothing else changes while it is blocked), so when it wakes for good the
+// synchroniser is set to what those edges would have left in it, from the times of the
+// pointer's changes (a change at t is sampled by the edges after t). Not while a
+// waveform shows the memory clock, which then keeps the edges it had.
 // Counters: the accessors.
 #include <array>
 #include <cstdint>
@@ -98,6 +105,8 @@ struct AddressGeneratorParams {
   int project_latency = 40;         // memory clocks for address split + projection
                                     // (3 MACs, sequential 64/32 divider, clamp)
   bool sleep_when_idle = true;      // see "Idle" (false: both processes run on every edge)
+  bool follow_rptr_asleep = true;   // see "Idle": waiting for FIFO room, follow the read
+                                    // pointer without the clock (false: clocked per change)
   bool keep_predicted = false;      // the predicted-centre register file and its read port
 };
 
@@ -190,6 +199,12 @@ class AddressGenerator : public sc_core::sc_module {
   void read_predicted();         // the register file's read port (combinational)
   void add_window(bool ref, std::uint32_t base, int x0, int y0, int side);
   std::uint32_t fifo_used_mem() const { return wptr_ - rptr_sync_[1]; }
+  // Whether the fetch, blocked on FIFO room, goes on once its read-pointer synchroniser
+  // shows `rptr` (the conditions of sequence_point and issue_burst).
+  bool room_with(std::uint32_t rptr) const;
+  // Asleep on FIFO room: rptr_sync_ as clocking it on every memory edge up to now would
+  // have left it (edges at sync_edge_ + k·period, each sampling the last change before it).
+  void follow_rptr_sync();
 
   AddressGeneratorParams params_;
   int n_, a_, p_, side_;
@@ -214,6 +229,17 @@ class AddressGenerator : public sc_core::sc_module {
   bool req_ = false, req_ref_ = false;        // a request is being driven (to ref?)
   std::uint32_t wptr_ = 0, rptr_sync_[2] = {0, 0};
   bool mem_clocked_ = true;
+  // Asleep on FIFO room, following cdc_rptr (see "Idle"): its changes since sync_edge_,
+  // the memory edge whose sample rptr_sync_[0] holds (the first entry: that sample).
+  struct RptrChange {
+    sc_core::sc_time at;
+    std::uint32_t value;
+  };
+  bool room_asleep_ = false;
+  bool corner_valid_asleep_ = false;      // corner_valid_i when it fell asleep
+  sc_core::sc_time mem_period_;           // of clk_mem_i (zero: not a known clock)
+  sc_core::sc_time sync_edge_;
+  std::vector<RptrChange> rptr_changes_;
   ClockDemand mem_demand_;                    // on while the fetch pipeline is awake
   std::uint64_t fetch_cycles_ = 0, sdram_wait_ = 0, words_read_ = 0, requests_ = 0, mem_activations_ = 0;
 

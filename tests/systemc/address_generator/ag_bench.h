@@ -161,6 +161,7 @@ struct AgConfig {
   int cdc_depth = 16, max_burst = 8, corner_fifo_depth = 256, project_latency = 40;
   std::uint32_t cur_base = 0, ref_base = 0;
   bool sleep = true;
+  bool follow_rptr = true;  // AddressGeneratorParams::follow_rptr_asleep
 };
 
 // The bench's block parameters for a configuration on a width x height frame.
@@ -177,6 +178,7 @@ inline uwme::rtl::AddressGeneratorParams ag_params(const AgConfig& cfg, const Ma
   ap.corner_fifo_depth = cfg.corner_fifo_depth;
   ap.project_latency = cfg.project_latency;
   ap.sleep_when_idle = cfg.sleep;
+  ap.follow_rptr_asleep = cfg.follow_rptr;
   return ap;
 }
 

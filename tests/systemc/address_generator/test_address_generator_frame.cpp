@@ -1,7 +1,8 @@
 // Address generator + matcher + two SDRAMs on one frame of stimuli/default (frame_0001
 // current, frame_0000 reference, 420×288), N = 100 corners of detect_corners (margin p),
-// for 15×15/29×29 and 7×7/13×13 side by side, plus a stress bench and an always-clocked
-// twin of the 7×7 bench (sleeping must move no clock). UWME_AG_PREDICTION = 0: no prediction;
+// for 15×15/29×29 and 7×7/13×13 side by side, plus a stress bench, always-clocked twins
+// of the 7×7 and the stress bench (sleeping must move no clock) and a twin of the 7×7
+// bench whose fetch is clocked at every read-pointer change while it waits for room. UWME_AG_PREDICTION = 0: no prediction;
 // 1: a prediction homography (translation, rotation, slight perspective) in Q39.24.
 // Every result (cx, cy, sx, sy, rx, ry, score, found, kept) must equal
 // run_accelerator(...).matches; the cycle counts are printed.
@@ -61,7 +62,15 @@ TEST(AddressGeneratorFrame, MatchesRunAccelerator) {
   // must not move a single clock.
   Config awake{7, 13};
   awake.sleep = false;
-  const std::vector<Config> configs = {{15, 29}, {7, 13}, stress, awake};
+  // The stress bench clocked on every edge: its fc edges coincide with memory edges now
+  // and then, so the read pointer the sleeping fetch follows by time changes at edge times.
+  Config stress_awake = stress;
+  stress_awake.sleep = false;
+  // The 7×7 bench with the fetch woken onto the clock at every read-pointer change while
+  // it waits for FIFO room, as before follow_rptr_asleep.
+  Config clocked_per_pop{7, 13};
+  clocked_per_pop.follow_rptr = false;
+  const std::vector<Config> configs = {{15, 29}, {7, 13}, stress, awake, stress_awake, clocked_per_pop};
   std::vector<uwme::AcceleratorFrame> expected;
   std::vector<std::unique_ptr<Bench>> benches;
   const sc_core::sc_time fc_period(1.0 / 15.0, sc_core::SC_US);
@@ -87,7 +96,8 @@ TEST(AddressGeneratorFrame, MatchesRunAccelerator) {
     uwme::rtl::MatcherParams mp;
     mp.match = p.match;
     const std::string name = "bench_" + std::to_string(cfg.n) + "x" + std::to_string(cfg.side) +
-                             (cfg.fc_mhz != 15.0 ? "_stress" : "") + (cfg.sleep ? "" : "_awake");
+                             (cfg.fc_mhz != 15.0 ? "_stress" : "") + (cfg.sleep ? "" : "_awake") +
+                             (cfg.follow_rptr ? "" : "_per_pop");
     benches.push_back(std::make_unique<Bench>(name.c_str(), ap, mp));
     Bench& b = *benches.back();
     b.clk_i(cfg.fc_mhz == 15.0 ? fc : fc_fast);
@@ -131,6 +141,36 @@ TEST(AddressGeneratorFrame, MatchesRunAccelerator) {
     EXPECT_EQ(s1.ag.sdram_wait_cycles(), aw.ag.sdram_wait_cycles());
     EXPECT_LT(s1.ag.mem_activations() * 10, aw.ag.mem_activations());
     EXPECT_LT(s1.ag.fc_activations(), aw.ag.fc_activations());
+  }
+  {
+    // The same for the stress bench (every result is checked below as well).
+    const Bench& st = *benches[2];
+    const Bench& aw = *benches[4];
+    EXPECT_EQ(st.start_edges, aw.start_edges);
+    EXPECT_EQ(st.done_edges, aw.done_edges);
+    EXPECT_EQ(st.ag.stall_cycles(), aw.ag.stall_cycles());
+    EXPECT_EQ(st.ag.frame_cycles(), aw.ag.frame_cycles());
+    EXPECT_EQ(st.ag.fetch_cycles(), aw.ag.fetch_cycles());
+    EXPECT_EQ(st.ag.sdram_wait_cycles(), aw.ag.sdram_wait_cycles());
+    EXPECT_EQ(st.ag.requests(), aw.ag.requests());
+    EXPECT_EQ(st.cur_mem.stall_cycles(), aw.cur_mem.stall_cycles());
+    EXPECT_EQ(st.ref_mem.stall_cycles(), aw.ref_mem.stall_cycles());
+    EXPECT_LT(st.ag.mem_activations(), aw.ag.mem_activations());
+  }
+  {
+    // Following the read pointer asleep moves no clock either, and saves the fetch's
+    // runs on the edges where the pointer only went through the synchroniser.
+    const Bench& s1 = *benches[1];
+    const Bench& pp = *benches[5];
+    EXPECT_EQ(s1.start_edges, pp.start_edges);
+    EXPECT_EQ(s1.done_edges, pp.done_edges);
+    EXPECT_EQ(s1.ag.stall_cycles(), pp.ag.stall_cycles());
+    EXPECT_EQ(s1.ag.frame_cycles(), pp.ag.frame_cycles());
+    EXPECT_EQ(s1.ag.fetch_cycles(), pp.ag.fetch_cycles());
+    EXPECT_EQ(s1.ag.sdram_wait_cycles(), pp.ag.sdram_wait_cycles());
+    EXPECT_EQ(s1.ag.requests(), pp.ag.requests());
+    EXPECT_LT(s1.ag.mem_activations() * 5, pp.ag.mem_activations() * 4)
+        << "waiting for room, the fetch should stay off the clock between read-pointer changes";
   }
   for (std::size_t k = 0; k < benches.size(); ++k) {
     Bench& b = *benches[k];
