@@ -5,6 +5,8 @@
 #include <cmath>
 #include <string>
 
+#include "systemc_modules/common/register_write.h"
+
 namespace uwme::rtl {
 
 namespace {
@@ -161,11 +163,11 @@ void AddressGenerator::on_mem_clock() {
   const bool busy = state_ == FetchState::Project || req_ || outstanding_cur_ + outstanding_ref_ > 0;
   if (busy) ++fetch_cycles_;
 
-  cdc_wptr.write(wptr_);
-  cur_mem.req.write(req_ && !req_ref_);
-  ref_mem.req.write(req_ && req_ref_);
+  write_if_changed(cdc_wptr, wptr_);
+  write_if_changed(cur_mem.req, req_ && !req_ref_);
+  write_if_changed(ref_mem.req, req_ && req_ref_);
   corner_ready_ = corners_.size() < static_cast<std::size_t>(params_.corner_fifo_depth);
-  corner_ready_o.write(corner_ready_);
+  write_if_changed(corner_ready_o, corner_ready_);
 
   // Sleep: nothing to do, or waiting only for room in the FIFO; the synchroniser settled
   // and no corner transfer possible at the next edge.
@@ -363,10 +365,10 @@ void AddressGenerator::on_fc_clock() {
                            : static_cast<std::uint64_t>(std::llround((now - frame_t0_) / fc_period_)) + 1;
     }
   }
-  cdc_rptr.write(rptr_);
-  buf_we_o.write(we);
-  start_o.write(start);
-  frame_done_o.write(last);
+  write_if_changed(cdc_rptr, rptr_);
+  write_if_changed(buf_we_o, we);
+  write_if_changed(start_o, start);
+  write_if_changed(frame_done_o, last);
   started_last_ = start;
 
   // Sleep: outside a frame with nothing in the FIFO, or with a start command at the head

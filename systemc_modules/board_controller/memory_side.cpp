@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "systemc_modules/common/register_write.h"
 #include "systemc_modules/corner_detector/corner_detector.h"
 
 namespace uwme::rtl {
@@ -379,9 +380,9 @@ void BoardMemorySide::loader() {
     ld_mem.burst.write(ld_left_);
     ld_mem.wdata.write(fifo.front());
   }
-  ld_mem.req.write(ld_busy_);
-  ld_mem.we.write(true);
-  down_rptr_gray_o.write(to_gray(fifo.rptr()));
+  write_if_changed(ld_mem.req, ld_busy_);
+  write_if_changed(ld_mem.we, true);
+  write_if_changed(down_rptr_gray_o, to_gray(fifo.rptr()));
 }
 
 std::uint32_t BoardMemorySide::loader_burst() const {
@@ -424,9 +425,9 @@ void BoardMemorySide::uploader() {
     up_mem.burst.write(upload_burst());
     up_req_ = true;
   }
-  up_mem.req.write(up_req_);
-  up_mem.we.write(false);
-  up_wptr_gray_o.write(to_gray(fifo.wptr()));
+  write_if_changed(up_mem.req, up_req_);
+  write_if_changed(up_mem.we, false);
+  write_if_changed(up_wptr_gray_o, to_gray(fifo.wptr()));
   if (up_received_ == frame_words_ && up_in_flight_ == 0) {
     up_active_ = false;
     give_back(up_memory_);

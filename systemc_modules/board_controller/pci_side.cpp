@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "systemc_modules/common/register_write.h"
+
 #include "systemc_modules/corner_detector/corner_detector.h"
 
 namespace uwme::rtl {
@@ -244,9 +246,9 @@ void BoardPciSide::drive_streams() {
   CdcFifo& up = shared_.up_fifo;
   down_ready_ = (job_ == Job::DownPrediction) ||
                 (job_ == Job::DownImage && down.room(from_gray(down_rptr_sync_.value())) > 0);
-  down_ready_o.write(down_ready_);
-  down_wptr_gray_o.write(to_gray(down.wptr()));
-  down_bursts_gray_o.write(to_gray(down_pushed_ / burst));
+  write_if_changed(down_ready_o, down_ready_);
+  write_if_changed(down_wptr_gray_o, to_gray(down.wptr()));
+  write_if_changed(down_bursts_gray_o, to_gray(down_pushed_ / burst));
   if (job_ == Job::UpPairs) {
     // The pair list: one header word (the count), then three words per record (four with
     // the texture unit: its word from the texture-word RAM).
@@ -259,17 +261,17 @@ void BoardPciSide::drive_streams() {
         const std::uint32_t record = (job_index_ - 1) / per, k = (job_index_ - 1) % per;
         word = k < 3 ? shared_.pair_ram.read(record).w[k] : shared_.texture_ram.read(record).w;
       }
-      up_data_o.write(word);
+      write_if_changed(up_data_o, word);
     }
   } else if (job_ == Job::UpImage) {
     up_valid_ = up.available(from_gray(up_wptr_sync_.value())) > 0;
-    if (up_valid_) up_data_o.write(up.front());
+    if (up_valid_) write_if_changed(up_data_o, up.front());
   } else {
     up_valid_ = false;
   }
-  up_valid_o.write(up_valid_);
-  up_rptr_gray_o.write(to_gray(up.rptr()));
-  up_bursts_gray_o.write(to_gray(up_popped_ / burst));
+  write_if_changed(up_valid_o, up_valid_);
+  write_if_changed(up_rptr_gray_o, to_gray(up.rptr()));
+  write_if_changed(up_bursts_gray_o, to_gray(up_popped_ / burst));
 }
 
 void BoardPciSide::sleep_if_idle() {

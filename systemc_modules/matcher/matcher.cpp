@@ -6,6 +6,7 @@
 #include <string>
 
 #include "reference_model/bit_widths.h"
+#include "systemc_modules/common/register_write.h"
 
 namespace uwme::rtl {
 
@@ -283,20 +284,20 @@ void Matcher::on_clock() {
 }
 
 void Matcher::write_outputs(bool done) {
-  ready_o.write(ready_);
-  busy_o.write(in_flight_ > 0);
-  done_o.write(done);
-  array_busy.write(arrays_busy());
-  result_valid_o.write(!fifo_.empty());
+  write_if_changed(ready_o, ready_);
+  write_if_changed(busy_o, in_flight_ > 0);
+  write_if_changed(done_o, done);
+  write_if_changed(array_busy, arrays_busy());
+  write_if_changed(result_valid_o, !fifo_.empty());
   if (!fifo_.empty()) {
     const MatcherResult& h = fifo_.front();
-    result_cx_o.write(h.cx);
-    result_cy_o.write(h.cy);
-    result_rx_o.write(h.rx);
-    result_ry_o.write(h.ry);
-    result_score_o.write(h.score);
-    result_found_o.write(h.found);
-    result_kept_o.write(h.kept);
+    write_if_changed(result_cx_o, h.cx);
+    write_if_changed(result_cy_o, h.cy);
+    write_if_changed(result_rx_o, h.rx);
+    write_if_changed(result_ry_o, h.ry);
+    write_if_changed(result_score_o, h.score);
+    write_if_changed(result_found_o, h.found);
+    write_if_changed(result_kept_o, h.kept);
   }
   if (params_.probes) {
     const Lane& lane0 = *lanes_.front();
