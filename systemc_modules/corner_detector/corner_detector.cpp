@@ -384,9 +384,11 @@ void CornerDetector::compare_stage(std::uint32_t e) {
 // exponent-major, (e << M) | mantissa, so that every compare after it orders as P.
 std::uint64_t CornerDetector::normalise_p(std::uint64_t v) const {
   const int m = p_fields_.mantissa_bits;
-  int lead = -1;  // leading-one detector
-  for (int i = widths::cornerness_full_bits() - 1; i >= m && lead < 0; --i)
-    if ((v >> i) & 1u) lead = i;
+  // Leading-one detector: the highest one among bits F−1 .. M (a count of leading zeros
+  // of those bits, the priority encoder's function), −1 when there is none.
+  const int f = widths::cornerness_full_bits();
+  const std::uint64_t top = f >= 64 ? v : v & ((std::uint64_t{1} << f) - 1u);
+  const int lead = (top >> m) != 0 ? 63 - __builtin_clzll(top) : -1;
   const int e = lead < 0 ? 0 : lead + 1 - m;  // no one at or above bit M: held exactly
   std::uint64_t x = v;
   for (int k = p_fields_.exponent_bits - 1; k >= 0; --k)  // log-shifter
