@@ -129,49 +129,32 @@ TEST(AddressGeneratorFrame, MatchesRunAccelerator) {
   while (!all_done() && sc_core::sc_time_stamp() < limit) sc_core::sc_start(sc_core::sc_time(0.5, sc_core::SC_MS));
   if (tf != nullptr) sc_core::sc_close_vcd_trace_file(tf);
 
-  {
-    // Sleeping changes no clock: the awake twin of bench 1 has the same edges and counts.
-    const Bench& s1 = *benches[1];
-    const Bench& aw = *benches[3];
-    EXPECT_EQ(s1.start_edges, aw.start_edges);
-    EXPECT_EQ(s1.done_edges, aw.done_edges);
-    EXPECT_EQ(s1.ag.stall_cycles(), aw.ag.stall_cycles());
-    EXPECT_EQ(s1.ag.frame_cycles(), aw.ag.frame_cycles());
-    EXPECT_EQ(s1.ag.fetch_cycles(), aw.ag.fetch_cycles());
-    EXPECT_EQ(s1.ag.sdram_wait_cycles(), aw.ag.sdram_wait_cycles());
-    EXPECT_LT(s1.ag.mem_activations() * 10, aw.ag.mem_activations());
-    EXPECT_LT(s1.ag.fc_activations(), aw.ag.fc_activations());
-  }
-  {
-    // The same for the stress bench (every result is checked below as well).
-    const Bench& st = *benches[2];
-    const Bench& aw = *benches[4];
-    EXPECT_EQ(st.start_edges, aw.start_edges);
-    EXPECT_EQ(st.done_edges, aw.done_edges);
-    EXPECT_EQ(st.ag.stall_cycles(), aw.ag.stall_cycles());
-    EXPECT_EQ(st.ag.frame_cycles(), aw.ag.frame_cycles());
-    EXPECT_EQ(st.ag.fetch_cycles(), aw.ag.fetch_cycles());
-    EXPECT_EQ(st.ag.sdram_wait_cycles(), aw.ag.sdram_wait_cycles());
-    EXPECT_EQ(st.ag.requests(), aw.ag.requests());
-    EXPECT_EQ(st.cur_mem.stall_cycles(), aw.cur_mem.stall_cycles());
-    EXPECT_EQ(st.ref_mem.stall_cycles(), aw.ref_mem.stall_cycles());
-    EXPECT_LT(st.ag.mem_activations(), aw.ag.mem_activations());
-  }
-  {
-    // Following the read pointer asleep moves no clock either, and saves the fetch's
-    // runs on the edges where the pointer only went through the synchroniser.
-    const Bench& s1 = *benches[1];
-    const Bench& pp = *benches[5];
-    EXPECT_EQ(s1.start_edges, pp.start_edges);
-    EXPECT_EQ(s1.done_edges, pp.done_edges);
-    EXPECT_EQ(s1.ag.stall_cycles(), pp.ag.stall_cycles());
-    EXPECT_EQ(s1.ag.frame_cycles(), pp.ag.frame_cycles());
-    EXPECT_EQ(s1.ag.fetch_cycles(), pp.ag.fetch_cycles());
-    EXPECT_EQ(s1.ag.sdram_wait_cycles(), pp.ag.sdram_wait_cycles());
-    EXPECT_EQ(s1.ag.requests(), pp.ag.requests());
-    EXPECT_LT(s1.ag.mem_activations() * 5, pp.ag.mem_activations() * 4)
-        << "waiting for room, the fetch should stay off the clock between read-pointer changes";
-  }
+  // A bench and its twin that differs only in how it sleeps: the same start and done
+  // edges, the same cycle counters, the same SDRAM traffic.
+  auto expect_same_schedule = [](const Bench& a, const Bench& b) {
+    SCOPED_TRACE(b.name());
+    EXPECT_EQ(a.start_edges, b.start_edges);
+    EXPECT_EQ(a.done_edges, b.done_edges);
+    EXPECT_EQ(a.ag.stall_cycles(), b.ag.stall_cycles());
+    EXPECT_EQ(a.ag.frame_cycles(), b.ag.frame_cycles());
+    EXPECT_EQ(a.ag.fetch_cycles(), b.ag.fetch_cycles());
+    EXPECT_EQ(a.ag.sdram_wait_cycles(), b.ag.sdram_wait_cycles());
+    EXPECT_EQ(a.ag.requests(), b.ag.requests());
+    EXPECT_EQ(a.cur_mem.stall_cycles(), b.cur_mem.stall_cycles());
+    EXPECT_EQ(a.ref_mem.stall_cycles(), b.ref_mem.stall_cycles());
+  };
+  // Sleeping moves no clock: the always-clocked twins of bench 1 and of the stress bench
+  // (every result is checked below as well).
+  expect_same_schedule(*benches[1], *benches[3]);
+  EXPECT_LT(benches[1]->ag.mem_activations() * 10, benches[3]->ag.mem_activations());
+  EXPECT_LT(benches[1]->ag.fc_activations(), benches[3]->ag.fc_activations());
+  expect_same_schedule(*benches[2], *benches[4]);
+  EXPECT_LT(benches[2]->ag.mem_activations(), benches[4]->ag.mem_activations());
+  // Following the read pointer asleep moves no clock either, and saves the fetch's runs
+  // on the edges where the pointer only went through the synchroniser.
+  expect_same_schedule(*benches[1], *benches[5]);
+  EXPECT_LT(benches[1]->ag.mem_activations() * 5, benches[5]->ag.mem_activations() * 4)
+      << "waiting for room, the fetch should stay off the clock between read-pointer changes";
   for (std::size_t k = 0; k < benches.size(); ++k) {
     Bench& b = *benches[k];
     const auto& ex = expected[k].matches;
