@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <string>
 
 #include "systemc_modules/common/register_write.h"
@@ -214,11 +215,13 @@ void AddressGenerator::follow_rptr_sync() {
     rptr_sync_[1] = rptr_sync_[0];
     rptr_sync_[0] = sample;
   }
-  // What later edges can sample: the value at `edge` and the changes from `edge` on.
-  std::vector<RptrChange> kept{RptrChange{edge, rptr_sync_[0]}};
-  for (const RptrChange& c : rptr_changes_)
-    if (c.at >= edge) kept.push_back(c);
-  rptr_changes_.swap(kept);
+  // What later edges can sample: the value at `edge` (the last change before it, now
+  // dated `edge`) and the changes from `edge` on.
+  std::size_t last_before = 0;
+  for (std::size_t i = 0; i < rptr_changes_.size(); ++i)
+    if (rptr_changes_[i].at < edge) last_before = i;
+  rptr_changes_.erase(rptr_changes_.begin(), rptr_changes_.begin() + static_cast<std::ptrdiff_t>(last_before));
+  rptr_changes_.front().at = edge;
   sync_edge_ = edge;
 }
 
