@@ -189,11 +189,19 @@ void AddressGenerator::on_mem_clock() {
   }
 }
 
+bool AddressGenerator::burst_fits(std::uint32_t rptr) const {
+  // Room for every word in flight, the next burst and one command entry.
+  return wptr_ - rptr + outstanding_cur_ + outstanding_ref_ + bursts_.front().len + 1 <=
+         static_cast<std::uint32_t>(params_.cdc_depth);
+}
+
+bool AddressGenerator::command_fits(std::uint32_t rptr) const {
+  return wptr_ - rptr + 1 <= static_cast<std::uint32_t>(params_.cdc_depth);
+}
+
 bool AddressGenerator::room_with(std::uint32_t rptr) const {
-  const std::uint32_t used = wptr_ - rptr, depth = static_cast<std::uint32_t>(params_.cdc_depth);
-  if (state_ == FetchState::Fetch && !req_ && !bursts_.empty())
-    return used + outstanding_cur_ + outstanding_ref_ + bursts_.front().len + 1 <= depth;
-  if (state_ == FetchState::Command) return used + 1 <= depth;
+  if (state_ == FetchState::Fetch && !req_ && !bursts_.empty()) return burst_fits(rptr);
+  if (state_ == FetchState::Command) return command_fits(rptr);
   return true;  // not blocked on room
 }
 
@@ -205,22 +213,24 @@ void AddressGenerator::follow_rptr_sync() {
   // processes run one delta after the clock's (docs/clocks.md).
   if (k > 0 && since % p == 0 && sc_core::sc_delta_count_at_current_time() == 0) --k;
   if (k == 0) return;
+  // The change an edge samples: the last one before it (the list is in time order and
+  // its first entry is dated sync_edge_, before every edge here).
+  auto sampled_at = [this](const sc_core::sc_time& edge) {
+    std::size_t last = 0;
+    for (std::size_t i = 1; i < rptr_changes_.size(); ++i)
+      if (rptr_changes_[i].at < edge) last = i;
+    return last;
+  };
   // A two-register synchroniser after k edges holds the samples of the last two.
   sc_core::sc_time edge;
   for (std::uint64_t j = k > 2 ? k - 1 : 1; j <= k; ++j) {
     edge = sync_edge_ + sc_core::sc_time::from_value(p * j);
-    std::uint32_t sample = rptr_changes_.front().value;
-    for (const RptrChange& c : rptr_changes_)
-      if (c.at < edge) sample = c.value;  // in time order: the last change before the edge
     rptr_sync_[1] = rptr_sync_[0];
-    rptr_sync_[0] = sample;
+    rptr_sync_[0] = rptr_changes_[sampled_at(edge)].value;
   }
-  // What later edges can sample: the value at `edge` (the last change before it, now
-  // dated `edge`) and the changes from `edge` on.
-  std::size_t last_before = 0;
-  for (std::size_t i = 0; i < rptr_changes_.size(); ++i)
-    if (rptr_changes_[i].at < edge) last_before = i;
-  rptr_changes_.erase(rptr_changes_.begin(), rptr_changes_.begin() + static_cast<std::ptrdiff_t>(last_before));
+  // What later edges can sample: the value at `edge` (its change, now dated `edge`) and
+  // the changes from `edge` on.
+  rptr_changes_.erase(rptr_changes_.begin(), rptr_changes_.begin() + static_cast<std::ptrdiff_t>(sampled_at(edge)));
   rptr_changes_.front().at = edge;
   sync_edge_ = edge;
 }
@@ -277,7 +287,7 @@ bool AddressGenerator::sequence_point() {
     if (!req_ && bursts_.empty() && outstanding_cur_ + outstanding_ref_ == 0) state_ = FetchState::Command;
   }
   if (state_ == FetchState::Command) {
-    if (fifo_used_mem() + 1 <= static_cast<std::uint32_t>(params_.cdc_depth)) {
+    if (command_fits(rptr_sync_[1])) {
       Entry& e = fifo_[wptr_ % static_cast<std::uint32_t>(params_.cdc_depth)];
       e = Entry{};
       e.command = true;
@@ -300,8 +310,7 @@ bool AddressGenerator::issue_burst() {
   const Burst& b = bursts_.front();
   // Switch memories only when the other one's data are all in (one FIFO write per clock).
   const bool other_busy = b.ref ? outstanding_cur_ > 0 : outstanding_ref_ > 0;
-  const std::uint32_t need = fifo_used_mem() + outstanding_cur_ + outstanding_ref_ + b.len + 1;
-  if (!other_busy && need <= static_cast<std::uint32_t>(params_.cdc_depth)) {
+  if (!other_busy && burst_fits(rptr_sync_[1])) {
     req_ = true;
     req_ref_ = b.ref;
     sc_core::sc_out<std::uint32_t>& addr = b.ref ? ref_mem.addr : cur_mem.addr;

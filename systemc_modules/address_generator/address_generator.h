@@ -199,8 +199,12 @@ class AddressGenerator : public sc_core::sc_module {
   void read_predicted();         // the register file's read port (combinational)
   void add_window(bool ref, std::uint32_t base, int x0, int y0, int side);
   std::uint32_t fifo_used_mem() const { return wptr_ - rptr_sync_[1]; }
+  // Room in the crossing FIFO, as a synchronised read pointer `rptr` shows it, for the
+  // next burst (with every word in flight and a command entry) or for a command entry.
+  bool burst_fits(std::uint32_t rptr) const;
+  bool command_fits(std::uint32_t rptr) const;
   // Whether the fetch, blocked on FIFO room, goes on once its read-pointer synchroniser
-  // shows `rptr` (the conditions of sequence_point and issue_burst).
+  // shows `rptr` (the room sequence_point and issue_burst wait for).
   bool room_with(std::uint32_t rptr) const;
   // Asleep on FIFO room: rptr_sync_ as clocking it on every memory edge up to now would
   // have left it (edges at sync_edge_ + k·period, each sampling the last change before it).

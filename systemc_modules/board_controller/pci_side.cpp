@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "systemc_modules/common/register_write.h"
-
 #include "systemc_modules/corner_detector/corner_detector.h"
 
 namespace uwme::rtl {

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 #include <systemc>
 
@@ -163,6 +164,19 @@ struct AgConfig {
   bool sleep = true;
   bool follow_rptr = true;  // AddressGeneratorParams::follow_rptr_asleep
 };
+
+// A bench and a twin that differs only in how it sleeps (or in its clocks): the same
+// start and done edges and the same fetch and load cycle counters.
+inline void expect_same_schedule(const AgBench& a, const AgBench& b) {
+  SCOPED_TRACE(b.name());
+  EXPECT_EQ(a.start_edges, b.start_edges);
+  EXPECT_EQ(a.done_edges, b.done_edges);
+  EXPECT_EQ(a.ag.frame_cycles(), b.ag.frame_cycles());
+  EXPECT_EQ(a.ag.fetch_cycles(), b.ag.fetch_cycles());
+  EXPECT_EQ(a.ag.stall_cycles(), b.ag.stall_cycles());
+  EXPECT_EQ(a.ag.sdram_wait_cycles(), b.ag.sdram_wait_cycles());
+  EXPECT_EQ(a.ag.requests(), b.ag.requests());
+}
 
 // The bench's block parameters for a configuration on a width x height frame.
 inline uwme::rtl::AddressGeneratorParams ag_params(const AgConfig& cfg, const MatchParams& match, int width,

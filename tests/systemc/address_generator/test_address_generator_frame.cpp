@@ -2,8 +2,8 @@
 // current, frame_0000 reference, 420×288), N = 100 corners of detect_corners (margin p),
 // for 15×15/29×29 and 7×7/13×13 side by side, plus a stress bench, always-clocked twins
 // of the 7×7 and the stress bench (sleeping must move no clock) and a twin of the 7×7
-// bench whose fetch is clocked at every read-pointer change while it waits for room. UWME_AG_PREDICTION = 0: no prediction;
-// 1: a prediction homography (translation, rotation, slight perspective) in Q39.24.
+// bench whose fetch is clocked at every read-pointer change while it waits for room.
+// UWME_AG_PREDICTION = 0: no prediction; 1: a prediction homography (translation, rotation, slight perspective) in Q39.24.
 // Every result (cx, cy, sx, sy, rx, ry, score, found, kept) must equal
 // run_accelerator(...).matches; the cycle counts are printed.
 #include <gtest/gtest.h>
@@ -129,19 +129,12 @@ TEST(AddressGeneratorFrame, MatchesRunAccelerator) {
   while (!all_done() && sc_core::sc_time_stamp() < limit) sc_core::sc_start(sc_core::sc_time(0.5, sc_core::SC_MS));
   if (tf != nullptr) sc_core::sc_close_vcd_trace_file(tf);
 
-  // A bench and its twin that differs only in how it sleeps: the same start and done
-  // edges, the same cycle counters, the same SDRAM traffic.
+  // A bench and its twin that differs only in how it sleeps: the same schedule and the
+  // same SDRAM stalls.
   auto expect_same_schedule = [](const Bench& a, const Bench& b) {
-    SCOPED_TRACE(b.name());
-    EXPECT_EQ(a.start_edges, b.start_edges);
-    EXPECT_EQ(a.done_edges, b.done_edges);
-    EXPECT_EQ(a.ag.stall_cycles(), b.ag.stall_cycles());
-    EXPECT_EQ(a.ag.frame_cycles(), b.ag.frame_cycles());
-    EXPECT_EQ(a.ag.fetch_cycles(), b.ag.fetch_cycles());
-    EXPECT_EQ(a.ag.sdram_wait_cycles(), b.ag.sdram_wait_cycles());
-    EXPECT_EQ(a.ag.requests(), b.ag.requests());
-    EXPECT_EQ(a.cur_mem.stall_cycles(), b.cur_mem.stall_cycles());
-    EXPECT_EQ(a.ref_mem.stall_cycles(), b.ref_mem.stall_cycles());
+    uwme::test::expect_same_schedule(a, b);
+    EXPECT_EQ(a.cur_mem.stall_cycles(), b.cur_mem.stall_cycles()) << b.name();
+    EXPECT_EQ(a.ref_mem.stall_cycles(), b.ref_mem.stall_cycles()) << b.name();
   };
   // Sleeping moves no clock: the always-clocked twins of bench 1 and of the stress bench
   // (every result is checked below as well).

@@ -47,18 +47,12 @@ void expect_same(const AgBench& g, const AgBench& f) {
         << "result " << i;
   }
   EXPECT_EQ(g.centres, f.centres);
-  EXPECT_EQ(g.start_edges, f.start_edges);
-  EXPECT_EQ(g.done_edges, f.done_edges);
+  uwme::test::expect_same_schedule(g, f);
   EXPECT_EQ(g.first_start_edge, f.first_start_edge);
   EXPECT_EQ(g.last_done_edge, f.last_done_edge);
   EXPECT_EQ(g.array_busy_clocks, f.array_busy_clocks);
-  EXPECT_EQ(g.ag.frame_cycles(), f.ag.frame_cycles());
-  EXPECT_EQ(g.ag.fetch_cycles(), f.ag.fetch_cycles());
   EXPECT_EQ(g.ag.load_cycles(), f.ag.load_cycles());
-  EXPECT_EQ(g.ag.stall_cycles(), f.ag.stall_cycles());
-  EXPECT_EQ(g.ag.sdram_wait_cycles(), f.ag.sdram_wait_cycles());
   EXPECT_EQ(g.ag.words_read(), f.ag.words_read());
-  EXPECT_EQ(g.ag.requests(), f.ag.requests());
   EXPECT_EQ(g.ag.points_started(), f.ag.points_started());
   EXPECT_EQ(g.ag.mem_activations(), f.ag.mem_activations());
   EXPECT_EQ(g.ag.fc_activations(), f.ag.fc_activations());
